@@ -1,0 +1,40 @@
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Matio REQUIRED)
+find_package(FFTW3 REQUIRED)
+
+add_library(ambengine
+  core/errors.cpp
+  io/atomic_file.cpp
+  io/time_series.cpp
+  io/csv.cpp
+  io/mat_file.cpp
+  io/model_file.cpp
+  lti/state_space.cpp
+  lti/frequency_response.cpp
+  lti/analysis.cpp
+  lti/norms.cpp
+  lti/lyapunov.cpp
+  lti/conversions.cpp
+  lti/transfer_function.cpp
+  lti/interconnect.cpp
+  lti/diagram.cpp
+  lti/simulate.cpp
+  signals/excitation.cpp
+  spectral/fft.cpp
+  spectral/window.cpp
+  spectral/spectra.cpp
+  spectral/fir_filter.cpp
+  spectral/decimate.cpp
+  spectral/demodulate.cpp
+  stats/moments.cpp
+  stats/run_test.cpp
+  stats/fit_measures.cpp
+  jobs/thread_pool.cpp
+)
+target_include_directories(ambengine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ambengine
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb Matio::Matio FFTW3::fftw3)
+target_compile_definitions(ambengine PUBLIC AMBSTUDIO_VERSION="${PROJECT_VERSION}")

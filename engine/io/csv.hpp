@@ -1,0 +1,27 @@
+#pragma once
+// CSV time series: a header row of signal names, '#' comment lines, one sample per row, an optional
+// time column "t" in seconds. Numbers are written in the shortest form that reads back bit-exactly.
+#include <string>
+
+#include "io/time_series.hpp"
+
+namespace ambstudio::io {
+
+struct CsvReadOptions {
+  /// Sampling rate for files without a "t" column; 0 = the file must have one.
+  double rate_hz = 0.0;
+};
+
+/// Throws InvalidInput with "file:line:column" for malformed numbers, ragged rows, NaN/Inf, missing
+/// header, empty files and non-uniform time columns.
+TimeSeries read_csv(const std::string& path, const CsvReadOptions& options = {});
+/// Parses CSV text; `where` names the source in error messages.
+TimeSeries parse_csv(const std::string& text, const std::string& where, const CsvReadOptions& options = {});
+
+/// Writes a "t" column followed by the signals, atomically.
+void write_csv(const std::string& path, const TimeSeries& ts);
+
+/// Shortest decimal representation of x that parses back to the same double.
+std::string format_lossless(double x);
+
+}  // namespace ambstudio::io

@@ -1,0 +1,143 @@
+#include "io/mat_file.hpp"
+
+#include <matio.h>
+
+#include <cctype>
+#include <cmath>
+#include <memory>
+
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+
+namespace ambstudio::io {
+namespace {
+
+struct MatCloser {
+  void operator()(mat_t* m) const { Mat_Close(m); }
+};
+struct VarFreer {
+  void operator()(matvar_t* v) const { Mat_VarFree(v); }
+};
+using MatPtr = std::unique_ptr<mat_t, MatCloser>;
+using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
+
+template <class T>
+void copy_as_double(const void* data, size_t n, std::vector<double>& out) {
+  const T* p = static_cast<const T*>(data);
+  out.assign(p, p + n);
+}
+
+// Numeric contents of a real variable as doubles (column-major), or an error naming it.
+std::vector<double> numeric_data(const matvar_t* v, const std::string& where) {
+  require(!v->isComplex, where, "complex variables are not time series");
+  const size_t n = v->nbytes / std::max<size_t>(1, Mat_SizeOf(v->data_type));
+  std::vector<double> out;
+  switch (v->data_type) {
+    case MAT_T_DOUBLE: copy_as_double<double>(v->data, n, out); break;
+    case MAT_T_SINGLE: copy_as_double<float>(v->data, n, out); break;
+    case MAT_T_INT8: copy_as_double<int8_t>(v->data, n, out); break;
+    case MAT_T_UINT8: copy_as_double<uint8_t>(v->data, n, out); break;
+    case MAT_T_INT16: copy_as_double<int16_t>(v->data, n, out); break;
+    case MAT_T_UINT16: copy_as_double<uint16_t>(v->data, n, out); break;
+    case MAT_T_INT32: copy_as_double<int32_t>(v->data, n, out); break;
+    case MAT_T_UINT32: copy_as_double<uint32_t>(v->data, n, out); break;
+    case MAT_T_INT64: copy_as_double<int64_t>(v->data, n, out); break;
+    case MAT_T_UINT64: copy_as_double<uint64_t>(v->data, n, out); break;
+    default: throw InvalidInput(where + ": unsupported numeric storage type");
+  }
+  for (double x : out) require(std::isfinite(x), where, "contains NaN or Inf");
+  return out;
+}
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return s.size() <= 63;
+}
+
+}  // namespace
+
+TimeSeries read_mat(const std::string& path, double rate_hz) {
+  MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw InvalidInput(path + ": cannot open as a MATLAB .mat file (missing, or not v5/v7.3)");
+  std::vector<std::pair<std::string, std::vector<double>>> signals;
+  std::vector<double> time;
+  double fs = 0.0;
+  while (VarPtr v{Mat_VarReadNext(mat.get())}) {
+    const std::string name = v->name ? v->name : "";
+    const std::string where = path + ": variable '" + name + "'";
+    const bool numeric = v->class_type >= MAT_C_DOUBLE && v->class_type <= MAT_C_UINT64;
+    require(numeric && v->rank == 2, where, "expected a real numeric vector or matrix");
+    const size_t rows = v->dims[0], cols = v->dims[1];
+    const auto data = numeric_data(v.get(), where);
+    if (rows * cols == 1 && (name == "fs" || name == "rate_hz")) {
+      fs = data[0];
+    } else if (rows * cols == 1) {
+      throw InvalidInput(where + ": a scalar, expected a signal vector (or 'fs' for the sampling rate)");
+    } else if (name == "t") {
+      require(rows == 1 || cols == 1, where, "the time variable must be a vector");
+      time = data;
+    } else if (rows == 1 || cols == 1) {
+      signals.emplace_back(name, data);
+    } else {
+      // A samples × channels matrix: split into columns (samples along the longer dimension).
+      const bool by_column = rows >= cols;
+      const size_t n = by_column ? rows : cols, k = by_column ? cols : rows;
+      for (size_t c = 0; c < k; ++c) {
+        std::vector<double> col(n);
+        for (size_t i = 0; i < n; ++i) col[i] = by_column ? data[c * rows + i] : data[i * rows + c];
+        signals.emplace_back(name + "_" + std::to_string(c + 1), std::move(col));
+      }
+    }
+  }
+  require(!signals.empty(), path, "no signal variables found");
+  const size_t n = signals.front().second.size();
+  for (const auto& [name, s] : signals)
+    require(s.size() == n, path + ": variable '" + name + "'",
+            "has " + std::to_string(s.size()) + " samples, expected " + std::to_string(n) + " like '" +
+                signals.front().first + "'");
+  TimeSeries ts;
+  ts.values.resize(n, signals.size());
+  for (size_t j = 0; j < signals.size(); ++j) {
+    ts.names.push_back(signals[j].first);
+    ts.values.col(j) = Eigen::Map<const Eigen::VectorXd>(signals[j].second.data(), n);
+  }
+  if (!time.empty()) {
+    require(time.size() == n, path + ": variable 't'", "length differs from the signals");
+    ts.sample_rate_hz = uniform_rate_of(time, path + ": variable 't'");
+    ts.start_time = time.front();
+  } else if (fs > 0) {
+    ts.sample_rate_hz = fs;
+  } else {
+    require(rate_hz > 0 && std::isfinite(rate_hz), path, "no time vector 't' or rate 'fs'; give the sampling rate (--rate HZ)");
+    ts.sample_rate_hz = rate_hz;
+  }
+  return ts;
+}
+
+void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version) {
+  require(ts.sample_rate_hz > 0, path, "time series has no sampling rate");
+  require(ts.values.allFinite(), path, "refusing to write NaN or Inf values");
+  for (const auto& n : ts.names)
+    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
+  write_atomically(path, [&](const std::string& tmp) {
+    MatPtr mat(Mat_CreateVer(tmp.c_str(), nullptr, version == MatVersion::V73 ? MAT_FT_MAT73 : MAT_FT_MAT5));
+    if (!mat) throw InvalidInput(path + ": cannot create .mat file");
+    auto put = [&](const std::string& name, std::vector<double> data) {
+      size_t dims[2] = {data.size(), 1};
+      VarPtr v(Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data.data(), MAT_F_DONT_COPY_DATA));
+      if (!v || Mat_VarWrite(mat.get(), v.get(), MAT_COMPRESSION_NONE) != 0)
+        throw InvalidInput(path + ": writing variable '" + name + "' failed");
+    };
+    std::vector<double> t(ts.samples());
+    for (Eigen::Index i = 0; i < ts.samples(); ++i) t[i] = ts.start_time + double(i) / ts.sample_rate_hz;
+    put("t", t);
+    for (size_t j = 0; j < ts.names.size(); ++j) {
+      const Eigen::VectorXd c = ts.values.col(j);
+      put(ts.names[j], std::vector<double>(c.data(), c.data() + c.size()));
+    }
+  });
+}
+
+}  // namespace ambstudio::io

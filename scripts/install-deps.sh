@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs AMB Studio's build and test dependencies from Debian 12 packages.
+# Idempotent: packages already present are skipped; apt-get update runs only when something is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config ccache
+  qtbase5-dev libqt5svg5-dev libqwt-qt5-dev
+  libeigen3-dev libsundials-dev libosmesa6-dev
+  libgtest-dev googletest libbenchmark-dev
+  nlohmann-json3-dev libmatio-dev libfftw3-dev libcli11-dev libtbb-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}" >&2
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -1,0 +1,200 @@
+// Data and model I/O: exact round trips, and every bad-input case giving an InvalidInput that says where.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+#include "io/mat_file.hpp"
+#include "io/model_file.hpp"
+
+using namespace ambstudio;
+using namespace ambstudio::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("ambstudio_io_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+TimeSeries random_series(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  TimeSeries ts;
+  ts.names = {"u1", "y_1", "current3"};
+  ts.values = Eigen::MatrixXd::NullaryExpr(n, 3, [&] { return g(rng) * 1e-4; });
+  ts.sample_rate_hz = 71428.0;
+  return ts;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "(no InvalidInput thrown)";
+}
+
+void write_raw(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST(Csv, RoundTripIsBitExact) {
+  TempDir d;
+  const TimeSeries ts = random_series(500, 1);
+  write_csv(d.file("a.csv"), ts);
+  const TimeSeries back = read_csv(d.file("a.csv"));
+  EXPECT_EQ(back.names, ts.names);
+  EXPECT_TRUE(back.values == ts.values);  // bitwise
+  EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
+}
+
+TEST(Csv, CommentsRateAndMissingColumn) {
+  const auto ts = parse_csv("# a comment\n\nx, y\n1,2\n3,4\n", "mem.csv", {100.0});
+  EXPECT_EQ(ts.samples(), 2);
+  EXPECT_EQ(ts.sample_rate_hz, 100.0);
+  EXPECT_EQ(ts.signal("y")(1), 4.0);
+  EXPECT_NE(error_of([&] { ts.signal("z"); }).find("available: x, y"), std::string::npos);
+}
+
+TEST(Csv, EveryBadInputNamesTheProblem) {
+  struct Case {
+    std::string text, expected;
+  } cases[] = {
+      {"", "empty file"},
+      {"# only a comment\n", "empty file"},
+      {"x,y\n", "no data rows"},
+      {"x,y\n1,2\n3\n", "mem.csv:3:1: row has 1 fields, expected 2"},
+      {"x,y\n1,2\n3,abc\n", "mem.csv:3:3: column 'y': 'abc' is not a number"},
+      {"x,y\n1,2\n3,4.5.6\n", "is not a number"},
+      {"x,y\n1,nan\n", "NaN or Inf"},
+      {"x,y\n1,inf\n", "NaN or Inf"},
+      {"1,2\n3,4\n", "header row expected"},
+      {"x,x\n1,2\n", "duplicate column name 'x'"},
+      {"x,,z\n1,2,3\n", "empty column name"},
+      {"t,x\n0,1\n0.1,2\n0.3,3\n", "not uniformly sampled"},
+      {"x\n1\n2\n", "give the sampling rate"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of([&] { parse_csv(c.text, "mem.csv"); });
+    EXPECT_NE(e.find(c.expected), std::string::npos) << "input: " << c.text << "\nerror: " << e;
+  }
+  EXPECT_NE(error_of([] { read_csv("/nonexistent/file.csv"); }).find("cannot open"), std::string::npos);
+}
+
+TEST(Csv, RealMeasuredSilverboxReads) {
+  // Silverbox (Wigren & Schoukens), ../shared/data: 131,072 samples of V1, V2; README gives σ(V2) ≈ 54 mV.
+  const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/silverbox/SNLS80mV.csv";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
+  const TimeSeries ts = read_csv(path, {1e7 / 16384.0});
+  EXPECT_EQ(ts.samples(), 131072);
+  const Eigen::VectorXd v2 = ts.signal("V2");
+  const double sd = std::sqrt((v2.array() - v2.mean()).square().sum() / (v2.size() - 1));
+  EXPECT_NEAR(sd, 0.054, 0.005);
+}
+
+TEST(Mat, RoundTripV5AndV73) {
+  TempDir d;
+  const TimeSeries ts = random_series(300, 2);
+  for (auto v : {MatVersion::V5, MatVersion::V73}) {
+    const std::string f = d.file(v == MatVersion::V5 ? "a5.mat" : "a73.mat");
+    write_mat(f, ts, v);
+    const TimeSeries back = read_mat(f);
+    ASSERT_EQ(back.names.size(), ts.names.size());  // v7.3 (HDF5) lists variables alphabetically
+    for (const auto& n : ts.names) EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+    EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
+  }
+}
+
+TEST(Mat, BadInputs) {
+  TempDir d;
+  write_raw(d.file("junk.mat"), "this is not a mat file");
+  EXPECT_NE(error_of([&] { read_mat(d.file("junk.mat")); }).find("cannot open"), std::string::npos);
+  TimeSeries ts = random_series(10, 3);
+  ts.names[0] = "1bad name";
+  EXPECT_NE(error_of([&] { write_mat(d.file("b.mat"), ts); }).find("not a valid MATLAB variable name"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d.file("b.mat")));
+}
+
+TEST(Mat, RealMeasuredDaisyFlexibleStructure) {
+  // DaISy flexible structure (SLICOT), ../shared/data README: 8523 samples, 2 inputs, 28 outputs.
+  const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/daisy/flexible_structure_dat.mat";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
+  try {
+    const TimeSeries ts = read_mat(path, 1024.0);
+    EXPECT_EQ(ts.samples(), 8523);
+    EXPECT_EQ(ts.values.cols(), 30);
+  } catch (const InvalidInput& e) {
+    // Files with variables that are not signals are refused with the variable named.
+    EXPECT_NE(std::string(e.what()).find("variable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelFile, RoundTripIsBitExact) {
+  TempDir d;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto rnd = [&](int r, int c) { return Eigen::MatrixXd(Eigen::MatrixXd::NullaryExpr(r, c, [&] { return u(rng) * 1e-7 / 3.0; })); };
+  lti::StateSpace s(rnd(5, 5), rnd(5, 2), rnd(3, 5), rnd(3, 2), 1.4e-5);
+  s.set_inputs({{"ix", "A"}, {"iy", "A"}});
+  s.meta["method"] = "n4sid";
+  write_model(d.file("m.json"), s);
+  const lti::StateSpace b = read_model(d.file("m.json"));
+  EXPECT_TRUE(b.A() == s.A() && b.B() == s.B() && b.C() == s.C() && b.D() == s.D());
+  EXPECT_EQ(b.Ts(), s.Ts());
+  EXPECT_EQ(b.inputs(), s.inputs());
+  EXPECT_EQ(b.meta.at("method"), "n4sid");
+  // A static gain (no states) keeps its dimensions.
+  const auto g = parse_model(R"({"kind":"state_space","Ts":0,"A":[],"B":[],"C":[],"D":[[1,2],[3,4]]})", "g.json");
+  EXPECT_EQ(g.num_inputs(), 2);
+  EXPECT_EQ(g.num_outputs(), 2);
+}
+
+TEST(ModelFile, BadInputsNameTheField) {
+  struct Case {
+    std::string text, expected;
+  } cases[] = {
+      {"{not json", "not valid JSON"},
+      {"[]", "expected a JSON object"},
+      {R"({"kind":"tf"})", "field 'kind'"},
+      {R"({"kind":"state_space","A":[[1]],"B":[[1]],"C":[[1]]})", "field 'D': is missing"},
+      {R"({"kind":"state_space","A":[[1,2],[3]],"B":[[1],[1]],"C":[[1,1]],"D":[[0]]})", "field 'A' row 2"},
+      {R"({"kind":"state_space","A":[[1]],"B":[[1],[2]],"C":[[1]],"D":[[0]]})", "field 'B'"},
+      {R"({"kind":"state_space","A":[[1]],"B":[[1]],"C":[[1]],"D":[[null]]})", "field 'D' row 1"},
+      {R"({"kind":"state_space","A":[["x"]],"B":[[1]],"C":[[1]],"D":[[0]]})", "is not a number"},
+      {R"({"kind":"state_space","Ts":-1,"A":[[1]],"B":[[1]],"C":[[1]],"D":[[0]]})", "field 'Ts'"},
+      {R"({"kind":"state_space","A":[[1]],"B":[[1]],"C":[[1]],"D":[[0]],"inputs":["a","b"]})", "field 'B'"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of([&] { parse_model(c.text, "m.json"); });
+    EXPECT_NE(e.find(c.expected), std::string::npos) << "input: " << c.text << "\nerror: " << e;
+  }
+}
+
+TEST(AtomicFile, FailedWriteLeavesNothingBehind) {
+  TempDir d;
+  const std::string f = d.file("out.txt");
+  write_text_atomically(f, "old");
+  EXPECT_THROW(write_atomically(f, [](const std::string& tmp) {
+                 std::ofstream(tmp) << "half";
+                 throw InvalidInput("simulated failure");
+               }),
+               InvalidInput);
+  EXPECT_EQ(read_text_file(f), "old");
+  int files = 0;
+  for (auto& e : fs::directory_iterator(d.path)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);  // no temporary left
+  EXPECT_THROW(write_text_atomically("/nonexistent_dir/x.txt", "a"), InvalidInput);
+}

@@ -1,0 +1,369 @@
+// LTI core against closed forms: appendix A (A.7), appendix B (B.7), appendix C (C.1)/(C.2), textbook norms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "core/errors.hpp"
+#include "lti/analysis.hpp"
+#include "lti/conversions.hpp"
+#include "lti/diagram.hpp"
+#include "lti/frequency_response.hpp"
+#include "lti/interconnect.hpp"
+#include "lti/norms.hpp"
+#include "lti/simulate.hpp"
+#include "lti/transfer_function.hpp"
+
+using namespace ambstudio;
+using namespace ambstudio::lti;
+using Eigen::MatrixXd;
+using cd = std::complex<double>;
+
+namespace {
+
+MatrixXd M(std::initializer_list<std::initializer_list<double>> rows) {
+  MatrixXd m(rows.size(), rows.begin()->size());
+  int i = 0;
+  for (auto r : rows) {
+    int j = 0;
+    for (double v : r) m(i, j++) = v;
+    ++i;
+  }
+  return m;
+}
+
+StateSpace siso(const std::vector<double>& num, const std::vector<double>& den, double Ts = 0) {
+  return to_state_space(TransferFunction{num, den, Ts});
+}
+
+// Reference (C.1): G_P(z) = (0.368 z + 0.264)/(z² − 1.368 z + 0.368), T = 1 s.
+StateSpace appendix_c_plant() { return siso({0.368, 0.264}, {1.0, -1.368, 0.368}, 1.0); }
+
+bool closed_loop_stable(double K) {
+  return is_stable(feedback(series(StateSpace::gain(M({{K}}), 1.0), appendix_c_plant()), StateSpace::gain(M({{1.0}}), 1.0)));
+}
+
+StateSpace random_stable(int n, int m, int p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  MatrixXd A = MatrixXd::NullaryExpr(n, n, [&] { return g(rng); });
+  // Shift the spectrum into the left half plane.
+  Eigen::EigenSolver<MatrixXd> es(A);
+  const double shift = es.eigenvalues().real().maxCoeff() + 0.3;
+  A -= shift * MatrixXd::Identity(n, n);
+  return StateSpace(A, MatrixXd::NullaryExpr(n, m, [&] { return g(rng); }),
+                    MatrixXd::NullaryExpr(p, n, [&] { return g(rng); }), MatrixXd::NullaryExpr(p, m, [&] { return 0.3 * g(rng); }));
+}
+
+double dense_peak(const StateSpace& s, double fmin, double fmax, int n) {
+  double best = 0;
+  TransferMatrixEvaluator G(s);
+  for (int k = 0; k < n; ++k) {
+    const double f = fmin * std::pow(fmax / fmin, double(k) / (n - 1));
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(G.at_frequency(f));
+    best = std::max(best, svd.singularValues()(0));
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(StateSpace, RejectsWrongMatrixSizesAndNaN) {
+  EXPECT_THROW(StateSpace(MatrixXd::Zero(2, 3), MatrixXd::Zero(2, 1), MatrixXd::Zero(1, 2), MatrixXd::Zero(1, 1)), InvalidInput);
+  EXPECT_THROW(StateSpace(MatrixXd::Zero(2, 2), MatrixXd::Zero(3, 1), MatrixXd::Zero(1, 2), MatrixXd::Zero(1, 1)), InvalidInput);
+  EXPECT_THROW(StateSpace(MatrixXd::Zero(2, 2), MatrixXd::Zero(2, 1), MatrixXd::Zero(1, 2), MatrixXd::Zero(2, 1)), InvalidInput);
+  MatrixXd A = MatrixXd::Zero(1, 1);
+  A(0, 0) = std::nan("");
+  EXPECT_THROW(StateSpace(A, MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1)), InvalidInput);
+  EXPECT_THROW(StateSpace(MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Zero(1, 1), -1.0), InvalidInput);
+  try {
+    StateSpace(MatrixXd::Zero(2, 2), MatrixXd::Zero(2, 1), MatrixXd::Zero(1, 3), MatrixXd::Zero(1, 1));
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("matrix C"), std::string::npos) << e.what();
+  }
+}
+
+// Appendix A, (A.1) → (A.7): the ZOH discretization of the 1-DOF AMB plant in differential driving mode.
+TEST(Conversions, ZohOfOneDofPlantMatchesAppendixA) {
+  const double ks = 1.3e5, ki = 28.0, m = 1.2, T = 1.0 / 71.4e3 * 10;  // any positive values work
+  const StateSpace plant(M({{0, 1}, {2 * ks / m, 0}}), M({{0}, {2 * ki / m}}), M({{1, 0}}), M({{0}}));
+  const StateSpace d = c2d(plant, T);
+  const double a = std::sqrt(2 * ks / m) * T;
+  // (A.7): G(z) = (ki/ks)(cosh a − 1)(z + 1)/((z − e^a)(z − e^{−a})).
+  auto closed_form = [&](cd z) { return (ki / ks) * (std::cosh(a) - 1.0) * (z + 1.0) / ((z - std::exp(a)) * (z - std::exp(-a))); };
+  TransferMatrixEvaluator G(d);
+  for (cd z : {cd(0.3, 0.4), cd(-0.7, 0.1), cd(2.0, -1.0), std::polar(1.0, 0.01), std::polar(1.0, 2.5)})
+    EXPECT_NEAR(std::abs(G.at(z)(0, 0) - closed_form(z)) / std::abs(closed_form(z)), 0.0, 1e-10);
+  // (A.8): poles e^{±√(2ks/m) T}.
+  const auto p = poles(d);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(p[0].real(), std::exp(-a), 1e-12);
+  EXPECT_NEAR(p[1].real(), std::exp(a), 1e-12);
+}
+
+// Appendix B, (B.7): near z = 1 a z-plane perturbation is amplified by ≈ the sampling frequency in d2c.
+TEST(Conversions, D2cAmplifiesPerturbationsNearOneBySamplingFrequency) {
+  const double fs = 20e3, T = 1 / fs, z0 = 0.9995, dz = 1e-7;
+  auto s_of = [&](double z) { return poles(d2c(StateSpace(M({{z}}), M({{1}}), M({{1}}), M({{0}}), T)))[0].real(); };
+  const double gain = std::abs(s_of(z0 + dz) - s_of(z0)) / dz;
+  EXPECT_NEAR(gain / fs, 1.0 / z0, 1e-3);  // (B.5) gives 1/(T z0), → 1/T at z0 → 1
+  EXPECT_NEAR(gain / fs, 1.0, 1e-3);
+}
+
+TEST(Conversions, C2dD2cRoundTrip) {
+  const StateSpace s = random_stable(6, 2, 3, 7);
+  for (auto method : {Discretization::ZeroOrderHold, Discretization::Tustin}) {
+    ConversionOptions o;
+    o.method = method;
+    const StateSpace back = d2c(c2d(s, 1e-3, o), o);
+    const auto f = logspace_hz(0.01, 100, 50);
+    const auto a = frequency_response(s, f), b = frequency_response(back, f);
+    for (size_t k = 0; k < f.size(); ++k) EXPECT_LT((a.values[k] - b.values[k]).norm(), 1e-8 * a.values[k].norm());
+  }
+}
+
+TEST(Conversions, TustinPrewarpMatchesAtTheChosenFrequency) {
+  const StateSpace s = siso({1.0}, {1.0, 0.2, 400.0});  // resonance at 20 rad/s ≈ 3.18 Hz
+  ConversionOptions o{Discretization::Tustin, 3.0};
+  const StateSpace d = c2d(s, 0.05, o);
+  EXPECT_NEAR(std::abs(TransferMatrixEvaluator(d).at_frequency(3.0)(0, 0) - TransferMatrixEvaluator(s).at_frequency(3.0)(0, 0)), 0.0, 1e-12);
+}
+
+TEST(Conversions, D2cRejectsNegativeRealPole) {
+  const StateSpace d(M({{-0.5}}), M({{1}}), M({{1}}), M({{0}}), 0.01);
+  try {
+    d2c(d);
+    FAIL();
+  } catch (const NumericalFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("negative real axis"), std::string::npos);
+  }
+  ConversionOptions tustin{Discretization::Tustin, 0.0};
+  EXPECT_NO_THROW(d2c(d, tustin));
+  EXPECT_THROW(d2c(StateSpace(M({{-1.0}}), M({{1}}), M({{1}}), M({{0}}), 0.01), tustin), NumericalFailure);
+}
+
+// Appendix C: stable exactly for 0 < K < 2.39, oscillating near 1.32 rad/s at the limit.
+TEST(AppendixC, GainRangeAndOscillationFrequency) {
+  EXPECT_TRUE(closed_loop_stable(0.01));
+  EXPECT_TRUE(closed_loop_stable(1.0));
+  double lo = 1.0, hi = 5.0;
+  for (int i = 0; i < 60; ++i) ((closed_loop_stable(0.5 * (lo + hi))) ? lo : hi) = 0.5 * (lo + hi);
+  EXPECT_NEAR(lo, 2.39, 0.005);
+  EXPECT_NEAR(lo, (1.0 - 0.368) / 0.264, 1e-9);  // Jury: constant term 0.368 + 0.264 K reaches 1
+  const StateSpace limit = feedback(series(StateSpace::gain(M({{lo}}), 1.0), appendix_c_plant()), StateSpace::gain(M({{1.0}}), 1.0));
+  const auto p = poles(limit);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(std::abs(p[1]), 1.0, 1e-8);
+  EXPECT_NEAR(std::abs(std::arg(p[1])), 1.32, 0.01);  // rad/sample, T = 1 s
+}
+
+// (C.2) with the numerator's leading coefficient 13 (the reference's "3s²" is a transcription slip):
+// the Tustin image of (C.1) is −½ (13 s² + 132 s − 316)/(171 s² + 158 s).
+TEST(AppendixC, TustinTransformIsC2) {
+  ConversionOptions o{Discretization::Tustin, 0.0};
+  const StateSpace gs = d2c(appendix_c_plant(), o);
+  const auto tf = to_transfer_function(gs);
+  EXPECT_TRUE(tf.quality.warning.empty()) << tf.quality.warning;
+  auto c2 = [](cd s) { return -0.5 * (13.0 * s * s + 132.0 * s - 316.0) / (171.0 * s * s + 158.0 * s); };
+  for (cd s : {cd(0.1, 0.3), cd(1, 1), cd(-2, 5), cd(0, 0.7)})
+    EXPECT_NEAR(std::abs(tf.value(s) - c2(s)) / std::abs(c2(s)), 0.0, 1e-9);
+  // Normalized coefficients: den = s² + (158/171) s, num = −½(13 s² + 132 s − 316)/171.
+  ASSERT_EQ(tf.value.den.size(), 3u);
+  ASSERT_EQ(tf.value.num.size(), 3u);
+  EXPECT_NEAR(tf.value.den[1], 158.0 / 171.0, 1e-12);
+  EXPECT_NEAR(tf.value.den[2], 0.0, 1e-12);
+  EXPECT_NEAR(tf.value.num[0], -6.5 / 171.0, 1e-12);
+  EXPECT_NEAR(tf.value.num[1], -66.0 / 171.0, 1e-12);
+  EXPECT_NEAR(tf.value.num[2], 158.0 / 171.0, 1e-12);
+}
+
+TEST(Analysis, ZerosPolesDcGain) {
+  // (s + 2)/((s + 1)(s + 3)): zero −2, poles −1, −3, DC gain 2/3.
+  const StateSpace s = siso({1, 2}, {1, 4, 3});
+  const auto z = transmission_zeros(s);
+  ASSERT_EQ(z.size(), 1u);
+  EXPECT_NEAR(z[0].real(), -2.0, 1e-10);
+  const auto p = poles(s);
+  EXPECT_NEAR(p[0].real(), -3.0, 1e-12);
+  EXPECT_NEAR(p[1].real(), -1.0, 1e-12);
+  EXPECT_NEAR(dc_gain(s)(0, 0), 2.0 / 3.0, 1e-12);
+  EXPECT_THROW(dc_gain(siso({1}, {1, 0})), NumericalFailure);
+  EXPECT_TRUE(is_stable(s));
+  EXPECT_FALSE(is_stable(siso({1}, {1, -1})));
+}
+
+TEST(Analysis, MimoTransmissionZerosSquareAndTall) {
+  // diag((s+2)/(s+1), (s+5)/(s+4)) has zeros −2 and −5.
+  const StateSpace g = append(siso({1, 2}, {1, 1}), siso({1, 5}, {1, 4}));
+  const auto z = transmission_zeros(g);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_NEAR(z[0].real(), -5, 1e-9);
+  EXPECT_NEAR(z[1].real(), -2, 1e-9);
+  // Tall: [1/(s+1); (s+3)/(s+1)] shares no zero between its rows: none.
+  const StateSpace tall(M({{-1}}), M({{1}}), M({{1}, {2}}), M({{0}, {1}}));
+  EXPECT_TRUE(transmission_zeros(tall).empty());
+  // Tall with a common zero: [(s+2)/(s+1); 2(s+2)/(s+1)] → zero −2.
+  const StateSpace tall2(M({{-1}}), M({{1}}), M({{1}, {2}}), M({{1}, {2}}));
+  const auto z2 = transmission_zeros(tall2);
+  ASSERT_EQ(z2.size(), 1u);
+  EXPECT_NEAR(z2[0].real(), -2, 1e-8);
+}
+
+// Textbook resonance: |1/(s² + 2ζωs + ω²)| peaks at 1/(2ζ√(1−ζ²) ω²).
+TEST(Norms, HinfOfSecondOrderMatchesClosedForm) {
+  const double w = 50, z = 0.05;
+  const auto r = hinf_norm(siso({1}, {1, 2 * z * w, w * w}));
+  EXPECT_NEAR(r.value, 1.0 / (2 * z * std::sqrt(1 - z * z) * w * w), 1e-8 * r.value);
+  EXPECT_NEAR(r.peak_frequency_hz * 2 * std::numbers::pi, w * std::sqrt(1 - 2 * z * z), 1e-3 * w);
+}
+
+TEST(Norms, HinfMatchesDenseSweep) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const StateSpace s = random_stable(8, 3, 2, seed);
+    const auto r = hinf_norm(s);
+    const double sweep = dense_peak(s, 1e-4, 1e3, 20000);
+    EXPECT_GE(r.value * (1 + 1e-9), sweep);
+    EXPECT_LE(r.value, sweep * (1 + 1e-3));
+  }
+}
+
+TEST(Norms, DiscreteHinfMatchesDenseSweepAndUnstableIsInfinite) {
+  const StateSpace d = c2d(random_stable(6, 2, 2, 11), 0.05);
+  const auto r = hinf_norm(d);
+  const double sweep = dense_peak(d, 1e-4, 0.5 / 0.05 * 0.99999, 40000);
+  EXPECT_GE(r.value * (1 + 1e-9), sweep);
+  EXPECT_LE(r.value, sweep * (1 + 1e-3));
+  EXPECT_TRUE(std::isinf(hinf_norm(siso({1}, {1, -1})).value));
+  // L∞ of the unstable 1/(s − 1) is 1 at ω = 0.
+  EXPECT_NEAR(peak_gain(siso({1}, {1, -1})).value, 1.0, 1e-9);
+}
+
+TEST(Norms, H2ClosedForms) {
+  EXPECT_NEAR(h2_norm(siso({1}, {1, 3})), 1 / std::sqrt(6.0), 1e-12);  // 1/√(2a)
+  const double a = 0.6, b = 2.0;
+  EXPECT_NEAR(h2_norm(StateSpace(M({{a}}), M({{1}}), M({{b}}), M({{0}}), 0.1)), b / std::sqrt(1 - a * a), 1e-12);
+  EXPECT_TRUE(std::isinf(h2_norm(siso({1, 1}, {1, 3}))));  // D ≠ 0 in continuous time
+  // Second method: ‖G‖₂² = Σ ‖impulse response‖² for a discrete system.
+  const StateSpace d = c2d(random_stable(5, 2, 2, 4), 0.1);
+  MatrixXd u = MatrixXd::Zero(4000, 2);
+  double energy = 0;
+  for (int j = 0; j < 2; ++j) {
+    u.setZero();
+    u(0, j) = 1;
+    energy += lsim(d, u).y.squaredNorm();
+  }
+  EXPECT_NEAR(h2_norm(d), std::sqrt(energy), 1e-9 * std::sqrt(energy));
+}
+
+TEST(Interconnect, FeedbackLftAndDiagramAgree) {
+  const StateSpace G = siso({2}, {1, 1, -4});  // unstable plant
+  const StateSpace K = siso({100, 200}, {1, 30});  // closed loop s³ + 31s² + 226s + 280: stable (Routh)
+  const StateSpace T1 = feedback(series(K, G), StateSpace::gain(M({{1}})));
+  // Generalized plant P = [G? ...]: closed loop via lower LFT with P = [[0 G]; [1 −G]] realized as a diagram.
+  Diagram d;
+  StateSpace g = G, k = K;
+  g.set_input_names({"u"}), g.set_output_names({"y"});
+  k.set_input_names({"e"}), k.set_output_names({"u"});
+  d.add("G", g);
+  d.add("K", k);
+  d.add("sum", sum_block("+-"));
+  d.expose_input("r", {"sum.in1"});
+  d.connect("G.y", "sum.in2");
+  d.connect("sum.out", "K.e");
+  d.connect("K.u", "G.u");
+  d.expose_output("y", "G.y");
+  const StateSpace T2 = d.build();
+  const auto f = logspace_hz(0.01, 100, 40);
+  const auto a = frequency_response(T1, f), b = frequency_response(T2, f);
+  for (size_t i = 0; i < f.size(); ++i) EXPECT_NEAR(std::abs(a.values[i](0, 0) - b.values[i](0, 0)), 0, 1e-10);
+  // Lower LFT of P = [0 G; I −G] (w = r, u; z = y, v = r − y) with K equals the same loop.
+  StateSpace P(G.A(), M({{0, G.B()(0, 0)}, {0, G.B()(1, 0)}}), M({{G.C()(0, 0), G.C()(0, 1)}, {-G.C()(0, 0), -G.C()(0, 1)}}),
+               M({{0, 0}, {1, 0}}));
+  const auto c = frequency_response(lft_lower(P, K), f);
+  for (size_t i = 0; i < f.size(); ++i) EXPECT_NEAR(std::abs(a.values[i](0, 0) - c.values[i](0, 0)), 0, 1e-10);
+  EXPECT_TRUE(is_stable(T1));
+}
+
+TEST(Interconnect, DiagramExposesInternalSignalsAndReportsWiringErrors) {
+  Diagram d;
+  StateSpace g = siso({1}, {1, 1});
+  g.set_input_names({"u"}), g.set_output_names({"y"});
+  d.add("G", g);
+  EXPECT_THROW(d.add("G", g), InvalidInput);
+  EXPECT_THROW(d.connect("G.u", "G.y"), InvalidInput);
+  EXPECT_THROW(d.connect("H.y", "G.u"), InvalidInput);
+  EXPECT_THROW(d.build(), InvalidInput);  // G.u unconnected
+  d.expose_input("w", {"G.u"});
+  d.expose_output("y", "G.y");
+  Diagram::BuildOptions o;
+  o.expose_internal_signals = true;
+  const StateSpace s = d.build(o);
+  ASSERT_EQ(s.num_outputs(), 3);
+  EXPECT_EQ(s.outputs()[2].name, "G.u");
+  MatrixXd u = MatrixXd::Ones(10, 1);
+  const auto r = lsim(s, u, {.dt = 0.1});
+  EXPECT_NEAR(r.y(5, 2), 1.0, 1e-15);  // the input signal itself
+}
+
+TEST(Interconnect, SingularAlgebraicLoopIsReported) {
+  // Positive feedback of a unit gain around a unit gain: (I − D E) = 0.
+  EXPECT_THROW(feedback(StateSpace::gain(M({{1}})), StateSpace::gain(M({{1}})), +1), NumericalFailure);
+  // A non-singular algebraic loop is solved: 2/(1 + 2·3) = 2/7.
+  EXPECT_NEAR(feedback(StateSpace::gain(M({{2}})), StateSpace::gain(M({{3}}))).D()(0, 0), 2.0 / 7.0, 1e-15);
+}
+
+TEST(Simulate, ContinuousZohAndFohAreExact) {
+  const StateSpace s = siso({1}, {1, 1});
+  const double dt = 0.01;
+  const int N = 500;
+  MatrixXd step = MatrixXd::Ones(N, 1), ramp(N, 1);
+  for (int k = 0; k < N; ++k) ramp(k, 0) = k * dt;
+  const auto a = lsim(s, step, {.dt = dt});
+  SimulationOptions foh{.dt = dt, .hold = InputHold::FirstOrderHold};
+  const auto b = lsim(s, ramp, foh);
+  for (int k = 0; k < N; k += 37) {
+    const double t = k * dt;
+    EXPECT_NEAR(a.y(k, 0), 1 - std::exp(-t), 1e-13);
+    EXPECT_NEAR(b.y(k, 0), t - 1 + std::exp(-t), 1e-13);
+  }
+}
+
+TEST(Simulate, DiscreteWithInitialStateAndBadInput) {
+  const StateSpace d(M({{0.5}}), M({{1}}), M({{1}}), M({{0}}), 1.0);
+  SimulationOptions o;
+  o.x0 = Eigen::VectorXd::Constant(1, 8.0);
+  const auto r = lsim(d, MatrixXd::Zero(5, 1), o);
+  EXPECT_DOUBLE_EQ(r.y(4, 0), 0.5);  // 8 · 0.5⁴
+  EXPECT_THROW(lsim(d, MatrixXd::Zero(5, 2)), InvalidInput);
+  MatrixXd bad = MatrixXd::Zero(5, 1);
+  bad(2, 0) = std::nan("");
+  EXPECT_THROW(lsim(d, bad), InvalidInput);
+  EXPECT_THROW(lsim(siso({1}, {1, 1}), MatrixXd::Zero(5, 1)), InvalidInput);  // continuous needs dt
+}
+
+TEST(TransferFunction, WellConditionedAndIllConditionedConversions) {
+  const auto good = to_zero_pole_gain(siso({3, 6}, {1, 4, 3}));
+  EXPECT_TRUE(good.quality.warning.empty()) << good.quality.warning;
+  EXPECT_NEAR(good.value.gain, 3.0, 1e-10);
+  EXPECT_LT(good.quality.max_relative_error, 1e-9);
+  // A 16th-order chain of lightly damped modes sampled at 1 MHz: poles cluster at z = 1 (section 3.5) and
+  // the polynomial form loses the response — the case section 3.7.2 warns about.
+  StateSpace chain = siso({1}, {1, 2 * 0.02 * 300, 300 * 300});
+  for (int k = 1; k < 8; ++k) chain = series(chain, siso({1}, {1, 2 * 0.02 * (300 + 40.0 * k), std::pow(300 + 40.0 * k, 2)}));
+  const auto bad = to_transfer_function(c2d(chain, 1e-6));
+  EXPECT_FALSE(bad.quality.warning.empty());
+}
+
+TEST(FrequencyResponse, HessenbergEvaluationMatchesDirectSolve) {
+  const StateSpace s = random_stable(30, 4, 3, 5);
+  TransferMatrixEvaluator G(s);
+  for (double f : {0.0, 0.01, 1.0, 37.0}) {
+    const cd jw(0, 2 * std::numbers::pi * f);
+    const Eigen::MatrixXcd direct =
+        s.C() * (jw * Eigen::MatrixXcd::Identity(30, 30) - s.A().cast<cd>()).partialPivLu().solve(s.B().cast<cd>()) + s.D();
+    EXPECT_LT((G.at_frequency(f) - direct).norm(), 1e-11 * direct.norm());
+  }
+  EXPECT_THROW(frequency_response(s, {-1.0}), InvalidInput);
+}
