@@ -1,1 +1,33 @@
+set(CMAKE_AUTOMOC ON)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
 
+# GUI pieces shared by the executable and the GUI tests.
+add_library(ambstudio_gui
+  gui/main_window.cpp
+  gui/project_model.cpp
+  gui/job_runner.cpp
+)
+target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambstudio_gui PUBLIC ambwidgets Qt5::Widgets)
+
+add_executable(ambstudio gui/gui_main.cpp)
+target_link_libraries(ambstudio PRIVATE ambstudio_gui)
+
+# Command-line commands, as a library so that tests can run them in-process too.
+add_library(ambstudio_cli_commands
+  cli/cli_app.cpp
+  cli/figure_command.cpp
+  cli/benchmark_command.cpp
+)
+target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambstudio_cli_commands PUBLIC ambwidgets nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_executable(ambstudio-cli cli/cli_main.cpp)
+target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)
+
+# C++17 like widgets/ (Qwt 6.1 headers).
+set_target_properties(ambstudio_gui ambstudio ambstudio_cli_commands ambstudio-cli PROPERTIES CXX_STANDARD 17)
+
+install(TARGETS ambstudio ambstudio-cli RUNTIME DESTINATION bin)

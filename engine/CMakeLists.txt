@@ -21,6 +21,7 @@ add_library(ambengine
   lti/interconnect.cpp
   lti/diagram.cpp
   lti/simulate.cpp
+  lti/margins.cpp
   signals/excitation.cpp
   spectral/fft.cpp
   spectral/window.cpp

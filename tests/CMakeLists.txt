@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+# Tests fill options structs with designated initializers and leave the rest at their defaults.
+add_compile_options(-Wno-missing-field-initializers)
 include(GoogleTest)
 
 # Engine suites: no Qt. Each file mirrors an engine module.
@@ -15,3 +17,21 @@ target_link_libraries(engine_tests PRIVATE ambengine GTest::gtest)
 target_compile_definitions(engine_tests PRIVATE
   AMBSTUDIO_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+
+# Qt suites (widgets, command line, GUI), on the offscreen platform.
+if(NOT AMBSTUDIO_ENGINE_ONLY)
+  add_executable(qt_tests
+    qt/qt_test_main.cpp
+    qt/test_widgets.cpp
+    qt/test_cli.cpp
+    qt/test_gui.cpp
+  )
+  set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
+  find_package(OSMesa REQUIRED)
+  target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands OSMesa::OSMesa GTest::gtest)
+  gtest_discover_tests(qt_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+
+if(AMBSTUDIO_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,1 +1,16 @@
+set(CMAKE_AUTOMOC ON)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Svg)
+find_package(Qwt REQUIRED)
+find_package(OSMesa REQUIRED)
 
+add_library(ambwidgets
+  bode_plot.cpp
+  figure_export.cpp
+  offscreen_gl.cpp
+  plot_style.cpp
+)
+target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambwidgets PUBLIC ambengine Qt5::Widgets Qt5::Svg Qwt::Qwt PRIVATE OSMesa::OSMesa)
+# Qwt 6.1's headers do not compile as C++20 (template-id destructors), so the Qt side is C++17;
+# the engine's public headers stay C++17-clean for this reason.
+set_target_properties(ambwidgets PROPERTIES CXX_STANDARD 17)

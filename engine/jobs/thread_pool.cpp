@@ -2,9 +2,11 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
+#include <tbb/task_arena.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <exception>
 #include <thread>
 
@@ -23,14 +25,45 @@ std::uint64_t task_seed(std::uint64_t base, std::uint64_t index) {
   return z ^ (z >> 31);
 }
 
+struct ThreadPool::Arena {
+  explicit Arena(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+  // Submitted jobs still running; the destructor waits for them (enqueue guarantees a worker even for
+  // a one-thread arena, unlike spawning into a task_group that nobody waits on).
+  std::mutex mutex;
+  std::condition_variable idle;
+  int pending = 0;
+};
+
 ThreadPool::ThreadPool(int threads)
-    : arena_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
+    : arena_(std::make_unique<Arena>(threads > 0 ? threads
+                                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))) {}
+
+ThreadPool::~ThreadPool() {
+  std::unique_lock<std::mutex> lock(arena_->mutex);
+  arena_->idle.wait(lock, [&] { return arena_->pending == 0; });
+}
+
+int ThreadPool::threads() const { return arena_->arena.max_concurrency(); }
+
+void ThreadPool::enqueue(std::function<void()> work) {
+  {
+    std::lock_guard<std::mutex> lock(arena_->mutex);
+    ++arena_->pending;
+  }
+  Arena* a = arena_.get();
+  a->arena.enqueue([a, work = std::move(work)] {
+    work();
+    std::lock_guard<std::mutex> lock(a->mutex);
+    if (--a->pending == 0) a->idle.notify_all();
+  });
+}
 
 void ThreadPool::run_indexed(std::size_t count, const std::function<void(std::size_t)>& body, const BatchOptions& o) {
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex, error_mutex;
   std::exception_ptr error;
-  arena_.execute([&] {
+  arena_->arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         if (o.cancel.is_cancelled()) return;

@@ -2,11 +2,10 @@
 // ThreadPool: runs batches of independent, cancellable tasks on a fixed number of threads (oneTBB's
 // task arena underneath). Results are stored by task index, so they are identical whatever the thread
 // count; each task derives its randomness from task_seed(base, index).
+#include <functional>
 #include <future>
-#include <mutex>
+#include <memory>
 #include <vector>
-
-#include <tbb/task_arena.h>
 
 #include "jobs/cancellation.hpp"
 
@@ -22,7 +21,10 @@ class ThreadPool {
  public:
   /// threads = 0: one per hardware thread.
   explicit ThreadPool(int threads = 0);
-  int threads() const { return arena_.max_concurrency(); }
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  int threads() const;
 
   /// Runs task(i) for i in [0, count) in parallel and returns the results in index order.
   /// Throws ambstudio::Cancelled if cancelled (remaining tasks are skipped), or the first task exception.
@@ -35,7 +37,9 @@ class ThreadPool {
 
  private:
   void run_indexed(std::size_t count, const std::function<void(std::size_t)>& body, const BatchOptions& options);
-  tbb::task_arena arena_;
+  void enqueue(std::function<void()> work);
+  struct Arena;  // oneTBB stays out of this header (its names clash with Qt's macros)
+  std::unique_ptr<Arena> arena_;
 };
 
 template <class Task>
@@ -50,7 +54,7 @@ template <class Job>
 auto ThreadPool::submit(Job job) -> std::future<decltype(job())> {
   auto packaged = std::make_shared<std::packaged_task<decltype(job())()>>(std::move(job));
   auto future = packaged->get_future();
-  arena_.enqueue([packaged] { (*packaged)(); });
+  enqueue([packaged] { (*packaged)(); });
   return future;
 }
 

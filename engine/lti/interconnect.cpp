@@ -24,6 +24,11 @@ V concat(const V& a, const V& b) {
 }
 
 MatrixXd zeros(Eigen::Index r, Eigen::Index c) { return MatrixXd::Zero(r, c); }
+
+// lu.solve(R), also for R without columns (a static block's C), which Eigen's LU does not accept.
+MatrixXd solve(const Eigen::FullPivLU<MatrixXd>& lu, const MatrixXd& R) {
+  return R.cols() == 0 ? MatrixXd(lu.rows(), 0) : MatrixXd(lu.solve(R));
+}
 MatrixXd eye(Eigen::Index n) { return MatrixXd::Identity(n, n); }
 
 }  // namespace
@@ -40,7 +45,7 @@ StateSpace close_wiring(const StateSpace& s, const Wiring& w) {
     throw NumericalFailure("interconnection: the algebraic loop is singular (I - D*E is not invertible); "
                            "the feedthrough around the loop equals one, so the loop has no well-defined solution");
   // y = L C x + L D F w, u = E y + F w with L = (I − D E)⁻¹.
-  const MatrixXd yx = lu.solve(s.C()), yw = lu.solve(s.D() * w.F);
+  const MatrixXd yx = solve(lu, s.C()), yw = solve(lu, s.D() * w.F);
   const MatrixXd ux = w.E * yx, uw = w.E * yw + w.F;
   StateSpace r(s.A() + s.B() * ux, s.B() * uw, w.Gy * yx + w.Gu * ux, w.Gy * yw + w.Gu * uw + w.H, s.Ts());
   r.set_states(s.states());

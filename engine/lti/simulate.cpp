@@ -55,18 +55,21 @@ SimulationResult lsim(const StateSpace& sys, const MatrixXd& u, const Simulation
   }
   const bool has_g1 = !sys.is_discrete() && o.hold == InputHold::FirstOrderHold;
 
-  // Work on sample-contiguous columns (inputs × samples) for cache-friendly steps.
+  // One product per step: [x⁺; y] = [Φ G0; C D] [x; u], on sample-contiguous columns (inputs × samples).
+  MatrixXd S(n + p, n + m);
+  S << Phi, G0, sys.C(), sys.D();
   const MatrixXd ut = u.transpose();
   MatrixXd yt(p, N), xt;
   if (o.keep_states) xt.resize(n, N);
-  Eigen::VectorXd x = o.x0.size() ? o.x0 : Eigen::VectorXd::Zero(n), xn(n);
-  const MatrixXd &C = sys.C(), &D = sys.D();
+  Eigen::VectorXd z(n + m), w(n + p);
+  z.head(n) = o.x0.size() ? o.x0 : Eigen::VectorXd::Zero(n);
   for (Eigen::Index k = 0; k < N; ++k) {
-    yt.col(k).noalias() = C * x + D * ut.col(k);
-    if (o.keep_states) xt.col(k) = x;
-    xn.noalias() = Phi * x + G0 * ut.col(k);
-    if (has_g1 && k + 1 < N) xn.noalias() += G1 * ut.col(k + 1);
-    x.swap(xn);
+    if (o.keep_states) xt.col(k) = z.head(n);
+    z.tail(m) = ut.col(k);
+    w.noalias() = S * z;
+    if (has_g1 && k + 1 < N) w.head(n).noalias() += G1 * ut.col(k + 1);
+    yt.col(k) = w.tail(p);
+    z.head(n) = w.head(n);
   }
   SimulationResult r;
   r.y = yt.transpose();

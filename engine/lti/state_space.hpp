@@ -14,8 +14,8 @@ namespace ambstudio::lti {
 struct Signal {
   std::string name;
   std::string unit;
-  bool operator==(const Signal&) const = default;
 };
+inline bool operator==(const Signal& a, const Signal& b) { return a.name == b.name && a.unit == b.unit; }
 
 class StateSpace {
  public:

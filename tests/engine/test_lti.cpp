@@ -11,6 +11,7 @@
 #include "lti/diagram.hpp"
 #include "lti/frequency_response.hpp"
 #include "lti/interconnect.hpp"
+#include "lti/margins.hpp"
 #include "lti/norms.hpp"
 #include "lti/simulate.hpp"
 #include "lti/transfer_function.hpp"
@@ -366,4 +367,18 @@ TEST(FrequencyResponse, HessenbergEvaluationMatchesDirectSolve) {
     EXPECT_LT((G.at_frequency(f) - direct).norm(), 1e-11 * direct.norm());
   }
   EXPECT_THROW(frequency_response(s, {-1.0}), InvalidInput);
+}
+
+// Appendix C, figure C.4: at K = 1 the gain margin is the Jury limit (1 − 0.368)/0.264 ≈ 2.39, at the
+// oscillation frequency of the limit (≈ 1.32 rad/s).
+TEST(AppendixC, GainMarginEqualsTheJuryLimit) {
+  const auto m = margins(appendix_c_plant());
+  EXPECT_TRUE(m.closed_loop_stable);
+  EXPECT_NEAR(m.gain_margin, (1.0 - 0.368) / 0.264, 1e-9);
+  EXPECT_NEAR(2 * std::numbers::pi * m.phase_crossover_hz, 1.32, 0.01);
+  EXPECT_GT(m.phase_margin_deg, 0.0);
+  // Second method for the phase margin: |L| = 1 and the angle at that frequency, by direct evaluation.
+  const cd L = TransferMatrixEvaluator(appendix_c_plant()).at_frequency(m.gain_crossover_hz)(0, 0);
+  EXPECT_NEAR(std::abs(L), 1.0, 1e-9);
+  EXPECT_NEAR(m.phase_margin_deg, 180 + std::arg(L) * 180 / std::numbers::pi, 1e-9);
 }

@@ -1,0 +1,107 @@
+#include "app/gui/main_window.hpp"
+
+#include <QAction>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QProgressBar>
+#include <QStatusBar>
+#include <QTreeView>
+
+#include "app/gui/job_runner.hpp"
+#include "app/gui/project_model.hpp"
+#include "core/errors.hpp"
+#include "io/model_file.hpp"
+#include "widgets/bode_plot.hpp"
+
+namespace ambstudio::gui {
+
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), project_(new ProjectModel(this)), tree_(new QTreeView), jobs_(new JobRunner(0, this)),
+      progress_(new QProgressBar) {
+  setWindowTitle(QString("AMB Studio %1").arg(AMBSTUDIO_VERSION));
+  resize(1200, 800);
+  setDockNestingEnabled(true);
+
+  tree_->setModel(project_);
+  tree_->expandAll();
+  auto* tree_dock = new QDockWidget("Project", this);
+  tree_dock->setObjectName("project_tree");
+  tree_dock->setWidget(tree_);
+  addDockWidget(Qt::LeftDockWidgetArea, tree_dock);
+  connect(tree_, &QTreeView::doubleClicked, this, &MainWindow::open_selected);
+
+  auto* centre = new QLabel("Open a model (File \u2192 Open model…) or double-click an item in the project tree.");
+  centre->setAlignment(Qt::AlignCenter);
+  setCentralWidget(centre);
+
+  progress_->setRange(0, 1000);
+  progress_->setMaximumWidth(240);
+  progress_->hide();
+  statusBar()->addPermanentWidget(progress_);
+  connect(jobs_, &JobRunner::progress, this, [this](const QString& label, double f, const QString& msg) {
+    progress_->show();
+    progress_->setValue(int(f * 1000));
+    statusBar()->showMessage(label + ": " + msg);
+  });
+  connect(jobs_, &JobRunner::finished, this, [this](const QString& label, const QString& msg) {
+    progress_->hide();
+    statusBar()->showMessage(label + " finished: " + msg, 10000);
+  });
+  connect(jobs_, &JobRunner::failed, this, [this](const QString& label, const QString& err) {
+    progress_->hide();
+    statusBar()->showMessage(label + " failed: " + err);
+  });
+  build_menus();
+  statusBar()->showMessage("Ready");
+}
+
+void MainWindow::build_menus() {
+  auto* file = menuBar()->addMenu("&File");
+  auto* open = file->addAction("&Open model…");
+  open->setShortcut(QKeySequence::Open);
+  connect(open, &QAction::triggered, this, &MainWindow::open_model_dialog);
+  file->addSeparator();
+  auto* quit = file->addAction("&Quit");
+  quit->setShortcut(QKeySequence::Quit);
+  connect(quit, &QAction::triggered, this, &QWidget::close);
+  auto* jobs = menuBar()->addMenu("&Jobs");
+  connect(jobs->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
+}
+
+void MainWindow::open_model_dialog() {
+  const QString path = QFileDialog::getOpenFileName(this, "Open state-space model", {}, "Models (*.json)");
+  if (!path.isEmpty()) open_model(path);
+}
+
+void MainWindow::open_selected() {
+  const QString path = tree_->currentIndex().data(ProjectModel::kPathRole).toString();
+  if (!path.isEmpty()) open_model(path);
+}
+
+bool MainWindow::open_model(const QString& path) {
+  try {
+    const lti::StateSpace model = io::read_model(path.toStdString());
+    const QString name = QFileInfo(path).completeBaseName();
+    auto* plot = new widgets::BodePlot;
+    const auto [fmin, fmax] = widgets::default_frequency_range(model);
+    plot->add_model(name, model, fmin, fmax);
+    auto* dock = new QDockWidget("Bode: " + name, this);
+    dock->setObjectName("bode_" + name);
+    dock->setWidget(plot);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+    project_->add_entry(ProjectModel::Category::Models, name, path);
+    tree_->expandAll();
+    statusBar()->showMessage("Opened " + path, 5000);
+    return true;
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(QString("Cannot open model: ") + e.what());
+    return false;
+  }
+}
+
+int MainWindow::dock_count() const { return findChildren<QDockWidget*>().size(); }
+
+}  // namespace ambstudio::gui

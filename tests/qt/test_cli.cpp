@@ -1,0 +1,84 @@
+// ambstudio-cli in-process: exit codes of the command-line contract, JSON on stdout, figure files.
+#include <gtest/gtest.h>
+
+#include <QImage>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/cli/cli_app.hpp"
+#include "io/model_file.hpp"
+#include "lti/transfer_function.hpp"
+
+using namespace ambstudio;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run_cli_args(std::vector<std::string> args) {
+  args.insert(args.begin(), "ambstudio-cli");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  std::ostringstream out, err;
+  const int code = cli::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("ambstudio_cli_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Cli, AppendixCBenchmarkJson) {
+  const CliRun r = run_cli_args({"--json", "benchmark", "appendix-c"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object
+  EXPECT_NEAR(j["stable_gain_range"][1].get<double>(), 2.39, 0.005);
+  EXPECT_NEAR(j["limit_oscillation_rad_s"].get<double>(), 1.32, 0.01);
+  EXPECT_NEAR(j["tustin_numerator"][0].get<double>(), -6.5, 1e-9);  // −½·13, (C.2)
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run_cli_args({}).code, 2);
+  EXPECT_EQ(run_cli_args({"nonsense"}).code, 2);
+  EXPECT_EQ(run_cli_args({"figure", "bode"}).code, 2);  // --from and --out missing
+  EXPECT_EQ(run_cli_args({"figure", "pie", "--from", "a", "--out", "b.png"}).code, 2);
+  const CliRun r = run_cli_args({"--json", "benchmark", "appendix-z"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["error"], "usage");
+}
+
+TEST(Cli, FigureBodeWritesFilesAndBadInputExitsWithThree) {
+  const fs::path d = temp_dir();
+  const std::string model = (d / "g.json").string();
+  io::write_model(model, lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, 0.4, 4.0}, 0.0}));
+  for (const char* ext : {"png", "svg", "pdf"}) {
+    const std::string out = (d / (std::string("bode.") + ext)).string();
+    const CliRun r = run_cli_args({"figure", "bode", "--from", model, "--out", out, "--width", "640", "--height", "480", "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["out"], out);
+    EXPECT_EQ(j["width"], 640);
+    EXPECT_TRUE(fs::file_size(out) > 1000) << out;
+  }
+  EXPECT_EQ(QImage(QString::fromStdString((d / "bode.png").string())).size(), QSize(640, 480));
+
+  std::ofstream(d / "bad.json") << R"({"kind":"state_space","A":[[1,2]],"B":[[1]],"C":[[1]],"D":[[0]]})";
+  const CliRun bad = run_cli_args({"figure", "bode", "--from", (d / "bad.json").string(), "--out", (d / "x.png").string(), "--json"});
+  EXPECT_EQ(bad.code, 3);
+  const auto j = nlohmann::json::parse(bad.out);
+  EXPECT_EQ(j["error"], "invalid_input");
+  EXPECT_NE(j["message"].get<std::string>().find("bad.json"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "x.png"));
+  EXPECT_EQ(run_cli_args({"figure", "bode", "--from", (d / "missing.json").string(), "--out", (d / "y.png").string()}).code, 3);
+  EXPECT_EQ(run_cli_args({"figure", "bode", "--from", model, "--out", (d / "y.gif").string()}).code, 3);
+  fs::remove_all(d);
+}

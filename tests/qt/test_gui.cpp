@@ -1,0 +1,72 @@
+// GUI: the main window opens a model into a Bode dock; jobs run without blocking the event loop.
+#include <gtest/gtest.h>
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QTimer>
+#include <filesystem>
+#include <thread>
+
+#include "app/gui/job_runner.hpp"
+#include "app/gui/main_window.hpp"
+#include "app/gui/project_model.hpp"
+#include "io/model_file.hpp"
+#include "lti/transfer_function.hpp"
+
+using namespace ambstudio;
+
+TEST(MainWindow, OpensAModelIntoABodeDockAndRefusesABadOne) {
+  gui::MainWindow w;
+  w.show();
+  const int docks = w.dock_count();
+  EXPECT_EQ(docks, 1);  // the project tree
+  const auto path = std::filesystem::temp_directory_path() / ("ambstudio_gui_" + std::to_string(::getpid()) + ".json");
+  io::write_model(path.string(), lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, 1.0}, 0.0}));
+  EXPECT_TRUE(w.open_model(QString::fromStdString(path.string())));
+  EXPECT_EQ(w.dock_count(), docks + 1);
+  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Models)->rowCount(), 1);
+  EXPECT_FALSE(w.open_model("/nonexistent/model.json"));
+  EXPECT_EQ(w.dock_count(), docks + 1);
+  std::filesystem::remove(path);
+}
+
+TEST(JobRunner, EventLoopKeepsTurningWhileAJobRuns) {
+  gui::JobRunner runner(2);
+  int ticks = 0, progress_calls = 0;
+  bool done = false;
+  QString message;
+  QObject::connect(&runner, &gui::JobRunner::progress, [&](const QString&, double, const QString&) { ++progress_calls; });
+  QObject::connect(&runner, &gui::JobRunner::finished, [&](const QString&, const QString& m) { done = true, message = m; });
+  QTimer timer;
+  QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+  timer.start(10);
+  runner.start("sleepy", [](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+    for (int i = 0; i < 10; ++i) {
+      cancel.throw_if_cancelled();
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      progress((i + 1) / 10.0, "step");
+    }
+    return QString("ok");
+  });
+  QElapsedTimer clock;
+  clock.start();
+  while (!done && clock.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(message, "ok");
+  EXPECT_EQ(progress_calls, 10);
+  EXPECT_GE(ticks, 10);  // the GUI thread handled timer events during the 300 ms job
+  EXPECT_EQ(runner.running(), 0);
+}
+
+TEST(JobRunner, CancellationAndFailureAreReported) {
+  gui::JobRunner runner(1);
+  QString error;
+  QObject::connect(&runner, &gui::JobRunner::failed, [&](const QString&, const QString& e) { error = e; });
+  runner.start("failing", [](const jobs::ProgressCallback&, const jobs::CancellationToken&) -> QString {
+    throw std::runtime_error("boom");
+  });
+  QElapsedTimer clock;
+  clock.start();
+  while (error.isEmpty() && clock.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  EXPECT_EQ(error, "boom");
+}
