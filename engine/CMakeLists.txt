@@ -23,6 +23,7 @@ add_library(ambengine
   lti/simulate.cpp
   lti/margins.cpp
   signals/excitation.cpp
+  signals/excitation_spec.cpp
   spectral/fft.cpp
   spectral/window.cpp
   spectral/spectra.cpp

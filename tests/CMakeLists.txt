@@ -13,7 +13,8 @@ add_executable(engine_tests
   engine/test_spectral.cpp
   engine/test_jobs.cpp
 )
-target_link_libraries(engine_tests PRIVATE ambengine GTest::gtest)
+find_package(Matio REQUIRED)
+target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)
 target_compile_definitions(engine_tests PRIVATE
   AMBSTUDIO_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

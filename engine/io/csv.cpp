@@ -56,7 +56,7 @@ std::string format_lossless(double x) {
   return std::string(buf, ptr);
 }
 
-TimeSeries parse_csv(const std::string& text, const std::string& where, const CsvReadOptions& options) {
+TimeSeries parse_csv(const std::string& text, const std::string& where, const ReadOptions& options) {
   std::istringstream in(text);
   std::string line;
   size_t lineno = 0;
@@ -99,10 +99,10 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Cs
   TimeSeries ts;
   int tcol = -1;
   for (size_t j = 0; j < header.size(); ++j)
-    if (header[j] == "t") tcol = static_cast<int>(j);
+    if (header[j] == options.time_column) tcol = static_cast<int>(j);
   for (size_t j = 0; j < header.size(); ++j)
     if (int(j) != tcol) ts.names.push_back(header[j]);
-  require(!ts.names.empty(), where, "no signal columns besides 't'");
+  require(!ts.names.empty(), where, "no signal columns besides the time column '" + options.time_column + "'");
   ts.values.resize(rows.size(), ts.names.size());
   std::vector<double> time;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -115,17 +115,17 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Cs
     }
   }
   if (tcol >= 0) {
-    ts.sample_rate_hz = uniform_rate_of(time, where + ": column 't'");
+    ts.sample_rate_hz = uniform_rate_of(time, where + ": column '" + options.time_column + "'");
     ts.start_time = time.front();
   } else {
     require(options.rate_hz > 0 && std::isfinite(options.rate_hz), where,
-            "no time column 't'; give the sampling rate (--rate HZ)");
+            "no time column '" + options.time_column + "'; give the sampling rate (--rate HZ)");
     ts.sample_rate_hz = options.rate_hz;
   }
   return ts;
 }
 
-TimeSeries read_csv(const std::string& path, const CsvReadOptions& options) {
+TimeSeries read_csv(const std::string& path, const ReadOptions& options) {
   return parse_csv(read_text_file(path), path, options);
 }
 

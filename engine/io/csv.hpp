@@ -7,16 +7,11 @@
 
 namespace ambstudio::io {
 
-struct CsvReadOptions {
-  /// Sampling rate for files without a "t" column; 0 = the file must have one.
-  double rate_hz = 0.0;
-};
-
 /// Throws InvalidInput with "file:line:column" for malformed numbers, ragged rows, NaN/Inf, missing
 /// header, empty files and non-uniform time columns.
-TimeSeries read_csv(const std::string& path, const CsvReadOptions& options = {});
+TimeSeries read_csv(const std::string& path, const ReadOptions& options = {});
 /// Parses CSV text; `where` names the source in error messages.
-TimeSeries parse_csv(const std::string& text, const std::string& where, const CsvReadOptions& options = {});
+TimeSeries parse_csv(const std::string& text, const std::string& where, const ReadOptions& options = {});
 
 /// Writes a "t" column followed by the signals, atomically.
 void write_csv(const std::string& path, const TimeSeries& ts);

@@ -58,7 +58,7 @@ bool is_identifier(const std::string& s) {
 
 }  // namespace
 
-TimeSeries read_mat(const std::string& path, double rate_hz) {
+TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InvalidInput(path + ": cannot open as a MATLAB .mat file (missing, or not v5/v7.3)");
   std::vector<std::pair<std::string, std::vector<double>>> signals;
@@ -75,9 +75,6 @@ TimeSeries read_mat(const std::string& path, double rate_hz) {
       fs = data[0];
     } else if (rows * cols == 1) {
       throw InvalidInput(where + ": a scalar, expected a signal vector (or 'fs' for the sampling rate)");
-    } else if (name == "t") {
-      require(rows == 1 || cols == 1, where, "the time variable must be a vector");
-      time = data;
     } else if (rows == 1 || cols == 1) {
       signals.emplace_back(name, data);
     } else {
@@ -91,6 +88,12 @@ TimeSeries read_mat(const std::string& path, double rate_hz) {
       }
     }
   }
+  for (auto it = signals.begin(); it != signals.end(); ++it)
+    if (it->first == options.time_column) {
+      time = std::move(it->second);
+      signals.erase(it);
+      break;
+    }
   require(!signals.empty(), path, "no signal variables found");
   const size_t n = signals.front().second.size();
   for (const auto& [name, s] : signals)
@@ -104,14 +107,16 @@ TimeSeries read_mat(const std::string& path, double rate_hz) {
     ts.values.col(j) = Eigen::Map<const Eigen::VectorXd>(signals[j].second.data(), n);
   }
   if (!time.empty()) {
-    require(time.size() == n, path + ": variable 't'", "length differs from the signals");
-    ts.sample_rate_hz = uniform_rate_of(time, path + ": variable 't'");
+    const std::string where = path + ": time variable '" + options.time_column + "'";
+    require(time.size() == n, where, "length differs from the signals");
+    ts.sample_rate_hz = uniform_rate_of(time, where);
     ts.start_time = time.front();
   } else if (fs > 0) {
     ts.sample_rate_hz = fs;
   } else {
-    require(rate_hz > 0 && std::isfinite(rate_hz), path, "no time vector 't' or rate 'fs'; give the sampling rate (--rate HZ)");
-    ts.sample_rate_hz = rate_hz;
+    require(options.rate_hz > 0 && std::isfinite(options.rate_hz), path,
+            "no time vector '" + options.time_column + "' or rate 'fs'; give the sampling rate (--rate HZ)");
+    ts.sample_rate_hz = options.rate_hz;
   }
   return ts;
 }

@@ -10,7 +10,8 @@ namespace ambstudio::io {
 enum class MatVersion { V5, V73 };
 
 /// Throws InvalidInput naming the file and variable for complex, non-numeric or mismatched variables.
-TimeSeries read_mat(const std::string& path, double rate_hz = 0.0);
+/// The time column may also be one column of a matrix variable (e.g. "data_1").
+TimeSeries read_mat(const std::string& path, const ReadOptions& options = {});
 /// Writes "t" and one vector per signal, atomically. Signal names must be MATLAB identifiers.
 void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version = MatVersion::V5);
 

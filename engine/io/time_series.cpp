@@ -43,10 +43,10 @@ double uniform_rate_of(const std::vector<double>& t, const std::string& where) {
   return 1.0 / mean;
 }
 
-TimeSeries read_time_series(const std::string& path, double rate_hz) {
+TimeSeries read_time_series(const std::string& path, const ReadOptions& options) {
   const std::string ext = extension_of(path);
-  if (ext == "csv" || ext == "txt") return read_csv(path, {rate_hz});
-  if (ext == "mat") return read_mat(path, rate_hz);
+  if (ext == "csv" || ext == "txt") return read_csv(path, options);
+  if (ext == "mat") return read_mat(path, options);
   throw InvalidInput(path + ": unknown data file type '." + ext + "' (expected .csv or .mat)");
 }
 

@@ -25,8 +25,15 @@ struct TimeSeries {
 /// Throws InvalidInput describing the spread of steps otherwise, since the LTI tools assume uniform sampling.
 double uniform_rate_of(const std::vector<double>& t, const std::string& where);
 
-/// Reads .csv or .mat by extension. `rate_hz` is needed only when the file has no time column "t".
-TimeSeries read_time_series(const std::string& path, double rate_hz = 0.0);
+struct ReadOptions {
+  /// Sampling rate for files without a time column; 0 = the file must have one.
+  double rate_hz = 0.0;
+  /// Name of the time column (seconds). It must be uniformly sampled; it is not returned as a signal.
+  std::string time_column = "t";
+};
+
+/// Reads .csv or .mat by extension.
+TimeSeries read_time_series(const std::string& path, const ReadOptions& options = {});
 /// Writes .csv or .mat (v5; call write_mat for v7.3) by extension, atomically.
 void write_time_series(const std::string& path, const TimeSeries& ts);
 

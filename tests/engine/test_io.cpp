@@ -5,6 +5,8 @@
 #include <fstream>
 #include <random>
 
+#include <matio.h>
+
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -62,7 +64,7 @@ TEST(Csv, RoundTripIsBitExact) {
 }
 
 TEST(Csv, CommentsRateAndMissingColumn) {
-  const auto ts = parse_csv("# a comment\n\nx, y\n1,2\n3,4\n", "mem.csv", {100.0});
+  const auto ts = parse_csv("# a comment\n\nx, y\n1,2\n3,4\n", "mem.csv", {.rate_hz = 100.0});
   EXPECT_EQ(ts.samples(), 2);
   EXPECT_EQ(ts.sample_rate_hz, 100.0);
   EXPECT_EQ(ts.signal("y")(1), 4.0);
@@ -98,7 +100,7 @@ TEST(Csv, RealMeasuredSilverboxReads) {
   // Silverbox (Wigren & Schoukens), ../shared/data: 131,072 samples of V1, V2; README gives σ(V2) ≈ 54 mV.
   const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/silverbox/SNLS80mV.csv";
   if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
-  const TimeSeries ts = read_csv(path, {1e7 / 16384.0});
+  const TimeSeries ts = read_csv(path, {.rate_hz = 1e7 / 16384.0});
   EXPECT_EQ(ts.samples(), 131072);
   const Eigen::VectorXd v2 = ts.signal("V2");
   const double sd = std::sqrt((v2.array() - v2.mean()).square().sum() / (v2.size() - 1));
@@ -129,17 +131,45 @@ TEST(Mat, BadInputs) {
 }
 
 TEST(Mat, RealMeasuredDaisyFlexibleStructure) {
-  // DaISy flexible structure (SLICOT), ../shared/data README: 8523 samples, 2 inputs, 28 outputs.
+  // DaISy flexible structure (SLICOT), ../shared/data README: 8523 samples, 2 inputs + 28 outputs, stored as
+  // one 8523 × 30 matrix variable, Ts = 1/1024 s.
   const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/daisy/flexible_structure_dat.mat";
   if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
-  try {
-    const TimeSeries ts = read_mat(path, 1024.0);
-    EXPECT_EQ(ts.samples(), 8523);
-    EXPECT_EQ(ts.values.cols(), 30);
-  } catch (const InvalidInput& e) {
-    // Files with variables that are not signals are refused with the variable named.
-    EXPECT_NE(std::string(e.what()).find("variable"), std::string::npos) << e.what();
-  }
+  const TimeSeries ts = read_mat(path, {.rate_hz = 1024.0});
+  EXPECT_EQ(ts.samples(), 8523);
+  ASSERT_EQ(ts.values.cols(), 30);
+  EXPECT_EQ(ts.names.front(), "flexible_structure_dat_1");
+  EXPECT_EQ(ts.sample_rate_hz, 1024.0);
+}
+
+TEST(Mat, RealMeasuredMaglevNonUniformSamplingIsRefusedWithItsSpread) {
+  // Maglev test bed (labcontrol-data/MagLev), ../shared/data README: column 1 is time with mean step
+  // ≈ 20.6 ms and s.d. ≈ 10 ms — non-uniform sampling that LTI tools must not silently accept.
+  const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/maglev_upc/Classic_PID.mat";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
+  const std::string e = error_of([&] { read_mat(path, {.time_column = "Aclas_1"}); });
+  EXPECT_NE(e.find("not uniformly sampled"), std::string::npos) << e;
+  EXPECT_NE(e.find("Aclas_1"), std::string::npos) << e;
+  EXPECT_NE(e.find("resample"), std::string::npos) << e;
+  // Without naming the time column, the rate is required.
+  EXPECT_NE(error_of([&] { read_mat(path); }).find("give the sampling rate"), std::string::npos);
+}
+
+TEST(Mat, MismatchedLengthsNameTheVariable) {
+  TempDir d;
+  const std::string f = d.file("ragged.mat");
+  mat_t* mat = Mat_CreateVer(f.c_str(), nullptr, MAT_FT_MAT5);
+  ASSERT_NE(mat, nullptr);
+  double a[5] = {1, 2, 3, 4, 5}, b[4] = {1, 2, 3, 4};
+  size_t da[2] = {5, 1}, db[2] = {4, 1};
+  matvar_t* va = Mat_VarCreate("a", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, da, a, 0);
+  matvar_t* vb = Mat_VarCreate("b", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, db, b, 0);
+  Mat_VarWrite(mat, va, MAT_COMPRESSION_NONE);
+  Mat_VarWrite(mat, vb, MAT_COMPRESSION_NONE);
+  Mat_VarFree(va), Mat_VarFree(vb), Mat_Close(mat);
+  const std::string e = error_of([&] { read_mat(f, {.rate_hz = 10}); });
+  EXPECT_NE(e.find("variable 'b'"), std::string::npos) << e;
+  EXPECT_NE(e.find("4 samples, expected 5"), std::string::npos) << e;
 }
 
 TEST(ModelFile, RoundTripIsBitExact) {

@@ -6,6 +6,10 @@
 
 #include "core/errors.hpp"
 #include "signals/excitation.hpp"
+#include "signals/excitation_spec.hpp"
+
+#include <filesystem>
+#include <fstream>
 #include "spectral/fft.hpp"
 
 using namespace ambstudio;
@@ -122,4 +126,41 @@ TEST(Excitation, BadOptionsAreRejected) {
   EXPECT_THROW(stepped_sweep({.max_step_hz = 0}), InvalidInput);
   EXPECT_THROW(step({.start_time = 5.0}), InvalidInput);
   EXPECT_THROW(band_limited_noise({.timing = {1.0, std::nan("")}}), InvalidInput);
+}
+
+// DESIGN.md excitation specs: inline and JSON forms build the same signal as the options structs.
+TEST(ExcitationSpec, InlineAndJsonFormsMatchTheGenerators) {
+  const Timing defaults{0.5, 10000.0};
+  const Excitation a = excitation_from_spec("multisine:amplitude=50e-6,f0=5,f1=46,duration=1,seed=3", defaults);
+  const Excitation b = multisine({.amplitude = 50e-6, .f0_hz = 5, .f1_hz = 46, .timing = {1.0, 10000.0}, .seed = 3});
+  EXPECT_TRUE(a.values == b.values);
+  const Excitation sw = excitation_from_spec("sweep:amplitude=100e-6,f0=5,f1=600,duration=2", defaults);
+  EXPECT_EQ(sw.values.rows(), 20000);
+  EXPECT_DOUBLE_EQ(sw.frequencies_hz.back(), 600.0);
+  EXPECT_EQ(excitation_from_spec("square_orbit:amplitude=1e-5,frequency=20", defaults).values.cols(), 2);
+  const auto path = std::filesystem::temp_directory_path() / ("ambstudio_exc_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(path) << R"({"type": "multisine", "amplitude": 5e-5, "f0": 5, "f1": 46, "duration": 1, "seed": 3})";
+  EXPECT_TRUE(excitation_from_spec(path.string(), defaults).values == b.values);
+  std::filesystem::remove(path);
+}
+
+TEST(ExcitationSpec, BadSpecsNameTypeKeyAndValue) {
+  const Timing d{1.0, 1000.0};
+  auto error = [&](const std::string& spec) {
+    try {
+      excitation_from_spec(spec, d);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error("wobble:amplitude=1").find("unknown excitation type 'wobble'"), std::string::npos);
+  EXPECT_NE(error("sweep:amplitude=1,colour=red").find("unknown key 'colour'"), std::string::npos);
+  EXPECT_NE(error("sweep:f0=1").find("key 'amplitude' is required"), std::string::npos);
+  EXPECT_NE(error("sweep:amplitude=1e-4x").find("'1e-4x' is not a finite number"), std::string::npos);
+  EXPECT_NE(error("sweep:amplitude").find("expected key=value"), std::string::npos);
+  EXPECT_NE(error("multisine:amplitude=1,phases=wild").find("'wild' is not one of"), std::string::npos);
+  EXPECT_NE(error("prbs:amplitude=1,bits=7.5").find("must be an integer"), std::string::npos);
+  EXPECT_NE(error("chirp:amplitude=1,f1=900").find("Nyquist"), std::string::npos);
+  EXPECT_NE(error("/nonexistent/exc.json").find("does not exist"), std::string::npos);
 }
