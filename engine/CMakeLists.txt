@@ -4,7 +4,19 @@ find_package(TBB REQUIRED)
 find_package(Matio REQUIRED)
 find_package(FFTW3 REQUIRED)
 
+# Bundled system files, embedded into the library (engine/amb/bundled_systems.cpp.in).
+set(AMB_SYSTEMS_DIR ${PROJECT_SOURCE_DIR}/resources/systems)
+file(READ ${AMB_SYSTEMS_DIR}/sensed.json AMB_SENSED_JSON)
+file(READ ${AMB_SYSTEMS_DIR}/self_sensing.json AMB_SELF_SENSING_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${AMB_SYSTEMS_DIR}/sensed.json ${AMB_SYSTEMS_DIR}/self_sensing.json)
+configure_file(amb/bundled_systems.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp @ONLY)
+
 add_library(ambengine
+  amb/system_parameters.cpp
+  amb/bearing_geometry.cpp
+  amb/reluctance_network.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
   core/errors.cpp
   io/atomic_file.cpp
   io/time_series.cpp

@@ -12,6 +12,7 @@ add_executable(engine_tests
   engine/test_stats.cpp
   engine/test_spectral.cpp
   engine/test_jobs.cpp
+  engine/test_amb_magnetics.cpp
 )
 find_package(Matio REQUIRED)
 target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)

@@ -1,0 +1,220 @@
+#include "amb/system_parameters.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "amb/bundled_systems.hpp"
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+
+namespace ambstudio::amb {
+namespace {
+
+using nlohmann::json;
+using P = SystemParameters;
+
+struct NumberKey {
+  const char* key;
+  double P::*member;
+  const char* unit;
+  const char* description;
+};
+struct SwitchKey {
+  const char* key;
+  bool P::*member;
+  const char* description;
+};
+
+const std::vector<NumberKey>& number_keys() {
+  static const std::vector<NumberKey> k = {
+      {"kp", &P::kp, "A/m", "position controller proportional gain"},
+      {"ki", &P::ki, "A/(m s)", "position controller integral gain (0 for PD)"},
+      {"kd", &P::kd, "A s/m", "position controller derivative gain"},
+      {"control_frequency", &P::control_frequency, "Hz", "digital position controller sample rate"},
+      {"amplifier_kp", &P::amplifier_kp, "1/A", "amplifier PI current loop: duty per ampere of error"},
+      {"amplifier_ki", &P::amplifier_ki, "1/A", "amplifier PI current loop: duty per ampere of error summed each switching period"},
+      {"switching_frequency", &P::switching_frequency, "Hz", "PWM switching frequency"},
+      {"duty_min", &P::duty_min, "1", "lower duty-cycle limit"},
+      {"duty_max", &P::duty_max, "1", "upper duty-cycle limit"},
+      {"supply_voltage", &P::supply_voltage, "V", "amplifier supply: the coil sees +V or -V"},
+      {"bias_current", &P::bias_current, "A", "bias current of differential driving"},
+      {"coil_resistance", &P::coil_resistance, "ohm", "resistance of one magnet coil"},
+      {"coil_turns", &P::coil_turns, "1", "turns per pole (two poles per magnet in series)"},
+      {"relative_permeability", &P::relative_permeability, "1", "relative permeability of stator and rotor iron"},
+      {"mass", &P::mass, "kg", "mass of the point mass"},
+      {"axial_length", &P::axial_length, "m", "axial bearing length"},
+      {"journal_inner_radius", &P::journal_inner_radius, "m", "journal inner radius r_r"},
+      {"journal_outer_radius", &P::journal_outer_radius, "m", "journal outer radius r_j"},
+      {"stator_pole_radius", &P::stator_pole_radius, "m", "stator pole radius r_p"},
+      {"stator_backiron_inner_radius", &P::stator_backiron_inner_radius, "m", "stator back-iron inner radius r_c"},
+      {"stator_outer_radius", &P::stator_outer_radius, "m", "stator outer radius r_s"},
+      {"pole_width", &P::pole_width, "m", "pole width r_w"},
+      {"retainer_clearance", &P::retainer_clearance, "m", "radial clearance of the retainer bearing"},
+      {"gravitational_acceleration", &P::gravitational_acceleration, "m/s^2", "gravity, along -y"},
+      {"eddy_resistance", &P::eddy_resistance, "ohm", "eddy-current resistance per magnet, referred to the coil"},
+  };
+  return k;
+}
+
+const std::vector<SwitchKey>& switch_keys() {
+  static const std::vector<SwitchKey> k = {
+      {"gravity", &P::gravity, "gravity acts on the rotor"},
+      {"cross_coupling", &P::cross_coupling, "full reluctance network (else one isolated circuit per magnet)"},
+      {"iron_reluctance", &P::iron_reluctance, "include stator and rotor iron reluctances"},
+      {"eddy_currents", &P::eddy_currents, "one short-circuited secondary (a resistor) per magnet"},
+  };
+  return k;
+}
+
+const std::set<std::string> kHeaderKeys = {"format", "name", "description", "base"};
+
+double parse_number(const std::string& text, const std::string& where) {
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  require(ec == std::errc() && ptr == text.data() + text.size() && std::isfinite(v), where,
+          "'" + text + "' is not a finite number");
+  return v;
+}
+
+bool parse_bool(const std::string& text, const std::string& where) {
+  if (text == "true" || text == "on" || text == "1") return true;
+  if (text == "false" || text == "off" || text == "0") return false;
+  throw InvalidInput(where + ": '" + text + "' is not a switch value (true/false, on/off, 1/0)");
+}
+
+// Sets one key from text; returns false if the key is unknown.
+bool assign(P& p, const std::string& key, const std::string& text, const std::string& where) {
+  for (const auto& k : number_keys())
+    if (key == k.key) return p.*k.member = parse_number(text, where), true;
+  for (const auto& k : switch_keys())
+    if (key == k.key) return p.*k.member = parse_bool(text, where), true;
+  return false;
+}
+
+std::string unknown_key_message(const std::string& key) {
+  std::string all;
+  for (const auto& i : parameter_catalogue()) all += (all.empty() ? "" : ", ") + i.key;
+  return "unknown key '" + key + "' (known keys: " + all + ")";
+}
+
+void apply_json(P& p, std::set<std::string>& seen, const json& j, const std::string& where) {
+  for (const auto& [key, value] : j.items()) {
+    if (kHeaderKeys.count(key)) continue;
+    const std::string at = where + ": key '" + key + "'";
+    std::string text;
+    if (value.is_boolean())
+      text = value.get<bool>() ? "true" : "false";
+    else if (value.is_number())
+      text = value.dump();
+    else
+      throw InvalidInput(at + ": expected a number or true/false");
+    require(assign(p, key, text, at), where, unknown_key_message(key));
+    seen.insert(key);
+  }
+}
+
+SystemParameters load_recursive(const std::string& name_or_path, std::set<std::string>& seen, int depth) {
+  require(depth < 8, name_or_path, "'base' chain is too deep (a cycle?)");
+  const auto& bundled = bundled_system_files();
+  const bool is_bundled = bundled.count(name_or_path) > 0;
+  const std::string where = is_bundled ? "system '" + name_or_path + "'" : name_or_path;
+  if (!is_bundled)
+    require(std::filesystem::exists(name_or_path), name_or_path,
+            "no such system file, and not a bundled system (bundled: sensed, self_sensing)");
+  const std::string text = is_bundled ? bundled.at(name_or_path) : io::read_text_file(name_or_path);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InvalidInput(where + ": not valid JSON (" + e.what() + ")");
+  }
+  require(j.is_object(), where, "expected a JSON object");
+  require(j.value("format", 0) == 1, where + ": key 'format'", "expected 1");
+  SystemParameters p;
+  if (j.contains("base")) {
+    require(j["base"].is_string(), where + ": key 'base'", "expected the name or path of a system");
+    p = load_recursive(j["base"].get<std::string>(), seen, depth + 1);
+  }
+  apply_json(p, seen, j, where);
+  p.name = j.value("name", is_bundled ? name_or_path : std::filesystem::path(name_or_path).stem().string());
+  p.description = j.value("description", "");
+  return p;
+}
+
+}  // namespace
+
+const std::vector<ParameterInfo>& parameter_catalogue() {
+  static const std::vector<ParameterInfo> c = [] {
+    std::vector<ParameterInfo> v;
+    for (const auto& k : number_keys()) v.push_back({k.key, k.unit, k.description, false});
+    for (const auto& k : switch_keys()) v.push_back({k.key, "", k.description, true});
+    return v;
+  }();
+  return c;
+}
+
+std::vector<std::string> bundled_system_names() {
+  std::vector<std::string> n;
+  for (const auto& [name, _] : bundled_system_files()) n.push_back(name);
+  return n;
+}
+
+std::pair<std::string, std::string> parse_override(const std::string& a) {
+  const auto eq = a.find('=');
+  require(eq != std::string::npos && eq > 0 && eq + 1 < a.size(), "--set '" + a + "'", "expected key=value");
+  return {a.substr(0, eq), a.substr(eq + 1)};
+}
+
+SystemParameters load_system(const std::string& name_or_path, const std::map<std::string, std::string>& overrides) {
+  std::set<std::string> seen;
+  SystemParameters p = load_recursive(name_or_path, seen, 0);
+  for (const auto& [key, value] : overrides) {
+    require(assign(p, key, value, "--set " + key), "--set", unknown_key_message(key));
+    seen.insert(key);
+  }
+  for (const auto& info : parameter_catalogue())
+    require(seen.count(info.key), name_or_path, "key '" + info.key + "' is missing (" + info.description + ")");
+  validate(p, name_or_path);
+  return p;
+}
+
+void validate(const SystemParameters& p, const std::string& where) {
+  auto positive = [&](double v, const char* key) {
+    require(v > 0, where + ": key '" + key + "'", "must be positive, got " + std::to_string(v));
+  };
+  auto non_negative = [&](double v, const char* key) {
+    require(v >= 0, where + ": key '" + key + "'", "must not be negative, got " + std::to_string(v));
+  };
+  for (auto [v, k] : {std::pair{p.mass, "mass"}, {p.bias_current, "bias_current"}, {p.supply_voltage, "supply_voltage"},
+                      {p.switching_frequency, "switching_frequency"}, {p.control_frequency, "control_frequency"},
+                      {p.coil_turns, "coil_turns"}, {p.relative_permeability, "relative_permeability"},
+                      {p.axial_length, "axial_length"}, {p.pole_width, "pole_width"},
+                      {p.retainer_clearance, "retainer_clearance"}, {p.journal_inner_radius, "journal_inner_radius"}})
+    positive(v, k);
+  for (auto [v, k] : {std::pair{p.kp, "kp"}, {p.ki, "ki"}, {p.kd, "kd"}, {p.amplifier_kp, "amplifier_kp"},
+                      {p.amplifier_ki, "amplifier_ki"}, {p.coil_resistance, "coil_resistance"},
+                      {p.gravitational_acceleration, "gravitational_acceleration"}})
+    non_negative(v, k);
+  if (p.eddy_currents) positive(p.eddy_resistance, "eddy_resistance");
+  require(p.relative_permeability >= 1, where + ": key 'relative_permeability'", "must be at least 1");
+  require(p.duty_min >= 0 && p.duty_max <= 1 && p.duty_min < p.duty_max, where + ": keys 'duty_min'/'duty_max'",
+          "need 0 <= duty_min < duty_max <= 1, got " + std::to_string(p.duty_min) + " and " + std::to_string(p.duty_max));
+  require(p.duty_min < 0.5 && p.duty_max > 0.5, where + ": keys 'duty_min'/'duty_max'",
+          "the limits must include 50 % (zero mean coil voltage)");
+  require(p.journal_inner_radius < p.journal_outer_radius && p.journal_outer_radius < p.stator_pole_radius &&
+              p.stator_pole_radius < p.stator_backiron_inner_radius &&
+              p.stator_backiron_inner_radius < p.stator_outer_radius,
+          where + ": radii", "need journal_inner < journal_outer < stator_pole < stator_backiron_inner < stator_outer");
+  require(p.retainer_clearance < p.nominal_air_gap(), where + ": key 'retainer_clearance'",
+          "must be smaller than the air gap stator_pole_radius - journal_outer_radius (" +
+              std::to_string(p.nominal_air_gap()) + " m)");
+  require(p.pole_width < 2 * p.stator_pole_radius * std::sin(M_PI / 8), where + ": key 'pole_width'",
+          "poles 45 degrees apart would overlap at this width");
+  require(p.switching_frequency >= p.control_frequency, where + ": key 'control_frequency'",
+          "must not exceed the switching frequency");
+}
+
+}  // namespace ambstudio::amb

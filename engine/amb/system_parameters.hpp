@@ -1,0 +1,74 @@
+#pragma once
+// The parameters and switches of a simulated AMB (reference tables 2.1 and 2.2), as read from a system
+// file under resources/systems/ (flat snake_case keys in SI units) with `--set key=value` overrides.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ambstudio::amb {
+
+struct SystemParameters {
+  std::string name;
+  std::string description;
+
+  // Position controller (decoupled per axis): i_ref = kp e + ki ∫e + kd ė, e = reference − position [A/m …].
+  double kp = 0, ki = 0, kd = 0;
+  double control_frequency = 0;  ///< Hz, digital controller sample rate
+  // Two-state switching power amplifiers with a PI current loop, one per magnet.
+  double amplifier_kp = 0;        ///< duty per ampere of current error
+  double amplifier_ki = 0;        ///< duty per ampere of error accumulated once per switching period
+  double switching_frequency = 0; ///< Hz
+  double duty_min = 0, duty_max = 0;
+  double supply_voltage = 0;      ///< V: the coil sees +V or −V
+  double bias_current = 0;        ///< A, differential driving mode (figure 2.3)
+  double coil_resistance = 0;     ///< Ω per magnet coil
+  double coil_turns = 0;          ///< turns per pole; a magnet (two poles in series) has 2·coil_turns
+  double relative_permeability = 0;
+  double mass = 0;                ///< kg, point mass
+  // Geometry (table 2.1, figure 2.4).
+  double axial_length = 0;
+  double journal_inner_radius = 0;        ///< r_r
+  double journal_outer_radius = 0;        ///< r_j
+  double stator_pole_radius = 0;          ///< r_p (nominal air gap r_p − r_j)
+  double stator_backiron_inner_radius = 0;///< r_c
+  double stator_outer_radius = 0;         ///< r_s
+  double pole_width = 0;                  ///< r_w
+  double retainer_clearance = 0;          ///< m, radial excursion that counts as delevitation (section 2.1.1)
+  double gravitational_acceleration = 0;  ///< m/s², acts along −y
+  double eddy_resistance = 0;             ///< Ω, eddy-current loss resistance per magnet referred to the coil
+
+  // Switches.
+  bool gravity = true;
+  bool cross_coupling = true;   ///< full reluctance network; false: each magnet its own circuit
+  bool iron_reluctance = true;  ///< include stator and rotor iron; false: air gaps only
+  bool eddy_currents = false;
+
+  double nominal_air_gap() const { return stator_pole_radius - journal_outer_radius; }
+  double turns_per_magnet() const { return 2.0 * coil_turns; }
+};
+
+/// One key of the system file: its name, unit and meaning (for --help, the GUI and error messages).
+struct ParameterInfo {
+  std::string key;
+  std::string unit;
+  std::string description;
+  bool is_switch = false;
+};
+const std::vector<ParameterInfo>& parameter_catalogue();
+
+/// Names of the bundled systems ("sensed", "self_sensing").
+std::vector<std::string> bundled_system_names();
+
+/// Loads a bundled system by name or a system file by path, applies `overrides` (key → value text, as
+/// from --set), and validates. A file may name a "base" system whose values it starts from. Throws
+/// InvalidInput naming the file and key for unknown keys, malformed values, missing keys and physically
+/// impossible values (non-positive mass or gap, inverted duty limits, radii out of order, …).
+SystemParameters load_system(const std::string& name_or_path, const std::map<std::string, std::string>& overrides = {});
+
+/// Parses "key=value" (one --set argument). Throws InvalidInput for a missing '='.
+std::pair<std::string, std::string> parse_override(const std::string& assignment);
+
+/// Checks the physical constraints; `where` prefixes messages.
+void validate(const SystemParameters& p, const std::string& where);
+
+}  // namespace ambstudio::amb

@@ -1,0 +1,142 @@
+// AMB system files and magnetic circuit against closed forms (Schweitzer & Maslen, Magnetic Bearings,
+// ch. 3: differential driving, f = k[(i0+i)²/(g0−c·y)² − (i0−i)²/(g0+c·y)²]).
+//
+// Turns convention: `coil_turns` (table 2.1: 50) counts turns per pole; a magnet's two poles are in series,
+// so a magnet has N = 100 turns. With N = 100 the bias flux density is μ0 N i0/(2 g0) ≈ 0.29 T — in the
+// linear range of the iron, where designers put it — and the table's PD gains give a well-damped loop
+// (≈ 85 Hz, ζ ≈ 0.66); N = 50 would halve the bias flux and leave a poorly damped ≈ 43 Hz loop. The
+// reference's (2.4) counts turns per pole and has no cos α in the gap, which is why it differs by a
+// constant factor. Here k = μ0 N² A cos α / 4 (one cos α from projecting the pole forces on the axis), and
+// the gap under a pole at α from the axis closes by y·cos α, so
+//   k_i = 4 k i0 / g0²,   k_s = 4 k i0² cos α / g0³.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "amb/reluctance_network.hpp"
+#include "amb/system_parameters.hpp"
+#include "core/errors.hpp"
+
+using namespace ambstudio;
+using namespace ambstudio::amb;
+
+namespace {
+
+SystemParameters ideal_sensed() {
+  return load_system("sensed", {{"cross_coupling", "false"}, {"iron_reluctance", "false"}});
+}
+
+// Magnet MMFs of differential driving: coil 1 (top) i0 + iy, coil 3 (bottom) i0 − iy, x likewise.
+Eigen::Vector4d mmf(const SystemParameters& p, double ix, double iy) {
+  const double N = p.turns_per_magnet(), i0 = p.bias_current;
+  return Eigen::Vector4d(N * (i0 + iy), N * (i0 + ix), N * (i0 - iy), N * (i0 - ix));
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "(no InvalidInput)";
+}
+
+}  // namespace
+
+TEST(SystemFile, BundledSystemsLoadWithTableValues) {
+  const auto s = load_system("sensed");
+  EXPECT_EQ(s.mass, 3.0);
+  EXPECT_EQ(s.switching_frequency, 20e3);
+  EXPECT_NEAR(s.nominal_air_gap(), 0.65e-3, 1e-12);
+  const auto ss = load_system("self_sensing");  // table 2.2 on top of table 2.1
+  EXPECT_EQ(ss.mass, 3.86);
+  EXPECT_EQ(ss.ki, 700000.0);
+  EXPECT_EQ(ss.duty_min, 0.02);
+  EXPECT_EQ(ss.bias_current, 3.0);  // inherited
+  EXPECT_EQ(load_system("sensed", {{"mass", "4.5"}, {"gravity", "off"}}).mass, 4.5);
+}
+
+TEST(SystemFile, BadKeysAndImpossibleValuesNameTheField) {
+  EXPECT_NE(error_of([] { load_system("sensed", {{"masss", "3"}}); }).find("unknown key 'masss'"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"mass", "-3"}}); }).find("key 'mass': must be positive"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"mass", "3kg"}}); }).find("'3kg' is not a finite number"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"duty_min", "0.8"}}); }).find("duty_min"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"stator_pole_radius", "0.03"}}); }).find("radii"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"retainer_clearance", "1e-3"}}); }).find("retainer_clearance"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"gravity", "maybe"}}); }).find("not a switch value"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("no_such_system"); }).find("no such system file"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_override("mass"); }).find("expected key=value"), std::string::npos);
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto partial = dir / ("amb_partial_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(partial) << R"({"format": 1, "mass": 3})";
+  EXPECT_NE(error_of([&] { load_system(partial.string()); }).find("is missing"), std::string::npos);
+  std::ofstream(partial) << R"({"format": 1, "base": "sensed", "mass": "heavy"})";
+  EXPECT_NE(error_of([&] { load_system(partial.string()); }).find("key 'mass'"), std::string::npos);
+  std::ofstream(partial) << R"({"format": 1, "base": "sensed", "mass": 2.5})";
+  EXPECT_EQ(load_system(partial.string()).mass, 2.5);
+  std::filesystem::remove(partial);
+}
+
+TEST(ReluctanceNetwork, LinearizedStiffnessMatchesDifferentialDrivingClosedForm) {
+  const SystemParameters p = ideal_sensed();
+  const ReluctanceNetwork net(p);
+  const double N = p.turns_per_magnet(), A = net.geometry().pole_area, g0 = p.nominal_air_gap(), i0 = p.bias_current;
+  const double c = std::cos(M_PI / 8), k = kMu0 * N * N * A * c / 4;
+  const double h_i = 1e-4, h_y = 1e-8;
+  const double ki = (net.solve(0, 0, mmf(p, 0, h_i)).force.y() - net.solve(0, 0, mmf(p, 0, -h_i)).force.y()) / (2 * h_i);
+  const double ks = (net.solve(0, h_y, mmf(p, 0, 0)).force.y() - net.solve(0, -h_y, mmf(p, 0, 0)).force.y()) / (2 * h_y);
+  EXPECT_NEAR(ki, 4 * k * i0 / (g0 * g0), 1e-6 * ki);
+  EXPECT_NEAR(ks, 4 * k * i0 * i0 * c / (g0 * g0 * g0), 1e-5 * ks);
+  EXPECT_NEAR(ki, 56.3, 0.1);   // the issue's orientation figure for 100 turns per magnet
+  // The x axis is the same by symmetry, and the centred rotor feels no force.
+  const double kix = (net.solve(0, 0, mmf(p, h_i, 0)).force.x() - net.solve(0, 0, mmf(p, -h_i, 0)).force.x()) / (2 * h_i);
+  EXPECT_NEAR(kix, ki, 1e-9 * ki);
+  EXPECT_LT(net.solve(0, 0, mmf(p, 0, 0)).force.norm(), 1e-9);
+  // Large-signal: the force follows the closed form exactly, not only its linearization.
+  const double y = 100e-6, iy = 0.7;
+  const double exact = k * (std::pow(i0 + iy, 2) / std::pow(g0 - c * y, 2) - std::pow(i0 - iy, 2) / std::pow(g0 + c * y, 2));
+  EXPECT_NEAR(net.solve(0, y, mmf(p, 0, iy)).force.y(), exact, 1e-9 * std::abs(exact));
+}
+
+TEST(ReluctanceNetwork, CoilInductanceMatchesMagneticCircuitClosedForm) {
+  // (2.5) at rest: L = μ0 N² A / (2 g0 + l_c/μr) for one magnet; here 2 gaps in series, iron neglected.
+  const SystemParameters p = ideal_sensed();
+  const ReluctanceNetwork net(p);
+  const double N = p.turns_per_magnet(), A = net.geometry().pole_area, g0 = p.nominal_air_gap();
+  const Eigen::Matrix4d L = N * N * net.permeance(0, 0);
+  EXPECT_NEAR(L(0, 0), kMu0 * N * N * A / (2 * g0), 1e-12);
+  EXPECT_NEAR(L(0, 0), 6.6e-3, 0.05e-3);
+  EXPECT_NEAR((L - Eigen::Matrix4d(L.diagonal().asDiagonal())).norm(), 0.0, 1e-15);  // no coupling
+  // With iron, a series loop: L = N² / (2 R_gap + 2 R_pole + R_back + R_rotor).
+  const SystemParameters pi = load_system("sensed", {{"cross_coupling", "false"}});
+  const ReluctanceNetwork ni(pi);
+  const auto& g = ni.geometry();
+  const double mu = kMu0 * pi.relative_permeability;
+  const double loop = 2 * g0 / (kMu0 * A) + 2 * g.pole_length / (mu * A) + g.backiron_length / (mu * g.backiron_area) +
+                      g.rotor_length / (mu * g.rotor_area);
+  EXPECT_NEAR(N * N * ni.permeance(0, 0)(0, 0), N * N / loop, 1e-12);
+}
+
+TEST(ReluctanceNetwork, FullNetworkConservesFluxAndCouplesMagnetsWeakly) {
+  const SystemParameters p = load_system("sensed");
+  const ReluctanceNetwork net(p);
+  const MagneticState s = net.solve(40e-6, -70e-6, mmf(p, 0.3, -0.5));
+  double total = 0;
+  for (double f : s.pole_flux) total += f;
+  EXPECT_NEAR(total, 0.0, 1e-12 * std::abs(s.pole_flux[1]));  // flux into the rotor returns to the stator
+  const Eigen::Matrix4d P = net.permeance(0, 0);
+  EXPECT_LT((P - P.transpose()).norm(), 1e-12 * P.norm());  // reciprocity of a linear network
+  // Cross-coupling exists but is small at the centre with the N-S-S-N winding (section 2.1.1).
+  const double coupling = std::abs(P(0, 1)) / P(0, 0);
+  EXPECT_GT(coupling, 1e-6);
+  EXPECT_LT(coupling, 0.1);
+  // The full network reduces to the decoupled one as μr → ∞ and the gaps dominate … and agrees with the
+  // gaps-only solution when iron is switched off.
+  const SystemParameters no_iron = load_system("sensed", {{"iron_reluctance", "false"}});
+  const ReluctanceNetwork a(no_iron), b(load_system("sensed", {{"relative_permeability", "1e9"}}));
+  const auto fa = a.solve(20e-6, 30e-6, mmf(p, 0.2, 0.1)).force, fb = b.solve(20e-6, 30e-6, mmf(p, 0.2, 0.1)).force;
+  EXPECT_LT((fa - fb).norm(), 1e-6 * fa.norm());
+  EXPECT_THROW(net.solve(0, 0.71e-3, mmf(p, 0, 0)), NumericalFailure);  // pole 2 gap 0.65 − 0.71·sin 67.5° < 0 mm
+}
