@@ -3,6 +3,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Matio REQUIRED)
 find_package(FFTW3 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS arkode nvecserial)
 
 # Bundled system files, embedded into the library (engine/amb/bundled_systems.cpp.in).
 set(AMB_SYSTEMS_DIR ${PROJECT_SOURCE_DIR}/resources/systems)
@@ -16,6 +17,8 @@ add_library(ambengine
   amb/system_parameters.cpp
   amb/bearing_geometry.cpp
   amb/reluctance_network.cpp
+  amb/magnetic_plant.cpp
+  amb/simulator.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
   core/errors.cpp
   io/atomic_file.cpp
@@ -41,6 +44,7 @@ add_library(ambengine
   spectral/spectra.cpp
   spectral/fir_filter.cpp
   spectral/decimate.cpp
+  spectral/streaming_decimator.cpp
   spectral/demodulate.cpp
   stats/moments.cpp
   stats/run_test.cpp
@@ -50,5 +54,6 @@ add_library(ambengine
 target_include_directories(ambengine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ambengine
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb Matio::Matio FFTW3::fftw3)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb Matio::Matio FFTW3::fftw3
+          SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_definitions(ambengine PUBLIC AMBSTUDIO_VERSION="${PROJECT_VERSION}")

@@ -13,6 +13,7 @@ add_executable(engine_tests
   engine/test_spectral.cpp
   engine/test_jobs.cpp
   engine/test_amb_magnetics.cpp
+  engine/test_amb_simulator.cpp
 )
 find_package(Matio REQUIRED)
 target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)

@@ -14,13 +14,11 @@ ReluctanceNetwork::ReluctanceNetwork(const SystemParameters& p)
     backiron_reluctance_ = geometry_.backiron_length / (mu * geometry_.backiron_area);
     rotor_reluctance_ = geometry_.rotor_length / (mu * geometry_.rotor_area);
   }
-}
-
-std::array<double, kPoles> ReluctanceNetwork::pole_mmf(const Eigen::Vector4d& magnet_mmf) const {
-  // Each pole carries half of its magnet's turns.
-  std::array<double, kPoles> F{};
-  for (int k = 0; k < kPoles; ++k) F[k] = 0.5 * geometry_.pole_polarity[k] * magnet_mmf(geometry_.pole_magnet[k]);
-  return F;
+  // Each pole carries half of its magnet's turns; a magnet links the mean of its two (signed) pole fluxes.
+  for (int k = 0; k < kPoles; ++k) {
+    mmf_to_poles_(k, geometry_.pole_magnet[k]) = 0.5 * geometry_.pole_polarity[k];
+    linkage_(geometry_.pole_magnet[k], k) = 0.5 * geometry_.pole_polarity[k];
+  }
 }
 
 std::array<double, kPoles> ReluctanceNetwork::pole_conductance(double x, double y) const {
@@ -36,12 +34,10 @@ std::array<double, kPoles> ReluctanceNetwork::pole_conductance(double x, double 
 }
 
 // Nodal analysis: back-iron nodes b0…b7 (unknowns 0…7) and rotor nodes r0…r7 (8…15); r0 is the
-// reference potential, so 15 unknowns. Pole branch k: Φk = gk (ψ_bk − ψ_rk + Fk).
-MagneticState ReluctanceNetwork::full_network(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
+// reference potential, so 15 unknowns. Pole branch k: Φk = gk (ψ_bk − ψ_rk + Fk), Fk = pole MMF.
+ReluctanceNetwork::PoleResponse ReluctanceNetwork::full_network(double x, double y) const {
   const auto g = pole_conductance(x, y);
-  const auto F = pole_mmf(magnet_mmf);
   Eigen::Matrix<double, 16, 16> G = Eigen::Matrix<double, 16, 16>::Zero();
-  Eigen::Matrix<double, 16, 1> rhs = Eigen::Matrix<double, 16, 1>::Zero();
   auto link = [&](int a, int b, double c) {
     G(a, a) += c, G(b, b) += c, G(a, b) -= c, G(b, a) -= c;
   };
@@ -49,81 +45,76 @@ MagneticState ReluctanceNetwork::full_network(double x, double y, const Eigen::V
     link(k, 8 + k, g[k]);
     link(k, (k + 1) % kPoles, 1.0 / backiron_reluctance_);
     link(8 + k, 8 + (k + 1) % kPoles, 1.0 / rotor_reluctance_);
-    rhs(k) -= g[k] * F[k];  // the source pushes flux out of b_k into the pole
-    rhs(8 + k) += g[k] * F[k];
   }
-  // Ground r0: drop its row and column.
-  Eigen::Matrix<double, 15, 15> Gr;
-  Eigen::Matrix<double, 15, 1> br;
+  // Right-hand sides for unit pole MMFs: the source pushes flux out of b_k into the pole.
+  Eigen::Matrix<double, 16, kPoles> rhs = Eigen::Matrix<double, 16, kPoles>::Zero();
+  for (int k = 0; k < kPoles; ++k) rhs(k, k) = -g[k], rhs(8 + k, k) = g[k];
+  // Ground r0: drop row and column 8.
   const int keep[15] = {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15};
+  Eigen::Matrix<double, 15, 15> Gr;
+  Eigen::Matrix<double, 15, kPoles> Br;
   for (int i = 0; i < 15; ++i) {
-    br(i) = rhs(keep[i]);
+    Br.row(i) = rhs.row(keep[i]);
     for (int j = 0; j < 15; ++j) Gr(i, j) = G(keep[i], keep[j]);
   }
-  const Eigen::Matrix<double, 15, 1> psi_r = Gr.ldlt().solve(br);
-  Eigen::Matrix<double, 16, 1> psi = Eigen::Matrix<double, 16, 1>::Zero();
-  for (int i = 0; i < 15; ++i) psi(keep[i]) = psi_r(i);
-  MagneticState s;
-  for (int k = 0; k < kPoles; ++k) s.pole_flux[k] = g[k] * (psi(k) - psi(8 + k) + F[k]);
-  return s;
+  const Eigen::Matrix<double, 15, kPoles> psi_r = Gr.ldlt().solve(Br);
+  Eigen::Matrix<double, 16, kPoles> psi = Eigen::Matrix<double, 16, kPoles>::Zero();
+  for (int i = 0; i < 15; ++i) psi.row(keep[i]) = psi_r.row(i);
+  // Pole fluxes per unit pole MMF, then per unit magnet MMF.
+  Eigen::Matrix<double, kPoles, kPoles> T;
+  for (int k = 0; k < kPoles; ++k) T.row(k) = g[k] * (psi.row(k) - psi.row(8 + k));
+  T.diagonal() += Eigen::Map<const Eigen::Matrix<double, kPoles, 1>>(g.data());
+  return T * mmf_to_poles_;
 }
 
-// No iron: all pole roots share one potential and so do all rotor points; Σ Φk = 0 fixes the difference.
-MagneticState ReluctanceNetwork::gaps_only(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
+// No iron: all pole roots share one potential and so do all rotor points; Σ Φk = 0 fixes the difference:
+// Φk = gk (Fk − Σ gj Fj / Σ gj).
+ReluctanceNetwork::PoleResponse ReluctanceNetwork::gaps_only(double x, double y) const {
   const auto g = pole_conductance(x, y);
-  const auto F = pole_mmf(magnet_mmf);
-  double gsum = 0, gF = 0;
-  for (int k = 0; k < kPoles; ++k) gsum += g[k], gF += g[k] * F[k];
-  const double dpsi = -gF / gsum;
-  MagneticState s;
-  for (int k = 0; k < kPoles; ++k) s.pole_flux[k] = g[k] * (dpsi + F[k]);
-  return s;
+  double gsum = 0;
+  for (double v : g) gsum += v;
+  Eigen::Matrix<double, kPoles, kPoles> T;
+  for (int k = 0; k < kPoles; ++k)
+    for (int j = 0; j < kPoles; ++j) T(k, j) = g[k] * ((k == j ? 1.0 : 0.0) - g[j] / gsum);
+  return T * mmf_to_poles_;
 }
 
 // Each magnet alone: its two poles, the back-iron and rotor segments between them, in series.
-MagneticState ReluctanceNetwork::decoupled(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
+ReluctanceNetwork::PoleResponse ReluctanceNetwork::decoupled(double x, double y) const {
   const auto g = pole_conductance(x, y);
-  MagneticState s;
+  PoleResponse Q = PoleResponse::Zero();
   for (int m = 0; m < kMagnets; ++m) {
     const auto [a, b] = geometry_.magnet_poles[m];
     const double loop = 1.0 / g[a] + 1.0 / g[b] + backiron_reluctance_ + rotor_reluctance_;
-    const double phi = magnet_mmf(m) / loop;
-    s.pole_flux[a] = geometry_.pole_polarity[a] * phi;
-    s.pole_flux[b] = geometry_.pole_polarity[b] * phi;
+    Q(a, m) = geometry_.pole_polarity[a] / loop;
+    Q(b, m) = geometry_.pole_polarity[b] / loop;
   }
-  return s;
+  return Q;
 }
 
-void ReluctanceNetwork::add_forces(MagneticState& s) const {
-  s.force.setZero();
+ReluctanceNetwork::PoleResponse ReluctanceNetwork::pole_response(double x, double y) const {
+  return !cross_coupling_ ? decoupled(x, y) : iron_ ? full_network(x, y) : gaps_only(x, y);
+}
+
+MagneticState ReluctanceNetwork::state_from_pole_flux(const Eigen::Matrix<double, kPoles, 1>& flux) const {
+  MagneticState s;
   for (int k = 0; k < kPoles; ++k) {
-    s.flux_density[k] = s.pole_flux[k] / geometry_.pole_area;
+    s.pole_flux[k] = flux(k);
+    s.flux_density[k] = flux(k) / geometry_.pole_area;
     const double f = s.flux_density[k] * s.flux_density[k] * geometry_.pole_area / (2 * kMu0);
     s.force += f * Eigen::Vector2d(std::cos(geometry_.pole_angle[k]), std::sin(geometry_.pole_angle[k]));
   }
-}
-
-MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
-  MagneticState s = !cross_coupling_ ? decoupled(x, y, magnet_mmf)
-                    : iron_          ? full_network(x, y, magnet_mmf)
-                                     : gaps_only(x, y, magnet_mmf);
-  add_forces(s);
   return s;
 }
 
-Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
-  Eigen::Vector4d phi;
-  for (int m = 0; m < kMagnets; ++m) {
-    const auto [a, b] = geometry_.magnet_poles[m];
-    phi(m) = 0.5 * (geometry_.pole_polarity[a] * s.pole_flux[a] + geometry_.pole_polarity[b] * s.pole_flux[b]);
-  }
-  return phi;
+MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
+  return state_from_pole_flux(pole_response(x, y) * magnet_mmf);
 }
 
-Eigen::Matrix4d ReluctanceNetwork::permeance(double x, double y) const {
-  Eigen::Matrix4d P;
-  for (int m = 0; m < kMagnets; ++m) P.col(m) = magnet_flux(solve(x, y, Eigen::Vector4d::Unit(m)));
-  return P;
+Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
+  return linkage_ * Eigen::Map<const Eigen::Matrix<double, kPoles, 1>>(s.pole_flux.data());
 }
+
+Eigen::Matrix4d ReluctanceNetwork::permeance(double x, double y) const { return linkage_ * pole_response(x, y); }
 
 }  // namespace ambstudio::amb

@@ -35,15 +35,25 @@ class ReluctanceNetwork {
   /// Magnet fluxes φ (per turn) from the pole fluxes.
   Eigen::Vector4d magnet_flux(const MagneticState& s) const;
 
+  /// The network is linear in the MMFs: pole fluxes = Q(x, y) · MMF. One factorization gives all of Q,
+  /// which is what the simulator needs per right-hand-side evaluation.
+  using PoleResponse = Eigen::Matrix<double, kPoles, kMagnets>;
+  PoleResponse pole_response(double x, double y) const;
+  /// Pole fluxes, flux densities and force for given pole fluxes.
+  MagneticState state_from_pole_flux(const Eigen::Matrix<double, kPoles, 1>& pole_flux) const;
+  /// The 4×8 map from pole fluxes to magnet fluxes (½ · polarity on the magnet's two poles).
+  const Eigen::Matrix<double, kMagnets, kPoles>& linkage() const { return linkage_; }
+
   const BearingGeometry& geometry() const { return geometry_; }
 
  private:
-  std::array<double, kPoles> pole_mmf(const Eigen::Vector4d& magnet_mmf) const;
   std::array<double, kPoles> pole_conductance(double x, double y) const;
-  MagneticState full_network(double x, double y, const Eigen::Vector4d& magnet_mmf) const;
-  MagneticState gaps_only(double x, double y, const Eigen::Vector4d& magnet_mmf) const;
-  MagneticState decoupled(double x, double y, const Eigen::Vector4d& magnet_mmf) const;
-  void add_forces(MagneticState& s) const;
+  PoleResponse full_network(double x, double y) const;
+  PoleResponse gaps_only(double x, double y) const;
+  PoleResponse decoupled(double x, double y) const;
+
+  Eigen::Matrix<double, kMagnets, kPoles> linkage_ = Eigen::Matrix<double, kMagnets, kPoles>::Zero();
+  Eigen::Matrix<double, kPoles, kMagnets> mmf_to_poles_ = Eigen::Matrix<double, kPoles, kMagnets>::Zero();
 
   BearingGeometry geometry_;
   bool cross_coupling_, iron_;

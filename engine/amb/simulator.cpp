@@ -1,0 +1,301 @@
+#include "amb/simulator.hpp"
+
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "amb/position_controller.hpp"
+#include "amb/power_amplifier.hpp"
+#include "core/errors.hpp"
+#include "spectral/streaming_decimator.hpp"
+
+namespace ambstudio::amb {
+namespace {
+
+constexpr double kBaseRate = 1e6;  // internal recording rate, as in the reference (section 3.5)
+
+// SUNDIALS resources, freed in reverse order.
+struct Integrator {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr, abstol = nullptr;
+  void* mem = nullptr;
+  ~Integrator() {
+    if (mem) ERKStepFree(&mem);
+    if (abstol) N_VDestroy(abstol);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+void check(int flag, const char* call) {
+  if (flag < 0) throw NumericalFailure(std::string("ARKODE ") + call + " failed with flag " + std::to_string(flag));
+}
+
+// The hybrid system: continuous plant plus the discrete controller and amplifiers' held outputs.
+class Run {
+ public:
+  Run(const SystemParameters& p, const SimulationOptions& o, SignalSink& sink)
+      : p_(p), o_(o), sink_(sink), plant_(p), Tsw_(1.0 / p.switching_frequency),
+        ratio_(static_cast<int>(std::lround(p.switching_frequency / p.control_frequency))),
+        controller_x_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency),
+        controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
+    for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
+    current_reference_.setConstant(p.bias_current);
+    voltage_.setConstant(p.supply_voltage);
+  }
+
+  SimulationSummary execute();
+
+  static int rhs(double, N_Vector y, N_Vector ydot, void* self) {
+    auto* r = static_cast<Run*>(self);
+    const Eigen::Map<const PlantState> s(N_VGetArrayPointer(y));
+    Eigen::Map<PlantState> d(N_VGetArrayPointer(ydot));
+    try {
+      d = r->plant_.derivative(s, r->voltage_, Eigen::Vector2d::Zero());
+    } catch (const NumericalFailure&) {
+      return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
+    }
+    return 0;
+  }
+  static int contact(double, N_Vector y, double* g, void* self) {
+    const double* s = N_VGetArrayPointer(y);
+    g[0] = static_cast<Run*>(self)->p_.retainer_clearance - std::hypot(s[4], s[5]);
+    return 0;
+  }
+
+ private:
+  double injection_at(double t, int channel) const;
+  void control_step(double t, const PlantState& s);
+  void amplifier_step(const PlantState& s);
+  void record(double t, const PlantState& s);
+  void reset(double t, PlantState& s);
+  void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
+
+  const SystemParameters& p_;
+  const SimulationOptions& o_;
+  SignalSink& sink_;
+  MagneticPlant plant_;
+  double Tsw_;
+  int ratio_;
+  PositionController controller_x_, controller_y_;
+  std::vector<PowerAmplifier> amplifiers_;
+  Eigen::Vector4d current_reference_, voltage_, duty_ = Eigen::Vector4d::Constant(0.5);
+  Eigen::Vector2d reference_ = Eigen::Vector2d::Zero(), command_ = Eigen::Vector2d::Zero();
+  Integrator in_;
+  std::unique_ptr<spectral::StreamingDecimator> decimator_;
+  SimulationSummary summary_;
+};
+
+double Run::injection_at(double t, int channel) const {
+  if (o_.injection.size() == 0) return 0.0;
+  const auto k = static_cast<Eigen::Index>(std::floor(t * o_.injection_rate_hz + 1e-9));
+  if (k < 0 || k >= o_.injection.rows()) return 0.0;
+  return o_.injection(k, std::min<Eigen::Index>(channel, o_.injection.cols() - 1));
+}
+
+// Position controller sample: reference and measurement (with injections), then differential driving
+// (figure 2.3): coil 1/3 (top/bottom) get i0 ± i_y, coil 2/4 (right/left) i0 ± i_x.
+void Run::control_step(double t, const PlantState& s) {
+  Eigen::Vector2d inj(0, 0);
+  const bool on_x = o_.axis != InjectionAxis::Y, on_y = o_.axis != InjectionAxis::X;
+  if (on_x) inj.x() = injection_at(t, 0);
+  if (on_y) inj.y() = injection_at(t, o_.axis == InjectionAxis::XY ? 1 : 0);
+  reference_ = o_.point == InjectionPoint::Reference ? inj : Eigen::Vector2d::Zero();
+  Eigen::Vector2d measured(s(4), s(5));
+  if (o_.point == InjectionPoint::Output) measured += inj;
+  command_ = {controller_x_.update(reference_.x(), measured.x()), controller_y_.update(reference_.y(), measured.y())};
+  if (o_.point == InjectionPoint::ControllerOutput) command_ += inj;
+  const double i0 = p_.bias_current;
+  current_reference_ = Eigen::Vector4d(i0 + command_.y(), i0 + command_.x(), i0 - command_.y(), i0 - command_.x())
+                           .cwiseMax(0.0);  // a coil's current command cannot be negative
+}
+
+void Run::amplifier_step(const PlantState& s) {
+  const Eigen::Vector4d i = plant_.outputs(s, voltage_).current;
+  for (int m = 0; m < kMagnets; ++m) duty_(m) = amplifiers_[m].duty(current_reference_(m), i(m));
+}
+
+void Run::record(double t, const PlantState& s) {
+  const PlantOutputs out = plant_.outputs(s, voltage_);
+  double row[40];
+  int c = 0;
+  for (int k = 4; k < 8; ++k) row[c++] = s(k);
+  row[c++] = reference_.x(), row[c++] = reference_.y();
+  row[c++] = command_.x(), row[c++] = command_.y();
+  for (int m = 0; m < kMagnets; ++m) row[c++] = current_reference_(m);
+  for (int m = 0; m < kMagnets; ++m) row[c++] = out.current(m);
+  for (int m = 0; m < kMagnets; ++m) row[c++] = voltage_(m);
+  for (int m = 0; m < kMagnets; ++m) row[c++] = duty_(m);
+  row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
+  for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
+  summary_.max_radial_m = std::max(summary_.max_radial_m, std::hypot(s(4), s(5)));
+  (void)t;
+  decimator_->push(row);
+}
+
+void Run::reset(double t, PlantState& s) {
+  std::copy(s.data(), s.data() + kPlantStates, N_VGetArrayPointer(in_.y));
+  check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
+}
+
+// Integrates from t to `stop` (no discontinuity in between), recording every 1 MHz sample on the way from
+// ARKODE's dense output, and handles retainer contact.
+void Run::advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped) {
+  while (true) {
+    const double ts = double(next_sample) / kBaseRate;
+    const bool sample_here = next_sample < total_samples && ts <= stop + 1e-15;
+    const double target = sample_here ? std::max(ts, t) : stop;
+    if (target > t) {
+      double tret = t;
+      const int flag = ERKStepEvolve(in_.mem, target, in_.y, &tret, ARK_NORMAL);
+      check(flag, "ERKStepEvolve");
+      std::copy(N_VGetArrayPointer(in_.y), N_VGetArrayPointer(in_.y) + kPlantStates, s.data());
+      t = tret;
+      if (flag == ARK_ROOT_RETURN) {
+        if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
+        if (o_.on_contact == ContactBehaviour::Stop) {
+          stopped = true;
+          return;
+        }
+        // Clamp: back just inside the circle, outward radial velocity removed.
+        const double r = std::hypot(s(4), s(5)), nx = s(4) / r, ny = s(5) / r;
+        s(4) = nx * p_.retainer_clearance * (1 - 1e-9), s(5) = ny * p_.retainer_clearance * (1 - 1e-9);
+        const double vr = s(6) * nx + s(7) * ny;
+        if (vr > 0) s(6) -= vr * nx, s(7) -= vr * ny;
+        reset(t, s);
+        continue;
+      }
+    }
+    if (sample_here && std::abs(t - ts) <= 1e-12) {
+      record(t, s);
+      ++next_sample;
+      continue;
+    }
+    if (t >= stop - 1e-15) return;
+  }
+}
+
+SimulationSummary Run::execute() {
+  require(std::abs(ratio_ * p_.control_frequency - p_.switching_frequency) < 1e-6 * p_.switching_frequency,
+          "system: control_frequency", "the switching frequency must be an integer multiple of it");
+  require(o_.duration > 0 && std::isfinite(o_.duration), "simulation duration", "must be a positive number of seconds");
+  require(o_.output_rate_hz > 0 && o_.output_rate_hz <= kBaseRate, "output rate", "must lie in (0, 1 MHz]");
+  const double factor_d = kBaseRate / o_.output_rate_hz;
+  const int factor = static_cast<int>(std::lround(factor_d));
+  require(std::abs(factor - factor_d) < 1e-9 * factor_d, "output rate", "must divide 1 MHz by an integer");
+  require(o_.injection.size() == 0 || o_.injection_rate_hz > 0, "injection", "needs its sampling rate");
+  require(o_.injection.size() == 0 || o_.axis != InjectionAxis::XY || o_.injection.cols() == 2, "injection",
+          "axis xy needs a two-channel excitation");
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  decimator_ = std::make_unique<spectral::StreamingDecimator>(
+      static_cast<int>(recorded_signal_names().size()), kBaseRate, factor, [this](const double* row) { sink_.write(row); });
+  sink_.begin(recorded_signal_names(), o_.output_rate_hz);
+
+  PlantState s = plant_.state_with_currents(0, 0, Eigen::Vector4d::Constant(p_.bias_current));
+  check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
+  in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
+  in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
+  double* tol = N_VGetArrayPointer(in_.abstol);
+  const double phi_scale = std::abs(s(0)) > 0 ? std::abs(s(0)) : 1e-4;
+  for (int k = 0; k < 4; ++k) tol[k] = o_.relative_tolerance * phi_scale;
+  tol[4] = tol[5] = o_.relative_tolerance * p_.retainer_clearance;
+  tol[6] = tol[7] = o_.relative_tolerance * p_.retainer_clearance * p_.control_frequency;
+  std::copy(s.data(), s.data() + kPlantStates, N_VGetArrayPointer(in_.y));
+  in_.mem = ERKStepCreate(&Run::rhs, 0.0, in_.y, in_.ctx);
+  if (!in_.mem) throw NumericalFailure("ARKODE ERKStepCreate failed");
+  check(ERKStepSetUserData(in_.mem, this), "ERKStepSetUserData");
+  check(ERKStepSVtolerances(in_.mem, o_.relative_tolerance, in_.abstol), "ERKStepSVtolerances");
+  check(ERKStepSetTableNum(in_.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
+  check(ERKStepSetMaxNumSteps(in_.mem, 100000), "ERKStepSetMaxNumSteps");
+  check(ERKStepRootInit(in_.mem, 1, &Run::contact), "ERKStepRootInit");
+  summary_.method = "ARKODE ERKStep, Bogacki-Shampine 3(2), stop at every switching and sampling instant";
+
+  const long periods = std::lround(std::ceil(o_.duration / Tsw_ - 1e-9));
+  const long total_samples = std::lround(o_.duration * kBaseRate);
+  long next_sample = 0;  // index of the next 1 MHz sample to record
+  double t = 0.0;
+  bool stopped = false;
+  for (long k = 0; k < periods && !stopped; ++k) {
+    const double t0 = k * Tsw_;
+    if (k % ratio_ == 0) control_step(t0, s);
+    amplifier_step(s);
+    // Centre-aligned PWM: coil m is at −V, switches to +V at t0 + (1 − d)T/2 and back to −V at
+    // t0 + (1 + d)T/2, so the current sampled at t0 is the period's average (regular sampling).
+    std::array<std::pair<double, int>, 2 * kMagnets> edges;
+    for (int m = 0; m < kMagnets; ++m) {
+      edges[2 * m] = {t0 + 0.5 * (1 - duty_(m)) * Tsw_, m};
+      edges[2 * m + 1] = {t0 + 0.5 * (1 + duty_(m)) * Tsw_, m};
+    }
+    std::sort(edges.begin(), edges.end());
+    voltage_.setConstant(-p_.supply_voltage);
+    reset(t0, s);
+    const double t_end = std::min((k + 1) * Tsw_, o_.duration);
+    for (int e = 0; e <= 2 * kMagnets && !stopped; ++e) {
+      const double stop = e < 2 * kMagnets ? std::min(edges[e].first, t_end) : t_end;
+      if (stop > t) {
+        check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+        ++summary_.segments;
+        advance_to(stop, total_samples, next_sample, t, s, stopped);
+      }
+      if (e < 2 * kMagnets && edges[e].first < t_end && !stopped) {
+        voltage_(edges[e].second) = -voltage_(edges[e].second);
+        reset(t, s);
+      }
+    }
+    if (o_.progress && k % 2000 == 0) o_.progress(double(k) / periods, "simulating");
+    if (k % 256 == 0) o_.cancel.throw_if_cancelled();
+  }
+  decimator_->finish();
+  sink_.end();
+  long nfe = 0;
+  ERKStepGetNumRhsEvals(in_.mem, &nfe);
+  summary_.rhs_evaluations = nfe;
+  summary_.samples = decimator_->written();
+  summary_.simulated_time = t;
+  summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary_.realtime_factor = summary_.wall_time > 0 ? t / summary_.wall_time : 0;
+  return summary_;
+}
+
+}  // namespace
+
+const std::vector<std::string>& recorded_signal_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"x", "y", "vx", "vy", "ref_x", "ref_y", "u_x", "u_y"};
+    for (const char* base : {"i_ref", "i", "v", "duty"})
+      for (int m = 1; m <= kMagnets; ++m) n.push_back(std::string(base) + std::to_string(m));
+    n.push_back("force_x");
+    n.push_back("force_y");
+    for (int k = 1; k <= kPoles; ++k) n.push_back("B" + std::to_string(k));
+    return n;
+  }();
+  return names;
+}
+
+SimulationSummary simulate(const SystemParameters& system, const SimulationOptions& options, SignalSink& sink) {
+  validate(system, "system '" + system.name + "'");
+  Run run(system, options, sink);
+  return run.execute();
+}
+
+void MemorySink::begin(const std::vector<std::string>& n, double rate) {
+  names = n, rate_hz = rate;
+  data.clear();
+}
+
+void MemorySink::write(const double* row) { data.insert(data.end(), row, row + names.size()); }
+
+Eigen::VectorXd MemorySink::column(const std::string& name) const {
+  const auto it = std::find(names.begin(), names.end(), name);
+  require(it != names.end(), "simulation record", "no signal named '" + name + "'");
+  const auto c = it - names.begin();
+  Eigen::VectorXd v(rows());
+  for (Eigen::Index r = 0; r < rows(); ++r) v(r) = data[r * names.size() + c];
+  return v;
+}
+
+}  // namespace ambstudio::amb

@@ -1,0 +1,82 @@
+#pragma once
+// The nonlinear 2-DOF AMB simulation (reference chapter 2): digital position controllers, four two-state
+// switching amplifiers with PI current loops in differential driving mode, and the magnetic plant
+// (reluctance network, coils, point mass). Continuous states are integrated with SUNDIALS ARKODE
+// (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and hit
+// exactly as stop times; the retainer-bearing contact is found by root finding.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "amb/magnetic_plant.hpp"
+#include "jobs/cancellation.hpp"
+
+namespace ambstudio::amb {
+
+/// Where an excitation enters the loop (figure 3.12): 1 position reference, 2 controller output (current
+/// command before differential driving), 3 plant output (added to the measured position).
+enum class InjectionPoint { Reference = 1, ControllerOutput = 2, Output = 3 };
+enum class InjectionAxis { X, Y, XY };
+enum class ContactBehaviour {
+  Stop,   ///< end the run at delevitation
+  Clamp,  ///< keep the rotor on the retainer circle (radial velocity removed) and go on
+};
+
+struct SimulationOptions {
+  double duration = 0.1;              ///< simulated seconds
+  double output_rate_hz = 1e6;        ///< recorded rate; below 1 MHz the record is decimated (anti-aliased)
+  InjectionPoint point = InjectionPoint::Reference;
+  InjectionAxis axis = InjectionAxis::Y;
+  Eigen::MatrixXd injection;          ///< samples × (1 or 2 channels); empty = no excitation
+  double injection_rate_hz = 0;       ///< rate of `injection` (held between its samples)
+  ContactBehaviour on_contact = ContactBehaviour::Stop;
+  double relative_tolerance = 1e-7;   ///< ARKODE tolerance; absolute tolerances scale with each state
+  jobs::ProgressCallback progress;
+  jobs::CancellationToken cancel;
+};
+
+/// Receives the recorded signals row by row, so that long runs need not be held in memory.
+class SignalSink {
+ public:
+  virtual ~SignalSink() = default;
+  virtual void begin(const std::vector<std::string>& names, double rate_hz) = 0;
+  virtual void write(const double* row) = 0;
+  virtual void end() = 0;
+};
+
+struct SimulationSummary {
+  bool levitated = true;
+  double delevitation_time = -1;  ///< s, −1 if the rotor stayed within the retainer clearance
+  double max_radial_m = 0;        ///< largest |(x, y)| seen at the recorded samples
+  double simulated_time = 0;
+  double wall_time = 0;
+  double realtime_factor = 0;     ///< simulated / wall-clock seconds
+  long samples = 0;               ///< rows written to the sink
+  long segments = 0;              ///< integration intervals between discontinuities
+  long rhs_evaluations = 0;
+  std::string method;             ///< integrator and table used
+};
+
+/// Names of the recorded signals, in column order.
+const std::vector<std::string>& recorded_signal_names();
+
+/// Runs one simulation of `system`. Throws InvalidInput for inconsistent options (e.g. a switching
+/// frequency that is not an integer multiple of the control frequency) and NumericalFailure if the
+/// integrator fails.
+SimulationSummary simulate(const SystemParameters& system, const SimulationOptions& options, SignalSink& sink);
+
+/// A sink that keeps everything (for tests, the GUI and .mat output).
+class MemorySink : public SignalSink {
+ public:
+  void begin(const std::vector<std::string>& names, double rate_hz) override;
+  void write(const double* row) override;
+  void end() override {}
+  std::vector<std::string> names;
+  double rate_hz = 0;
+  std::vector<double> data;  ///< row-major
+  Eigen::Index rows() const { return names.empty() ? 0 : Eigen::Index(data.size() / names.size()); }
+  Eigen::VectorXd column(const std::string& name) const;
+};
+
+}  // namespace ambstudio::amb

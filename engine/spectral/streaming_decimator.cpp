@@ -1,0 +1,41 @@
+#include "spectral/streaming_decimator.hpp"
+
+#include "core/errors.hpp"
+
+namespace ambstudio::spectral {
+
+StreamingDecimator::StreamingDecimator(int channels, double fs, int factor, Emit emit, int order)
+    : channels_(channels), factor_(factor), emit_(std::move(emit)), out_(channels) {
+  require(channels > 0 && factor >= 1, "StreamingDecimator", "needs channels > 0 and factor >= 1");
+  if (factor_ > 1) {
+    filter_ = design_lowpass(0.8 * fs / factor / 2, fs, order);
+    history_.assign(filter_.taps.size() * channels_, 0.0);
+  }
+}
+
+void StreamingDecimator::push(const double* row) {
+  if (factor_ == 1) {
+    emit_(row);
+    ++written_;
+    return;
+  }
+  const long taps = filter_.taps.size(), d = filter_.delay();
+  if (pushed_ == 0)  // history before the first sample repeats it (no artificial start-up step)
+    for (long k = 0; k < taps; ++k) std::copy(row, row + channels_, history_.begin() + k * channels_);
+  std::copy(row, row + channels_, history_.begin() + (pushed_ % taps) * channels_);
+  ++pushed_;
+  // Output n (at input index n·factor) is complete once input n·factor + d has arrived.
+  const long newest = pushed_ - 1, centre = newest - d;
+  if (centre < 0 || centre % factor_ != 0) return;
+  std::fill(out_.begin(), out_.end(), 0.0);
+  for (long k = 0; k < taps; ++k) {
+    const long idx = std::max(0L, newest - k);
+    const double h = filter_.taps(k);
+    const double* x = history_.data() + (idx % taps) * channels_;
+    for (int c = 0; c < channels_; ++c) out_[c] += h * x[c];
+  }
+  emit_(out_.data());
+  ++written_;
+}
+
+}  // namespace ambstudio::spectral

@@ -1,0 +1,146 @@
+// Nonlinear AMB simulation against closed forms: static equilibrium under gravity (differential driving
+// force law), integral action of the PID, current ripple V·T/(2L) of (2.5), determinism, delevitation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "amb/simulator.hpp"
+#include "core/errors.hpp"
+
+using namespace ambstudio;
+using namespace ambstudio::amb;
+
+namespace {
+
+MemorySink run(const SystemParameters& p, SimulationOptions o) {
+  MemorySink sink;
+  const SimulationSummary s = simulate(p, o, sink);
+  EXPECT_EQ(s.samples, sink.rows());
+  return sink;
+}
+
+double tail_mean(const Eigen::VectorXd& v, Eigen::Index n) { return v.tail(n).mean(); }
+
+}  // namespace
+
+// Sensed AMB (table 2.1, PD) under gravity: the rotor settles where the magnetic force of differential
+// driving balances m g, with the controller's static current i_y = −kp·y. With decoupled magnets and no
+// iron the force law is exact: k[(i0 + i_y)²/(g0 − c y)² − (i0 − i_y)²/(g0 + c y)²], k = μ0 N² A c / 4.
+TEST(AmbSimulator, SensedRotorSagsToTheStaticEquilibriumUnderGravity) {
+  const SystemParameters p = load_system("sensed", {{"cross_coupling", "false"}, {"iron_reluctance", "false"}});
+  SimulationOptions o;
+  o.duration = 0.25;
+  o.output_rate_hz = 10000;
+  const MemorySink rec = run(p, o);
+  const double y_sim = tail_mean(rec.column("y"), 500);
+
+  const double N = p.turns_per_magnet(), A = p.pole_width * p.axial_length, g0 = p.nominal_air_gap();
+  const double c = std::cos(M_PI / 8), k = kMu0 * N * N * A * c / 4, i0 = p.bias_current;
+  auto net_force = [&](double y) {
+    const double iy = -p.kp * y;
+    return k * (std::pow(i0 + iy, 2) / std::pow(g0 - c * y, 2) - std::pow(i0 - iy, 2) / std::pow(g0 + c * y, 2)) -
+           p.mass * p.gravitational_acceleration;
+  };
+  double lo = -200e-6, hi = 0;
+  for (int i = 0; i < 100; ++i) (net_force(0.5 * (lo + hi)) < 0 ? hi : lo) = 0.5 * (lo + hi);  // F(lo) > 0 > F(hi)
+  const double y_eq = 0.5 * (lo + hi);
+  EXPECT_NEAR(y_sim, y_eq, 0.01 * std::abs(y_eq)) << "simulated " << y_sim << " m, equilibrium " << y_eq << " m";
+  // Footnote 13 of section 3.2.1: the gravity offset is visible, tens of micrometres (linearized: m g / (ki kp − ks)).
+  const double ki = 4 * k * i0 / (g0 * g0), ks = 4 * k * i0 * i0 * c / std::pow(g0, 3);
+  EXPECT_NEAR(y_sim, -p.mass * p.gravitational_acceleration / (ki * p.kp - ks), 0.05 * std::abs(y_sim));
+  EXPECT_NEAR(tail_mean(rec.column("x"), 500), 0.0, 1e-9);
+}
+
+TEST(AmbSimulator, SelfSensingParameterSetWithPidRemovesTheGravityOffset) {
+  // Table 2.2 (PID, 30 kHz amplifiers, 3.86 kg), full network with iron; the position sensors are ideal here.
+  const SystemParameters p = load_system("self_sensing");
+  SimulationOptions o;
+  o.duration = 0.3;
+  o.output_rate_hz = 10000;
+  MemorySink rec;
+  const SimulationSummary s = simulate(p, o, rec);
+  EXPECT_TRUE(s.levitated);
+  EXPECT_LT(s.max_radial_m, 100e-6);
+  EXPECT_NEAR(tail_mean(rec.column("y"), 200), 0.0, 0.2e-6);
+  // The top coil carries the gravity load: i1 − i3 = 2 i_y = 2 m g / k_i at y = 0 (k_i ≈ 56 N/A).
+  const double di = tail_mean(rec.column("i1"), 200) - tail_mean(rec.column("i3"), 200);
+  EXPECT_NEAR(di, 2 * p.mass * p.gravitational_acceleration / 56.0, 0.05 * di);
+}
+
+// (2.5) with the rotor at rest and R i ≪ V: the coil current rises at V/L for d·T, so the peak-to-peak
+// ripple at d ≈ ½ is V·T/(2L), L = N² P(x, y) from the magnetic circuit.
+TEST(AmbSimulator, CurrentRippleMatchesVTOverTwoL) {
+  const SystemParameters p = load_system("sensed", {{"cross_coupling", "false"}});
+  SimulationOptions o;
+  o.duration = 0.03;
+  o.output_rate_hz = 1e6;
+  const MemorySink rec = run(p, o);
+  const Eigen::VectorXd i1 = rec.column("i1"), d1 = rec.column("duty1"), y = rec.column("y");
+  const int per = static_cast<int>(std::lround(1e6 / p.switching_frequency));
+  double pp = 0;
+  const int periods = 50;
+  for (int k = 0; k < periods; ++k) {
+    const Eigen::VectorXd seg = i1.segment(i1.size() - (k + 1) * per - 1, per);
+    pp += (seg.maxCoeff() - seg.minCoeff()) / periods;
+  }
+  const ReluctanceNetwork net(p);
+  const double L = std::pow(p.turns_per_magnet(), 2) * net.permeance(0, tail_mean(y, 1000))(0, 0);
+  const double T = 1 / p.switching_frequency, d = tail_mean(d1, 1000), i = tail_mean(i1, 1000);
+  EXPECT_NEAR(pp, p.supply_voltage * T / (2 * L), 0.05 * pp);
+  // Sharper: the rise (V − R i)·d·T/L of the centre-aligned on-interval, less what 1 MHz samples can miss
+  // of the two extremes (up to one microsecond of slope V/L at each).
+  const double rise = (p.supply_voltage - p.coil_resistance * i) * d * T / L, miss = 2 * p.supply_voltage / L * 1e-6;
+  EXPECT_LE(pp, rise * 1.001);
+  EXPECT_GE(pp, rise - miss);
+}
+
+TEST(AmbSimulator, DeterministicAndEddyCurrentsMakeTheCurrentJump) {
+  const SystemParameters p = load_system("sensed");
+  SimulationOptions o;
+  o.duration = 0.004;
+  const MemorySink a = run(p, o), b = run(p, o);
+  EXPECT_EQ(a.data, b.data);  // bit-identical
+  // Eddy currents: at each voltage edge the current steps by 2V/(R_e + R) (section 2.1.2, figure 2.6).
+  const SystemParameters pe = load_system("sensed", {{"eddy_currents", "true"}});
+  const MemorySink e = run(pe, o);
+  const Eigen::VectorXd i = e.column("i1"), v = e.column("v1");
+  double jump = 0;
+  for (Eigen::Index k = 1; k < i.size(); ++k)
+    if (v(k) != v(k - 1)) jump = std::max(jump, std::abs(i(k) - i(k - 1)));
+  const double expected = 2 * pe.supply_voltage / (pe.eddy_resistance + pe.coil_resistance);
+  EXPECT_GT(jump, 0.8 * expected);
+  EXPECT_LT(jump, expected + 0.02);  // plus at most 1 µs of ordinary ripple slope
+}
+
+TEST(AmbSimulator, LargeControllerOutputInjectionDelevitates) {
+  const SystemParameters p = load_system("sensed");
+  SimulationOptions o;
+  o.duration = 0.05;
+  o.output_rate_hz = 10000;
+  o.point = InjectionPoint::ControllerOutput;
+  o.axis = InjectionAxis::Y;
+  o.injection = Eigen::MatrixXd::Constant(1000, 1, 6.0);  // 6 A extra on the top coil, held 0.05 s
+  o.injection_rate_hz = 20000;
+  MemorySink rec;
+  const SimulationSummary s = simulate(p, o, rec);
+  EXPECT_FALSE(s.levitated);
+  EXPECT_GT(s.delevitation_time, 0.0);
+  EXPECT_LT(s.delevitation_time, 0.05);
+  EXPECT_LT(s.simulated_time, 0.05);  // stopped at contact
+  EXPECT_NEAR(s.max_radial_m, p.retainer_clearance, 5e-6);
+}
+
+TEST(AmbSimulator, BadOptionsAreRejected) {
+  MemorySink sink;
+  SimulationOptions o;
+  o.duration = 0.001;
+  EXPECT_THROW(simulate(load_system("sensed", {{"control_frequency", "7000"}}), o, sink), InvalidInput);
+  o.output_rate_hz = 300000;
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+  o.output_rate_hz = 1e6;
+  o.duration = -1;
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+  o.duration = 0.001;
+  o.injection = Eigen::MatrixXd::Zero(10, 1);
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);  // no injection rate
+}
