@@ -20,6 +20,7 @@ add_library(ambstudio_cli_commands
   cli/cli_app.cpp
   cli/figure_command.cpp
   cli/benchmark_command.cpp
+  cli/simulate_command.cpp
 )
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_cli_commands PUBLIC ambwidgets nlohmann_json::nlohmann_json CLI11::CLI11)

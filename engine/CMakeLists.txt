@@ -19,11 +19,13 @@ add_library(ambengine
   amb/reluctance_network.cpp
   amb/magnetic_plant.cpp
   amb/simulator.cpp
+  amb/batch_runner.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
   core/errors.cpp
   io/atomic_file.cpp
   io/time_series.cpp
   io/csv.cpp
+  io/csv_stream.cpp
   io/mat_file.cpp
   io/model_file.cpp
   lti/state_space.cpp

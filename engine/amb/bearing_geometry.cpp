@@ -11,6 +11,8 @@ BearingGeometry make_geometry(const SystemParameters& p) {
   const std::array<double, kPoles> polarity = {+1, +1, -1, -1, +1, +1, -1, -1};  // N at 1, S 2, S 3, N 4, …
   for (int k = 0; k < kPoles; ++k) {
     g.pole_angle[k] = M_PI / 8 + k * M_PI / 4;
+    g.pole_cos[k] = std::cos(g.pole_angle[k]);
+    g.pole_sin[k] = std::sin(g.pole_angle[k]);
     g.pole_polarity[k] = polarity[k];
   }
   for (int m = 0; m < kMagnets; ++m)
@@ -26,7 +28,7 @@ BearingGeometry make_geometry(const SystemParameters& p) {
 }
 
 double BearingGeometry::gap(int k, double x, double y) const {
-  return nominal_gap - (x * std::cos(pole_angle[k]) + y * std::sin(pole_angle[k]));
+  return nominal_gap - (x * pole_cos[k] + y * pole_sin[k]);
 }
 
 }  // namespace ambstudio::amb

@@ -13,6 +13,7 @@ constexpr int kMagnets = 4;
 struct BearingGeometry {
   /// Pole k sits at 22.5° + k·45° from the +x axis (k = 0 … 7).
   std::array<double, kPoles> pole_angle{};
+  std::array<double, kPoles> pole_cos{}, pole_sin{};  ///< unit vector of each pole axis
   /// Magnet of each pole: 0 = coil 1 (top), 1 = coil 2 (right), 2 = coil 3 (bottom), 3 = coil 4 (left).
   std::array<int, kPoles> pole_magnet{};
   /// +1 where positive coil current drives flux from the stator pole into the rotor (N), −1 (S);

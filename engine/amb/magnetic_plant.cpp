@@ -1,9 +1,12 @@
 #include "amb/magnetic_plant.hpp"
 
+#include <cmath>
+
 namespace ambstudio::amb {
 
-MagneticPlant::MagneticPlant(const SystemParameters& p)
+MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& options)
     : network_(p),
+      options_(options),
       turns_(p.turns_per_magnet()),
       resistance_(p.coil_resistance),
       eddy_resistance_(p.eddy_resistance),
@@ -11,11 +14,44 @@ MagneticPlant::MagneticPlant(const SystemParameters& p)
       gravity_(p.gravity ? p.gravitational_acceleration : 0.0),
       eddy_(p.eddy_currents) {}
 
+// Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
+void MagneticPlant::expand_at(double x, double y) const {
+  Expansion& e = expansion_;
+  const double h = 1e-8;
+  auto at = [&](double px, double py, Q& q, Eigen::Matrix4d& pinv) {
+    q = network_.pole_response(px, py);
+    pinv = (network_.linkage() * q).inverse();
+  };
+  Q qxp, qxm, qyp, qym;
+  Eigen::Matrix4d pxp, pxm, pyp, pym;
+  at(x, y, e.q0, e.pinv0);
+  at(x + h, y, qxp, pxp), at(x - h, y, qxm, pxm), at(x, y + h, qyp, pyp), at(x, y - h, qym, pym);
+  e.qx = (qxp - qxm) / (2 * h), e.qy = (qyp - qym) / (2 * h);
+  e.pinvx = (pxp - pxm) / (2 * h), e.pinvy = (pyp - pym) / (2 * h);
+  e.x0 = x, e.y0 = y;
+  e.solves += 5;
+}
+
+void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
+  if (options_.network_refresh_distance <= 0) {
+    q = network_.pole_response(x, y);
+    pinv = (network_.linkage() * q).inverse();
+    ++expansion_.solves;
+    return;
+  }
+  const Expansion& e = expansion_;
+  if (std::hypot(x - e.x0, y - e.y0) > options_.network_refresh_distance) expand_at(x, y);
+  const double dx = x - e.x0, dy = y - e.y0;
+  q = e.q0 + dx * e.qx + dy * e.qy;
+  pinv = e.pinv0 + dx * e.pinvx + dy * e.pinvy;
+}
+
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
-  const auto Q = network_.pole_response(s(4), s(5));
-  const Eigen::Matrix4d P = network_.linkage() * Q;
+  Q q;
+  Eigen::Matrix4d pinv;
+  network_at(s(4), s(5), q, pinv);
   const Eigen::Vector4d phi = s.head<4>();
-  const Eigen::Vector4d mmf = P.partialPivLu().solve(phi);
+  const Eigen::Vector4d mmf = pinv * phi;
   PlantOutputs o;
   const Eigen::Vector4d magnetizing = mmf / turns_;
   if (eddy_) {
@@ -25,7 +61,7 @@ PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& 
     o.current = magnetizing;
   }
   o.emf = v - resistance_ * o.current;
-  o.magnetic = network_.state_from_pole_flux(Q * mmf);
+  o.magnetic = network_.state_from_pole_flux(q * mmf);
   return o;
 }
 

@@ -21,9 +21,18 @@ struct PlantOutputs {
   MagneticState magnetic;                             ///< pole fluxes, flux densities, force
 };
 
+/// Options of the plant's evaluation.
+struct PlantOptions {
+  /// The network is solved exactly at an expansion point and used to first order around it
+  /// (Q(x, y) ≈ Q0 + ∂Q/∂x Δx + ∂Q/∂y Δy, likewise P⁻¹); a new point is taken once the rotor has moved
+  /// this far. The neglected second-order term is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm.
+  /// 0 = solve the network exactly at every evaluation.
+  double network_refresh_distance = 0.5e-6;
+};
+
 class MagneticPlant {
  public:
-  explicit MagneticPlant(const SystemParameters& p);
+  explicit MagneticPlant(const SystemParameters& p, const PlantOptions& options = {});
 
   /// Outputs for state s and coil voltages v.
   PlantOutputs outputs(const PlantState& s, const Eigen::Vector4d& v) const;
@@ -33,9 +42,24 @@ class MagneticPlant {
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 
   const ReluctanceNetwork& network() const { return network_; }
+  /// Exact network solves so far (expansion points taken).
+  long network_solves() const { return expansion_.solves; }
 
  private:
+  using Q = ReluctanceNetwork::PoleResponse;
+  // Pole response and inverse permeance at (x0, y0) with their first derivatives.
+  struct Expansion {
+    double x0 = 1e300, y0 = 1e300;
+    Q q0, qx, qy;
+    Eigen::Matrix4d pinv0, pinvx, pinvy;
+    long solves = 0;
+  };
+  void expand_at(double x, double y) const;
+  void network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;
+
   ReluctanceNetwork network_;
+  PlantOptions options_;
+  mutable Expansion expansion_;
   double turns_, resistance_, eddy_resistance_, mass_, gravity_;
   bool eddy_;
 };

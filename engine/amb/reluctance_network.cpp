@@ -102,7 +102,7 @@ MagneticState ReluctanceNetwork::state_from_pole_flux(const Eigen::Matrix<double
     s.pole_flux[k] = flux(k);
     s.flux_density[k] = flux(k) / geometry_.pole_area;
     const double f = s.flux_density[k] * s.flux_density[k] * geometry_.pole_area / (2 * kMu0);
-    s.force += f * Eigen::Vector2d(std::cos(geometry_.pole_angle[k]), std::sin(geometry_.pole_angle[k]));
+    s.force += f * Eigen::Vector2d(geometry_.pole_cos[k], geometry_.pole_sin[k]);
   }
   return s;
 }

@@ -238,6 +238,10 @@ SimulationSummary Run::execute() {
       const double stop = e < 2 * kMagnets ? std::min(edges[e].first, t_end) : t_end;
       if (stop > t) {
         check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+        // The dynamics between edges are smooth and slow compared with a switching period: try the whole
+        // interval as the first step (error control still rejects it if too long); this saves ARKODE's
+        // initial-step estimation, which costs several right-hand sides after every restart.
+        check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
         ++summary_.segments;
         advance_to(stop, total_samples, next_sample, t, s, stopped);
       }

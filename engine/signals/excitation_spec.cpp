@@ -127,7 +127,7 @@ Spec parse_json_file(const std::string& path) {
 
 }  // namespace
 
-Excitation excitation_from_spec(const std::string& text, const Timing& defaults) {
+Excitation excitation_from_spec(const std::string& text, const Timing& defaults, std::uint64_t default_seed) {
   const bool is_file = text.size() > 5 && text.substr(text.size() - 5) == ".json";
   if (is_file) require(std::filesystem::exists(text), text, "excitation file does not exist");
   const Spec s = is_file ? parse_json_file(text) : parse_inline(text);
@@ -135,7 +135,7 @@ Excitation excitation_from_spec(const std::string& text, const Timing& defaults)
   const double a = s.required("amplitude");
   const std::string& type = s.type();
   auto seed = [&] {
-    const double v = s.number("seed", 1);
+    const double v = s.number("seed", double(default_seed));
     require(v >= 0 && v == std::floor(v) && v < 1.8e19, "excitation '" + type + "' key 'seed'", "must be a non-negative integer");
     return static_cast<std::uint64_t>(v);
   };

@@ -19,9 +19,9 @@
 
 namespace ambstudio::signals {
 
-/// Builds the excitation; `defaults` supplies duration and rate when the spec omits them. Throws
-/// InvalidInput naming the type, key and value for unknown types or keys, malformed numbers and
-/// impossible values.
-Excitation excitation_from_spec(const std::string& spec, const Timing& defaults);
+/// Builds the excitation; `defaults` supplies duration and rate, `default_seed` the seed of random types,
+/// when the spec omits them. Throws InvalidInput naming the type, key and value for unknown types or
+/// keys, malformed numbers and impossible values.
+Excitation excitation_from_spec(const std::string& spec, const Timing& defaults, std::uint64_t default_seed = 1);
 
 }  // namespace ambstudio::signals

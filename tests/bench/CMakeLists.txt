@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_lti bench_lti.cpp)
 target_link_libraries(bench_lti PRIVATE ambengine benchmark::benchmark)
+add_executable(bench_amb bench_amb.cpp)
+target_link_libraries(bench_amb PRIVATE ambengine benchmark::benchmark)

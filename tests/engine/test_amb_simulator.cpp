@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "amb/batch_runner.hpp"
 #include "amb/simulator.hpp"
 #include "core/errors.hpp"
 
@@ -143,4 +144,35 @@ TEST(AmbSimulator, BadOptionsAreRejected) {
   o.duration = 0.001;
   o.injection = Eigen::MatrixXd::Zero(10, 1);
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);  // no injection rate
+}
+
+TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
+  // Second method: the plant with the expansion (default) against the plant solving the network exactly.
+  const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}});
+  const MagneticPlant approx(p), exact(p, {.network_refresh_distance = 0});
+  PlantState s = approx.state_with_currents(30e-6, -50e-6, Eigen::Vector4d(3.4, 2.9, 2.6, 3.1));
+  approx.outputs(s, Eigen::Vector4d::Constant(50));  // expansion point here
+  s(4) += 0.3e-6, s(5) -= 0.35e-6;                    // within the 0.5 µm refresh distance
+  const PlantOutputs a = approx.outputs(s, Eigen::Vector4d(50, -50, 50, -50));
+  const PlantOutputs b = exact.outputs(s, Eigen::Vector4d(50, -50, 50, -50));
+  EXPECT_LT((a.current - b.current).norm(), 1e-6 * b.current.norm());
+  EXPECT_LT((a.magnetic.force - b.magnetic.force).norm(), 1e-5 * b.magnetic.force.norm() + 1e-6);
+}
+
+TEST(BatchRunner, ResultsIndependentOfThreadCount) {
+  std::vector<SimulationJob> jobs;
+  for (int k = 0; k < 3; ++k) {
+    SimulationJob j{load_system("sensed", {{"mass", std::to_string(2.0 + k)}}), {}};
+    j.options.duration = 0.01;
+    j.options.output_rate_hz = 10000;
+    jobs.push_back(j);
+  }
+  jobs::ThreadPool one(1), two(2);
+  const auto a = run_simulations(jobs, one, {.keep_records = true});
+  const auto b = run_simulations(jobs, two, {.keep_records = true});
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    EXPECT_EQ(a[i].record.data, b[i].record.data);
+    EXPECT_EQ(a[i].summary.max_radial_m, b[i].summary.max_radial_m);
+  }
+  EXPECT_GT(a[2].summary.max_radial_m, a[0].summary.max_radial_m);  // heavier rotor sags further
 }
