@@ -92,12 +92,15 @@ CommandResult appendix_c(const std::string& out_path) {
 }  // namespace
 
 void add_benchmark_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
+  // The option targets live as long as the command: the callback owns them.
   auto name = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("benchmark", "Run a reference benchmark problem");
   cmd->add_option("name", *name, "Benchmark name")->required()->check(CLI::IsMember({"appendix-c"}));
   cmd->add_option("--out", *out, "Also write the JSON summary to this file");
-  cmd->callback([=] { set_action([=] { return appendix_c(*out); }); });
+  cmd->callback([name, out, set_action] {
+    if (*name == "appendix-c") set_action([out] { return appendix_c(*out); });
+  });
 }
 
 }  // namespace ambstudio::cli

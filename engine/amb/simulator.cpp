@@ -11,6 +11,7 @@
 #include "amb/power_amplifier.hpp"
 #include "core/errors.hpp"
 #include "spectral/streaming_decimator.hpp"
+#include "stats/fit_measures.hpp"
 
 namespace ambstudio::amb {
 namespace {
@@ -45,6 +46,7 @@ class Run {
     for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
     current_reference_.setConstant(p.bias_current);
     voltage_.setConstant(p.supply_voltage);
+    if (o.dcm) dcm_ = *o.dcm;
   }
 
   SimulationSummary execute();
@@ -55,6 +57,7 @@ class Run {
     Eigen::Map<PlantState> d(N_VGetArrayPointer(ydot));
     try {
       d = r->plant_.derivative(s, r->voltage_, Eigen::Vector2d::Zero());
+      if (r->o_.hold_rotor) d.tail<4>().setZero();
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
     }
@@ -73,6 +76,7 @@ class Run {
   void record(double t, const PlantState& s);
   void reset(double t, PlantState& s);
   void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
+  void finish_measurement();
 
   const SystemParameters& p_;
   const SimulationOptions& o_;
@@ -84,6 +88,11 @@ class Run {
   std::vector<PowerAmplifier> amplifiers_;
   Eigen::Vector4d current_reference_, voltage_, duty_ = Eigen::Vector4d::Constant(0.5);
   Eigen::Vector2d reference_ = Eigen::Vector2d::Zero(), command_ = Eigen::Vector2d::Zero();
+  // DCM self-sensing (section 2.1.4): odd switching periods are measurement periods for coils 1 and 3.
+  bool measuring_ = false;
+  double ripple_integral_ = 0, ripple_duration_ = 0, ripple_max_ = -1e300;
+  double i_max_ = 0, b_hat_ = 0, y_dcm_ = 0;
+  std::optional<DcmCalibration> dcm_;
   Integrator in_;
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
@@ -105,6 +114,7 @@ void Run::control_step(double t, const PlantState& s) {
   if (on_y) inj.y() = injection_at(t, o_.axis == InjectionAxis::XY ? 1 : 0);
   reference_ = o_.point == InjectionPoint::Reference ? inj : Eigen::Vector2d::Zero();
   Eigen::Vector2d measured(s(4), s(5));
+  if (p_.dcm_self_sensing) measured.y() = y_dcm_;  // the y sensor is replaced by the DCM estimate
   if (o_.point == InjectionPoint::Output) measured += inj;
   command_ = {controller_x_.update(reference_.x(), measured.x()), controller_y_.update(reference_.y(), measured.y())};
   if (o_.point == InjectionPoint::ControllerOutput) command_ += inj;
@@ -115,12 +125,28 @@ void Run::control_step(double t, const PlantState& s) {
 
 void Run::amplifier_step(const PlantState& s) {
   const Eigen::Vector4d i = plant_.outputs(s, voltage_).current;
-  for (int m = 0; m < kMagnets; ++m) duty_(m) = amplifiers_[m].duty(current_reference_(m), i(m));
+  for (int m = 0; m < kMagnets; ++m) {
+    const bool y_coil = m == 0 || m == 2;
+    duty_(m) = measuring_ && y_coil ? PowerAmplifier::kMeasurementDuty : amplifiers_[m].duty(current_reference_(m), i(m));
+  }
+}
+
+// (2.8): i_max = max over the period of (i − mean i) for coil 1, then (2.7). The coil current is sampled at
+// the switching instants, where its extremes are (it is piecewise linear between them, with the eddy
+// jumps at the instants), so the peak is exact; the mean is the exact trapezoidal mean of the pieces. A
+// 1 MHz sample grid would miss the peak by up to 1 µs of slope, ≈ 8 mA ≈ 90 µm of position.
+void Run::finish_measurement() {
+  if (ripple_duration_ <= 0) return;
+  const double mean = ripple_integral_ / ripple_duration_;
+  i_max_ = ripple_max_ - mean;
+  b_hat_ = kMu0 * p_.turns_per_magnet() * mean / (2 * p_.nominal_air_gap());
+  if (dcm_) y_dcm_ = (i_max_ - (dcm_->k2 * b_hat_ * b_hat_ + dcm_->k1 * b_hat_ + dcm_->k0)) / dcm_->k_dcm;
+  ripple_integral_ = ripple_duration_ = 0, ripple_max_ = -1e300;
 }
 
 void Run::record(double t, const PlantState& s) {
   const PlantOutputs out = plant_.outputs(s, voltage_);
-  double row[40];
+  double row[48];
   int c = 0;
   for (int k = 4; k < 8; ++k) row[c++] = s(k);
   row[c++] = reference_.x(), row[c++] = reference_.y();
@@ -131,6 +157,7 @@ void Run::record(double t, const PlantState& s) {
   for (int m = 0; m < kMagnets; ++m) row[c++] = duty_(m);
   row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
   for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
+  if (p_.dcm_self_sensing) row[c++] = i_max_, row[c++] = b_hat_, row[c++] = y_dcm_;
   summary_.max_radial_m = std::max(summary_.max_radial_m, std::hypot(s(4), s(5)));
   (void)t;
   decimator_->push(row);
@@ -191,11 +218,13 @@ SimulationSummary Run::execute() {
           "axis xy needs a two-channel excitation");
 
   const auto wall_start = std::chrono::steady_clock::now();
-  decimator_ = std::make_unique<spectral::StreamingDecimator>(
-      static_cast<int>(recorded_signal_names().size()), kBaseRate, factor, [this](const double* row) { sink_.write(row); });
-  sink_.begin(recorded_signal_names(), o_.output_rate_hz);
+  const auto names = recorded_signal_names(p_);
+  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(names.size()), kBaseRate, factor,
+                                                              [this](const double* row) { sink_.write(row); });
+  sink_.begin(names, o_.output_rate_hz);
 
-  PlantState s = plant_.state_with_currents(0, 0, Eigen::Vector4d::Constant(p_.bias_current));
+  PlantState s = plant_.state_with_currents(o_.rotor_position.x(), o_.rotor_position.y(),
+                                            Eigen::Vector4d::Constant(p_.bias_current));
   check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
   in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
   in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
@@ -221,6 +250,8 @@ SimulationSummary Run::execute() {
   bool stopped = false;
   for (long k = 0; k < periods && !stopped; ++k) {
     const double t0 = k * Tsw_;
+    if (measuring_) finish_measurement();
+    measuring_ = p_.dcm_self_sensing && k % 2 == 1;
     if (k % ratio_ == 0) control_step(t0, s);
     amplifier_step(s);
     // Centre-aligned PWM: coil m is at −V, switches to +V at t0 + (1 − d)T/2 and back to −V at
@@ -243,7 +274,14 @@ SimulationSummary Run::execute() {
         // initial-step estimation, which costs several right-hand sides after every restart.
         check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
         ++summary_.segments;
+        const double t_start = t, i_start = measuring_ ? plant_.outputs(s, voltage_).current(0) : 0.0;
         advance_to(stop, total_samples, next_sample, t, s, stopped);
+        if (measuring_) {
+          const double i_end = plant_.outputs(s, voltage_).current(0);
+          ripple_integral_ += 0.5 * (i_start + i_end) * (t - t_start);
+          ripple_duration_ += t - t_start;
+          ripple_max_ = std::max({ripple_max_, i_start, i_end});
+        }
       }
       if (e < 2 * kMagnets && edges[e].first < t_end && !stopped) {
         voltage_(edges[e].second) = -voltage_(edges[e].second);
@@ -259,6 +297,7 @@ SimulationSummary Run::execute() {
   ERKStepGetNumRhsEvals(in_.mem, &nfe);
   summary_.rhs_evaluations = nfe;
   summary_.samples = decimator_->written();
+  summary_.dcm = dcm_;
   summary_.simulated_time = t;
   summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   summary_.realtime_factor = summary_.wall_time > 0 ? t / summary_.wall_time : 0;
@@ -267,21 +306,65 @@ SimulationSummary Run::execute() {
 
 }  // namespace
 
-const std::vector<std::string>& recorded_signal_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {"x", "y", "vx", "vy", "ref_x", "ref_y", "u_x", "u_y"};
-    for (const char* base : {"i_ref", "i", "v", "duty"})
-      for (int m = 1; m <= kMagnets; ++m) n.push_back(std::string(base) + std::to_string(m));
-    n.push_back("force_x");
-    n.push_back("force_y");
-    for (int k = 1; k <= kPoles; ++k) n.push_back("B" + std::to_string(k));
-    return n;
-  }();
-  return names;
+std::vector<std::string> recorded_signal_names(const SystemParameters& system) {
+  std::vector<std::string> n = {"x", "y", "vx", "vy", "ref_x", "ref_y", "u_x", "u_y"};
+  for (const char* base : {"i_ref", "i", "v", "duty"})
+    for (int m = 1; m <= kMagnets; ++m) n.push_back(std::string(base) + std::to_string(m));
+  n.push_back("force_x");
+  n.push_back("force_y");
+  for (int k = 1; k <= kPoles; ++k) n.push_back("B" + std::to_string(k));
+  if (system.dcm_self_sensing) n.insert(n.end(), {"dcm_i_max", "dcm_b_hat", "y_dcm"});
+  return n;
+}
+
+DcmCalibration calibrate_dcm(const SystemParameters& system) {
+  SystemParameters p = system;
+  p.kp = p.ki = p.kd = 0;  // controllers off: the current commands are set directly
+  p.gravity = false;
+  std::vector<std::array<double, 3>> rows;  // y, B̂, i_max
+  std::vector<double> values;
+  for (double y = -150e-6; y <= 150e-6 + 1e-12; y += 50e-6)
+    for (double i = -0.6; i <= 0.6 + 1e-12; i += 0.3) {
+      SimulationOptions o;
+      o.duration = 40.0 / p.switching_frequency;
+      o.output_rate_hz = 1e6;
+      o.hold_rotor = true;
+      o.rotor_position = {0.0, y};
+      o.point = InjectionPoint::ControllerOutput;
+      o.injection = Eigen::MatrixXd::Constant(1, 1, i);
+      o.injection_rate_hz = 1.0 / o.duration;
+      o.dcm = DcmCalibration{1.0, 0, 0, 0, 0, 0, "raw ripple"};
+      MemorySink sink;
+      Run run(p, o, sink);
+      run.execute();
+      // Settled: the second half of the run.
+      const Eigen::Index n = sink.rows();
+      rows.push_back({y, sink.column("dcm_b_hat").tail(n / 2).mean(), sink.column("dcm_i_max").tail(n / 2).mean()});
+    }
+  Eigen::MatrixXd U(rows.size(), 3);  // columns y, B̂², B̂ (intercept added by the fit)
+  Eigen::MatrixXd Y(rows.size(), 1);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    U(r, 0) = rows[r][0], U(r, 1) = rows[r][1] * rows[r][1], U(r, 2) = rows[r][1];
+    Y(r, 0) = rows[r][2];
+  }
+  const stats::Hyperplane h = stats::fit_hyperplane(U, Y, true);
+  DcmCalibration c;
+  c.k_dcm = h.C(0, 0), c.k2 = h.C(0, 1), c.k1 = h.C(0, 2), c.k0 = h.intercept(0);
+  c.r_squared = h.r_squared;
+  c.points = static_cast<int>(rows.size());
+  c.method = "least squares of (2.7) over static runs: rotor held at 7 y positions x 5 current offsets";
+  if (!(std::abs(c.k_dcm) > 0)) throw NumericalFailure("DCM calibration: the ripple does not depend on the position");
+  return c;
 }
 
 SimulationSummary simulate(const SystemParameters& system, const SimulationOptions& options, SignalSink& sink) {
   validate(system, "system '" + system.name + "'");
+  if (system.dcm_self_sensing && !options.dcm) {
+    SimulationOptions with_calibration = options;
+    with_calibration.dcm = calibrate_dcm(system);
+    Run run(system, with_calibration, sink);
+    return run.execute();
+  }
   Run run(system, options, sink);
   return run.execute();
 }

@@ -5,6 +5,7 @@
 // (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and hit
 // exactly as stop times; the retainer-bearing contact is found by root finding.
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,16 @@ enum class ContactBehaviour {
   Clamp,  ///< keep the rotor on the retainer circle (radial velocity removed) and go on
 };
 
+/// DCM conversion (2.7): ŷ = (i_max − (k2 B̂² + k1 B̂ + k0)) / k_dcm, with i_max the peak ripple (2.8) of
+/// coil 1 (top) over a fixed-50 %-duty switching period and B̂ = μ0 N ī / (2 g0) the pole flux density
+/// estimated from the period's mean current.
+struct DcmCalibration {
+  double k_dcm = 0, k0 = 0, k1 = 0, k2 = 0;
+  double r_squared = 0;  ///< of the calibration fit
+  int points = 0;        ///< static operating points used
+  std::string method;
+};
+
 struct SimulationOptions {
   double duration = 0.1;              ///< simulated seconds
   double output_rate_hz = 1e6;        ///< recorded rate; below 1 MHz the record is decimated (anti-aliased)
@@ -34,6 +45,11 @@ struct SimulationOptions {
   double relative_tolerance = 1e-7;   ///< ARKODE tolerance; absolute tolerances scale with each state
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
+  /// DCM self-sensing conversion; if absent and the system uses DCM, calibrate_dcm() runs first.
+  std::optional<DcmCalibration> dcm;
+  /// Static runs (calibration): the rotor is held at rotor_position and does not move.
+  bool hold_rotor = false;
+  Eigen::Vector2d rotor_position = Eigen::Vector2d::Zero();
 };
 
 /// Receives the recorded signals row by row, so that long runs need not be held in memory.
@@ -56,10 +72,17 @@ struct SimulationSummary {
   long segments = 0;              ///< integration intervals between discontinuities
   long rhs_evaluations = 0;
   std::string method;             ///< integrator and table used
+  std::optional<DcmCalibration> dcm;  ///< the DCM conversion used (self-sensing systems)
 };
 
-/// Names of the recorded signals, in column order.
-const std::vector<std::string>& recorded_signal_names();
+/// Names of the recorded signals of a system, in column order (DCM systems add dcm_i_max, dcm_b_hat, y_dcm).
+std::vector<std::string> recorded_signal_names(const SystemParameters& system);
+
+/// Calibrates DCM self-sensing automatically from static runs of the simulator: the rotor is held at
+/// y ∈ {−150, −100, …, 150} µm (x = 0) with the position controllers off and the y current command offset
+/// by i ∈ {−0.6, −0.3, 0, 0.3, 0.6} A; over the settled measurement periods i_max and B̂ are averaged, and
+/// (2.7) is fitted by least squares: i_max = k_dcm·y + k2 B̂² + k1 B̂ + k0.
+DcmCalibration calibrate_dcm(const SystemParameters& system);
 
 /// Runs one simulation of `system`. Throws InvalidInput for inconsistent options (e.g. a switching
 /// frequency that is not an integer multiple of the control frequency) and NumericalFailure if the

@@ -65,6 +65,7 @@ const std::vector<SwitchKey>& switch_keys() {
       {"cross_coupling", &P::cross_coupling, "full reluctance network (else one isolated circuit per magnet)"},
       {"iron_reluctance", &P::iron_reluctance, "include stator and rotor iron reluctances"},
       {"eddy_currents", &P::eddy_currents, "one short-circuited secondary (a resistor) per magnet"},
+      {"dcm_self_sensing", &P::dcm_self_sensing, "estimate y from the coil-1 current ripple (DCM) instead of a sensor"},
   };
   return k;
 }

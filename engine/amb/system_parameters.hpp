@@ -42,6 +42,8 @@ struct SystemParameters {
   bool cross_coupling = true;   ///< full reluctance network; false: each magnet its own circuit
   bool iron_reluctance = true;  ///< include stator and rotor iron; false: air gaps only
   bool eddy_currents = false;
+  /// DCM self-sensing of the y axis (section 2.1.4) replaces the y position sensor; x keeps its sensor.
+  bool dcm_self_sensing = false;
 
   double nominal_air_gap() const { return stator_pole_radius - journal_outer_radius; }
   double turns_per_magnet() const { return 2.0 * coil_turns; }

@@ -18,7 +18,7 @@ int TimeSeries::column(const std::string& name) const {
   throw InvalidInput("no signal named '" + name + "' (available: " + all + ")");
 }
 
-Eigen::MatrixXd TimeSeries::signals(const std::vector<std::string>& wanted) const {
+Eigen::MatrixXd TimeSeries::columns(const std::vector<std::string>& wanted) const {
   Eigen::MatrixXd m(samples(), wanted.size());
   for (size_t j = 0; j < wanted.size(); ++j) m.col(j) = values.col(column(wanted[j]));
   return m;

@@ -17,8 +17,8 @@ struct TimeSeries {
   /// Column of the named signal; throws InvalidInput listing the available names.
   int column(const std::string& name) const;
   Eigen::VectorXd signal(const std::string& name) const { return values.col(column(name)); }
-  /// Columns for several names, in order (samples × names.size()).
-  Eigen::MatrixXd signals(const std::vector<std::string>& names) const;
+  /// Columns for several names, in order (samples × names.size()). (Not "signals": a Qt macro.)
+  Eigen::MatrixXd columns(const std::vector<std::string>& names) const;
 };
 
 /// Checks that `t` is uniformly spaced (steps within 1e-6 relative of the mean) and returns its rate.

@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "spectral/fir_filter.hpp"
+#include "spectral/streaming_decimator.hpp"
 #include "stats/moments.hpp"
 
 namespace ambstudio::spectral {
@@ -29,7 +30,8 @@ DecimationResult decimate(const Eigen::MatrixXd& x, double fs, int factor, const
     r.values = x;
     return r;
   }
-  const FirFilter h = design_lowpass(0.8 * r.sample_rate_hz / 2, fs, o.filter_order);
+  const int order = o.filter_order > 0 ? o.filter_order : automatic_filter_order(factor);
+  const FirFilter h = design_lowpass(0.8 * r.sample_rate_hz / 2, fs, order);
   const Eigen::Index d = h.delay(), N = x.rows();
   // Output samples n·factor whose filter span [n·factor − d, n·factor + d] lies inside the record.
   Eigen::Index first = 0, last = N - 1;
@@ -38,7 +40,7 @@ DecimationResult decimate(const Eigen::MatrixXd& x, double fs, int factor, const
     last = N - 1 - d;
   }
   require(last >= first, "decimate", "record too short for the anti-alias filter (" + std::to_string(N) +
-                                         " samples, filter order " + std::to_string(o.filter_order) + ")");
+                                         " samples, filter order " + std::to_string(order) + ")");
   const Eigen::Index count = (last - first) / factor + 1;
   r.first_sample = first;
   r.values.resize(count, x.cols());

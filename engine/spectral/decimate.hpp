@@ -14,8 +14,9 @@ enum class Rescaling {
 };
 
 struct DecimationOptions {
-  /// Anti-alias FIR order (even); the cutoff is 0.8 of the new Nyquist frequency.
-  int filter_order = 60;
+  /// Anti-alias FIR order (even); the cutoff is 0.8 of the new Nyquist frequency. 0 = automatic:
+  /// 8 × factor, at least 60 (see automatic_filter_order in streaming_decimator.hpp).
+  int filter_order = 0;
   /// Drop the output samples whose filter window reached past either end of the record.
   bool discard_transients = true;
   Rescaling rescaling = Rescaling::None;

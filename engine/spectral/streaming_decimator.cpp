@@ -1,14 +1,18 @@
 #include "spectral/streaming_decimator.hpp"
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 
 namespace ambstudio::spectral {
+
+int automatic_filter_order(int factor) { return std::max(60, 8 * factor); }
 
 StreamingDecimator::StreamingDecimator(int channels, double fs, int factor, Emit emit, int order)
     : channels_(channels), factor_(factor), emit_(std::move(emit)), out_(channels) {
   require(channels > 0 && factor >= 1, "StreamingDecimator", "needs channels > 0 and factor >= 1");
   if (factor_ > 1) {
-    filter_ = design_lowpass(0.8 * fs / factor / 2, fs, order);
+    filter_ = design_lowpass(0.8 * fs / factor / 2, fs, order > 0 ? order : automatic_filter_order(factor));
     history_.assign(filter_.taps.size() * channels_, 0.0);
   }
 }
@@ -23,6 +27,7 @@ void StreamingDecimator::push(const double* row) {
   if (pushed_ == 0)  // history before the first sample repeats it (no artificial start-up step)
     for (long k = 0; k < taps; ++k) std::copy(row, row + channels_, history_.begin() + k * channels_);
   std::copy(row, row + channels_, history_.begin() + (pushed_ % taps) * channels_);
+  last_.assign(row, row + channels_);
   ++pushed_;
   // Output n (at input index n·factor) is complete once input n·factor + d has arrived.
   const long newest = pushed_ - 1, centre = newest - d;
@@ -36,6 +41,17 @@ void StreamingDecimator::push(const double* row) {
   }
   emit_(out_.data());
   ++written_;
+}
+
+}  // namespace ambstudio::spectral
+
+namespace ambstudio::spectral {
+
+void StreamingDecimator::finish() {
+  if (factor_ == 1 || pushed_ == 0) return;
+  const long inputs = pushed_;
+  const std::vector<double> last = last_;
+  while (written_ * factor_ < inputs) push(last.data());
 }
 
 }  // namespace ambstudio::spectral

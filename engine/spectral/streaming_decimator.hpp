@@ -2,8 +2,7 @@
 // Streaming decimation of multichannel samples (section 3.5) for records too long to hold in memory: the
 // same anti-alias low-pass as decimate() (cutoff 0.8 × the new Nyquist frequency, linear phase, group delay
 // compensated), applied as samples arrive; every factor-th filtered sample is emitted. Before the first
-// sample the history holds copies of it (no artificial start-up step); the last filter_order/2 input
-// samples emit nothing, since their filter window lacks future samples.
+// sample and after the last, the filter sees copies of them (no artificial steps at the ends).
 #include <Eigen/Dense>
 #include <functional>
 #include <vector>
@@ -12,15 +11,21 @@
 
 namespace ambstudio::spectral {
 
+/// Anti-alias FIR order for decimation by `factor`: 8·factor (at least 60). A Hamming-window FIR of N taps
+/// has a transition band ≈ 3.3·fs/N wide, so with the cutoff at 0.4·fs_new everything that would alias
+/// into [0, 0.4·fs_new] is attenuated by the window's ≥ 53 dB.
+int automatic_filter_order(int factor);
+
 class StreamingDecimator {
  public:
   using Emit = std::function<void(const double* row)>;
-  /// factor 1 passes samples straight through.
-  StreamingDecimator(int channels, double fs_hz, int factor, Emit emit, int filter_order = 60);
+  /// factor 1 passes samples straight through. filter_order 0 = automatic_filter_order(factor).
+  StreamingDecimator(int channels, double fs_hz, int factor, Emit emit, int filter_order = 0);
 
   void push(const double* row);
-  /// Ends the stream (nothing more is emitted: the trailing outputs lack their future samples).
-  void finish() {}
+  /// Ends the stream: the outputs still waiting for future samples are completed with copies of the
+  /// last sample, so every input sample n·factor has its output (ceil(N / factor) in all).
+  void finish();
   long written() const { return written_; }
 
  private:
@@ -29,7 +34,7 @@ class StreamingDecimator {
   FirFilter filter_;
   std::vector<double> history_;  ///< ring buffer: taps × channels
   long pushed_ = 0, written_ = 0;
-  std::vector<double> out_;
+  std::vector<double> out_, last_;
 };
 
 }  // namespace ambstudio::spectral

@@ -7,6 +7,7 @@
 #include "amb/batch_runner.hpp"
 #include "amb/simulator.hpp"
 #include "core/errors.hpp"
+#include "signals/excitation.hpp"
 
 using namespace ambstudio;
 using namespace ambstudio::amb;
@@ -21,6 +22,12 @@ MemorySink run(const SystemParameters& p, SimulationOptions o) {
 }
 
 double tail_mean(const Eigen::VectorXd& v, Eigen::Index n) { return v.tail(n).mean(); }
+
+Eigen::MatrixXd signals_multisine_20um(double duration) {
+  return signals::multisine({.amplitude = 20e-6, .f0_hz = 5, .f1_hz = 50, .timing = {duration, 10000.0},
+                             .phases = signals::MultisinePhases::Schroeder})
+      .values;
+}
 
 }  // namespace
 
@@ -53,8 +60,9 @@ TEST(AmbSimulator, SensedRotorSagsToTheStaticEquilibriumUnderGravity) {
 }
 
 TEST(AmbSimulator, SelfSensingParameterSetWithPidRemovesTheGravityOffset) {
-  // Table 2.2 (PID, 30 kHz amplifiers, 3.86 kg), full network with iron; the position sensors are ideal here.
-  const SystemParameters p = load_system("self_sensing");
+  // Table 2.2 (PID, 30 kHz amplifiers, 3.86 kg), full network with iron and eddy currents; ideal position
+  // sensors on both axes here (DCM is tested below).
+  const SystemParameters p = load_system("self_sensing", {{"dcm_self_sensing", "false"}});
   SimulationOptions o;
   o.duration = 0.3;
   o.output_rate_hz = 10000;
@@ -175,4 +183,44 @@ TEST(BatchRunner, ResultsIndependentOfThreadCount) {
     EXPECT_EQ(a[i].summary.max_radial_m, b[i].summary.max_radial_m);
   }
   EXPECT_GT(a[2].summary.max_radial_m, a[0].summary.max_radial_m);  // heavier rotor sags further
+}
+
+// DCM self-sensing (section 2.1.4). Closed form from (2.5)/(2.6): at a fixed 50 % duty the coil current
+// rises for T/2 at (V − R i)/L, so i_max = max − mean = (V − R i) T/(4 L), and with
+// 1/L = 2 (g0 − y cos α)/(μ0 N² A) (two gaps, iron neglected) the conversion constant at the bias current is
+// k_dcm = d i_max/dy = −(V − R i0) T cos α / (2 μ0 N² A).
+TEST(DcmSelfSensing, CalibrationMatchesTheRippleClosedForm) {
+  const SystemParameters p = load_system(
+      "self_sensing", {{"cross_coupling", "false"}, {"iron_reluctance", "false"}, {"eddy_currents", "false"}});
+  const DcmCalibration c = calibrate_dcm(p);
+  const double A = p.pole_width * p.axial_length, N = p.turns_per_magnet();
+  const double expected = -(p.supply_voltage - p.coil_resistance * p.bias_current) / p.switching_frequency *
+                          std::cos(M_PI / 8) / (2 * kMu0 * N * N * A);
+  EXPECT_NEAR(c.k_dcm, expected, 0.002 * std::abs(expected));
+  EXPECT_GT(c.r_squared, 0.999);
+  EXPECT_EQ(c.points, 35);
+  // The bundled self-sensing system (eddy currents, full network) stays within a few percent of it.
+  const DcmCalibration full = calibrate_dcm(load_system("self_sensing"));
+  EXPECT_NEAR(full.k_dcm, expected, 0.05 * std::abs(expected));
+}
+
+TEST(DcmSelfSensing, EstimateTracksTheRotorInRegionA) {
+  // Table 2.2 system, y from DCM only, a 20 µm Schroeder multisine (5–50 Hz) at the reference: small,
+  // slow excitation keeps the AMB in region A (section 3.2.3).
+  const SystemParameters p = load_system("self_sensing");
+  SimulationOptions o;
+  o.duration = 0.3;
+  o.output_rate_hz = 10000;
+  o.injection = signals_multisine_20um(o.duration);
+  o.injection_rate_hz = 10000;
+  MemorySink rec;
+  const SimulationSummary s = simulate(p, o, rec);
+  ASSERT_TRUE(s.levitated);
+  ASSERT_TRUE(s.dcm.has_value());
+  const Eigen::Index skip = 600;  // settling
+  const Eigen::VectorXd y = rec.column("y").tail(rec.rows() - skip), e = rec.column("y_dcm").tail(rec.rows() - skip);
+  const double corr = ((y.array() - y.mean()) * (e.array() - e.mean())).sum() /
+                      std::sqrt((y.array() - y.mean()).square().sum() * (e.array() - e.mean()).square().sum());
+  EXPECT_GE(corr, 0.9);
+  EXPECT_GT(y.maxCoeff() - y.minCoeff(), 10e-6);  // the rotor really moved
 }

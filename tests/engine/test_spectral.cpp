@@ -14,6 +14,7 @@
 #include "spectral/demodulate.hpp"
 #include "spectral/fft.hpp"
 #include "spectral/spectra.hpp"
+#include "spectral/streaming_decimator.hpp"
 #include "stats/moments.hpp"
 
 using namespace ambstudio;
@@ -109,7 +110,7 @@ TEST(Decimate, KeepsThePassbandRejectsAliasesAndRescalesByIqr) {
   EXPECT_NEAR(r.values.col(0).cwiseAbs().maxCoeff(), 1.0, 0.01);
   EXPECT_LT(r.values.col(1).cwiseAbs().maxCoeff(), 0.01);  // > 40 dB rejection
   EXPECT_EQ(r.first_sample % factor, 0);
-  EXPECT_GE(r.first_sample, 30);
+  EXPECT_GE(r.first_sample, 56);  // half the automatic order 8·14
   // (3.20) with (3.22): rescaling restores the original IQR and mean.
   Eigen::VectorXd orig = white(10000, 6), dec = 0.5 * orig.array() + 3.0;
   const double alpha = rescale_to(orig, dec, Rescaling::InterquartileRange);
@@ -134,4 +135,25 @@ TEST(Demodulate, RecoversTheEnvelopeOfASwitchingRipple) {
   double worst = 0;
   for (Eigen::Index n = 2000; n < N - 2000; ++n) worst = std::max(worst, std::abs(d(n) - env(n)));
   EXPECT_LT(worst, 0.02 * 0.2);
+}
+
+TEST(StreamingDecimator, MatchesBatchDecimationAndEmitsEveryOutput) {
+  // Second method: the streaming decimator against decimate() on the same record (same filter).
+  const Eigen::Index N = 20000;
+  const int factor = 25;
+  Eigen::MatrixXd x(N, 2);
+  x.col(0) = white(N, 11);
+  for (Eigen::Index n = 0; n < N; ++n) x(n, 1) = std::sin(2 * kPi * 0.003 * n);
+  std::vector<double> out;
+  StreamingDecimator s(2, 1e6, factor, [&](const double* row) { out.insert(out.end(), row, row + 2); });
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const double row[2] = {x(n, 0), x(n, 1)};
+    s.push(row);
+  }
+  s.finish();
+  EXPECT_EQ(s.written(), N / factor);
+  const DecimationResult b = decimate(x, 1e6, factor);  // transients discarded
+  const Eigen::Index offset = b.first_sample / factor;
+  for (Eigen::Index i = 0; i < b.values.rows(); ++i)
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(out[(offset + i) * 2 + c], b.values(i, c), 1e-12);
 }

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
+#include "io/csv.hpp"
+#include "io/mat_file.hpp"
 #include "io/model_file.hpp"
 #include "lti/transfer_function.hpp"
 
@@ -80,5 +82,32 @@ TEST(Cli, FigureBodeWritesFilesAndBadInputExitsWithThree) {
   EXPECT_FALSE(fs::exists(d / "x.png"));
   EXPECT_EQ(run_cli_args({"figure", "bode", "--from", (d / "missing.json").string(), "--out", (d / "y.png").string()}).code, 3);
   EXPECT_EQ(run_cli_args({"figure", "bode", "--from", model, "--out", (d / "y.gif").string()}).code, 3);
+  fs::remove_all(d);
+}
+
+TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
+  const fs::path d = temp_dir();
+  const std::string csv = (d / "run.csv").string(), mat = (d / "run.mat").string();
+  const CliRun r = run_cli_args({"--json", "simulate", "--system", "sensed", "--duration", "0.01", "--rate", "10000",
+                                 "--excitation", "multisine:amplitude=5e-6,f0=5,f1=200", "--seed", "4", "--out", csv});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"levitated", "delevitation_time", "max_radial_m", "realtime_factor", "samples"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["levitated"].get<bool>());
+  EXPECT_TRUE(j["delevitation_time"].is_null());
+  EXPECT_EQ(j["samples"], 100);
+  const auto ts = io::read_csv(csv);
+  EXPECT_EQ(ts.samples(), 100);
+  EXPECT_NEAR(ts.sample_rate_hz, 10000, 1e-6);
+  ASSERT_EQ(run_cli_args({"simulate", "--duration", "0.005", "--out", mat}).code, 0);
+  EXPECT_EQ(io::read_mat(mat).samples(), 50);
+  // Bad input: unknown key, impossible value, bad excitation, bad output type → exit 3, nothing written.
+  EXPECT_EQ(run_cli_args({"simulate", "--set", "masss=3", "--out", (d / "a.csv").string()}).code, 3);
+  EXPECT_EQ(run_cli_args({"simulate", "--set", "mass=-1"}).code, 3);
+  EXPECT_EQ(run_cli_args({"simulate", "--excitation", "wobble:amplitude=1"}).code, 3);
+  EXPECT_EQ(run_cli_args({"simulate", "--out", (d / "a.txt").string()}).code, 3);
+  EXPECT_EQ(run_cli_args({"simulate", "--point", "4"}).code, 2);
+  EXPECT_FALSE(fs::exists(d / "a.csv"));
   fs::remove_all(d);
 }
