@@ -67,6 +67,7 @@ CommandResult run_simulation(const SimulateArgs& a) {
   o.point = static_cast<amb::InjectionPoint>(a.point);
   o.axis = a.axis == "x" ? amb::InjectionAxis::X : a.axis == "y" ? amb::InjectionAxis::Y : amb::InjectionAxis::XY;
   o.on_contact = a.clamp ? amb::ContactBehaviour::Clamp : amb::ContactBehaviour::Stop;
+  o.seed = a.seed;
   if (!a.excitation.empty()) {
     const auto e = signals::excitation_from_spec(a.excitation, {a.duration, p.control_frequency}, a.seed);
     o.injection = e.values;
@@ -77,7 +78,12 @@ CommandResult run_simulation(const SimulateArgs& a) {
   const amb::SimulationSummary s = amb::simulate(p, o, sink);
   std::cerr << "\r" << std::string(30, ' ') << "\r";
   CommandResult r;
+  nlohmann::json dcm = nullptr;
+  if (s.dcm)
+    dcm = {{"k_dcm", s.dcm->k_dcm}, {"k0", s.dcm->k0}, {"k1", s.dcm->k1}, {"k2", s.dcm->k2},
+           {"r_squared", s.dcm->r_squared}, {"method", s.dcm->method}};
   r.summary = {{"system", p.name},
+               {"dcm_calibration", dcm},
                {"levitated", s.levitated},
                {"delevitation_time", s.levitated ? nlohmann::json(nullptr) : nlohmann::json(s.delevitation_time)},
                {"max_radial_m", s.max_radial_m},
@@ -103,7 +109,7 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
   cmd->add_option("--system", a->system, "Bundled system (sensed, self_sensing) or system file")->capture_default_str();
   cmd->add_option("--set", a->sets, "Override a system key: key=value (repeatable)");
   cmd->add_option("--excitation", a->excitation, "Excitation: JSON file or TYPE:key=value,… (see DESIGN.md)");
-  cmd->add_option("--seed", a->seed, "Seed for random excitations without their own seed")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of random effects (sensor noise) and of random excitations without their own seed")->capture_default_str();
   cmd->add_option("--point", a->point, "Injection point: 1 reference, 2 controller output, 3 output")
       ->check(CLI::Range(1, 3))->capture_default_str();
   cmd->add_option("--axis", a->axis, "Injection axis")->check(CLI::IsMember({"x", "y", "xy"}))->capture_default_str();

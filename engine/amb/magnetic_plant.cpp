@@ -12,6 +12,8 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
       eddy_resistance_(p.eddy_resistance),
       mass_(p.mass),
       gravity_(p.gravity ? p.gravitational_acceleration : 0.0),
+      misalignment_x_(p.misalignment_x),
+      misalignment_y_(p.misalignment_y),
       eddy_(p.eddy_currents) {}
 
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
@@ -49,7 +51,7 @@ void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) 
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
   Q q;
   Eigen::Matrix4d pinv;
-  network_at(s(4), s(5), q, pinv);
+  network_at(s(4) + misalignment_x_, s(5) + misalignment_y_, q, pinv);
   const Eigen::Vector4d phi = s.head<4>();
   const Eigen::Vector4d mmf = pinv * phi;
   PlantOutputs o;
@@ -78,7 +80,7 @@ PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d&
 
 PlantState MagneticPlant::state_with_currents(double x, double y, const Eigen::Vector4d& currents) const {
   PlantState s = PlantState::Zero();
-  s.head<4>() = network_.permeance(x, y) * (turns_ * currents);
+  s.head<4>() = network_.permeance(x + misalignment_x_, y + misalignment_y_) * (turns_ * currents);
   s(4) = x, s(5) = y;
   return s;
 }

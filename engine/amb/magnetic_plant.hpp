@@ -1,6 +1,7 @@
 #pragma once
 // The continuous part of the AMB: four magnet coils on the reluctance network and a point mass.
-// State (8): φ1…φ4 magnet flux per turn [Wb], x, y [m], vx, vy [m/s].
+// State (8): φ1…φ4 magnet flux per turn [Wb], x, y [m], vx, vy [m/s]; x, y in the sensors' frame (the
+// retainer is centred there), the stator's magnetic centre may be offset (misalignment).
 // Coil m:  v = R i + e,  e = N dφ/dt  (Faraday), and the network gives the magnetizing MMF F = P(x,y)⁻¹ φ.
 // Eddy currents: one short-circuited secondary per magnet, modelled as a resistance R_e across the
 // magnetizing branch (referred to the coil), so i = F/N + e/R_e — a voltage step makes the current jump
@@ -61,6 +62,7 @@ class MagneticPlant {
   PlantOptions options_;
   mutable Expansion expansion_;
   double turns_, resistance_, eddy_resistance_, mass_, gravity_;
+  double misalignment_x_, misalignment_y_;  ///< magnetic centre offset: the network sees x + mx, y + my
   bool eddy_;
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 
 #include "amb/position_controller.hpp"
 #include "amb/power_amplifier.hpp"
@@ -47,16 +48,24 @@ class Run {
     current_reference_.setConstant(p.bias_current);
     voltage_.setConstant(p.supply_voltage);
     if (o.dcm) dcm_ = *o.dcm;
+    delay_samples_ = std::lround(p.sensor_delay * kBaseRate);
   }
 
   SimulationSummary execute();
 
-  static int rhs(double, N_Vector y, N_Vector ydot, void* self) {
+  // Rotating imbalance force F (cos 2πft, sin 2πft).
+  Eigen::Vector2d imbalance(double t) const {
+    if (p_.imbalance_force == 0) return Eigen::Vector2d::Zero();
+    const double a = 2 * M_PI * p_.rotation_speed * t;
+    return p_.imbalance_force * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+
+  static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
     auto* r = static_cast<Run*>(self);
     const Eigen::Map<const PlantState> s(N_VGetArrayPointer(y));
     Eigen::Map<PlantState> d(N_VGetArrayPointer(ydot));
     try {
-      d = r->plant_.derivative(s, r->voltage_, Eigen::Vector2d::Zero());
+      d = r->plant_.derivative(s, r->voltage_, r->imbalance(t));
       if (r->o_.hold_rotor) d.tail<4>().setZero();
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
@@ -77,6 +86,7 @@ class Run {
   void reset(double t, PlantState& s);
   void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
   void finish_measurement();
+  Eigen::Vector2d sensor_reading(const PlantState& s);
 
   const SystemParameters& p_;
   const SimulationOptions& o_;
@@ -93,6 +103,11 @@ class Run {
   double ripple_integral_ = 0, ripple_duration_ = 0, ripple_max_ = -1e300;
   double i_max_ = 0, b_hat_ = 0, y_dcm_ = 0;
   std::optional<DcmCalibration> dcm_;
+  // Position sensors: delay line of 1 MHz samples, seeded noise.
+  long delay_samples_ = 0;
+  std::deque<Eigen::Vector2d> history_;
+  std::mt19937_64 rng_{o_.seed};
+  std::normal_distribution<double> normal_;
   Integrator in_;
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
@@ -113,7 +128,7 @@ void Run::control_step(double t, const PlantState& s) {
   if (on_x) inj.x() = injection_at(t, 0);
   if (on_y) inj.y() = injection_at(t, o_.axis == InjectionAxis::XY ? 1 : 0);
   reference_ = o_.point == InjectionPoint::Reference ? inj : Eigen::Vector2d::Zero();
-  Eigen::Vector2d measured(s(4), s(5));
+  Eigen::Vector2d measured = sensor_reading(s);
   if (p_.dcm_self_sensing) measured.y() = y_dcm_;  // the y sensor is replaced by the DCM estimate
   if (o_.point == InjectionPoint::Output) measured += inj;
   command_ = {controller_x_.update(reference_.x(), measured.x()), controller_y_.update(reference_.y(), measured.y())};
@@ -121,6 +136,16 @@ void Run::control_step(double t, const PlantState& s) {
   const double i0 = p_.bias_current;
   current_reference_ = Eigen::Vector4d(i0 + command_.y(), i0 + command_.x(), i0 - command_.y(), i0 - command_.x())
                            .cwiseMax(0.0);  // a coil's current command cannot be negative
+}
+
+// Sensors: (1 + gain error)·position(t − delay) + offset + noise.
+Eigen::Vector2d Run::sensor_reading(const PlantState& s) {
+  Eigen::Vector2d pos(s(4), s(5));
+  if (delay_samples_ > 0 && !history_.empty())
+    pos = history_.size() > std::size_t(delay_samples_) ? history_[history_.size() - 1 - delay_samples_] : history_.front();
+  Eigen::Vector2d reading = (1 + p_.sensor_gain_error) * pos + Eigen::Vector2d::Constant(p_.sensor_offset);
+  if (p_.sensor_noise > 0) reading += p_.sensor_noise * Eigen::Vector2d(normal_(rng_), normal_(rng_));
+  return reading;
 }
 
 void Run::amplifier_step(const PlantState& s) {
@@ -159,6 +184,10 @@ void Run::record(double t, const PlantState& s) {
   for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
   if (p_.dcm_self_sensing) row[c++] = i_max_, row[c++] = b_hat_, row[c++] = y_dcm_;
   summary_.max_radial_m = std::max(summary_.max_radial_m, std::hypot(s(4), s(5)));
+  if (delay_samples_ > 0) {
+    history_.emplace_back(s(4), s(5));
+    if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
+  }
   (void)t;
   decimator_->push(row);
 }
@@ -257,9 +286,13 @@ SimulationSummary Run::execute() {
     // Centre-aligned PWM: coil m is at −V, switches to +V at t0 + (1 − d)T/2 and back to −V at
     // t0 + (1 + d)T/2, so the current sampled at t0 is the period's average (regular sampling).
     std::array<std::pair<double, int>, 2 * kMagnets> edges;
+    const Eigen::Vector4d i_start = plant_.outputs(s, voltage_).current;
     for (int m = 0; m < kMagnets; ++m) {
-      edges[2 * m] = {t0 + 0.5 * (1 - duty_(m)) * Tsw_, m};
+      // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
+      const double dead = i_start(m) > 0 ? p_.amplifier_dead_time : 0.0;
+      edges[2 * m] = {t0 + 0.5 * (1 - duty_(m)) * Tsw_ + dead, m};
       edges[2 * m + 1] = {t0 + 0.5 * (1 + duty_(m)) * Tsw_, m};
+      if (edges[2 * m].first > edges[2 * m + 1].first) edges[2 * m].first = edges[2 * m + 1].first;
     }
     std::sort(edges.begin(), edges.end());
     voltage_.setConstant(-p_.supply_voltage);

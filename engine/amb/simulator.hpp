@@ -5,6 +5,8 @@
 // (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and hit
 // exactly as stop times; the retainer-bearing contact is found by root finding.
 #include <functional>
+#include <cstdint>
+#include <deque>
 #include <optional>
 #include <memory>
 #include <string>
@@ -43,6 +45,7 @@ struct SimulationOptions {
   double injection_rate_hz = 0;       ///< rate of `injection` (held between its samples)
   ContactBehaviour on_contact = ContactBehaviour::Stop;
   double relative_tolerance = 1e-7;   ///< ARKODE tolerance; absolute tolerances scale with each state
+  std::uint64_t seed = 1;             ///< random effects (sensor noise): same seed, same bits
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
   /// DCM self-sensing conversion; if absent and the system uses DCM, calibrate_dcm() runs first.

@@ -55,6 +55,15 @@ const std::vector<NumberKey>& number_keys() {
       {"retainer_clearance", &P::retainer_clearance, "m", "radial clearance of the retainer bearing"},
       {"gravitational_acceleration", &P::gravitational_acceleration, "m/s^2", "gravity, along -y"},
       {"eddy_resistance", &P::eddy_resistance, "ohm", "eddy-current resistance per magnet, referred to the coil"},
+      {"sensor_delay", &P::sensor_delay, "s", "delay of both position sensors (0 = none)"},
+      {"sensor_noise", &P::sensor_noise, "m", "rms white noise per position-sensor sample (seeded)"},
+      {"sensor_gain_error", &P::sensor_gain_error, "1", "relative gain error of the position sensors"},
+      {"sensor_offset", &P::sensor_offset, "m", "offset of the position sensors"},
+      {"imbalance_force", &P::imbalance_force, "N", "rotating imbalance force amplitude"},
+      {"rotation_speed", &P::rotation_speed, "Hz", "rotor speed of the imbalance force"},
+      {"amplifier_dead_time", &P::amplifier_dead_time, "s", "bridge dead time (turn-on delay for positive current)"},
+      {"misalignment_x", &P::misalignment_x, "m", "stator magnetic centre offset from the sensor origin, x"},
+      {"misalignment_y", &P::misalignment_y, "m", "stator magnetic centre offset from the sensor origin, y"},
   };
   return k;
 }
@@ -200,6 +209,14 @@ void validate(const SystemParameters& p, const std::string& where) {
                       {p.gravitational_acceleration, "gravitational_acceleration"}})
     non_negative(v, k);
   if (p.eddy_currents) positive(p.eddy_resistance, "eddy_resistance");
+  for (auto [v, k] : {std::pair{p.sensor_delay, "sensor_delay"}, {p.sensor_noise, "sensor_noise"},
+                      {p.imbalance_force, "imbalance_force"}, {p.rotation_speed, "rotation_speed"},
+                      {p.amplifier_dead_time, "amplifier_dead_time"}})
+    non_negative(v, k);
+  require(p.sensor_delay <= 0.1, where + ": key 'sensor_delay'", "must not exceed 0.1 s");
+  require(p.sensor_gain_error > -1, where + ": key 'sensor_gain_error'", "must be greater than -1");
+  require(p.amplifier_dead_time < 0.25 / std::max(p.switching_frequency, 1.0), where + ": key 'amplifier_dead_time'",
+          "must be shorter than a quarter switching period");
   require(p.relative_permeability >= 1, where + ": key 'relative_permeability'", "must be at least 1");
   require(p.duty_min >= 0 && p.duty_max <= 1 && p.duty_min < p.duty_max, where + ": keys 'duty_min'/'duty_max'",
           "need 0 <= duty_min < duty_max <= 1, got " + std::to_string(p.duty_min) + " and " + std::to_string(p.duty_max));
@@ -216,6 +233,8 @@ void validate(const SystemParameters& p, const std::string& where) {
           "poles 45 degrees apart would overlap at this width");
   require(p.switching_frequency >= p.control_frequency, where + ": key 'control_frequency'",
           "must not exceed the switching frequency");
+  require(std::hypot(p.misalignment_x, p.misalignment_y) + p.retainer_clearance < p.nominal_air_gap(),
+          where + ": keys 'misalignment_x'/'misalignment_y'", "the rotor could touch a pole inside the retainer clearance");
 }
 
 }  // namespace ambstudio::amb

@@ -37,6 +37,18 @@ struct SystemParameters {
   double gravitational_acceleration = 0;  ///< m/s², acts along −y
   double eddy_resistance = 0;             ///< Ω, eddy-current loss resistance per magnet referred to the coil
 
+  // Effects the nominal parameter sets do not declare (0 = absent), for "measured" data with something in
+  // it that a model lacks.
+  double sensor_delay = 0;         ///< s, both position sensors
+  double sensor_noise = 0;         ///< m rms, white, per sensor sample (seeded by SimulationOptions::seed)
+  double sensor_gain_error = 0;    ///< relative: reading = (1 + error)·position + offset
+  double sensor_offset = 0;        ///< m
+  double imbalance_force = 0;      ///< N, rotating force m_u·e·ω² at rotation_speed
+  double rotation_speed = 0;       ///< Hz (rev/s)
+  double amplifier_dead_time = 0;  ///< s, turn-on delay of the bridge for positive current
+  double misalignment_x = 0;       ///< m, offset of the stator's magnetic centre from the sensor origin
+  double misalignment_y = 0;       ///< m
+
   // Switches.
   bool gravity = true;
   bool cross_coupling = true;   ///< full reluctance network; false: each magnet its own circuit

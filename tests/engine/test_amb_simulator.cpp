@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <map>
 
 #include "amb/batch_runner.hpp"
 #include "amb/simulator.hpp"
@@ -223,4 +225,104 @@ TEST(DcmSelfSensing, EstimateTracksTheRotorInRegionA) {
                       std::sqrt((y.array() - y.mean()).square().sum() * (e.array() - e.mean()).square().sum());
   EXPECT_GE(corr, 0.9);
   EXPECT_GT(y.maxCoeff() - y.minCoeff(), 10e-6);  // the rotor really moved
+}
+
+// Figures 3.6/3.7: a reference sweep of 100 µm from 5 to 600 Hz (DESIGN.md's example) drives the sensed
+// AMB through a drifting bias (the mean position walks away from the gravity sag) into delevitation at a
+// few hundred hertz, while the same amplitude at low frequency is tolerated.
+TEST(AmbSimulator, HighFrequencySweepDriftsTheBiasAndDelevitates) {
+  const SystemParameters p = load_system("sensed");
+  SimulationOptions o;
+  o.duration = 2.0;
+  o.output_rate_hz = 10000;
+  o.injection = signals::stepped_sweep({.amplitude = 100e-6, .f0_hz = 5, .f1_hz = 600, .timing = {2.0, 10000.0},
+                                        .max_step_hz = (600 - 5) / 200.0})
+                    .values;
+  o.injection_rate_hz = 10000;
+  MemorySink rec;
+  const SimulationSummary s = simulate(p, o, rec);
+  ASSERT_FALSE(s.levitated);
+  const double f_at_delevitation = 5 + (600 - 5) * s.delevitation_time / 2.0;
+  EXPECT_GT(f_at_delevitation, 250.0) << "delevitated at " << s.delevitation_time << " s";
+  const Eigen::VectorXd y = rec.column("y");
+  const double early_mean = y.segment(1000, 1000).mean();  // 0.1–0.2 s, ≈ 50 Hz
+  double lowest_mean = 0;
+  for (Eigen::Index k = 0; k + 1000 < y.size() - 500; k += 1000) lowest_mean = std::min(lowest_mean, y.segment(k, 1000).mean());
+  EXPECT_LT(lowest_mean, early_mean - 20e-6) << "bias drift from " << early_mean << " to " << lowest_mean;
+}
+
+// Effects the nominal sets do not declare, each against a closed form.
+namespace {
+SystemParameters pid_with_sensors(std::map<std::string, std::string> extra = {}) {
+  std::map<std::string, std::string> o = {{"dcm_self_sensing", "false"}, {"cross_coupling", "false"},
+                                          {"iron_reluctance", "false"}, {"eddy_currents", "false"}};
+  for (auto& [k, v] : extra) o[k] = v;
+  return load_system("self_sensing", o);
+}
+SimulationOptions run_for(double duration) {
+  SimulationOptions o;
+  o.duration = duration;
+  o.output_rate_hz = 10000;
+  return o;
+}
+}  // namespace
+
+TEST(AmbEffects, SensorOffsetAndGainErrorShiftThePidEquilibrium) {
+  // Integral action nulls the reading: (1 + g)·y + offset = 0 ⇒ y = −offset/(1 + g).
+  const SystemParameters p = pid_with_sensors({{"sensor_offset", "20e-6"}, {"sensor_gain_error", "0.05"}});
+  const MemorySink rec = run(p, run_for(0.3));
+  EXPECT_NEAR(tail_mean(rec.column("y"), 300), -20e-6 / 1.05, 0.5e-6);
+  EXPECT_NEAR(tail_mean(rec.column("x"), 300), -20e-6 / 1.05, 0.5e-6);
+}
+
+TEST(AmbEffects, MisalignmentNeedsTheCurrentThatBalancesTheOffsetGaps) {
+  // Rotor held at the sensor origin, stator's magnetic centre 30 µm off in x: the force law balances
+  // when (i0 + u)/(g0 − c·m) = (i0 − u)/(g0 + c·m), i.e. u_x = −i0 c m / g0 exactly.
+  const SystemParameters p = pid_with_sensors({{"misalignment_x", "30e-6"}});
+  const MemorySink rec = run(p, run_for(0.3));
+  const double expected = -p.bias_current * std::cos(M_PI / 8) * 30e-6 / p.nominal_air_gap();
+  EXPECT_NEAR(tail_mean(rec.column("u_x"), 300), expected, 0.01 * std::abs(expected));
+  EXPECT_NEAR(tail_mean(rec.column("x"), 300), 0.0, 0.2e-6);
+}
+
+TEST(AmbEffects, ImbalanceOrbitFollowsTheClosedLoopCompliance) {
+  // |x| = F / |k_i k_p − k_s − m ω² + j k_i k_d ω| for the PD loop (digital delays neglected).
+  const SystemParameters p = load_system("sensed", {{"cross_coupling", "false"}, {"iron_reluctance", "false"},
+                                                    {"imbalance_force", "5"}, {"rotation_speed", "50"}});
+  const MemorySink rec = run(p, run_for(0.4));
+  const Eigen::VectorXd x = rec.column("x").tail(1000);
+  const double radius = 0.5 * (x.maxCoeff() - x.minCoeff());
+  const double N = p.turns_per_magnet(), A = p.pole_width * p.axial_length, g0 = p.nominal_air_gap(), c = std::cos(M_PI / 8);
+  const double k = kMu0 * N * N * A * c / 4, ki = 4 * k * p.bias_current / (g0 * g0),
+               ks = 4 * k * p.bias_current * p.bias_current * c / std::pow(g0, 3), w = 2 * M_PI * 50;
+  const double expected = 5.0 / std::abs(std::complex<double>(ki * p.kp - ks - p.mass * w * w, ki * p.kd * w));
+  EXPECT_NEAR(radius, expected, 0.15 * expected);
+}
+
+TEST(AmbEffects, SensorDelayBeyondThePhaseMarginDelevitates) {
+  // The PD loop crosses over near 110 Hz with ≈ 50° of phase margin, which a delay of ≈ 1.2 ms consumes.
+  SimulationOptions o = run_for(0.3);
+  MemorySink a, b;
+  EXPECT_TRUE(simulate(load_system("sensed", {{"sensor_delay", "0.3e-3"}}), o, a).levitated);
+  EXPECT_FALSE(simulate(load_system("sensed", {{"sensor_delay", "2e-3"}}), o, b).levitated);
+}
+
+TEST(AmbEffects, DeadTimeIsCompensatedByALongerDuty) {
+  // Centre-aligned PWM loses t_d of +V per period for positive current; the PI loop restores the mean
+  // voltage with Δd = t_d / T.
+  const SimulationOptions o = run_for(0.15);
+  const MemorySink a = run(load_system("sensed"), o);
+  const MemorySink b = run(load_system("sensed", {{"amplifier_dead_time", "1e-6"}}), o);
+  const double dd = tail_mean(b.column("duty1"), 500) - tail_mean(a.column("duty1"), 500);
+  EXPECT_NEAR(dd, 1e-6 * 20000, 0.1 * 0.02);
+}
+
+TEST(AmbEffects, SensorNoiseIsSeeded) {
+  const SystemParameters p = load_system("sensed", {{"sensor_noise", "1e-6"}});
+  SimulationOptions o = run_for(0.01);
+  const MemorySink a = run(p, o), b = run(p, o);
+  o.seed = 2;
+  const MemorySink c = run(p, o);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_NE(a.data, c.data);
 }
