@@ -22,10 +22,11 @@ constexpr double kBaseRate = 1e6;  // internal recording rate, as in the referen
 // SUNDIALS resources, freed in reverse order.
 struct Integrator {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr;
+  N_Vector y = nullptr, abstol = nullptr, sample = nullptr;
   void* mem = nullptr;
   ~Integrator() {
     if (mem) ERKStepFree(&mem);
+    if (sample) N_VDestroy(sample);
     if (abstol) N_VDestroy(abstol);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
@@ -109,6 +110,7 @@ class Run {
   std::mt19937_64 rng_{o_.seed};
   std::normal_distribution<double> normal_;
   Integrator in_;
+  N_Vector sample_ = nullptr;  ///< scratch for interpolated samples
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
 };
@@ -197,40 +199,47 @@ void Run::reset(double t, PlantState& s) {
   check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
 }
 
-// Integrates from t to `stop` (no discontinuity in between), recording every 1 MHz sample on the way from
-// ARKODE's dense output, and handles retainer contact.
+// Integrates from t to `stop` (no discontinuity in between) one ARKODE step at a time; the 1 MHz samples
+// that fall inside each step are interpolated from its dense output (ERKStepGetDky), so sampling costs no
+// extra integrator calls. Retainer contact ends the interval early (stop) or is clamped.
 void Run::advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped) {
-  while (true) {
-    const double ts = double(next_sample) / kBaseRate;
-    const bool sample_here = next_sample < total_samples && ts <= stop + 1e-15;
-    const double target = sample_here ? std::max(ts, t) : stop;
-    if (target > t) {
-      double tret = t;
-      const int flag = ERKStepEvolve(in_.mem, target, in_.y, &tret, ARK_NORMAL);
-      check(flag, "ERKStepEvolve");
-      std::copy(N_VGetArrayPointer(in_.y), N_VGetArrayPointer(in_.y) + kPlantStates, s.data());
-      t = tret;
-      if (flag == ARK_ROOT_RETURN) {
-        if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
-        if (o_.on_contact == ContactBehaviour::Stop) {
-          stopped = true;
-          return;
-        }
-        // Clamp: back just inside the circle, outward radial velocity removed.
-        const double r = std::hypot(s(4), s(5)), nx = s(4) / r, ny = s(5) / r;
-        s(4) = nx * p_.retainer_clearance * (1 - 1e-9), s(5) = ny * p_.retainer_clearance * (1 - 1e-9);
-        const double vr = s(6) * nx + s(7) * ny;
-        if (vr > 0) s(6) -= vr * nx, s(7) -= vr * ny;
-        reset(t, s);
-        continue;
-      }
-    }
-    if (sample_here && std::abs(t - ts) <= 1e-12) {
-      record(t, s);
+  auto record_until = [&](double t_hi) {
+    while (next_sample < total_samples) {
+      const double ts = double(next_sample) / kBaseRate;
+      if (ts > t_hi + 1e-15) break;
+      PlantState sample;
+      check(ERKStepGetDky(in_.mem, std::min(ts, t_hi), 0, sample_), "ERKStepGetDky");
+      std::copy(N_VGetArrayPointer(sample_), N_VGetArrayPointer(sample_) + kPlantStates, sample.data());
+      record(ts, sample);
       ++next_sample;
-      continue;
     }
-    if (t >= stop - 1e-15) return;
+  };
+  // A sample exactly at the interval start (e.g. t = 0) is the current state.
+  if (next_sample < total_samples && std::abs(double(next_sample) / kBaseRate - t) <= 1e-15) {
+    record(t, s);
+    ++next_sample;
+  }
+  while (t < stop - 1e-15) {
+    double tret = t;
+    const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
+    check(flag, "ERKStepEvolve");
+    record_until(tret);
+    std::copy(N_VGetArrayPointer(in_.y), N_VGetArrayPointer(in_.y) + kPlantStates, s.data());
+    t = tret;
+    if (flag == ARK_ROOT_RETURN) {
+      if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
+      if (o_.on_contact == ContactBehaviour::Stop) {
+        stopped = true;
+        return;
+      }
+      // Clamp: back just inside the circle, outward radial velocity removed.
+      const double r = std::hypot(s(4), s(5)), nx = s(4) / r, ny = s(5) / r;
+      s(4) = nx * p_.retainer_clearance * (1 - 1e-9), s(5) = ny * p_.retainer_clearance * (1 - 1e-9);
+      const double vr = s(6) * nx + s(7) * ny;
+      if (vr > 0) s(6) -= vr * nx, s(7) -= vr * ny;
+      reset(t, s);
+      check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+    }
   }
 }
 
@@ -257,6 +266,8 @@ SimulationSummary Run::execute() {
   check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
   in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
   in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
+  in_.sample = N_VNew_Serial(kPlantStates, in_.ctx);
+  sample_ = in_.sample;
   double* tol = N_VGetArrayPointer(in_.abstol);
   const double phi_scale = std::abs(s(0)) > 0 ? std::abs(s(0)) : 1e-4;
   for (int k = 0; k < 4; ++k) tol[k] = o_.relative_tolerance * phi_scale;
