@@ -17,8 +17,15 @@ add_executable(engine_tests
 )
 find_package(Matio REQUIRED)
 target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)
-target_compile_definitions(engine_tests PRIVATE
-  AMBSTUDIO_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+# Third-party measured data (../shared/data beside the checkout; AMBSTUDIO_SHARED_DATA overrides). Tests that
+# need it skip, saying so, when it is absent.
+set(AMBSTUDIO_SHARED_DATA "$ENV{AMBSTUDIO_SHARED_DATA}")
+foreach(candidate "${CMAKE_SOURCE_DIR}/../shared/data" "/work/shared/data")
+  if(NOT AMBSTUDIO_SHARED_DATA AND EXISTS "${candidate}/README.md")
+    set(AMBSTUDIO_SHARED_DATA "${candidate}")
+  endif()
+endforeach()
+target_compile_definitions(engine_tests PRIVATE AMBSTUDIO_SHARED_DATA="${AMBSTUDIO_SHARED_DATA}")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 # Qt suites (widgets, command line, GUI), on the offscreen platform.

@@ -1,18 +1,6 @@
 #include "amb/batch_runner.hpp"
 
 namespace ambstudio::amb {
-namespace {
-
-// Discards rows (summary-only jobs).
-class NullSink : public SignalSink {
- public:
-  void begin(const std::vector<std::string>&, double) override {}
-  void write(const double*) override {}
-  void end() override {}
-};
-
-}  // namespace
-
 std::vector<SimulationJobResult> run_simulations(const std::vector<SimulationJob>& jobs, jobs::ThreadPool& pool,
                                                  const BatchRunOptions& options) {
   return pool.map(

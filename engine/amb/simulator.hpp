@@ -92,6 +92,14 @@ DcmCalibration calibrate_dcm(const SystemParameters& system);
 /// integrator fails.
 SimulationSummary simulate(const SystemParameters& system, const SimulationOptions& options, SignalSink& sink);
 
+/// A sink that discards the rows (runs that need only the summary).
+class NullSink : public SignalSink {
+ public:
+  void begin(const std::vector<std::string>&, double) override {}
+  void write(const double*) override {}
+  void end() override {}
+};
+
 /// A sink that keeps everything (for tests, the GUI and .mat output).
 class MemorySink : public SignalSink {
  public:

@@ -12,13 +12,6 @@ using namespace ambstudio::amb;
 
 namespace {
 
-class NullSink : public SignalSink {
- public:
-  void begin(const std::vector<std::string>&, double) override {}
-  void write(const double*) override {}
-  void end() override {}
-};
-
 void SelfSensingOneSecond(benchmark::State& state) {
   const SystemParameters p = load_system("self_sensing", {{"eddy_currents", "true"}});
   SimulationOptions o;
