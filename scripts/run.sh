@@ -10,4 +10,6 @@ cmake --build build/release -j2
 mkdir -p out
 ./build/release/app/ambstudio-cli benchmark appendix-c --out out/appendix_c.json
 ./build/release/app/ambstudio-cli figure bode --from resources/examples/appendix_c_plant.json --out out/appendix_c_bode.png
-echo "results in out/appendix_c.json and out/appendix_c_bode.png" >&2
+./build/release/app/ambstudio-cli simulate --system sensed --duration 1 --rate 10000 \
+  --excitation "sweep:amplitude=50e-6,f0=5,f1=300" --out out/sensed_sweep.csv
+echo "results in out/appendix_c.json, out/appendix_c_bode.png and out/sensed_sweep.csv" >&2
