@@ -14,7 +14,8 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
       gravity_(p.gravity ? p.gravitational_acceleration : 0.0),
       misalignment_x_(p.misalignment_x),
       misalignment_y_(p.misalignment_y),
-      eddy_(p.eddy_currents) {}
+      eddy_(p.eddy_currents),
+      saturated_permeability_(network_.linear_permeability()) {}
 
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
 void MagneticPlant::expand_at(double x, double y) const {
@@ -49,12 +50,20 @@ void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) 
 }
 
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
-  Q q;
-  Eigen::Matrix4d pinv;
-  network_at(s(4) + misalignment_x_, s(5) + misalignment_y_, q, pinv);
+  const double x = s(4) + misalignment_x_, y = s(5) + misalignment_y_;
   const Eigen::Vector4d phi = s.head<4>();
-  const Eigen::Vector4d mmf = pinv * phi;
   PlantOutputs o;
+  Eigen::Vector4d mmf;
+  if (network_.saturates()) {
+    // Nonlinear iron: the MMF for these fluxes is iterated, warm-started from the last permeabilities.
+    o.magnetic = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf);
+  } else {
+    Q q;
+    Eigen::Matrix4d pinv;
+    network_at(x, y, q, pinv);
+    mmf = pinv * phi;
+    o.magnetic = network_.state_from_pole_flux(q * mmf);
+  }
   const Eigen::Vector4d magnetizing = mmf / turns_;
   if (eddy_) {
     // i = i_mag + (v − R i)/R_e  ⇒  i = (i_mag + v/R_e)/(1 + R/R_e).
@@ -63,7 +72,6 @@ PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& 
     o.current = magnetizing;
   }
   o.emf = v - resistance_ * o.current;
-  o.magnetic = network_.state_from_pole_flux(q * mmf);
   return o;
 }
 
@@ -80,7 +88,7 @@ PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d&
 
 PlantState MagneticPlant::state_with_currents(double x, double y, const Eigen::Vector4d& currents) const {
   PlantState s = PlantState::Zero();
-  s.head<4>() = network_.permeance(x + misalignment_x_, y + misalignment_y_) * (turns_ * currents);
+  s.head<4>() = network_.magnet_flux(network_.solve(x + misalignment_x_, y + misalignment_y_, turns_ * currents));
   s(4) = x, s(5) = y;
   return s;
 }

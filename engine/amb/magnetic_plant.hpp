@@ -5,7 +5,8 @@
 // Coil m:  v = R i + e,  e = N dφ/dt  (Faraday), and the network gives the magnetizing MMF F = P(x,y)⁻¹ φ.
 // Eddy currents: one short-circuited secondary per magnet, modelled as a resistance R_e across the
 // magnetizing branch (referred to the coil), so i = F/N + e/R_e — a voltage step makes the current jump
-// (the sawtooth of figure 2.6). Mechanics: m a = F_magnetic − m g ŷ + f_external.
+// (the sawtooth of figure 2.6). Mechanics: m a = F_magnetic − m g ŷ + f_external. With saturating iron the
+// MMF for given fluxes is found by iterating the network's permeabilities at every evaluation.
 #include <Eigen/Dense>
 
 #include "amb/reluctance_network.hpp"
@@ -64,6 +65,7 @@ class MagneticPlant {
   double turns_, resistance_, eddy_resistance_, mass_, gravity_;
   double misalignment_x_, misalignment_y_;  ///< magnetic centre offset: the network sees x + mx, y + my
   bool eddy_;
+  mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
 };
 
 }  // namespace ambstudio::amb

@@ -3,7 +3,9 @@
 // MMF source (the pole's coil), the pole iron and the air gap (which depends on the rotor position);
 // back-iron segments join neighbouring pole roots and rotor-iron segments join the points under them.
 // Solving the network gives every pole flux, so electromagnetic cross-coupling between magnets appears by
-// itself; with cross_coupling off each magnet is its own series circuit. Iron is linear (μr).
+// itself; with cross_coupling off each magnet is its own series circuit.
+// Iron: linear (μr), or saturating, μr(B) = 1 + (μr − 1)/(1 + (|B|/B_sat)^n) per iron branch, solved by
+// fixed-point iteration on the branch permeabilities.
 // Force per pole from the air-gap flux density: f = B² A / (2 μ0), pulling the rotor toward the pole.
 #include <Eigen/Dense>
 #include <array>
@@ -20,44 +22,73 @@ struct MagneticState {
   Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< N on the rotor (x, y)
 };
 
+/// Relative permeability of every iron branch: 8 poles, 8 back-iron segments (pole k to k+1), 8 rotor
+/// segments (under pole k to k+1).
+constexpr int kIronBranches = 3 * kPoles;
+using IronPermeability = Eigen::Matrix<double, kIronBranches, 1>;
+
 class ReluctanceNetwork {
  public:
   explicit ReluctanceNetwork(const SystemParameters& p);
 
-  /// Pole fluxes, flux densities and force for rotor displacement (x, y) and magnet MMFs
-  /// (ampere-turns of each magnet's whole coil, N_magnet · i). Throws NumericalFailure if a pole touches.
+  /// The network is linear in the MMFs for given iron permeabilities: pole fluxes = Q · MMF (magnet MMFs,
+  /// ampere-turns of each magnet's whole coil). One factorization gives all of Q.
+  using PoleResponse = Eigen::Matrix<double, kPoles, kMagnets>;
+  /// Q and the iron-branch fluxes per unit magnet MMF.
+  struct Response {
+    PoleResponse pole;
+    Eigen::Matrix<double, kIronBranches, kMagnets> iron;
+  };
+  Response response(double x, double y, const IronPermeability& mu) const;
+  /// Q with the iron at its unsaturated permeability.
+  PoleResponse pole_response(double x, double y) const { return response(x, y, linear_permeability()).pole; }
+
+  /// Pole fluxes, flux densities and force for rotor displacement (x, y) and magnet MMFs (saturation
+  /// included when switched on). Throws NumericalFailure if a pole touches or saturation does not converge.
   MagneticState solve(double x, double y, const Eigen::Vector4d& magnet_mmf) const;
 
-  /// Permeance matrix P(x, y): magnet fluxes φ = P · MMF, with φ_m the flux linked by magnet m's coil per
-  /// turn (λ_m = N_magnet φ_m). The coil inductance matrix is N_magnet² · P.
+  /// The magnet MMFs that produce magnet fluxes φ (per turn), and the resulting magnetic state; with
+  /// saturation this is the nonlinear inverse, iterated from `mu` (updated in place, a warm start).
+  MagneticState solve_for_flux(double x, double y, const Eigen::Vector4d& magnet_flux, IronPermeability& mu,
+                               Eigen::Vector4d& magnet_mmf) const;
+
+  /// Permeance matrix P(x, y) of the unsaturated network: magnet fluxes φ = P · MMF, with φ_m the flux
+  /// linked by magnet m's coil per turn (λ_m = N_magnet φ_m). The coil inductance matrix is N_magnet² · P.
   Eigen::Matrix4d permeance(double x, double y) const;
 
   /// Magnet fluxes φ (per turn) from the pole fluxes.
   Eigen::Vector4d magnet_flux(const MagneticState& s) const;
-
-  /// The network is linear in the MMFs: pole fluxes = Q(x, y) · MMF. One factorization gives all of Q,
-  /// which is what the simulator needs per right-hand-side evaluation.
-  using PoleResponse = Eigen::Matrix<double, kPoles, kMagnets>;
-  PoleResponse pole_response(double x, double y) const;
   /// Pole fluxes, flux densities and force for given pole fluxes.
   MagneticState state_from_pole_flux(const Eigen::Matrix<double, kPoles, 1>& pole_flux) const;
   /// The 4×8 map from pole fluxes to magnet fluxes (½ · polarity on the magnet's two poles).
   const Eigen::Matrix<double, kMagnets, kPoles>& linkage() const { return linkage_; }
 
   const BearingGeometry& geometry() const { return geometry_; }
+  bool saturates() const { return saturation_; }
+  IronPermeability linear_permeability() const { return IronPermeability::Constant(mu_r_); }
+  /// μr(B) of the saturation model (μr when saturation is off).
+  double permeability_at(double flux_density) const;
 
  private:
-  std::array<double, kPoles> pole_conductance(double x, double y) const;
-  PoleResponse full_network(double x, double y) const;
-  PoleResponse gaps_only(double x, double y) const;
-  PoleResponse decoupled(double x, double y) const;
-
-  Eigen::Matrix<double, kMagnets, kPoles> linkage_ = Eigen::Matrix<double, kMagnets, kPoles>::Zero();
-  Eigen::Matrix<double, kPoles, kMagnets> mmf_to_poles_ = Eigen::Matrix<double, kPoles, kMagnets>::Zero();
+  std::array<double, kPoles> pole_conductance(double x, double y, const IronPermeability& mu) const;
+  std::array<double, kIronBranches> iron_areas() const;
+  Response full_network(double x, double y, const IronPermeability& mu) const;
+  Response gaps_only(double x, double y) const;
+  Response decoupled(double x, double y, const IronPermeability& mu) const;
+  /// Step size control of the permeability fixed point.
+  struct Relaxation {
+    double weight = 1.0;
+    double last_change = 1e300;
+  };
+  /// New branch permeabilities from branch fluxes (relaxed for convergence).
+  IronPermeability updated_permeability(const Eigen::Matrix<double, kIronBranches, 1>& iron_flux,
+                                        const IronPermeability& previous, Relaxation& relaxation) const;
 
   BearingGeometry geometry_;
-  bool cross_coupling_, iron_;
-  double pole_iron_reluctance_ = 0, backiron_reluctance_ = 0, rotor_reluctance_ = 0;
+  bool cross_coupling_, iron_, saturation_;
+  double mu_r_, b_sat_, sharpness_;
+  Eigen::Matrix<double, kMagnets, kPoles> linkage_ = Eigen::Matrix<double, kMagnets, kPoles>::Zero();
+  Eigen::Matrix<double, kPoles, kMagnets> mmf_to_poles_ = Eigen::Matrix<double, kPoles, kMagnets>::Zero();
 };
 
 }  // namespace ambstudio::amb

@@ -55,6 +55,8 @@ const std::vector<NumberKey>& number_keys() {
       {"retainer_clearance", &P::retainer_clearance, "m", "radial clearance of the retainer bearing"},
       {"gravitational_acceleration", &P::gravitational_acceleration, "m/s^2", "gravity, along -y"},
       {"eddy_resistance", &P::eddy_resistance, "ohm", "eddy-current resistance per magnet, referred to the coil"},
+      {"saturation_flux_density", &P::saturation_flux_density, "T", "flux density at which the iron's permeability has halved"},
+      {"saturation_sharpness", &P::saturation_sharpness, "1", "exponent n of the saturation curve mu_r(B) = 1 + (mu_r - 1)/(1 + (|B|/B_sat)^n)"},
       {"sensor_delay", &P::sensor_delay, "s", "delay of both position sensors (0 = none)"},
       {"sensor_noise", &P::sensor_noise, "m", "rms white noise per position-sensor sample (seeded)"},
       {"sensor_gain_error", &P::sensor_gain_error, "1", "relative gain error of the position sensors"},
@@ -74,6 +76,7 @@ const std::vector<SwitchKey>& switch_keys() {
       {"cross_coupling", &P::cross_coupling, "full reluctance network (else one isolated circuit per magnet)"},
       {"iron_reluctance", &P::iron_reluctance, "include stator and rotor iron reluctances"},
       {"eddy_currents", &P::eddy_currents, "one short-circuited secondary (a resistor) per magnet"},
+      {"saturation", &P::saturation, "saturating iron (slower: the network is solved iteratively at every evaluation)"},
       {"dcm_self_sensing", &P::dcm_self_sensing, "estimate y from the coil-1 current ripple (DCM) instead of a sensor"},
   };
   return k;
@@ -209,6 +212,11 @@ void validate(const SystemParameters& p, const std::string& where) {
                       {p.gravitational_acceleration, "gravitational_acceleration"}})
     non_negative(v, k);
   if (p.eddy_currents) positive(p.eddy_resistance, "eddy_resistance");
+  if (p.saturation) {
+    positive(p.saturation_flux_density, "saturation_flux_density");
+    require(p.saturation_sharpness >= 1, where + ": key 'saturation_sharpness'", "must be at least 1");
+    require(p.iron_reluctance, where + ": key 'saturation'", "needs iron_reluctance (saturation is a property of the iron)");
+  }
   for (auto [v, k] : {std::pair{p.sensor_delay, "sensor_delay"}, {p.sensor_noise, "sensor_noise"},
                       {p.imbalance_force, "imbalance_force"}, {p.rotation_speed, "rotation_speed"},
                       {p.amplifier_dead_time, "amplifier_dead_time"}})

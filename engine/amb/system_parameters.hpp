@@ -36,6 +36,8 @@ struct SystemParameters {
   double retainer_clearance = 0;          ///< m, radial excursion that counts as delevitation (section 2.1.1)
   double gravitational_acceleration = 0;  ///< m/s², acts along −y
   double eddy_resistance = 0;             ///< Ω, eddy-current loss resistance per magnet referred to the coil
+  double saturation_flux_density = 0;     ///< T, where μr has fallen to half (saturation model)
+  double saturation_sharpness = 0;        ///< exponent n of μr(B) = 1 + (μr − 1)/(1 + (|B|/B_sat)^n)
 
   // Effects the nominal parameter sets do not declare (0 = absent), for "measured" data with something in
   // it that a model lacks.
@@ -54,6 +56,7 @@ struct SystemParameters {
   bool cross_coupling = true;   ///< full reluctance network; false: each magnet its own circuit
   bool iron_reluctance = true;  ///< include stator and rotor iron; false: air gaps only
   bool eddy_currents = false;
+  bool saturation = false;      ///< saturating iron (needs iron_reluctance)
   /// DCM self-sensing of the y axis (section 2.1.4) replaces the y position sensor; x keeps its sensor.
   bool dcm_self_sensing = false;
 

@@ -140,3 +140,43 @@ TEST(ReluctanceNetwork, FullNetworkConservesFluxAndCouplesMagnetsWeakly) {
   EXPECT_LT((fa - fb).norm(), 1e-6 * fa.norm());
   EXPECT_THROW(net.solve(0, 0.71e-3, mmf(p, 0, 0)), NumericalFailure);  // pole 2 gap 0.65 − 0.71·sin 67.5° < 0 mm
 }
+
+// Saturation: μr(B) = 1 + (μr − 1)/(1 + (|B|/B_sat)^n) per iron branch.
+TEST(Saturation, SeriesLoopMatchesAScalarSolutionOfTheSaturatedCircuit) {
+  // Second method: one magnet alone is a series loop, F = Φ·(R_gaps + Σ l_j/(μ0 μr(Φ/A_j) A_j)); solve that
+  // scalar equation by bisection and compare with the network's fixed point.
+  const SystemParameters p = load_system("sensed", {{"cross_coupling", "false"}, {"saturation", "true"},
+                                                    {"saturation_flux_density", "0.3"}});
+  const ReluctanceNetwork net(p);
+  const auto& g = net.geometry();
+  const double F = p.turns_per_magnet() * 8.0;  // 8 A: well into saturation at B_sat = 0.3 T
+  auto mmf_needed = [&](double phi) {
+    auto iron = [&](double l, double A) { return l / (kMu0 * net.permeability_at(phi / A) * A); };
+    return phi * (2 * g.nominal_gap / (kMu0 * g.pole_area) + 2 * iron(g.pole_length, g.pole_area) +
+                  iron(g.backiron_length, g.backiron_area) + iron(g.rotor_length, g.rotor_area));
+  };
+  double lo = 0, hi = 1e-2;
+  for (int i = 0; i < 200; ++i) (mmf_needed(0.5 * (lo + hi)) < F ? lo : hi) = 0.5 * (lo + hi);
+  const MagneticState s = net.solve(0, 0, Eigen::Vector4d(F, 0, 0, 0));
+  EXPECT_NEAR(std::abs(s.pole_flux[1]), 0.5 * (lo + hi), 1e-8 * lo);
+  // Saturation lowers the flux below the linear circuit's.
+  const ReluctanceNetwork linear(load_system("sensed", {{"cross_coupling", "false"}}));
+  EXPECT_LT(std::abs(s.pole_flux[1]), 0.9 * std::abs(linear.solve(0, 0, Eigen::Vector4d(F, 0, 0, 0)).pole_flux[1]));
+}
+
+TEST(Saturation, NegligibleAtTheBiasFluxAndInverseSolveRoundTrips) {
+  const SystemParameters p = load_system("sensed", {{"saturation", "true"}});  // B_sat 1.2 T, bias ≈ 0.29 T
+  const ReluctanceNetwork sat(p), lin(load_system("sensed"));
+  const Eigen::Vector4d mmf = p.turns_per_magnet() * Eigen::Vector4d(3.5, 3.0, 2.5, 3.0);
+  const auto a = sat.solve(20e-6, -30e-6, mmf).force, b = lin.solve(20e-6, -30e-6, mmf).force;
+  EXPECT_LT((a - b).norm(), 1e-4 * b.norm());
+  // Deep saturation: MMF → fluxes → MMF.
+  const ReluctanceNetwork deep(load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", "0.35"}}));
+  const Eigen::Vector4d big = p.turns_per_magnet() * Eigen::Vector4d(7, 3, 1, 3);
+  const MagneticState s = deep.solve(0, 50e-6, big);
+  IronPermeability mu = deep.linear_permeability();
+  Eigen::Vector4d back;
+  deep.solve_for_flux(0, 50e-6, deep.magnet_flux(s), mu, back);
+  EXPECT_LT((back - big).norm(), 1e-6 * big.norm());
+  EXPECT_THROW(load_system("sensed", {{"saturation", "true"}, {"iron_reluctance", "false"}}), InvalidInput);
+}

@@ -326,3 +326,14 @@ TEST(AmbEffects, SensorNoiseIsSeeded) {
   EXPECT_EQ(a.data, b.data);
   EXPECT_NE(a.data, c.data);
 }
+
+TEST(AmbSimulator, SaturatingIronLevitatesAndBarelyChangesTheSensedResponse) {
+  // Section 3.2.1: saturation hardly matters for a sensed AMB in typical operation (bias ≈ 0.29 T ≪ 1.2 T).
+  SimulationOptions o = run_for(0.02);
+  const MemorySink lin = run(load_system("sensed"), o);
+  MemorySink sat;
+  const SimulationSummary s = simulate(load_system("sensed", {{"saturation", "true"}}), o, sat);
+  EXPECT_TRUE(s.levitated);
+  const double diff = (lin.column("y") - sat.column("y")).cwiseAbs().maxCoeff();
+  EXPECT_LT(diff, 0.01 * lin.column("y").cwiseAbs().maxCoeff());
+}
