@@ -15,7 +15,18 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
       misalignment_x_(p.misalignment_x),
       misalignment_y_(p.misalignment_y),
       eddy_(p.eddy_currents),
-      saturated_permeability_(network_.linear_permeability()) {}
+      saturated_permeability_(network_.linear_permeability()),
+      hysteresis_(p.hysteresis) {
+  const auto& g = network_.geometry();
+  coercive_mmf_ = p.coercive_field * (2 * g.pole_length + g.backiron_length + g.rotor_length);
+  width_flux_ = p.hysteresis_width * g.pole_area;
+}
+
+void MagneticPlant::update_hysteresis(const PlantState& before, const PlantState& after) {
+  if (!hysteresis_) return;
+  const Eigen::Vector4d change = (after.head<4>() - before.head<4>()) / width_flux_;
+  hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
+}
 
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
 void MagneticPlant::expand_at(double x, double y) const {
@@ -64,6 +75,7 @@ PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& 
     mmf = pinv * phi;
     o.magnetic = network_.state_from_pole_flux(q * mmf);
   }
+  if (hysteresis_) mmf += coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
   const Eigen::Vector4d magnetizing = mmf / turns_;
   if (eddy_) {
     // i = i_mag + (v − R i)/R_e  ⇒  i = (i_mag + v/R_e)/(1 + R/R_e).

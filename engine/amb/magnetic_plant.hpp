@@ -7,6 +7,10 @@
 // magnetizing branch (referred to the coil), so i = F/N + e/R_e — a voltage step makes the current jump
 // (the sawtooth of figure 2.6). Mechanics: m a = F_magnetic − m g ŷ + f_external. With saturating iron the
 // MMF for given fluxes is found by iterating the network's permeabilities at every evaluation.
+// Hysteresis: each magnet's iron path adds a coercive MMF H_c·l·s, where s ∈ [−1, 1] is a play operator
+// on the magnet's flux density (s moves by ΔB/width and saturates at ±1), so the MMF needed for a flux is
+// larger while it rises than while it falls: a B–H loop of half-width H_c. s is a discrete memory state,
+// updated at the end of every integration interval.
 #include <Eigen/Dense>
 
 #include "amb/reluctance_network.hpp"
@@ -46,6 +50,9 @@ class MagneticPlant {
   const ReluctanceNetwork& network() const { return network_; }
   /// Exact network solves so far (expansion points taken).
   long network_solves() const { return expansion_.solves; }
+  /// Moves the hysteresis memory for the change of magnet fluxes from `before` to `after`.
+  void update_hysteresis(const PlantState& before, const PlantState& after);
+  const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
 
  private:
   using Q = ReluctanceNetwork::PoleResponse;
@@ -66,6 +73,10 @@ class MagneticPlant {
   double misalignment_x_, misalignment_y_;  ///< magnetic centre offset: the network sees x + mx, y + my
   bool eddy_;
   mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
+  bool hysteresis_;
+  double coercive_mmf_ = 0;   ///< H_c · (iron path length of a magnet)
+  double width_flux_ = 0;     ///< hysteresis width in magnet flux (per turn)
+  Eigen::Vector4d hysteresis_state_ = Eigen::Vector4d::Zero();
 };
 
 }  // namespace ambstudio::amb

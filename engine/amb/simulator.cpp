@@ -319,7 +319,9 @@ SimulationSummary Run::execute() {
         check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
         ++summary_.segments;
         const double t_start = t, i_start = measuring_ ? plant_.outputs(s, voltage_).current(0) : 0.0;
+        const PlantState s_start = s;
         advance_to(stop, total_samples, next_sample, t, s, stopped);
+        plant_.update_hysteresis(s_start, s);
         if (measuring_) {
           const double i_end = plant_.outputs(s, voltage_).current(0);
           ripple_integral_ += 0.5 * (i_start + i_end) * (t - t_start);

@@ -57,6 +57,8 @@ const std::vector<NumberKey>& number_keys() {
       {"eddy_resistance", &P::eddy_resistance, "ohm", "eddy-current resistance per magnet, referred to the coil"},
       {"saturation_flux_density", &P::saturation_flux_density, "T", "flux density at which the iron's permeability has halved"},
       {"saturation_sharpness", &P::saturation_sharpness, "1", "exponent n of the saturation curve mu_r(B) = 1 + (mu_r - 1)/(1 + (|B|/B_sat)^n)"},
+      {"coercive_field", &P::coercive_field, "A/m", "hysteresis: coercive field of the iron"},
+      {"hysteresis_width", &P::hysteresis_width, "T", "hysteresis: change of B over which the loop switches branch"},
       {"sensor_delay", &P::sensor_delay, "s", "delay of both position sensors (0 = none)"},
       {"sensor_noise", &P::sensor_noise, "m", "rms white noise per position-sensor sample (seeded)"},
       {"sensor_gain_error", &P::sensor_gain_error, "1", "relative gain error of the position sensors"},
@@ -77,6 +79,7 @@ const std::vector<SwitchKey>& switch_keys() {
       {"iron_reluctance", &P::iron_reluctance, "include stator and rotor iron reluctances"},
       {"eddy_currents", &P::eddy_currents, "one short-circuited secondary (a resistor) per magnet"},
       {"saturation", &P::saturation, "saturating iron (slower: the network is solved iteratively at every evaluation)"},
+      {"hysteresis", &P::hysteresis, "magnetic hysteresis of each magnet's iron path (play-operator loop)"},
       {"dcm_self_sensing", &P::dcm_self_sensing, "estimate y from the coil-1 current ripple (DCM) instead of a sensor"},
   };
   return k;
@@ -212,6 +215,11 @@ void validate(const SystemParameters& p, const std::string& where) {
                       {p.gravitational_acceleration, "gravitational_acceleration"}})
     non_negative(v, k);
   if (p.eddy_currents) positive(p.eddy_resistance, "eddy_resistance");
+  if (p.hysteresis) {
+    positive(p.coercive_field, "coercive_field");
+    positive(p.hysteresis_width, "hysteresis_width");
+    require(p.iron_reluctance, where + ": key 'hysteresis'", "needs iron_reluctance (hysteresis is a property of the iron)");
+  }
   if (p.saturation) {
     positive(p.saturation_flux_density, "saturation_flux_density");
     require(p.saturation_sharpness >= 1, where + ": key 'saturation_sharpness'", "must be at least 1");

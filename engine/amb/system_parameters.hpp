@@ -38,6 +38,8 @@ struct SystemParameters {
   double eddy_resistance = 0;             ///< Ω, eddy-current loss resistance per magnet referred to the coil
   double saturation_flux_density = 0;     ///< T, where μr has fallen to half (saturation model)
   double saturation_sharpness = 0;        ///< exponent n of μr(B) = 1 + (μr − 1)/(1 + (|B|/B_sat)^n)
+  double coercive_field = 0;              ///< A/m, half-width in H of the hysteresis loop
+  double hysteresis_width = 0;            ///< T, change of B over which the loop switches branch
 
   // Effects the nominal parameter sets do not declare (0 = absent), for "measured" data with something in
   // it that a model lacks.
@@ -57,6 +59,7 @@ struct SystemParameters {
   bool iron_reluctance = true;  ///< include stator and rotor iron; false: air gaps only
   bool eddy_currents = false;
   bool saturation = false;      ///< saturating iron (needs iron_reluctance)
+  bool hysteresis = false;      ///< magnetic hysteresis of each magnet's iron path
   /// DCM self-sensing of the y axis (section 2.1.4) replaces the y position sensor; x keeps its sensor.
   bool dcm_self_sensing = false;
 

@@ -337,3 +337,34 @@ TEST(AmbSimulator, SaturatingIronLevitatesAndBarelyChangesTheSensedResponse) {
   const double diff = (lin.column("y") - sat.column("y")).cwiseAbs().maxCoeff();
   EXPECT_LT(diff, 0.01 * lin.column("y").cwiseAbs().maxCoeff());
 }
+
+TEST(Hysteresis, PlayOperatorGivesALoopOfHalfWidthCoerciveMmf) {
+  // Rising flux needs H_c·l more MMF than the hysteresis-free circuit, falling flux H_c·l less (l = the
+  // magnet's iron path: two poles, a back-iron and a rotor segment).
+  const SystemParameters p = load_system("sensed", {{"hysteresis", "true"}});
+  MagneticPlant plant(p);
+  const MagneticPlant plain(load_system("sensed"));
+  const auto& g = plant.network().geometry();
+  const double l = 2 * g.pole_length + g.backiron_length + g.rotor_length, N = p.turns_per_magnet();
+  PlantState low = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(2.0));
+  PlantState high = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(4.0));  // ΔB ≫ width
+  const Eigen::Vector4d v = Eigen::Vector4d::Zero();
+  plant.update_hysteresis(low, high);
+  EXPECT_NEAR(plant.outputs(high, v).current(0) - plain.outputs(high, v).current(0), p.coercive_field * l / N, 1e-9);
+  plant.update_hysteresis(high, low);
+  EXPECT_NEAR(plant.outputs(low, v).current(0) - plain.outputs(low, v).current(0), -p.coercive_field * l / N, 1e-9);
+  EXPECT_DOUBLE_EQ(plant.hysteresis_state()(0), -1.0);
+}
+
+TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
+  // Figure 3.5: including hysteresis makes little difference to a sensed AMB.
+  SimulationOptions o = run_for(0.1);
+  o.injection = signals_multisine_20um(o.duration);
+  o.injection_rate_hz = 10000;
+  const MemorySink a = run(load_system("sensed"), o);
+  const MemorySink b = run(load_system("sensed", {{"hysteresis", "true"}}), o);
+  const Eigen::VectorXd ya = a.column("y"), yb = b.column("y");
+  const double diff = (ya - yb).cwiseAbs().maxCoeff(), range = ya.maxCoeff() - ya.minCoeff();
+  EXPECT_GT(diff, 1e-9);          // it is there …
+  EXPECT_LT(diff, 0.1 * range);   // … but small (a tenth of the motion, H_c = 40 A/m of electrical steel)
+}
