@@ -8,6 +8,7 @@ add_library(ambstudio_gui
   gui/main_window.cpp
   gui/project_model.cpp
   gui/job_runner.cpp
+  gui/simulation_dialog.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui PUBLIC ambwidgets Qt5::Widgets)

@@ -5,11 +5,14 @@ find_package(OSMesa REQUIRED)
 
 add_library(ambwidgets
   bode_plot.cpp
+  time_series_plot.cpp
   figure_export.cpp
   offscreen_gl.cpp
   plot_style.cpp
 )
 target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Qt's signals/slots/emit macros would clash with engine names (ambstudio::signals): use Q_SIGNALS etc.
+target_compile_definitions(ambwidgets PUBLIC QT_NO_KEYWORDS)
 target_link_libraries(ambwidgets PUBLIC ambengine Qt5::Widgets Qt5::Svg Qwt::Qwt PRIVATE OSMesa::OSMesa)
 # Qwt 6.1's headers do not compile as C++20 (template-id destructors), so the Qt side is C++17;
 # the engine's public headers stay C++17-clean for this reason.

@@ -1,5 +1,5 @@
 // `ambstudio-cli figure KIND --from RESULT.json --out FILE.png|svg|pdf [--width --height --dpi]`.
-// Kinds so far: bode (from a state-space model file).
+// Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
@@ -7,6 +7,8 @@
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/figure_export.hpp"
+#include "widgets/time_series_plot.hpp"
+#include "io/time_series.hpp"
 
 namespace ambstudio::cli {
 namespace {
@@ -16,7 +18,43 @@ struct FigureArgs {
   widgets::FigureSize size;
   double fmin = 0, fmax = 0;
   int points = 1000;
+  std::vector<std::string> signals = {"x", "y"};
+  double scale = 0;  // 0: micrometres for position signals, else 1
+  std::string ylabel;
+  double retainer = 250e-6;
 };
+
+std::vector<double> column_of(const io::TimeSeries& ts, const std::string& name) {
+  const Eigen::VectorXd c = ts.signal(name);
+  return {c.data(), c.data() + c.size()};
+}
+
+bool is_position(const std::string& n) { return n == "x" || n == "y" || n == "ref_x" || n == "ref_y"; }
+
+CommandResult record_figure(const FigureArgs& a) {
+  const io::TimeSeries ts = io::read_time_series(a.from);
+  if (a.kind == "orbit") {
+    widgets::OrbitPlot plot(column_of(ts, "x"), column_of(ts, "y"), a.retainer);
+    plot.resize(a.size.width, a.size.height);
+    widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
+  } else {
+    bool positions = true;
+    for (const auto& n : a.signals) positions &= is_position(n);
+    const double scale = a.scale > 0 ? a.scale : positions ? 1e6 : 1.0;
+    const QString label = !a.ylabel.empty() ? QString::fromStdString(a.ylabel)
+                          : positions       ? QString("Position [%1m]").arg(QChar(0x00b5))
+                                            : QString("Value");
+    widgets::TimeSeriesPlot plot(QString::fromStdString(a.from.substr(a.from.find_last_of('/') + 1)), label);
+    plot.resize(a.size.width, a.size.height);
+    for (const auto& n : a.signals)
+      plot.add_series(QString::fromStdString(n), column_of(ts, n), ts.sample_rate_hz, ts.start_time, scale);
+    widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
+  }
+  CommandResult r;
+  r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", a.kind}, {"samples", ts.samples()}};
+  r.text = "wrote " + a.out;
+  return r;
+}
 
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
@@ -41,8 +79,9 @@ CommandResult bode_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode"}));
-  cmd->add_option("--from", args->from, "Input file (bode: a state-space model JSON)")->required();
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit"}));
+  cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat")
+      ->required();
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf")->required();
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str();
   cmd->add_option("--height", args->size.height, "Height in pixels")->capture_default_str();
@@ -50,7 +89,13 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   cmd->add_option("--fmin", args->fmin, "Lowest frequency [Hz] (default: from the poles)");
   cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)");
   cmd->add_option("--points", args->points, "Frequencies on the log grid")->capture_default_str()->check(CLI::Range(2, 100000));
-  cmd->callback([args, set_action] { set_action([args] { return bode_figure(*args); }); });
+  cmd->add_option("--signals", args->signals, "timeseries: signals to draw (default x,y)")->delimiter(',');
+  cmd->add_option("--scale", args->scale, "timeseries: display factor (default 1e6 for positions, else 1)");
+  cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label");
+  cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str();
+  cmd->callback([args, set_action] {
+    set_action([args] { return args->kind == "bode" ? bode_figure(*args) : record_figure(*args); });
+  });
 }
 
 }  // namespace ambstudio::cli

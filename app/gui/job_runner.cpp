@@ -28,16 +28,16 @@ void JobRunner::start(const QString& label, Work work) {
   };
   pool_->submit([=] {
     jobs::ProgressCallback report = [=](double fraction, const std::string& message) {
-      post([=](JobRunner* r) { emit r->progress(label, fraction, QString::fromStdString(message)); });
+      post([=](JobRunner* r) { Q_EMIT r->progress(label, fraction, QString::fromStdString(message)); });
     };
     try {
       const QString message = work(report, token);
-      post([=](JobRunner* r) { --r->running_, emit r->finished(label, message); });
+      post([=](JobRunner* r) { --r->running_, Q_EMIT r->finished(label, message); });
     } catch (const Cancelled&) {
-      post([=](JobRunner* r) { --r->running_, emit r->failed(label, "cancelled"); });
+      post([=](JobRunner* r) { --r->running_, Q_EMIT r->failed(label, "cancelled"); });
     } catch (const std::exception& e) {
       const QString what = e.what();
-      post([=](JobRunner* r) { --r->running_, emit r->failed(label, what); });
+      post([=](JobRunner* r) { --r->running_, Q_EMIT r->failed(label, what); });
     }
   });
 }

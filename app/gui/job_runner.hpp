@@ -25,7 +25,7 @@ class JobRunner : public QObject {
   void cancel_all();
   int running() const { return running_; }
 
- signals:
+ Q_SIGNALS:
   void progress(const QString& label, double fraction, const QString& message);
   void finished(const QString& label, const QString& message);
   void failed(const QString& label, const QString& error);

@@ -14,7 +14,10 @@
 #include "app/gui/project_model.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
+#include "amb/simulator.hpp"
+#include "signals/excitation_spec.hpp"
 #include "widgets/bode_plot.hpp"
+#include "widgets/time_series_plot.hpp"
 
 namespace ambstudio::gui {
 
@@ -67,6 +70,8 @@ void MainWindow::build_menus() {
   auto* quit = file->addAction("&Quit");
   quit->setShortcut(QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, &QWidget::close);
+  auto* sim = menuBar()->addMenu("&Simulation");
+  connect(sim->addAction("&Simulate AMB…"), &QAction::triggered, this, &MainWindow::simulation_dialog);
   auto* jobs = menuBar()->addMenu("&Jobs");
   connect(jobs->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
 }
@@ -103,5 +108,57 @@ bool MainWindow::open_model(const QString& path) {
 }
 
 int MainWindow::dock_count() const { return findChildren<QDockWidget*>().size(); }
+
+void MainWindow::simulation_dialog() {
+  SimulationDialog dialog(this);
+  if (dialog.exec() == QDialog::Accepted) run_simulation(dialog.request());
+}
+
+void MainWindow::run_simulation(const SimulationRequest& request) {
+  const QString label = QString("simulation %1 (%2)").arg(++simulations_).arg(request.system);
+  auto record = std::make_shared<amb::MemorySink>();
+  auto retainer = std::make_shared<double>(0.0);
+  connect(jobs_, &JobRunner::finished, this, [this, label, record, retainer](const QString& done, const QString&) {
+    if (done != label) return;
+    auto column = [&](const char* name) {
+      const Eigen::VectorXd c = record->column(name);
+      return std::vector<double>(c.data(), c.data() + c.size());
+    };
+    auto* position = new widgets::TimeSeriesPlot("Rotor position", "Position [\u00b5m]");
+    position->add_series("x", column("x"), record->rate_hz, 0, 1e6);
+    position->add_series("y", column("y"), record->rate_hz, 0, 1e6);
+    position->add_series("reference y", column("ref_y"), record->rate_hz, 0, 1e6);
+    auto* currents = new widgets::TimeSeriesPlot("Coil currents", "Current [A]");
+    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record->rate_hz);
+    auto* orbit = new widgets::OrbitPlot(column("x"), column("y"), *retainer);
+    for (auto [title, widget] : {std::pair<QString, QWidget*>{"Position", position}, {"Currents", currents}, {"Orbit", orbit}}) {
+      auto* dock = new QDockWidget(label + ": " + title, this);
+      dock->setObjectName(label + title);
+      dock->setWidget(widget);
+      addDockWidget(Qt::RightDockWidgetArea, dock);
+    }
+    project_->add_entry(ProjectModel::Category::Results, label, "");
+    tree_->expandAll();
+  });
+  jobs_->start(label, [request, record, retainer](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+    const amb::SystemParameters p = amb::load_system(request.system.toStdString());
+    *retainer = p.retainer_clearance;
+    amb::SimulationOptions o;
+    o.duration = request.duration;
+    o.output_rate_hz = request.rate_hz;
+    o.point = static_cast<amb::InjectionPoint>(request.point);
+    o.axis = request.axis == "x" ? amb::InjectionAxis::X : request.axis == "y" ? amb::InjectionAxis::Y : amb::InjectionAxis::XY;
+    if (!request.excitation.isEmpty()) {
+      const auto e = signals::excitation_from_spec(request.excitation.toStdString(), {request.duration, p.control_frequency});
+      o.injection = e.values;
+      o.injection_rate_hz = e.sample_rate_hz;
+    }
+    o.progress = progress;
+    o.cancel = cancel;
+    const amb::SimulationSummary s = amb::simulate(p, o, *record);
+    return s.levitated ? QString("levitated, %1x real time").arg(s.realtime_factor, 0, 'f', 2)
+                       : QString("delevitated at %1 s").arg(s.delevitation_time);
+  });
+}
 
 }  // namespace ambstudio::gui

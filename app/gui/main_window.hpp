@@ -2,6 +2,8 @@
 // MainWindow: project tree on the left, a dock area for plots, a status bar with job progress.
 #include <QMainWindow>
 
+#include "app/gui/simulation_dialog.hpp"
+
 class QTreeView;
 class QProgressBar;
 
@@ -21,11 +23,16 @@ class MainWindow : public QMainWindow {
   /// Returns false (and shows the reason in the status bar) if the file is invalid.
   bool open_model(const QString& path);
   int dock_count() const;
+  /// Runs a simulation in the background (engine thread pool); when it is done, docks with the position
+  /// signals, the coil currents and the orbit open. Progress shows in the status bar.
+  void run_simulation(const SimulationRequest& request);
 
  private:
   void build_menus();
   void open_model_dialog();
   void open_selected();
+  void simulation_dialog();
+  int simulations_ = 0;
 
   ProjectModel* project_;
   QTreeView* tree_;

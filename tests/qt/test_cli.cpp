@@ -102,6 +102,13 @@ TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
   EXPECT_NEAR(ts.sample_rate_hz, 10000, 1e-6);
   ASSERT_EQ(run_cli_args({"simulate", "--duration", "0.005", "--out", mat}).code, 0);
   EXPECT_EQ(io::read_mat(mat).samples(), 50);
+  // Headless figures of the record.
+  const std::string ts_png = (d / "ts.png").string(), orbit_svg = (d / "orbit.svg").string();
+  ASSERT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "y,ref_y", "--out", ts_png}).code, 0);
+  ASSERT_EQ(run_cli_args({"figure", "orbit", "--from", mat, "--out", orbit_svg}).code, 0);
+  EXPECT_EQ(QImage(QString::fromStdString(ts_png)).size(), QSize(1000, 700));
+  EXPECT_GT(fs::file_size(orbit_svg), 1000u);
+  EXPECT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "nope", "--out", ts_png}).code, 3);
   // Bad input: unknown key, impossible value, bad excitation, bad output type → exit 3, nothing written.
   EXPECT_EQ(run_cli_args({"simulate", "--set", "masss=3", "--out", (d / "a.csv").string()}).code, 3);
   EXPECT_EQ(run_cli_args({"simulate", "--set", "mass=-1"}).code, 3);

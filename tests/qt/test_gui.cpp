@@ -70,3 +70,18 @@ TEST(JobRunner, CancellationAndFailureAreReported) {
   while (error.isEmpty() && clock.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
   EXPECT_EQ(error, "boom");
 }
+
+TEST(MainWindow, RunsASimulationInTheBackgroundAndOpensItsPlots) {
+  gui::MainWindow w;
+  const int docks = w.dock_count();
+  gui::SimulationRequest r;
+  r.duration = 0.02;
+  r.excitation = "multisine:amplitude=10e-6,f0=5,f1=100";
+  w.run_simulation(r);
+  EXPECT_EQ(w.dock_count(), docks);  // returned at once; the job runs on the engine's pool
+  QElapsedTimer clock;
+  clock.start();
+  while (w.dock_count() < docks + 3 && clock.elapsed() < 30000) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  EXPECT_EQ(w.dock_count(), docks + 3);  // position, currents, orbit
+  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 1);
+}

@@ -17,6 +17,7 @@
 #include "widgets/bode_plot.hpp"
 #include "widgets/figure_export.hpp"
 #include "widgets/offscreen_gl.hpp"
+#include "widgets/time_series_plot.hpp"
 
 using namespace ambstudio;
 namespace fs = std::filesystem;
@@ -121,4 +122,22 @@ TEST(OffscreenGl, RendersATriangleWithoutADisplay) {
   EXPECT_EQ(img.pixelColor(32, 8), QColor(255, 0, 0));   // inside the triangle, near the top (image rows top-down)
   EXPECT_EQ(img.pixelColor(32, 40), QColor(0, 0, 255));  // lower half: clear colour
   EXPECT_EQ(img.pixelColor(2, 2), QColor(0, 0, 255));    // top-left corner outside the triangle
+}
+
+TEST(TimeSeriesAndOrbitPlots, RenderTheSimulatedSignals) {
+  const fs::path d = temp_dir();
+  std::vector<double> x(2000), y(2000);
+  for (int k = 0; k < 2000; ++k) x[k] = 100e-6 * std::cos(k * 0.01), y[k] = -35e-6 + 100e-6 * std::sin(k * 0.01);
+  widgets::TimeSeriesPlot ts("Rotor position", "Position [\u00b5m]");
+  ts.add_series("x", x, 10000, 0, 1e6);
+  ts.add_series("y", y, 10000, 0, 1e6);
+  EXPECT_EQ(ts.curve_count(), 2);
+  widgets::OrbitPlot orbit(x, y, 250e-6);
+  const QString a = QString::fromStdString((d / "ts.png").string()), b = QString::fromStdString((d / "orbit.png").string());
+  widgets::export_figure({ts.plot()}, a, {800, 400, 100});
+  widgets::export_figure({orbit.plot()}, b, {500, 500, 100});
+  EXPECT_GT(ink_fraction(QImage(a)), 0.01);
+  EXPECT_GT(ink_fraction(QImage(b)), 0.01);
+  if (std::getenv("AMBSTUDIO_KEEP_FIGURES")) return;  // for looking at them
+  fs::remove_all(d);
 }
