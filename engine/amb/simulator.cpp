@@ -83,7 +83,7 @@ class Run {
   double injection_at(double t, int channel) const;
   void control_step(double t, const PlantState& s);
   void amplifier_step(const PlantState& s);
-  void record(double t, const PlantState& s);
+  void record(const PlantState& s);
   void reset(double t, PlantState& s);
   void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
   void finish_measurement();
@@ -171,7 +171,7 @@ void Run::finish_measurement() {
   ripple_integral_ = ripple_duration_ = 0, ripple_max_ = -1e300;
 }
 
-void Run::record(double t, const PlantState& s) {
+void Run::record(const PlantState& s) {
   const PlantOutputs out = plant_.outputs(s, voltage_);
   double row[48];
   int c = 0;
@@ -190,7 +190,6 @@ void Run::record(double t, const PlantState& s) {
     history_.emplace_back(s(4), s(5));
     if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
   }
-  (void)t;
   decimator_->push(row);
 }
 
@@ -210,13 +209,13 @@ void Run::advance_to(double stop, long total_samples, long& next_sample, double&
       PlantState sample;
       check(ERKStepGetDky(in_.mem, std::min(ts, t_hi), 0, sample_), "ERKStepGetDky");
       std::copy(N_VGetArrayPointer(sample_), N_VGetArrayPointer(sample_) + kPlantStates, sample.data());
-      record(ts, sample);
+      record(sample);
       ++next_sample;
     }
   };
   // A sample exactly at the interval start (e.g. t = 0) is the current state.
   if (next_sample < total_samples && std::abs(double(next_sample) / kBaseRate - t) <= 1e-15) {
-    record(t, s);
+    record(s);
     ++next_sample;
   }
   while (t < stop - 1e-15) {
