@@ -191,9 +191,11 @@ SystemParameters load_system(const std::string& name_or_path, const std::map<std
     require(assign(p, key, value, "--set " + key), "--set", unknown_key_message(key));
     seen.insert(key);
   }
+  const std::string where =
+      bundled_system_files().count(name_or_path) ? "system '" + name_or_path + "'" : name_or_path;
   for (const auto& info : parameter_catalogue())
-    require(seen.count(info.key), name_or_path, "key '" + info.key + "' is missing (" + info.description + ")");
-  validate(p, name_or_path);
+    require(seen.count(info.key), where, "key '" + info.key + "' is missing (" + info.description + ")");
+  validate(p, where);
   return p;
 }
 
