@@ -28,6 +28,7 @@ add_library(ambengine
   io/csv_stream.cpp
   io/mat_file.cpp
   io/model_file.cpp
+  io/json_text.cpp
   lti/state_space.cpp
   lti/frequency_response.cpp
   lti/analysis.cpp

@@ -82,7 +82,7 @@ class Run {
  private:
   double injection_at(double t, int channel) const;
   void control_step(double t, const PlantState& s);
-  void amplifier_step(const PlantState& s);
+  void amplifier_step(const Eigen::Vector4d& coil_currents);
   void record(const PlantState& s);
   void reset(double t, PlantState& s);
   void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
@@ -150,8 +150,7 @@ Eigen::Vector2d Run::sensor_reading(const PlantState& s) {
   return reading;
 }
 
-void Run::amplifier_step(const PlantState& s) {
-  const Eigen::Vector4d i = plant_.outputs(s, voltage_).current;
+void Run::amplifier_step(const Eigen::Vector4d& i) {
   for (int m = 0; m < kMagnets; ++m) {
     const bool y_coil = m == 0 || m == 2;
     duty_(m) = measuring_ && y_coil ? PowerAmplifier::kMeasurementDuty : amplifiers_[m].duty(current_reference_(m), i(m));
@@ -292,11 +291,11 @@ SimulationSummary Run::execute() {
     if (measuring_) finish_measurement();
     measuring_ = p_.dcm_self_sensing && k % 2 == 1;
     if (k % ratio_ == 0) control_step(t0, s);
-    amplifier_step(s);
+    const Eigen::Vector4d i_start = plant_.outputs(s, voltage_).current;  // sampled by the amplifiers
+    amplifier_step(i_start);
     // Centre-aligned PWM: coil m is at −V, switches to +V at t0 + (1 − d)T/2 and back to −V at
     // t0 + (1 + d)T/2, so the current sampled at t0 is the period's average (regular sampling).
     std::array<std::pair<double, int>, 2 * kMagnets> edges;
-    const Eigen::Vector4d i_start = plant_.outputs(s, voltage_).current;
     for (int m = 0; m < kMagnets; ++m) {
       // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
       const double dead = i_start(m) > 0 ? p_.amplifier_dead_time : 0.0;

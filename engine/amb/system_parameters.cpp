@@ -9,6 +9,7 @@
 #include "amb/bundled_systems.hpp"
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
+#include "io/json_text.hpp"
 
 namespace ambstudio::amb {
 namespace {
@@ -141,12 +142,7 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
     require(std::filesystem::exists(name_or_path), name_or_path,
             "no such system file, and not a bundled system (bundled: sensed, self_sensing)");
   const std::string text = is_bundled ? bundled.at(name_or_path) : io::read_text_file(name_or_path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InvalidInput(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = io::parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
   require(j.value("format", 0) == 1, where + ": key 'format'", "expected 1");
   SystemParameters p;

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
+#include "io/json_text.hpp"
 
 namespace ambstudio::io {
 namespace {
@@ -77,12 +78,7 @@ json matrix_json(const Eigen::MatrixXd& M) {
 }  // namespace
 
 lti::StateSpace parse_model(const std::string& text, const std::string& where) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InvalidInput(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
   require(j.value("kind", "") == "state_space", where + ": field 'kind'", "expected \"state_space\"");
   double Ts = 0.0;

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/json_text.hpp"
 
 namespace ambstudio::signals {
 namespace {
@@ -109,12 +110,7 @@ Spec parse_inline(const std::string& spec) {
 }
 
 Spec parse_json_file(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(io::read_text_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInput(path + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = io::parse_json_text(io::read_text_file(path), path);
   require(j.is_object() && j.contains("type") && j["type"].is_string(), path, "expected an object with a string field 'type'");
   Keys keys;
   for (const auto& [k, v] : j.items()) {
