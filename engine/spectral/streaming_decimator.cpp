@@ -26,31 +26,30 @@ void StreamingDecimator::push(const double* row) {
   const long taps = filter_.taps.size(), d = filter_.delay();
   if (pushed_ == 0)  // history before the first sample repeats it (no artificial start-up step)
     for (long k = 0; k < taps; ++k) std::copy(row, row + channels_, history_.begin() + k * channels_);
-  std::copy(row, row + channels_, history_.begin() + (pushed_ % taps) * channels_);
-  last_.assign(row, row + channels_);
+  const long newest_slot = pushed_ % taps;
+  std::copy(row, row + channels_, history_.begin() + newest_slot * channels_);
   ++pushed_;
   // Output n (at input index n·factor) is complete once input n·factor + d has arrived.
-  const long newest = pushed_ - 1, centre = newest - d;
+  const long centre = pushed_ - 1 - d;
   if (centre < 0 || centre % factor_ != 0) return;
   std::fill(out_.begin(), out_.end(), 0.0);
-  for (long k = 0; k < taps; ++k) {
-    const long idx = std::max(0L, newest - k);
+  // Tap k multiplies the sample k steps back: slots newest, newest − 1, …, wrapping once.
+  auto accumulate = [&](long k, long slot) {
     const double h = filter_.taps(k);
-    const double* x = history_.data() + (idx % taps) * channels_;
+    const double* x = history_.data() + slot * channels_;
     for (int c = 0; c < channels_; ++c) out_[c] += h * x[c];
-  }
+  };
+  for (long k = 0; k <= newest_slot; ++k) accumulate(k, newest_slot - k);
+  for (long k = newest_slot + 1; k < taps; ++k) accumulate(k, newest_slot - k + taps);
   emit_(out_.data());
   ++written_;
 }
 
-}  // namespace ambstudio::spectral
-
-namespace ambstudio::spectral {
-
 void StreamingDecimator::finish() {
   if (factor_ == 1 || pushed_ == 0) return;
-  const long inputs = pushed_;
-  const std::vector<double> last = last_;
+  const long inputs = pushed_, taps = filter_.taps.size();
+  const auto newest = history_.begin() + ((pushed_ - 1) % taps) * channels_;
+  const std::vector<double> last(newest, newest + channels_);
   while (written_ * factor_ < inputs) push(last.data());
 }
 

@@ -34,7 +34,7 @@ class StreamingDecimator {
   FirFilter filter_;
   std::vector<double> history_;  ///< ring buffer: taps × channels
   long pushed_ = 0, written_ = 0;
-  std::vector<double> out_, last_;
+  std::vector<double> out_;
 };
 
 }  // namespace ambstudio::spectral
