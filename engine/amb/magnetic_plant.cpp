@@ -43,14 +43,12 @@ void MagneticPlant::expand_at(double x, double y) const {
   e.qx = (qxp - qxm) / (2 * h), e.qy = (qyp - qym) / (2 * h);
   e.pinvx = (pxp - pxm) / (2 * h), e.pinvy = (pyp - pym) / (2 * h);
   e.x0 = x, e.y0 = y;
-  e.solves += 5;
 }
 
 void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
   if (options_.network_refresh_distance <= 0) {
     q = network_.pole_response(x, y);
     pinv = (network_.linkage() * q).inverse();
-    ++expansion_.solves;
     return;
   }
   const Expansion& e = expansion_;

@@ -48,8 +48,6 @@ class MagneticPlant {
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 
   const ReluctanceNetwork& network() const { return network_; }
-  /// Exact network solves so far (expansion points taken).
-  long network_solves() const { return expansion_.solves; }
   /// Moves the hysteresis memory for the change of magnet fluxes from `before` to `after`.
   void update_hysteresis(const PlantState& before, const PlantState& after);
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
@@ -61,7 +59,6 @@ class MagneticPlant {
     double x0 = 1e300, y0 = 1e300;
     Q q0, qx, qy;
     Eigen::Matrix4d pinv0, pinvx, pinvy;
-    long solves = 0;
   };
   void expand_at(double x, double y) const;
   void network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;

@@ -84,7 +84,7 @@ class Run {
   void control_step(double t, const PlantState& s);
   void amplifier_step(const Eigen::Vector4d& coil_currents);
   void record(const PlantState& s);
-  void reset(double t, PlantState& s);
+  void reset(double t, const PlantState& s);
   void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
   void finish_measurement();
   Eigen::Vector2d sensor_reading(const PlantState& s);
@@ -142,9 +142,8 @@ void Run::control_step(double t, const PlantState& s) {
 
 // Sensors: (1 + gain error)·position(t − delay) + offset + noise.
 Eigen::Vector2d Run::sensor_reading(const PlantState& s) {
-  Eigen::Vector2d pos(s(4), s(5));
-  if (delay_samples_ > 0 && !history_.empty())
-    pos = history_.size() > std::size_t(delay_samples_) ? history_[history_.size() - 1 - delay_samples_] : history_.front();
+  // The delay line holds at most delay + 1 samples, so its front is the sample `delay` ago (or the oldest).
+  const Eigen::Vector2d pos = delay_samples_ > 0 && !history_.empty() ? history_.front() : Eigen::Vector2d(s(4), s(5));
   Eigen::Vector2d reading = (1 + p_.sensor_gain_error) * pos + Eigen::Vector2d::Constant(p_.sensor_offset);
   if (p_.sensor_noise > 0) reading += p_.sensor_noise * Eigen::Vector2d(normal_(rng_), normal_(rng_));
   return reading;
@@ -192,7 +191,7 @@ void Run::record(const PlantState& s) {
   decimator_->push(row);
 }
 
-void Run::reset(double t, PlantState& s) {
+void Run::reset(double t, const PlantState& s) {
   std::copy(s.data(), s.data() + kPlantStates, N_VGetArrayPointer(in_.y));
   check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
 }
@@ -316,15 +315,15 @@ SimulationSummary Run::execute() {
         // initial-step estimation, which costs several right-hand sides after every restart.
         check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
         ++summary_.segments;
-        const double t_start = t, i_start = measuring_ ? plant_.outputs(s, voltage_).current(0) : 0.0;
+        const double t_start = t, ripple_start = measuring_ ? plant_.outputs(s, voltage_).current(0) : 0.0;
         const PlantState s_start = s;
         advance_to(stop, total_samples, next_sample, t, s, stopped);
         plant_.update_hysteresis(s_start, s);
         if (measuring_) {
-          const double i_end = plant_.outputs(s, voltage_).current(0);
-          ripple_integral_ += 0.5 * (i_start + i_end) * (t - t_start);
+          const double ripple_end = plant_.outputs(s, voltage_).current(0);
+          ripple_integral_ += 0.5 * (ripple_start + ripple_end) * (t - t_start);
           ripple_duration_ += t - t_start;
-          ripple_max_ = std::max({ripple_max_, i_start, i_end});
+          ripple_max_ = std::max({ripple_max_, ripple_start, ripple_end});
         }
       }
       if (e < 2 * kMagnets && edges[e].first < t_end && !stopped) {
@@ -366,7 +365,6 @@ DcmCalibration calibrate_dcm(const SystemParameters& system) {
   p.kp = p.ki = p.kd = 0;  // controllers off: the current commands are set directly
   p.gravity = false;
   std::vector<std::array<double, 3>> rows;  // y, B̂, i_max
-  std::vector<double> values;
   for (double y = -150e-6; y <= 150e-6 + 1e-12; y += 50e-6)
     for (double i = -0.6; i <= 0.6 + 1e-12; i += 0.3) {
       SimulationOptions o;
@@ -403,13 +401,9 @@ DcmCalibration calibrate_dcm(const SystemParameters& system) {
 
 SimulationSummary simulate(const SystemParameters& system, const SimulationOptions& options, SignalSink& sink) {
   validate(system, "system '" + system.name + "'");
-  if (system.dcm_self_sensing && !options.dcm) {
-    SimulationOptions with_calibration = options;
-    with_calibration.dcm = calibrate_dcm(system);
-    Run run(system, with_calibration, sink);
-    return run.execute();
-  }
-  Run run(system, options, sink);
+  SimulationOptions o = options;
+  if (system.dcm_self_sensing && !o.dcm) o.dcm = calibrate_dcm(system);
+  Run run(system, o, sink);
   return run.execute();
 }
 

@@ -39,9 +39,9 @@ StateSpace bilinear(const StateSpace& sys, double c, double Ts_out) {
   if (n > 0 && std::abs(lu.determinant()) < 1e-300)
     throw NumericalFailure("Tustin: the system has a pole at s = 2/Ts; the transform is undefined");
   const double r = std::sqrt(2.0 * c);
-  const MatrixXd MB = lu.solve(sys.B());
-  const MatrixXd CM = sys.C() * lu.inverse();
-  return with_signals_of(sys, lu.solve(c * I + sys.A()), r * MB, r * CM, sys.D() + sys.C() * MB, Ts_out);
+  const MatrixXd M = lu.inverse();
+  const MatrixXd MB = M * sys.B();
+  return with_signals_of(sys, M * (c * I + sys.A()), r * MB, r * sys.C() * M, sys.D() + sys.C() * MB, Ts_out);
 }
 
 // Inverse: z = (c + s)/(c − s), with N = (I + Ad)⁻¹: A = c N (Ad − I), B = √(2c) N Bd,
@@ -53,9 +53,9 @@ StateSpace inverse_bilinear(const StateSpace& sys, double c) {
   if (n > 0 && !lu.isInvertible())
     throw NumericalFailure("inverse Tustin: the system has a pole at z = -1; it has no continuous equivalent");
   const double r = std::sqrt(2.0 * c);
-  const MatrixXd NB = lu.solve(sys.B());
-  const MatrixXd CN = sys.C() * lu.inverse();
-  return with_signals_of(sys, c * lu.solve(sys.A() - I), r * NB, r * CN, sys.D() - sys.C() * NB, 0.0);
+  const MatrixXd N = lu.inverse();
+  const MatrixXd NB = N * sys.B();
+  return with_signals_of(sys, c * N * (sys.A() - I), r * NB, r * sys.C() * N, sys.D() - sys.C() * NB, 0.0);
 }
 
 }  // namespace
