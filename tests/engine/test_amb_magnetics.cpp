@@ -18,6 +18,7 @@
 #include "amb/reluctance_network.hpp"
 #include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
+#include "invalid_input.hpp"
 
 using namespace ambstudio;
 using namespace ambstudio::amb;
@@ -34,14 +35,7 @@ Eigen::Vector4d mmf(const SystemParameters& p, double ix, double iy) {
   return Eigen::Vector4d(N * (i0 + iy), N * (i0 + ix), N * (i0 - iy), N * (i0 - ix));
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "(no InvalidInput)";
-}
+const auto& error_of = ambstudio::testing::invalid_input_message;
 
 }  // namespace
 

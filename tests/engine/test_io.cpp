@@ -8,6 +8,7 @@
 #include <matio.h>
 
 #include "core/errors.hpp"
+#include "invalid_input.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/mat_file.hpp"
@@ -40,14 +41,7 @@ TimeSeries random_series(int n, unsigned seed) {
   return ts;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "(no InvalidInput thrown)";
-}
+const auto& error_of = ambstudio::testing::invalid_input_message;
 
 void write_raw(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

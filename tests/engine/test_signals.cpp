@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/errors.hpp"
+#include "invalid_input.hpp"
 #include "signals/excitation.hpp"
 #include "signals/excitation_spec.hpp"
 
@@ -147,12 +148,7 @@ TEST(ExcitationSpec, InlineAndJsonFormsMatchTheGenerators) {
 TEST(ExcitationSpec, BadSpecsNameTypeKeyAndValue) {
   const Timing d{1.0, 1000.0};
   auto error = [&](const std::string& spec) {
-    try {
-      excitation_from_spec(spec, d);
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
+    return ambstudio::testing::invalid_input_message([&] { excitation_from_spec(spec, d); });
   };
   EXPECT_NE(error("wobble:amplitude=1").find("unknown excitation type 'wobble'"), std::string::npos);
   EXPECT_NE(error("sweep:amplitude=1,colour=red").find("unknown key 'colour'"), std::string::npos);
