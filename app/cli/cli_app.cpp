@@ -1,7 +1,6 @@
 #include "app/cli/cli_app.hpp"
 
 #include <CLI/CLI.hpp>
-#include <QApplication>
 #include <functional>
 #include <iostream>
 
@@ -36,7 +35,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::CallForHelp&) {
     out << app.help();
     return kOk;
   } catch (const CLI::CallForVersion&) {
