@@ -28,29 +28,27 @@ void MagneticPlant::update_hysteresis(const PlantState& before, const PlantState
   hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
+void MagneticPlant::exact_network(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
+  q = network_.pole_response(x, y);
+  pinv = (network_.linkage() * q).inverse();
+}
+
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
 void MagneticPlant::expand_at(double x, double y) const {
   Expansion& e = expansion_;
   const double h = 1e-8;
-  auto at = [&](double px, double py, Q& q, Eigen::Matrix4d& pinv) {
-    q = network_.pole_response(px, py);
-    pinv = (network_.linkage() * q).inverse();
-  };
   Q qxp, qxm, qyp, qym;
   Eigen::Matrix4d pxp, pxm, pyp, pym;
-  at(x, y, e.q0, e.pinv0);
-  at(x + h, y, qxp, pxp), at(x - h, y, qxm, pxm), at(x, y + h, qyp, pyp), at(x, y - h, qym, pym);
+  exact_network(x, y, e.q0, e.pinv0);
+  exact_network(x + h, y, qxp, pxp), exact_network(x - h, y, qxm, pxm);
+  exact_network(x, y + h, qyp, pyp), exact_network(x, y - h, qym, pym);
   e.qx = (qxp - qxm) / (2 * h), e.qy = (qyp - qym) / (2 * h);
   e.pinvx = (pxp - pxm) / (2 * h), e.pinvy = (pyp - pym) / (2 * h);
   e.x0 = x, e.y0 = y;
 }
 
 void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
-  if (options_.network_refresh_distance <= 0) {
-    q = network_.pole_response(x, y);
-    pinv = (network_.linkage() * q).inverse();
-    return;
-  }
+  if (options_.network_refresh_distance <= 0) return exact_network(x, y, q, pinv);
   const Expansion& e = expansion_;
   if (std::hypot(x - e.x0, y - e.y0) > options_.network_refresh_distance) expand_at(x, y);
   const double dx = x - e.x0, dy = y - e.y0;

@@ -60,6 +60,7 @@ class MagneticPlant {
     Q q0, qx, qy;
     Eigen::Matrix4d pinv0, pinvx, pinvy;
   };
+  void exact_network(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;
   void expand_at(double x, double y) const;
   void network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;
 
