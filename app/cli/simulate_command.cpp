@@ -18,7 +18,7 @@ namespace {
 
 struct SimulateArgs {
   std::string system = "sensed", excitation, out, axis = "y";
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, signals;
   std::uint64_t seed = 1;
   int point = 1;
   double duration = 0.1, rate = 10000;
@@ -64,6 +64,7 @@ CommandResult run_simulation(const SimulateArgs& a) {
   amb::SimulationOptions o;
   o.duration = a.duration;
   o.output_rate_hz = a.rate;
+  o.signals = a.signals;
   o.point = static_cast<amb::InjectionPoint>(a.point);
   o.axis = a.axis == "x" ? amb::InjectionAxis::X : a.axis == "y" ? amb::InjectionAxis::Y : amb::InjectionAxis::XY;
   o.on_contact = a.clamp ? amb::ContactBehaviour::Clamp : amb::ContactBehaviour::Stop;
@@ -115,6 +116,8 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
   cmd->add_option("--axis", a->axis, "Injection axis")->check(CLI::IsMember({"x", "y", "xy"}))->capture_default_str();
   cmd->add_option("--duration", a->duration, "Simulated time [s]")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--rate", a->rate, "Recorded rate [Hz] (1 MHz / integer)")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--signals", a->signals, "Record only these signals (comma-separated names; default all)")
+      ->delimiter(',');
   cmd->add_option("--out", a->out, "Record to FILE.csv (streamed) or FILE.mat");
   cmd->add_flag("--clamp", a->clamp, "Keep simulating on the retainer bearing after delevitation (default: stop)");
   cmd->callback([a, set_action] { set_action([a] { return run_simulation(*a); }); });

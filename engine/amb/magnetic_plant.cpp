@@ -50,7 +50,8 @@ void MagneticPlant::expand_at(double x, double y) const {
 void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
   if (options_.network_refresh_distance <= 0) return exact_network(x, y, q, pinv);
   const Expansion& e = expansion_;
-  if (std::hypot(x - e.x0, y - e.y0) > options_.network_refresh_distance) expand_at(x, y);
+  if ((x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) >
+      options_.network_refresh_distance * options_.network_refresh_distance) expand_at(x, y);
   const double dx = x - e.x0, dy = y - e.y0;
   q = e.q0 + dx * e.qx + dy * e.qy;
   pinv = e.pinv0 + dx * e.pinvx + dy * e.pinvy;
@@ -72,15 +73,16 @@ PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& 
     o.magnetic = network_.state_from_pole_flux(q * mmf);
   }
   if (hysteresis_) mmf += coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
-  const Eigen::Vector4d magnetizing = mmf / turns_;
-  if (eddy_) {
-    // i = i_mag + (v − R i)/R_e  ⇒  i = (i_mag + v/R_e)/(1 + R/R_e).
-    o.current = (magnetizing + v / eddy_resistance_) / (1.0 + resistance_ / eddy_resistance_);
-  } else {
-    o.current = magnetizing;
-  }
+  o.magnetizing = mmf / turns_;
+  o.current = coil_current(o.magnetizing, v);
   o.emf = v - resistance_ * o.current;
   return o;
+}
+
+Eigen::Vector4d MagneticPlant::coil_current(const Eigen::Vector4d& magnetizing, const Eigen::Vector4d& v) const {
+  if (!eddy_) return magnetizing;
+  // i = i_mag + (v − R i)/R_e  ⇒  i = (i_mag + v/R_e)/(1 + R/R_e).
+  return (magnetizing + v / eddy_resistance_) / (1.0 + resistance_ / eddy_resistance_);
 }
 
 PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& f_ext) const {

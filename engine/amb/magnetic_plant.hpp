@@ -10,7 +10,7 @@
 // Hysteresis: each magnet's iron path adds a coercive MMF H_c·l·s, where s ∈ [−1, 1] is a play operator
 // on the magnet's flux density (s moves by ΔB/width and saturates at ±1), so the MMF needed for a flux is
 // larger while it rises than while it falls: a B–H loop of half-width H_c. s is a discrete memory state,
-// updated at the end of every integration interval.
+// updated by the simulator after every switching period.
 #include <Eigen/Dense>
 
 #include "amb/reluctance_network.hpp"
@@ -22,7 +22,8 @@ using PlantState = Eigen::Matrix<double, kPlantStates, 1>;
 
 /// Everything the plant computes at one instant (for the right-hand side and for recording).
 struct PlantOutputs {
-  Eigen::Vector4d current = Eigen::Vector4d::Zero();  ///< coil currents [A]
+  Eigen::Vector4d current = Eigen::Vector4d::Zero();      ///< coil currents [A]
+  Eigen::Vector4d magnetizing = Eigen::Vector4d::Zero();  ///< magnetizing currents F/N [A]
   Eigen::Vector4d emf = Eigen::Vector4d::Zero();      ///< N dφ/dt [V]
   MagneticState magnetic;                             ///< pole fluxes, flux densities, force
 };
@@ -44,6 +45,11 @@ class MagneticPlant {
   PlantOutputs outputs(const PlantState& s, const Eigen::Vector4d& v) const;
   /// ds/dt for state s, coil voltages v and an external force on the rotor.
   PlantState derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& external_force) const;
+  /// Coil currents for given magnetizing currents and voltages (they differ by the eddy branch's e/R_e).
+  Eigen::Vector4d coil_current(const Eigen::Vector4d& magnetizing, const Eigen::Vector4d& v) const;
+  /// dφ/dt per volt of coil voltage at fixed magnetizing current: 1/N, or 1/(N(1 + R/R_e)) with eddy
+  /// currents (e = (v − R i_mag)/(1 + R/R_e)). The flux is affine in the voltage with this slope.
+  double flux_rate_per_volt() const { return 1.0 / (turns_ * (eddy_ ? 1.0 + resistance_ / eddy_resistance_ : 1.0)); }
   /// State with the rotor at (x, y), at rest, carrying the given coil currents (no eddy current).
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 

@@ -176,19 +176,17 @@ MagneticState ReluctanceNetwork::solve_for_flux(double x, double y, const Eigen:
   throw NumericalFailure("reluctance network: the saturating iron did not converge (flux far beyond saturation)");
 }
 
-MagneticState ReluctanceNetwork::state_from_pole_flux(const Eigen::Matrix<double, kPoles, 1>& flux) const {
+MagneticState ReluctanceNetwork::state_from_pole_flux(const PoleVector& flux) const {
   MagneticState s;
-  for (int k = 0; k < kPoles; ++k) {
-    s.pole_flux[k] = flux(k);
-    s.flux_density[k] = flux(k) / geometry_.pole_area;
-    const double f = s.flux_density[k] * s.flux_density[k] * geometry_.pole_area / (2 * kMu0);
-    s.force += f * Eigen::Vector2d(geometry_.pole_cos[k], geometry_.pole_sin[k]);
-  }
+  s.pole_flux = flux;
+  s.flux_density = flux / geometry_.pole_area;
+  const PoleVector pull = s.flux_density.cwiseAbs2() * (geometry_.pole_area / (2 * kMu0));  // B²A/(2μ0)
+  s.force = {PoleVector::Map(geometry_.pole_cos.data()).dot(pull), PoleVector::Map(geometry_.pole_sin.data()).dot(pull)};
   return s;
 }
 
 Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
-  return linkage_ * Eigen::Map<const Eigen::Matrix<double, kPoles, 1>>(s.pole_flux.data());
+  return linkage_ * s.pole_flux;
 }
 
 Eigen::Matrix4d ReluctanceNetwork::permeance(double x, double y) const { return linkage_ * pole_response(x, y); }

@@ -16,9 +16,11 @@ namespace ambstudio::amb {
 
 constexpr double kMu0 = 4e-7 * M_PI;
 
+using PoleVector = Eigen::Matrix<double, kPoles, 1>;
+
 struct MagneticState {
-  std::array<double, kPoles> pole_flux{};     ///< Wb, positive from stator pole into the rotor
-  std::array<double, kPoles> flux_density{};  ///< T, pole_flux / pole area
+  PoleVector pole_flux = PoleVector::Zero();     ///< Wb, positive from stator pole into the rotor
+  PoleVector flux_density = PoleVector::Zero();  ///< T, pole_flux / pole area
   Eigen::Vector2d force = Eigen::Vector2d::Zero();  ///< N on the rotor (x, y)
 };
 
@@ -59,7 +61,7 @@ class ReluctanceNetwork {
   /// Magnet fluxes φ (per turn) from the pole fluxes.
   Eigen::Vector4d magnet_flux(const MagneticState& s) const;
   /// Pole fluxes, flux densities and force for given pole fluxes.
-  MagneticState state_from_pole_flux(const Eigen::Matrix<double, kPoles, 1>& pole_flux) const;
+  MagneticState state_from_pole_flux(const PoleVector& pole_flux) const;
   /// The 4×8 map from pole fluxes to magnet fluxes (½ · polarity on the magnet's two poles).
   const Eigen::Matrix<double, kMagnets, kPoles>& linkage() const { return linkage_; }
 

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <random>
 
+#include "amb/dense_trajectory.hpp"
 #include "amb/position_controller.hpp"
 #include "amb/power_amplifier.hpp"
+#include "amb/pwm_period.hpp"
 #include "core/errors.hpp"
 #include "spectral/streaming_decimator.hpp"
 #include "stats/fit_measures.hpp"
@@ -22,11 +24,10 @@ constexpr double kBaseRate = 1e6;  // internal recording rate, as in the referen
 // SUNDIALS resources, freed in reverse order.
 struct Integrator {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr, sample = nullptr;
+  N_Vector y = nullptr, abstol = nullptr;
   void* mem = nullptr;
   ~Integrator() {
     if (mem) ERKStepFree(&mem);
-    if (sample) N_VDestroy(sample);
     if (abstol) N_VDestroy(abstol);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
@@ -47,27 +48,44 @@ class Run {
         controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
     for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
     current_reference_.setConstant(p.bias_current);
-    voltage_.setConstant(p.supply_voltage);
+    voltage_.setConstant(-p.supply_voltage);
     if (o.dcm) dcm_ = *o.dcm;
     delay_samples_ = std::lround(p.sensor_delay * kBaseRate);
   }
 
   SimulationSummary execute();
 
+ private:
   // Rotating imbalance force F (cos 2πft, sin 2πft).
   Eigen::Vector2d imbalance(double t) const {
     if (p_.imbalance_force == 0) return Eigen::Vector2d::Zero();
     const double a = 2 * M_PI * p_.rotation_speed * t;
     return p_.imbalance_force * Eigen::Vector2d(std::cos(a), std::sin(a));
   }
-
+  PlantState derivative(double t, const PlantState& y) const {
+    PlantState d = plant_.derivative(y, voltage_, imbalance(t));
+    if (o_.hold_rotor) d.tail<4>().setZero();
+    return d;
+  }
+  // The Hermite pieces need f at both ends of every step; ARKODE has just evaluated it there (its first
+  // stage after a restart, and the stage at the new solution), so the last few evaluations are kept.
+  struct Evaluation {
+    double t = -1;
+    PlantState y, f;
+  };
+  PlantState derivative_cached(double t, const PlantState& y) {
+    for (const Evaluation& e : recent_)
+      if (e.t == t && e.y == y) return e.f;
+    ++piece_derivatives_;
+    return derivative(t, y);
+  }
   static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
     auto* r = static_cast<Run*>(self);
-    const Eigen::Map<const PlantState> s(N_VGetArrayPointer(y));
-    Eigen::Map<PlantState> d(N_VGetArrayPointer(ydot));
     try {
-      d = r->plant_.derivative(s, r->voltage_, r->imbalance(t));
-      if (r->o_.hold_rotor) d.tail<4>().setZero();
+      const Eigen::Map<const PlantState> state(N_VGetArrayPointer(y));
+      const PlantState f = r->derivative(t, state);
+      r->recent_[r->next_recent_++ % r->recent_.size()] = {t, state, f};
+      Eigen::Map<PlantState>(N_VGetArrayPointer(ydot)) = f;
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
     }
@@ -75,17 +93,21 @@ class Run {
   }
   static int contact(double, N_Vector y, double* g, void* self) {
     const double* s = N_VGetArrayPointer(y);
-    g[0] = static_cast<Run*>(self)->p_.retainer_clearance - std::hypot(s[4], s[5]);
+    g[0] = static_cast<Run*>(self)->p_.retainer_clearance - std::sqrt(s[4] * s[4] + s[5] * s[5]);
     return 0;
   }
 
- private:
+  void setup_integrator(const PlantState& s);
   double injection_at(double t, int channel) const;
   void control_step(double t, const PlantState& s);
   void amplifier_step(const Eigen::Vector4d& coil_currents);
-  void record(const PlantState& s);
-  void reset(double t, const PlantState& s);
-  void advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped);
+  void reset(double t, const PlantState& y);
+  bool integrate_interval(double stop, double& t, PlantState& y);
+  bool integrate_period(double t_end, double& t, PlantState& y);
+  void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
+  void measure_ripple(double t_reached);
+  void record(double t, const PlantState& s);
+  std::vector<std::string> select_columns();
   void finish_measurement();
   Eigen::Vector2d sensor_reading(const PlantState& s);
 
@@ -97,7 +119,13 @@ class Run {
   int ratio_;
   PositionController controller_x_, controller_y_;
   std::vector<PowerAmplifier> amplifiers_;
-  Eigen::Vector4d current_reference_, voltage_, duty_ = Eigen::Vector4d::Constant(0.5);
+  Eigen::Vector4d current_reference_, duty_ = Eigen::Vector4d::Constant(0.5);
+  PwmPeriod pwm_;                 ///< the current switching period
+  Eigen::Vector4d voltage_;        ///< coil voltages of the current integration interval
+  DenseTrajectory trajectory_;     ///< the current period's steps
+  long piece_derivatives_ = 0;     ///< right-hand sides evaluated for the Hermite pieces' ends
+  std::array<Evaluation, 4> recent_;
+  std::size_t next_recent_ = 0;
   Eigen::Vector2d reference_ = Eigen::Vector2d::Zero(), command_ = Eigen::Vector2d::Zero();
   // DCM self-sensing (section 2.1.4): odd switching periods are measurement periods for coils 1 and 3.
   bool measuring_ = false;
@@ -110,7 +138,8 @@ class Run {
   std::mt19937_64 rng_{o_.seed};
   std::normal_distribution<double> normal_;
   Integrator in_;
-  N_Vector sample_ = nullptr;  ///< scratch for interpolated samples
+  std::vector<int> columns_;       ///< recorded columns of the full row
+  bool record_outputs_ = false;    ///< a recorded signal needs the plant's outputs
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
 };
@@ -156,10 +185,7 @@ void Run::amplifier_step(const Eigen::Vector4d& i) {
   }
 }
 
-// (2.8): i_max = max over the period of (i − mean i) for coil 1, then (2.7). The coil current is sampled at
-// the switching instants, where its extremes are (it is piecewise linear between them, with the eddy
-// jumps at the instants), so the peak is exact; the mean is the exact trapezoidal mean of the pieces. A
-// 1 MHz sample grid would miss the peak by up to 1 µs of slope, ≈ 8 mA ≈ 90 µm of position.
+// (2.8): i_max = max over the period of (i − mean i) for coil 1, then (2.7).
 void Run::finish_measurement() {
   if (ripple_duration_ <= 0) return;
   const double mean = ripple_integral_ / ripple_duration_;
@@ -169,102 +195,79 @@ void Run::finish_measurement() {
   ripple_integral_ = ripple_duration_ = 0, ripple_max_ = -1e300;
 }
 
-void Run::record(const PlantState& s) {
-  const PlantOutputs out = plant_.outputs(s, voltage_);
+// Coil 1's current over a measurement period. Between its two edges (at T/4 and 3T/4, 50 % duty) the
+// current is a straight line to within (T/τ)² ≈ 10⁻⁶ (τ = L/R), so its extremes are at the edges and at the
+// period ends, and the trapezoids of the three pieces give the mean: both exact where a 1 MHz grid would
+// miss the peak by up to 1 µs of slope (≈ 8 mA ≈ 90 µm of position). At an edge the current jumps by the
+// eddy branch's share of the voltage step, so each piece takes its own voltage at its ends.
+void Run::measure_ripple(double t_reached) {
+  std::array<double, 4> points = {pwm_.t0, pwm_.on(0), pwm_.off(0), t_reached};
+  for (int k = 1; k < 4; ++k) points[k] = std::clamp(points[k], pwm_.t0, t_reached);
+  std::array<Eigen::Vector4d, 4> magnetizing;
+  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.outputs(trajectory_.at(points[k]), pwm_.voltage(points[k])).magnetizing;
+  for (int k = 0; k < 3; ++k) {
+    if (points[k + 1] <= points[k]) continue;
+    const Eigen::Vector4d v = pwm_.voltage(0.5 * (points[k] + points[k + 1]));
+    const double a = plant_.coil_current(magnetizing[k], v)(0), b = plant_.coil_current(magnetizing[k + 1], v)(0);
+    ripple_integral_ += 0.5 * (a + b) * (points[k + 1] - points[k]);
+    ripple_duration_ += points[k + 1] - points[k];
+    ripple_max_ = std::max({ripple_max_, a, b});
+  }
+}
+
+void Run::record(double t, const PlantState& s) {
+  const Eigen::Vector4d v = pwm_.voltage(t);
   double row[48];
   int c = 0;
   for (int k = 4; k < 8; ++k) row[c++] = s(k);
   row[c++] = reference_.x(), row[c++] = reference_.y();
   row[c++] = command_.x(), row[c++] = command_.y();
   for (int m = 0; m < kMagnets; ++m) row[c++] = current_reference_(m);
-  for (int m = 0; m < kMagnets; ++m) row[c++] = out.current(m);
-  for (int m = 0; m < kMagnets; ++m) row[c++] = voltage_(m);
+  for (int m = 0; m < kMagnets; ++m) row[c++] = v(m);
   for (int m = 0; m < kMagnets; ++m) row[c++] = duty_(m);
-  row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
-  for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
   if (p_.dcm_self_sensing) row[c++] = i_max_, row[c++] = b_hat_, row[c++] = y_dcm_;
-  summary_.max_radial_m = std::max(summary_.max_radial_m, std::hypot(s(4), s(5)));
+  if (record_outputs_) {
+    const PlantOutputs out = plant_.outputs(s, v);
+    for (int m = 0; m < kMagnets; ++m) row[c++] = out.current(m);
+    row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
+    for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
+  }
+  double selected[48];
+  for (std::size_t k = 0; k < columns_.size(); ++k) selected[k] = row[columns_[k]];
+  summary_.max_radial_m = std::max(summary_.max_radial_m, std::sqrt(s(4) * s(4) + s(5) * s(5)));
   if (delay_samples_ > 0) {
     history_.emplace_back(s(4), s(5));
     if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
   }
-  decimator_->push(row);
+  decimator_->push(selected);
 }
 
-void Run::reset(double t, const PlantState& s) {
-  std::copy(s.data(), s.data() + kPlantStates, N_VGetArrayPointer(in_.y));
-  check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
-}
-
-// Integrates from t to `stop` (no discontinuity in between) one ARKODE step at a time; the 1 MHz samples
-// that fall inside each step are interpolated from its dense output (ERKStepGetDky), so sampling costs no
-// extra integrator calls. Retainer contact ends the interval early (stop) or is clamped.
-void Run::advance_to(double stop, long total_samples, long& next_sample, double& t, PlantState& s, bool& stopped) {
-  auto record_until = [&](double t_hi) {
-    while (next_sample < total_samples) {
-      const double ts = double(next_sample) / kBaseRate;
-      if (ts > t_hi + 1e-15) break;
-      PlantState sample;
-      check(ERKStepGetDky(in_.mem, std::min(ts, t_hi), 0, sample_), "ERKStepGetDky");
-      std::copy(N_VGetArrayPointer(sample_), N_VGetArrayPointer(sample_) + kPlantStates, sample.data());
-      record(sample);
-      ++next_sample;
+// The recorded columns: all signals, or the selection in its order; the plant's outputs (the last
+// columns of the full row) are evaluated only if one of them is selected.
+std::vector<std::string> Run::select_columns() {
+  const std::vector<std::string> all = recorded_signal_names(p_);
+  const std::vector<std::string> names = o_.signals.empty() ? all : o_.signals;
+  const int first_output = static_cast<int>(all.size()) - (kMagnets + 2 + kPoles);  // i1…i4, force_x/y, B1…B8
+  for (const std::string& n : names) {
+    const auto it = std::find(all.begin(), all.end(), n);
+    if (it == all.end()) {
+      std::string known;
+      for (const auto& a : all) known += (known.empty() ? "" : ", ") + a;
+      require(false, "simulation signals", "no signal named '" + n + "' (expected one of " + known + ")");
     }
-  };
-  // A sample exactly at the interval start (e.g. t = 0) is the current state.
-  if (next_sample < total_samples && std::abs(double(next_sample) / kBaseRate - t) <= 1e-15) {
-    record(s);
-    ++next_sample;
+    columns_.push_back(static_cast<int>(it - all.begin()));
+    record_outputs_ = record_outputs_ || columns_.back() >= first_output;
   }
-  while (t < stop - 1e-15) {
-    double tret = t;
-    const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
-    check(flag, "ERKStepEvolve");
-    record_until(tret);
-    std::copy(N_VGetArrayPointer(in_.y), N_VGetArrayPointer(in_.y) + kPlantStates, s.data());
-    t = tret;
-    if (flag == ARK_ROOT_RETURN) {
-      if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
-      if (o_.on_contact == ContactBehaviour::Stop) {
-        stopped = true;
-        return;
-      }
-      // Clamp: back just inside the circle, outward radial velocity removed.
-      const double r = std::hypot(s(4), s(5)), nx = s(4) / r, ny = s(5) / r;
-      s(4) = nx * p_.retainer_clearance * (1 - 1e-9), s(5) = ny * p_.retainer_clearance * (1 - 1e-9);
-      const double vr = s(6) * nx + s(7) * ny;
-      if (vr > 0) s(6) -= vr * nx, s(7) -= vr * ny;
-      reset(t, s);
-      check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
-    }
-  }
+  return names;
 }
 
-SimulationSummary Run::execute() {
-  require(std::abs(ratio_ * p_.control_frequency - p_.switching_frequency) < 1e-6 * p_.switching_frequency,
-          "system: control_frequency", "the switching frequency must be an integer multiple of it");
-  require(o_.duration > 0 && std::isfinite(o_.duration), "simulation duration", "must be a positive number of seconds");
-  require(o_.output_rate_hz > 0 && o_.output_rate_hz <= kBaseRate, "output rate", "must lie in (0, 1 MHz]");
-  const double factor_d = kBaseRate / o_.output_rate_hz;
-  const int factor = static_cast<int>(std::lround(factor_d));
-  require(std::abs(factor - factor_d) < 1e-9 * factor_d, "output rate", "must divide 1 MHz by an integer");
-  require(o_.injection.size() == 0 || o_.injection_rate_hz > 0, "injection", "needs its sampling rate");
-  require(o_.injection.size() == 0 || o_.axis != InjectionAxis::XY || o_.injection.cols() == 2, "injection",
-          "axis xy needs a two-channel excitation");
-
-  const auto wall_start = std::chrono::steady_clock::now();
-  const auto names = recorded_signal_names(p_);
-  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(names.size()), kBaseRate, factor,
-                                                              [this](const double* row) { sink_.write(row); });
-  sink_.begin(names, o_.output_rate_hz);
-
-  PlantState s = plant_.state_with_currents(o_.rotor_position.x(), o_.rotor_position.y(),
-                                            Eigen::Vector4d::Constant(p_.bias_current));
+void Run::setup_integrator(const PlantState& s) {
   check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
   in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
   in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
-  in_.sample = N_VNew_Serial(kPlantStates, in_.ctx);
-  sample_ = in_.sample;
+  // Fused vector operations: one loop per linear combination instead of one per term (ARKODE's work
+  // vectors are clones of y and inherit this).
+  check(N_VEnableFusedOps_Serial(in_.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   double* tol = N_VGetArrayPointer(in_.abstol);
   const double phi_scale = std::abs(s(0)) > 0 ? std::abs(s(0)) : 1e-4;
   for (int k = 0; k < 4; ++k) tol[k] = o_.relative_tolerance * phi_scale;
@@ -278,59 +281,138 @@ SimulationSummary Run::execute() {
   check(ERKStepSetTableNum(in_.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
   check(ERKStepSetMaxNumSteps(in_.mem, 100000), "ERKStepSetMaxNumSteps");
   check(ERKStepRootInit(in_.mem, 1, &Run::contact), "ERKStepRootInit");
-  summary_.method = "ARKODE ERKStep, Bogacki-Shampine 3(2), stop at every switching and sampling instant";
+  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), restarted at every switching edge, ") +
+                    (o_.fixed_step > 0 ? "fixed steps <= " + std::to_string(o_.fixed_step * 1e6) + " us"
+                                       : "adaptive steps, rtol " + std::to_string(o_.relative_tolerance));
+}
 
+void Run::reset(double t, const PlantState& y) {
+  std::copy(y.data(), y.data() + kPlantStates, N_VGetArrayPointer(in_.y));
+  check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
+}
+
+// Integrates from t to `stop` (the right-hand side is smooth in between) one ARKODE step at a time, keeping
+// every step as a Hermite piece. Returns true if the run stops at retainer contact; with clamping the rotor
+// is put back just inside the retainer, its outward velocity removed, and the interval goes on.
+bool Run::integrate_interval(double stop, double& t, PlantState& y) {
+  if (stop - t <= 1e-15) return false;
+  check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+  if (o_.fixed_step > 0) {
+    // Equal fixed steps: ARKODE skips the error estimate and step adaptation, a third of its cost here.
+    check(ERKStepSetFixedStep(in_.mem, (stop - t) / std::ceil((stop - t) / o_.fixed_step - 1e-9)), "ERKStepSetFixedStep");
+  } else {
+    // The dynamics between edges are smooth and slow compared with a switching period: try the whole
+    // interval as the first step (error control still rejects it if too long); this saves ARKODE's
+    // initial-step estimation, which costs several right-hand sides after every restart.
+    check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
+  }
+  ++summary_.segments;
+  PlantState f;
+  bool start_derivative_known = false;
+  while (t < stop - 1e-15) {
+    double tret = t;
+    const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
+    check(flag, "ERKStepEvolve");
+    ++summary_.steps;
+    if (!start_derivative_known) f = derivative_cached(t, y), start_derivative_known = true;
+    const PlantState y_new = Eigen::Map<const PlantState>(N_VGetArrayPointer(in_.y));
+    const PlantState f_new = derivative_cached(tret, y_new);
+    trajectory_.add({t, tret, y, y_new, f, f_new});
+    t = tret, y = y_new, f = f_new;
+    if (flag != ARK_ROOT_RETURN) continue;
+    if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
+    if (o_.on_contact == ContactBehaviour::Stop) return true;
+    const double r = std::sqrt(y(4) * y(4) + y(5) * y(5)), nx = y(4) / r, ny = y(5) / r;
+    y(4) = nx * p_.retainer_clearance * (1 - 1e-9), y(5) = ny * p_.retainer_clearance * (1 - 1e-9);
+    const double vr = y(6) * nx + y(7) * ny;
+    if (vr > 0) y(6) -= vr * nx, y(7) -= vr * ny;
+    reset(t, y);
+    check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+    start_derivative_known = false;
+  }
+  return false;
+}
+
+// One switching period (or its part up to t_end): one interval per edge, the voltage switched at each.
+bool Run::integrate_period(double t_end, double& t, PlantState& y) {
+  trajectory_.clear();
+  voltage_ = pwm_.voltage(t);
+  reset(t, y);
+  for (const double edge : pwm_.sorted_edges()) {
+    if (edge >= t_end) break;
+    if (edge > t && integrate_interval(edge, t, y)) return true;
+    voltage_ = pwm_.voltage(edge);
+    reset(t, y);
+  }
+  return integrate_interval(t_end, t, y);
+}
+
+// What is evaluated on the finished period's trajectory: the 1 MHz samples in [t0, t_reached) (up to
+// and including t_reached when the run stops there), the DCM ripple, and the hysteresis memory, moved
+// along the magnet fluxes at the period's edges (where their extremes are; the right-hand side sees the
+// new memory from the next period on).
+void Run::after_period(double t_reached, bool stopped, long total_samples, long& next_sample) {
+  constexpr double eps = 1e-12;
+  while (next_sample < total_samples) {
+    const double ts = double(next_sample) / kBaseRate;
+    if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
+    record(ts, trajectory_.at(ts));
+    ++next_sample;
+  }
+  if (measuring_) measure_ripple(t_reached);
+  if (p_.hysteresis) {
+    PlantState previous = trajectory_.at(pwm_.t0);
+    for (const double edge : pwm_.sorted_edges()) {
+      if (edge >= t_reached) break;
+      const PlantState at_edge = trajectory_.at(edge);
+      plant_.update_hysteresis(previous, at_edge);
+      previous = at_edge;
+    }
+    plant_.update_hysteresis(previous, trajectory_.at(t_reached));
+  }
+}
+
+SimulationSummary Run::execute() {
+  require(std::abs(ratio_ * p_.control_frequency - p_.switching_frequency) < 1e-6 * p_.switching_frequency,
+          "system: control_frequency", "the switching frequency must be an integer multiple of it");
+  require(o_.duration > 0 && std::isfinite(o_.duration), "simulation duration", "must be a positive number of seconds");
+  require(o_.output_rate_hz > 0 && o_.output_rate_hz <= kBaseRate, "output rate", "must lie in (0, 1 MHz]");
+  const double factor_d = kBaseRate / o_.output_rate_hz;
+  const int factor = static_cast<int>(std::lround(factor_d));
+  require(std::abs(factor - factor_d) < 1e-9 * factor_d, "output rate", "must divide 1 MHz by an integer");
+  require(o_.fixed_step >= 0 && std::isfinite(o_.fixed_step), "fixed step", "must be >= 0 s (0 = adaptive steps)");
+  require(o_.relative_tolerance > 0 && o_.relative_tolerance < 1, "relative tolerance", "must lie in (0, 1)");
+  require(o_.injection.size() == 0 || o_.injection_rate_hz > 0, "injection", "needs its sampling rate");
+  require(o_.injection.size() == 0 || o_.axis != InjectionAxis::XY || o_.injection.cols() == 2, "injection",
+          "axis xy needs a two-channel excitation");
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto names = select_columns();
+  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(names.size()), kBaseRate, factor,
+                                                              [this](const double* row) { sink_.write(row); });
+  sink_.begin(names, o_.output_rate_hz);
+
+  PlantState y = plant_.state_with_currents(o_.rotor_position.x(), o_.rotor_position.y(),
+                                            Eigen::Vector4d::Constant(p_.bias_current));
+  setup_integrator(y);
   const long periods = std::lround(std::ceil(o_.duration / Tsw_ - 1e-9));
   const long total_samples = std::lround(o_.duration * kBaseRate);
   long next_sample = 0;  // index of the next 1 MHz sample to record
   double t = 0.0;
   bool stopped = false;
+  const Eigen::Vector4d low = Eigen::Vector4d::Constant(-p_.supply_voltage);
   for (long k = 0; k < periods && !stopped; ++k) {
     const double t0 = k * Tsw_;
     if (measuring_) finish_measurement();
     measuring_ = p_.dcm_self_sensing && k % 2 == 1;
-    if (k % ratio_ == 0) control_step(t0, s);
-    const Eigen::Vector4d i_start = plant_.outputs(s, voltage_).current;  // sampled by the amplifiers
+    if (k % ratio_ == 0) control_step(t0, y);
+    const Eigen::Vector4d i_start = plant_.outputs(y, low).current;  // sampled by the amplifiers
     amplifier_step(i_start);
-    // Centre-aligned PWM: coil m is at −V, switches to +V at t0 + (1 − d)T/2 and back to −V at
-    // t0 + (1 + d)T/2, so the current sampled at t0 is the period's average (regular sampling).
-    std::array<std::pair<double, int>, 2 * kMagnets> edges;
-    for (int m = 0; m < kMagnets; ++m) {
-      // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
-      const double dead = i_start(m) > 0 ? p_.amplifier_dead_time : 0.0;
-      edges[2 * m] = {t0 + 0.5 * (1 - duty_(m)) * Tsw_ + dead, m};
-      edges[2 * m + 1] = {t0 + 0.5 * (1 + duty_(m)) * Tsw_, m};
-      if (edges[2 * m].first > edges[2 * m + 1].first) edges[2 * m].first = edges[2 * m + 1].first;
-    }
-    std::sort(edges.begin(), edges.end());
-    voltage_.setConstant(-p_.supply_voltage);
-    reset(t0, s);
-    const double t_end = std::min((k + 1) * Tsw_, o_.duration);
-    for (int e = 0; e <= 2 * kMagnets && !stopped; ++e) {
-      const double stop = e < 2 * kMagnets ? std::min(edges[e].first, t_end) : t_end;
-      if (stop > t) {
-        check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
-        // The dynamics between edges are smooth and slow compared with a switching period: try the whole
-        // interval as the first step (error control still rejects it if too long); this saves ARKODE's
-        // initial-step estimation, which costs several right-hand sides after every restart.
-        check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
-        ++summary_.segments;
-        const double t_start = t, ripple_start = measuring_ ? plant_.outputs(s, voltage_).current(0) : 0.0;
-        const PlantState s_start = s;
-        advance_to(stop, total_samples, next_sample, t, s, stopped);
-        plant_.update_hysteresis(s_start, s);
-        if (measuring_) {
-          const double ripple_end = plant_.outputs(s, voltage_).current(0);
-          ripple_integral_ += 0.5 * (ripple_start + ripple_end) * (t - t_start);
-          ripple_duration_ += t - t_start;
-          ripple_max_ = std::max({ripple_max_, ripple_start, ripple_end});
-        }
-      }
-      if (e < 2 * kMagnets && edges[e].first < t_end && !stopped) {
-        voltage_(edges[e].second) = -voltage_(edges[e].second);
-        reset(t, s);
-      }
-    }
+    // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
+    const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
+    pwm_ = PwmPeriod::centre_aligned(t0, Tsw_, p_.supply_voltage, duty_, dead);
+    stopped = integrate_period(std::min((k + 1) * Tsw_, o_.duration), t, y);
+    after_period(t, stopped, total_samples, next_sample);
     if (o_.progress && k % 2000 == 0) o_.progress(double(k) / periods, "simulating");
     if (k % 256 == 0) o_.cancel.throw_if_cancelled();
   }
@@ -338,7 +420,7 @@ SimulationSummary Run::execute() {
   sink_.end();
   long nfe = 0;
   ERKStepGetNumRhsEvals(in_.mem, &nfe);
-  summary_.rhs_evaluations = nfe;
+  summary_.rhs_evaluations = nfe + piece_derivatives_;
   summary_.samples = decimator_->written();
   summary_.dcm = dcm_;
   summary_.simulated_time = t;
@@ -351,12 +433,13 @@ SimulationSummary Run::execute() {
 
 std::vector<std::string> recorded_signal_names(const SystemParameters& system) {
   std::vector<std::string> n = {"x", "y", "vx", "vy", "ref_x", "ref_y", "u_x", "u_y"};
-  for (const char* base : {"i_ref", "i", "v", "duty"})
+  for (const char* base : {"i_ref", "v", "duty"})
     for (int m = 1; m <= kMagnets; ++m) n.push_back(std::string(base) + std::to_string(m));
+  if (system.dcm_self_sensing) n.insert(n.end(), {"dcm_i_max", "dcm_b_hat", "y_dcm"});
+  for (int m = 1; m <= kMagnets; ++m) n.push_back("i" + std::to_string(m));
   n.push_back("force_x");
   n.push_back("force_y");
   for (int k = 1; k <= kPoles; ++k) n.push_back("B" + std::to_string(k));
-  if (system.dcm_self_sensing) n.insert(n.end(), {"dcm_i_max", "dcm_b_hat", "y_dcm"});
   return n;
 }
 
@@ -376,6 +459,7 @@ DcmCalibration calibrate_dcm(const SystemParameters& system) {
       o.injection = Eigen::MatrixXd::Constant(1, 1, i);
       o.injection_rate_hz = 1.0 / o.duration;
       o.dcm = DcmCalibration{1.0, 0, 0, 0, 0, 0, "raw ripple"};
+      o.signals = {"dcm_b_hat", "dcm_i_max"};
       MemorySink sink;
       Run run(p, o, sink);
       run.execute();

@@ -39,12 +39,20 @@ struct DcmCalibration {
 struct SimulationOptions {
   double duration = 0.1;              ///< simulated seconds
   double output_rate_hz = 1e6;        ///< recorded rate; below 1 MHz the record is decimated (anti-aliased)
+  /// Signals to record, in this order (names of recorded_signal_names()); empty = all. Fewer signals cost
+  /// less: each recorded signal is filtered at 1 MHz, and the plant's outputs (currents, forces, flux
+  /// densities) are evaluated at 1 MHz only if one of them is recorded.
+  std::vector<std::string> signals;
   InjectionPoint point = InjectionPoint::Reference;
   InjectionAxis axis = InjectionAxis::Y;
   Eigen::MatrixXd injection;          ///< samples × (1 or 2 channels); empty = no excitation
   double injection_rate_hz = 0;       ///< rate of `injection` (held between its samples)
   ContactBehaviour on_contact = ContactBehaviour::Stop;
-  double relative_tolerance = 1e-7;   ///< ARKODE tolerance; absolute tolerances scale with each state
+  /// Steps between switching edges: > 0 = fixed steps, an interval between edges taking the fewest equal
+  /// steps no longer than this (one step each at the bundled 20–30 kHz PWM; tests check it against the
+  /// adaptive run); 0 = adaptive steps with error control at relative_tolerance.
+  double fixed_step = 25e-6;
+  double relative_tolerance = 1e-7;   ///< ARKODE tolerance (adaptive steps); absolute tolerances scale with each state
   std::uint64_t seed = 1;             ///< random effects (sensor noise): same seed, same bits
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
@@ -72,7 +80,8 @@ struct SimulationSummary {
   double wall_time = 0;
   double realtime_factor = 0;     ///< simulated / wall-clock seconds
   long samples = 0;               ///< rows written to the sink
-  long segments = 0;              ///< integration intervals between discontinuities
+  long segments = 0;              ///< integration intervals between restarts of the integrator
+  long steps = 0;                 ///< integrator steps taken
   long rhs_evaluations = 0;
   std::string method;             ///< integrator and table used
   std::optional<DcmCalibration> dcm;  ///< the DCM conversion used (self-sensing systems)

@@ -12,11 +12,14 @@ using namespace ambstudio::amb;
 
 namespace {
 
+// Arg 0: every signal recorded; arg 1: the y loop's identification signals (reference, controller output,
+// position, DCM estimate), which need no plant outputs at 1 MHz.
 void SelfSensingOneSecond(benchmark::State& state) {
   const SystemParameters p = load_system("self_sensing", {{"eddy_currents", "true"}});
   SimulationOptions o;
   o.duration = 1.0;
   o.output_rate_hz = 10000;
+  if (state.range(0) == 1) o.signals = {"ref_y", "u_y", "y", "y_dcm"};
   double factor = 0;
   for (auto _ : state) {
     NullSink sink;
@@ -24,7 +27,7 @@ void SelfSensingOneSecond(benchmark::State& state) {
   }
   state.counters["realtime_factor"] = factor;
 }
-BENCHMARK(SelfSensingOneSecond)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(SelfSensingOneSecond)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
 
 void Batch(benchmark::State& state) {
   jobs::ThreadPool pool(static_cast<int>(state.range(0)));

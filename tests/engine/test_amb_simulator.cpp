@@ -2,14 +2,18 @@
 // force law), integral action of the PID, current ripple V·T/(2L) of (2.5), determinism, delevitation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <map>
 
 #include "amb/batch_runner.hpp"
+#include "amb/dense_trajectory.hpp"
+#include "amb/pwm_period.hpp"
 #include "amb/simulator.hpp"
 #include "core/errors.hpp"
 #include "signals/excitation.hpp"
+#include "invalid_input.hpp"
 
 using namespace ambstudio;
 using namespace ambstudio::amb;
@@ -154,6 +158,57 @@ TEST(AmbSimulator, BadOptionsAreRejected) {
   o.duration = 0.001;
   o.injection = Eigen::MatrixXd::Zero(10, 1);
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);  // no injection rate
+}
+
+TEST(AmbSimulator, BadSignalSelectionAndStepOptionsAreRejected) {
+  MemorySink sink;
+  SimulationOptions o;
+  o.duration = 0.001;
+  o.signals = {"y", "z"};
+  EXPECT_NE(ambstudio::testing::invalid_input_message([&] { simulate(load_system("sensed"), o, sink); }).find("no signal named 'z'"),
+            std::string::npos);
+  o.signals = {"y_dcm"};  // only self-sensing systems have it
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+  o.signals.clear();
+  o.fixed_step = -1e-6;
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+  o.fixed_step = 0;
+  o.relative_tolerance = 0;
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+}
+
+// Second method: fixed steps (one per interval between edges, the default) against adaptive steps with
+// error control at a tolerance of 1e-10, on the self-sensing AMB driven by a 20 µm multisine.
+TEST(AmbSimulator, FixedStepsBetweenEdgesAgreeWithTightErrorControl) {
+  const SystemParameters p = load_system("self_sensing");
+  SimulationOptions o;
+  o.duration = 0.03;
+  o.injection = signals_multisine_20um(o.duration);
+  o.injection_rate_hz = 10000;
+  o.signals = {"y", "i1", "force_y", "y_dcm"};
+  o.dcm = calibrate_dcm(p);
+  const MemorySink fixed = run(p, o);
+  o.fixed_step = 0;
+  o.relative_tolerance = 1e-10;
+  const MemorySink adaptive = run(p, o);
+  ASSERT_EQ(fixed.rows(), adaptive.rows());
+  EXPECT_LT((fixed.column("y") - adaptive.column("y")).cwiseAbs().maxCoeff(), 1e-10);         // m (range ≈ 40 µm)
+  EXPECT_LT((fixed.column("y_dcm") - adaptive.column("y_dcm")).cwiseAbs().maxCoeff(), 1e-10);  // m
+  EXPECT_LT((fixed.column("i1") - adaptive.column("i1")).cwiseAbs().maxCoeff(), 1e-5);         // A
+  EXPECT_LT((fixed.column("force_y") - adaptive.column("force_y")).cwiseAbs().maxCoeff(), 1e-3);  // N
+}
+
+// A selection records the same bits as the full record: it changes what is kept, not the dynamics.
+TEST(AmbSimulator, SignalSelectionKeepsTheFullRecordsColumns) {
+  const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}});
+  SimulationOptions o;
+  o.duration = 0.005;
+  o.output_rate_hz = 100000;
+  const MemorySink all = run(p, o);
+  o.signals = {"B3", "y", "u_y"};
+  const MemorySink some = run(p, o);
+  EXPECT_EQ(some.names, o.signals);
+  for (const auto& n : o.signals) EXPECT_EQ(some.column(n), all.column(n)) << n;
 }
 
 TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
@@ -367,4 +422,38 @@ TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
   const double diff = (ya - yb).cwiseAbs().maxCoeff(), range = ya.maxCoeff() - ya.minCoeff();
   EXPECT_GT(diff, 1e-9);          // it is there …
   EXPECT_LT(diff, 0.1 * range);   // … but small (a tenth of the motion, H_c = 40 A/m of electrical steel)
+}
+
+// Centre-aligned PWM (section 2.1.2): the mean voltage over a period is V(2d − 1), the pulse is centred on
+// T/2, and a turn-on delay shortens it by exactly the delay.
+TEST(PwmPeriod, CentreAlignedPulsesHaveTheDutysMeanVoltage) {
+  const double T = 50e-6, V = 50, t0 = 1e-3;
+  const Eigen::Vector4d duty(0.25, 0.5, 0.6, 0.75), delay(0, 0, 1e-6, 0);
+  const PwmPeriod pwm = PwmPeriod::centre_aligned(t0, T, V, duty, delay);
+  const int n = 100000;
+  Eigen::Vector4d mean = Eigen::Vector4d::Zero();
+  for (int k = 0; k < n; ++k) mean += pwm.voltage(t0 + (k + 0.5) * T / n) / n;  // midpoint rule
+  for (int m = 0; m < 4; ++m) {
+    const double on_time = duty(m) * T - delay(m);
+    EXPECT_NEAR(mean(m), V * (2 * on_time / T - 1), 2 * V / n) << m;
+  }
+  EXPECT_NEAR(0.5 * (pwm.on(0) + pwm.off(0)), t0 + T / 2, 1e-18);
+  const auto edges = pwm.sorted_edges();
+  EXPECT_TRUE(std::is_sorted(edges.begin(), edges.end()));
+  EXPECT_EQ(pwm.voltage(pwm.on(1))(1), V);    // an edge's new level from the edge on
+  EXPECT_EQ(pwm.voltage(pwm.off(1))(1), -V);
+}
+
+// Cubic Hermite pieces reproduce a cubic exactly (the interpolant's degree), and queries in any order.
+TEST(DenseTrajectory, HermitePiecesAreExactForCubics) {
+  auto y = [](double t) { return PlantState::Constant(2 * t * t * t - t * t + 3 * t - 1); };
+  auto f = [](double t) { return PlantState::Constant(6 * t * t - 2 * t + 3); };
+  DenseTrajectory d;
+  for (double a : {0.0, 0.4, 0.7}) {
+    const double b = a == 0.7 ? 1.0 : (a == 0.0 ? 0.4 : 0.7);
+    d.add({a, b, y(a), y(b), f(a), f(b)});
+  }
+  for (double t : {0.05, 0.39, 0.4, 0.55, 0.99, 0.2})
+    EXPECT_NEAR(d.at(t)(0), y(t)(0), 1e-13) << t;
+  EXPECT_EQ(d.at(-1.0), y(0.0));  // clamped to the span
 }
