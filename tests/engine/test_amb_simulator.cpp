@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <map>
 
 #include "amb/batch_runner.hpp"
@@ -13,6 +14,7 @@
 #include "amb/simulator.hpp"
 #include "core/errors.hpp"
 #include "signals/excitation.hpp"
+#include "stats/fit_measures.hpp"
 #include "invalid_input.hpp"
 
 using namespace ambstudio;
@@ -456,4 +458,37 @@ TEST(DenseTrajectory, HermitePiecesAreExactForCubics) {
   for (double t : {0.05, 0.39, 0.4, 0.55, 0.99, 0.2})
     EXPECT_NEAR(d.at(t)(0), y(t)(0), 1e-13) << t;
   EXPECT_EQ(d.at(-1.0), y(0.0));  // clamped to the span
+}
+
+// The spiral test of section 3.2.1 (figures 3.2–3.4): the sensed AMB's reference moves on an outward spiral
+// (1 Hz, 150 µm: with the PD loop's static gain k_i·kp/(k_i·kp − k_s) ≈ 1.27 and the gravity sag the rotor
+// reaches ≈ 225 µm of the 250 µm clearance). A least-squares hyperplane (3.2) of the electromagnetic force's
+// magnitude against the rotor position, and against the currents of coils 1 and 2, explains most but not all
+// of its variance (3.7): the reference reports 96.26 % and 96.59 %. In closed loop the force is m|a + g|, so
+// what the plane explains is the motion's centripetal part; the record is at 1 kHz, as the PWM ripple of the
+// force (≈ ±0.8 N at 1 MHz) would otherwise swamp the ≈ 0.05 N the spiral changes.
+TEST(AmbSimulator, SpiralTestForceIsNearlyAHyperplaneOfPositionAndOfCurrents) {
+  const SystemParameters p = load_system("sensed");
+  SimulationOptions o;
+  o.duration = 2.0;
+  o.output_rate_hz = 1000;
+  o.axis = InjectionAxis::XY;
+  o.injection = signals::spiral({.amplitude = 150e-6, .frequency_hz = 1.0, .timing = {o.duration, 10000.0}}).values;
+  o.injection_rate_hz = 10000;
+  o.signals = {"x", "y", "force_x", "force_y", "i1", "i2"};
+  const MemorySink r = run(p, o);
+  const Eigen::Index skip = r.rows() / 10, n = r.rows() - skip;  // the first 0.2 s: start-up
+  Eigen::MatrixXd force(n, 1), position(n, 2), currents(n, 2);
+  force.col(0) = r.column("force_x").tail(n).cwiseAbs2() + r.column("force_y").tail(n).cwiseAbs2();
+  force = force.cwiseSqrt();
+  position << r.column("x").tail(n), r.column("y").tail(n);
+  currents << r.column("i1").tail(n), r.column("i2").tail(n);
+  EXPECT_GT(position.rowwise().norm().maxCoeff(), 180e-6);  // a large part of the operating range
+  const double by_position = stats::fit_hyperplane(position, force).r_squared;
+  const double by_currents = stats::fit_hyperplane(currents, force).r_squared;
+  EXPECT_GT(by_position, 0.90);
+  EXPECT_LT(by_position, 0.995);
+  EXPECT_GT(by_currents, 0.90);
+  EXPECT_LT(by_currents, 0.995);
+  std::cout << "spiral test: R² of |F| on (x, y) " << by_position << ", on (i1, i2) " << by_currents << "\n";
 }
