@@ -25,35 +25,30 @@ struct SimulateArgs {
   bool clamp = false;
 };
 
-// Writes rows to a streaming CSV, or collects them for a .mat file.
+// Streams rows to a CSV or a .mat (v7.3) file; nothing at the destination until the run ends.
 class FileSink : public amb::SignalSink {
  public:
   explicit FileSink(std::string path) : path_(std::move(path)), mat_(io::extension_of(path_) == "mat") {
     require(path_.empty() || mat_ || io::extension_of(path_) == "csv", path_, "output must be .csv or .mat");
   }
   void begin(const std::vector<std::string>& names, double rate) override {
-    if (mat_) memory_.begin(names, rate);
-    else if (!path_.empty()) csv_ = std::make_unique<io::CsvStreamWriter>(path_, names, rate);
+    if (path_.empty()) return;
+    if (mat_) mat_writer_ = std::make_unique<io::MatStreamWriter>(path_, names, rate);
+    else csv_ = std::make_unique<io::CsvStreamWriter>(path_, names, rate);
   }
   void write(const double* row) override {
-    if (mat_) memory_.write(row);
+    if (mat_writer_) mat_writer_->write(row);
     else if (csv_) csv_->write(row);
   }
   void end() override {
+    if (mat_writer_) mat_writer_->finish();
     if (csv_) csv_->finish();
-    if (!mat_) return;
-    io::TimeSeries ts;
-    ts.names = memory_.names;
-    ts.sample_rate_hz = memory_.rate_hz;
-    ts.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        memory_.data.data(), memory_.rows(), memory_.names.size());
-    io::write_mat(path_, ts);
   }
 
  private:
   std::string path_;
   bool mat_;
-  amb::MemorySink memory_;
+  std::unique_ptr<io::MatStreamWriter> mat_writer_;
   std::unique_ptr<io::CsvStreamWriter> csv_;
 };
 

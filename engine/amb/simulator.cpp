@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "amb/dense_trajectory.hpp"
@@ -281,9 +282,10 @@ void Run::setup_integrator(const PlantState& s) {
   check(ERKStepSetTableNum(in_.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
   check(ERKStepSetMaxNumSteps(in_.mem, 100000), "ERKStepSetMaxNumSteps");
   check(ERKStepRootInit(in_.mem, 1, &Run::contact), "ERKStepRootInit");
-  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), restarted at every switching edge, ") +
-                    (o_.fixed_step > 0 ? "fixed steps <= " + std::to_string(o_.fixed_step * 1e6) + " us"
-                                       : "adaptive steps, rtol " + std::to_string(o_.relative_tolerance));
+  char steps[64];
+  if (o_.fixed_step > 0) std::snprintf(steps, sizeof steps, "fixed steps <= %g us", o_.fixed_step * 1e6);
+  else std::snprintf(steps, sizeof steps, "adaptive steps, rtol %g", o_.relative_tolerance);
+  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), restarted at every switching edge, ") + steps;
 }
 
 void Run::reset(double t, const PlantState& y) {

@@ -13,14 +13,20 @@
 
 namespace ambstudio::io {
 
-void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+std::string temporary_path_beside(const std::string& path) {
   namespace fs = std::filesystem;
   static std::atomic<unsigned> counter{0};
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir)) throw InvalidInput(path + ": directory '" + dir.string() + "' does not exist");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(counter++));
+  return (dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                 std::to_string(counter++)))
+      .string();
+}
+
+void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target(path), tmp(temporary_path_beside(path));
   try {
     write(tmp.string());
     std::error_code ec;

@@ -10,6 +10,10 @@ namespace ambstudio::io {
 /// is removed and `path` is left untouched. Throws InvalidInput if the directory is not writable.
 void write_atomically(const std::string& path, const std::function<void(const std::string& temporary_path)>& write);
 
+/// A fresh temporary path in `path`'s directory (for writers that stream into it and rename on completion).
+/// Throws InvalidInput if the directory does not exist.
+std::string temporary_path_beside(const std::string& path);
+
 /// Writes `content` to `path` atomically.
 void write_text_atomically(const std::string& path, const std::string& content);
 

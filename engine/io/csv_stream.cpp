@@ -1,22 +1,15 @@
 #include "io/csv_stream.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
-#include <filesystem>
 
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 
 namespace ambstudio::io {
 
 CsvStreamWriter::CsvStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz)
-    : path_(path), columns_(names.size()), rate_(rate_hz) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  require(fs::is_directory(dir), path, "directory '" + dir.string() + "' does not exist");
-  tmp_ = (dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+    : path_(path), tmp_(temporary_path_beside(path)), columns_(names.size()), rate_(rate_hz) {
   file_ = std::fopen(tmp_.c_str(), "w");
   require(file_ != nullptr, path, "cannot create file");
   std::string header = "t";

@@ -4,6 +4,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "core/errors.hpp"
@@ -143,6 +145,60 @@ void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version
       put(ts.names[j], std::vector<double>(c.data(), c.data() + c.size()));
     }
   });
+}
+
+struct MatStreamWriter::File {
+  MatPtr mat;
+};
+
+MatStreamWriter::MatStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz,
+                                 std::size_t chunk_rows)
+    : path_(path), names_(names), rate_(rate_hz), chunk_rows_(std::max<std::size_t>(1, chunk_rows)),
+      columns_(names.size() + 1), file_(std::make_unique<File>()) {
+  require(rate_hz > 0 && std::isfinite(rate_hz), path, "time series has no sampling rate");
+  for (const auto& n : names)
+    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
+  tmp_ = temporary_path_beside(path);
+  file_->mat.reset(Mat_CreateVer(tmp_.c_str(), nullptr, MAT_FT_MAT73));
+  if (!file_->mat) throw InvalidInput(path + ": cannot create .mat file (v7.3)");
+}
+
+MatStreamWriter::~MatStreamWriter() {
+  if (!file_->mat) return;
+  file_->mat.reset();
+  std::remove(tmp_.c_str());
+}
+
+void MatStreamWriter::write(const double* row) {
+  for (std::size_t c = 0; c < names_.size(); ++c)
+    require(std::isfinite(row[c]), path_, "refusing to write NaN or Inf (row " + std::to_string(rows_ + 1) + ", '" + names_[c] + "')");
+  columns_[0].push_back(double(rows_) / rate_);
+  for (std::size_t c = 0; c < names_.size(); ++c) columns_[c + 1].push_back(row[c]);
+  ++rows_;
+  if (columns_[0].size() >= chunk_rows_) flush();
+}
+
+// Appends the pending chunk to every variable along its first dimension (the first chunk creates them).
+void MatStreamWriter::flush() {
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const std::string& name = c == 0 ? std::string("t") : names_[c - 1];
+    size_t dims[2] = {columns_[c].size(), 1};
+    VarPtr v(Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, columns_[c].data(), MAT_F_DONT_COPY_DATA));
+    if (!v || Mat_VarWriteAppend(file_->mat.get(), v.get(), MAT_COMPRESSION_NONE, 1) != 0)
+      throw InvalidInput(path_ + ": appending to variable '" + name + "' failed");
+    columns_[c].clear();
+  }
+}
+
+void MatStreamWriter::finish() {
+  if (!columns_[0].empty() || rows_ == 0) flush();
+  file_->mat.reset();  // closes the file
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) {
+    std::remove(tmp_.c_str());
+    throw InvalidInput(path_ + ": cannot write file (" + ec.message() + ")");
+  }
 }
 
 }  // namespace ambstudio::io

@@ -1,7 +1,9 @@
 #pragma once
 // MATLAB .mat time series (v5 and v7.3, through libmatio): one real vector per signal, an optional time
 // vector "t" in seconds or a scalar "fs" (Hz). An N×k matrix variable M is read as the k signals M_1 … M_k.
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "io/time_series.hpp"
 
@@ -14,5 +16,34 @@ enum class MatVersion { V5, V73 };
 TimeSeries read_mat(const std::string& path, const ReadOptions& options = {});
 /// Writes "t" and one vector per signal, atomically. Signal names must be MATLAB identifiers.
 void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version = MatVersion::V5);
+
+/// Row-by-row .mat output for records too long to hold in memory (simulator output): a v7.3 (HDF5) file
+/// whose vectors "t" and one per signal grow by appending every `chunk_rows` rows, so memory stays at one
+/// chunk. Rows go to a temporary file that replaces the destination only on finish().
+class MatStreamWriter {
+ public:
+  /// Throws InvalidInput for names that are not MATLAB identifiers or a file that cannot be created.
+  MatStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz,
+                  std::size_t chunk_rows = 65536);
+  ~MatStreamWriter();  ///< without finish(): removes the temporary file
+  MatStreamWriter(const MatStreamWriter&) = delete;
+  MatStreamWriter& operator=(const MatStreamWriter&) = delete;
+
+  /// Throws InvalidInput for NaN or Inf (naming the row).
+  void write(const double* row);
+  /// Appends the last rows and renames onto the destination.
+  void finish();
+
+ private:
+  struct File;
+  void flush();
+  std::string path_, tmp_;
+  std::vector<std::string> names_;
+  double rate_;
+  std::size_t chunk_rows_;
+  std::vector<std::vector<double>> columns_;  ///< the pending chunk: t, then one per signal
+  long rows_ = 0;
+  std::unique_ptr<File> file_;
+};
 
 }  // namespace ambstudio::io

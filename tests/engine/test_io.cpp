@@ -124,6 +124,45 @@ TEST(Mat, BadInputs) {
   EXPECT_FALSE(fs::exists(d.file("b.mat")));
 }
 
+// Second method: a record streamed in chunks (the last one partial) reads back as write_mat's whole record.
+TEST(Mat, StreamedRecordReadsBackWhole) {
+  TempDir d;
+  const TimeSeries ts = random_series(1000, 5);
+  const std::string f = d.file("stream.mat");
+  {
+    MatStreamWriter w(f, ts.names, ts.sample_rate_hz, 300);  // chunks of 300, 300, 300, 100
+    for (Eigen::Index r = 0; r < ts.samples(); ++r) {
+      const Eigen::RowVectorXd row = ts.values.row(r);
+      w.write(row.data());
+      if (r == 500) {
+        EXPECT_FALSE(fs::exists(f));  // nothing at the destination until finish()
+      }
+    }
+    w.finish();
+  }
+  const TimeSeries back = read_mat(f);
+  ASSERT_EQ(back.samples(), ts.samples());
+  for (const auto& n : ts.names) EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+  EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
+}
+
+TEST(Mat, StreamedBadInputsLeaveNoFile) {
+  TempDir d;
+  const std::string f = d.file("bad.mat");
+  EXPECT_NE(error_of([&] { MatStreamWriter(f, {"ok", "not ok"}, 1000); }).find("not a valid MATLAB variable name"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { MatStreamWriter(d.file("missing/dir.mat"), {"a"}, 1000); }).find("does not exist"),
+            std::string::npos);
+  {
+    MatStreamWriter w(f, {"a", "b"}, 1000);
+    const double good[2] = {1, 2}, bad[2] = {1, std::nan("")};
+    w.write(good);
+    EXPECT_NE(error_of([&] { w.write(bad); }).find("row 2, 'b'"), std::string::npos);
+  }  // abandoned without finish()
+  EXPECT_FALSE(fs::exists(f));
+  EXPECT_TRUE(fs::is_empty(d.path));  // and its temporary is gone
+}
+
 TEST(Mat, RealMeasuredDaisyFlexibleStructure) {
   // DaISy flexible structure (SLICOT), ../shared/data README: 8523 samples, 2 inputs + 28 outputs, stored as
   // one 8523 × 30 matrix variable, Ts = 1/1024 s.
