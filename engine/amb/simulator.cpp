@@ -140,6 +140,7 @@ class Run {
   std::normal_distribution<double> normal_;
   Integrator in_;
   std::vector<int> columns_;       ///< recorded columns of the full row
+  std::vector<double> selected_;   ///< the recorded row
   bool record_outputs_ = false;    ///< a recorded signal needs the plant's outputs
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
@@ -233,14 +234,13 @@ void Run::record(double t, const PlantState& s) {
     row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
     for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
   }
-  double selected[48];
-  for (std::size_t k = 0; k < columns_.size(); ++k) selected[k] = row[columns_[k]];
+  for (std::size_t k = 0; k < columns_.size(); ++k) selected_[k] = row[columns_[k]];
   summary_.max_radial_m = std::max(summary_.max_radial_m, std::sqrt(s(4) * s(4) + s(5) * s(5)));
   if (delay_samples_ > 0) {
     history_.emplace_back(s(4), s(5));
     if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
   }
-  decimator_->push(selected);
+  decimator_->push(selected_.data());
 }
 
 // The recorded columns: all signals, or the selection in its order; the plant's outputs (the last
@@ -256,9 +256,11 @@ std::vector<std::string> Run::select_columns() {
       for (const auto& a : all) known += (known.empty() ? "" : ", ") + a;
       require(false, "simulation signals", "no signal named '" + n + "' (expected one of " + known + ")");
     }
+    require(std::count(names.begin(), names.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
     columns_.push_back(static_cast<int>(it - all.begin()));
     record_outputs_ = record_outputs_ || columns_.back() >= first_output;
   }
+  selected_.resize(columns_.size());
   return names;
 }
 
@@ -300,7 +302,8 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
   if (stop - t <= 1e-15) return false;
   check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
   if (o_.fixed_step > 0) {
-    // Equal fixed steps: ARKODE skips the error estimate and step adaptation, a third of its cost here.
+    // Equal fixed steps: ARKODE skips the error estimate and step adaptation (≈ 40 % of its
+    // time here).
     check(ERKStepSetFixedStep(in_.mem, (stop - t) / std::ceil((stop - t) / o_.fixed_step - 1e-9)), "ERKStepSetFixedStep");
   } else {
     // The dynamics between edges are smooth and slow compared with a switching period: try the whole

@@ -171,6 +171,9 @@ TEST(AmbSimulator, BadSignalSelectionAndStepOptionsAreRejected) {
             std::string::npos);
   o.signals = {"y_dcm"};  // only self-sensing systems have it
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+  o.signals = {"y", "x", "y"};
+  EXPECT_NE(ambstudio::testing::invalid_input_message([&] { simulate(load_system("sensed"), o, sink); }).find("twice"),
+            std::string::npos);
   o.signals.clear();
   o.fixed_step = -1e-6;
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
