@@ -24,19 +24,25 @@ std::string temporary_path_beside(const std::string& path) {
       .string();
 }
 
+void move_into_place(const std::string& temporary_path, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(temporary_path, path, ec);
+  if (!ec) return;
+  std::error_code ignore;
+  std::filesystem::remove(temporary_path, ignore);
+  throw InvalidInput(path + ": cannot write file (" + ec.message() + ")");
+}
+
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  namespace fs = std::filesystem;
-  const fs::path target(path), tmp(temporary_path_beside(path));
+  const std::string tmp = temporary_path_beside(path);
   try {
-    write(tmp.string());
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) throw InvalidInput(path + ": cannot write file (" + ec.message() + ")");
+    write(tmp);
   } catch (...) {
     std::error_code ignore;
-    fs::remove(tmp, ignore);
+    std::filesystem::remove(tmp, ignore);
     throw;
   }
+  move_into_place(tmp, path);
 }
 
 void write_text_atomically(const std::string& path, const std::string& content) {

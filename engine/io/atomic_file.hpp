@@ -14,6 +14,9 @@ void write_atomically(const std::string& path, const std::function<void(const st
 /// Throws InvalidInput if the directory does not exist.
 std::string temporary_path_beside(const std::string& path);
 
+/// Renames the finished temporary onto `path`; if that fails, removes the temporary and throws InvalidInput.
+void move_into_place(const std::string& temporary_path, const std::string& path);
+
 /// Writes `content` to `path` atomically.
 void write_text_atomically(const std::string& path, const std::string& content);
 

@@ -40,10 +40,11 @@ void CsvStreamWriter::finish() {
   const bool ok = std::fflush(file_) == 0;
   std::fclose(file_);
   file_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+  if (!ok) {
     std::remove(tmp_.c_str());
     throw InvalidInput(path_ + ": cannot write file");
   }
+  move_into_place(tmp_, path_);
 }
 
 }  // namespace ambstudio::io

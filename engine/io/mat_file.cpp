@@ -5,7 +5,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "core/errors.hpp"
@@ -56,6 +55,12 @@ bool is_identifier(const std::string& s) {
   for (char c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
   return s.size() <= 63;
+}
+
+// Signals become variables beside "t": each name must be a MATLAB identifier other than "t".
+void require_variable_names(const std::string& path, const std::vector<std::string>& names) {
+  for (const auto& n : names)
+    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
 }
 
 }  // namespace
@@ -126,8 +131,7 @@ TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
 void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version) {
   require(ts.sample_rate_hz > 0, path, "time series has no sampling rate");
   require(ts.values.allFinite(), path, "refusing to write NaN or Inf values");
-  for (const auto& n : ts.names)
-    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
+  require_variable_names(path, ts.names);
   write_atomically(path, [&](const std::string& tmp) {
     MatPtr mat(Mat_CreateVer(tmp.c_str(), nullptr, version == MatVersion::V73 ? MAT_FT_MAT73 : MAT_FT_MAT5));
     if (!mat) throw InvalidInput(path + ": cannot create .mat file");
@@ -156,8 +160,7 @@ MatStreamWriter::MatStreamWriter(const std::string& path, const std::vector<std:
     : path_(path), names_(names), rate_(rate_hz), chunk_rows_(std::max<std::size_t>(1, chunk_rows)),
       columns_(names.size() + 1), file_(std::make_unique<File>()) {
   require(rate_hz > 0 && std::isfinite(rate_hz), path, "time series has no sampling rate");
-  for (const auto& n : names)
-    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
+  require_variable_names(path, names);
   tmp_ = temporary_path_beside(path);
   file_->mat.reset(Mat_CreateVer(tmp_.c_str(), nullptr, MAT_FT_MAT73));
   if (!file_->mat) throw InvalidInput(path + ": cannot create .mat file (v7.3)");
@@ -193,12 +196,7 @@ void MatStreamWriter::flush() {
 void MatStreamWriter::finish() {
   if (!columns_[0].empty() || rows_ == 0) flush();
   file_->mat.reset();  // closes the file
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) {
-    std::remove(tmp_.c_str());
-    throw InvalidInput(path_ + ": cannot write file (" + ec.message() + ")");
-  }
+  move_into_place(tmp_, path_);
 }
 
 }  // namespace ambstudio::io
