@@ -88,6 +88,7 @@ CommandResult run_simulation(const SimulateArgs& a) {
                {"simulated_time", s.simulated_time},
                {"wall_time", s.wall_time},
                {"segments", s.segments},
+               {"restarts", s.restarts},
                {"rhs_evaluations", s.rhs_evaluations},
                {"method", s.method}};
   if (!a.out.empty()) r.summary["out"] = a.out;

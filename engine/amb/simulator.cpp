@@ -10,6 +10,7 @@
 #include <random>
 
 #include "amb/dense_trajectory.hpp"
+#include "amb/fixed_length_vector_ops.hpp"
 #include "amb/position_controller.hpp"
 #include "amb/power_amplifier.hpp"
 #include "amb/pwm_period.hpp"
@@ -49,7 +50,7 @@ class Run {
         controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
     for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
     current_reference_.setConstant(p.bias_current);
-    voltage_.setConstant(-p.supply_voltage);
+    edge_fuzz_ = 1e-9 * Tsw_;
     if (o.dcm) dcm_ = *o.dcm;
     delay_samples_ = std::lround(p.sensor_delay * kBaseRate);
   }
@@ -63,29 +64,40 @@ class Run {
     const double a = 2 * M_PI * p_.rotation_speed * t;
     return p_.imbalance_force * Eigen::Vector2d(std::cos(a), std::sin(a));
   }
-  PlantState derivative(double t, const PlantState& y) const {
-    PlantState d = plant_.derivative(y, voltage_, imbalance(t));
+  PlantState derivative(double t, const PlantState& y, const Eigen::Vector4d& v) const {
+    PlantState d = plant_.derivative(y, v, imbalance(t));
     if (o_.hold_rotor) d.tail<4>().setZero();
     return d;
   }
-  // The Hermite pieces need f at both ends of every step; ARKODE has just evaluated it there (its first
-  // stage after a restart, and the stage at the new solution), so the last few evaluations are kept.
+  // The coil voltages the right-hand side sees at t. ARKODE is not restarted at an edge: it steps exactly
+  // to it (stop time) and its last stage there, which is also the next step's first stage (FSAL), must see
+  // the edge's new level. ARKODE lands within a few ulp below the stop time, hence the fuzz, which is far
+  // above that (≈ 1e-20 s) and far below any interval between edges.
+  Eigen::Vector4d voltage_at(double t) const { return pwm_.voltage(t + edge_fuzz_); }
+  // The Hermite pieces need f at both ends of every step, with the step's own voltages. ARKODE has just
+  // evaluated f there (its FSAL stage), but at an edge with the new voltages: since dφ/dt is affine in the
+  // coil voltage with a constant slope (MagneticPlant::flux_rate_per_volt), the left limit follows exactly.
   struct Evaluation {
-    double t = -1;
     PlantState y, f;
+    Eigen::Vector4d v;
   };
-  PlantState derivative_cached(double t, const PlantState& y) {
+  PlantState derivative_on_interval(double t, const PlantState& y, const Eigen::Vector4d& v) {
     for (const Evaluation& e : recent_)
-      if (e.t == t && e.y == y) return e.f;
+      if (e.y == y) {
+        PlantState f = e.f;
+        f.head<4>() += plant_.flux_rate_per_volt() * (v - e.v);
+        return f;
+      }
     ++piece_derivatives_;
-    return derivative(t, y);
+    return derivative(t, y, v);
   }
   static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
     auto* r = static_cast<Run*>(self);
     try {
       const Eigen::Map<const PlantState> state(N_VGetArrayPointer(y));
-      const PlantState f = r->derivative(t, state);
-      r->recent_[r->next_recent_++ % r->recent_.size()] = {t, state, f};
+      const Eigen::Vector4d v = r->voltage_at(t);
+      const PlantState f = r->derivative(t, state, v);
+      r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v};
       Eigen::Map<PlantState>(N_VGetArrayPointer(ydot)) = f;
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
@@ -122,7 +134,8 @@ class Run {
   std::vector<PowerAmplifier> amplifiers_;
   Eigen::Vector4d current_reference_, duty_ = Eigen::Vector4d::Constant(0.5);
   PwmPeriod pwm_;                 ///< the current switching period
-  Eigen::Vector4d voltage_;        ///< coil voltages of the current integration interval
+  double edge_fuzz_ = 0;           ///< see voltage_at()
+  bool restart_ = true;            ///< the right-hand side changed at the current time: restart ARKODE
   DenseTrajectory trajectory_;     ///< the current period's steps
   long piece_derivatives_ = 0;     ///< right-hand sides evaluated for the Hermite pieces' ends
   std::array<Evaluation, 4> recent_;
@@ -268,9 +281,10 @@ void Run::setup_integrator(const PlantState& s) {
   check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
   in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
   in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
-  // Fused vector operations: one loop per linear combination instead of one per term (ARKODE's work
-  // vectors are clones of y and inherit this).
+  // Fused vector operations (one loop per linear combination instead of one per term), with loops of the
+  // plant's fixed length; ARKODE's work vectors are clones of y and inherit them.
   check(N_VEnableFusedOps_Serial(in_.y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  FixedLengthVectorOps<kPlantStates>::install(in_.y);
   double* tol = N_VGetArrayPointer(in_.abstol);
   const double phi_scale = std::abs(s(0)) > 0 ? std::abs(s(0)) : 1e-4;
   for (int k = 0; k < 4; ++k) tol[k] = o_.relative_tolerance * phi_scale;
@@ -287,19 +301,22 @@ void Run::setup_integrator(const PlantState& s) {
   char steps[64];
   if (o_.fixed_step > 0) std::snprintf(steps, sizeof steps, "fixed steps <= %g us", o_.fixed_step * 1e6);
   else std::snprintf(steps, sizeof steps, "adaptive steps, rtol %g", o_.relative_tolerance);
-  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), restarted at every switching edge, ") + steps;
+  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), stopped at every switching edge, ") + steps;
 }
 
 void Run::reset(double t, const PlantState& y) {
   std::copy(y.data(), y.data() + kPlantStates, N_VGetArrayPointer(in_.y));
   check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
+  ++summary_.restarts;
 }
 
-// Integrates from t to `stop` (the right-hand side is smooth in between) one ARKODE step at a time, keeping
-// every step as a Hermite piece. Returns true if the run stops at retainer contact; with clamping the rotor
-// is put back just inside the retainer, its outward velocity removed, and the interval goes on.
+// Integrates from t to `stop` (an edge or the period's end; the right-hand side is smooth in between) one
+// ARKODE step at a time, keeping every step as a Hermite piece. Returns true if the run stops at retainer
+// contact; with clamping the rotor is put back just inside the retainer, its outward velocity removed, and
+// ARKODE restarted there.
 bool Run::integrate_interval(double stop, double& t, PlantState& y) {
-  if (stop - t <= 1e-15) return false;
+  if (stop - t <= edge_fuzz_) return false;
+  if (restart_) reset(t, y), restart_ = false;
   check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
   if (o_.fixed_step > 0) {
     // Equal fixed steps: ARKODE skips the error estimate and step adaptation (≈ 40 % of its
@@ -307,21 +324,19 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     check(ERKStepSetFixedStep(in_.mem, (stop - t) / std::ceil((stop - t) / o_.fixed_step - 1e-9)), "ERKStepSetFixedStep");
   } else {
     // The dynamics between edges are smooth and slow compared with a switching period: try the whole
-    // interval as the first step (error control still rejects it if too long); this saves ARKODE's
-    // initial-step estimation, which costs several right-hand sides after every restart.
+    // interval as the next step (error control still rejects it if too long).
     check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
   }
   ++summary_.segments;
-  PlantState f;
-  bool start_derivative_known = false;
-  while (t < stop - 1e-15) {
+  const Eigen::Vector4d v = voltage_at(0.5 * (t + stop));
+  PlantState f = derivative_on_interval(t, y, v);
+  while (t < stop - edge_fuzz_) {
     double tret = t;
     const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
     check(flag, "ERKStepEvolve");
     ++summary_.steps;
-    if (!start_derivative_known) f = derivative_cached(t, y), start_derivative_known = true;
     const PlantState y_new = Eigen::Map<const PlantState>(N_VGetArrayPointer(in_.y));
-    const PlantState f_new = derivative_cached(tret, y_new);
+    const PlantState f_new = derivative_on_interval(tret, y_new, v);
     trajectory_.add({t, tret, y, y_new, f, f_new});
     t = tret, y = y_new, f = f_new;
     if (flag != ARK_ROOT_RETURN) continue;
@@ -333,21 +348,21 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     if (vr > 0) y(6) -= vr * nx, y(7) -= vr * ny;
     reset(t, y);
     check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
-    start_derivative_known = false;
+    f = derivative_on_interval(t, y, v);
   }
+  t = stop;  // ARKODE returns the stop time itself
   return false;
 }
 
-// One switching period (or its part up to t_end): one interval per edge, the voltage switched at each.
+// One switching period (or its part up to t_end): one interval per edge. ARKODE goes on across the edges
+// (see voltage_at); it is restarted only where the right-hand side changes at a period start: the
+// hysteresis memory moved, or an edge lies on the period start.
 bool Run::integrate_period(double t_end, double& t, PlantState& y) {
   trajectory_.clear();
-  voltage_ = pwm_.voltage(t);
-  reset(t, y);
+  if (p_.hysteresis || voltage_at(t) != Eigen::Vector4d::Constant(-p_.supply_voltage)) restart_ = true;
   for (const double edge : pwm_.sorted_edges()) {
     if (edge >= t_end) break;
     if (edge > t && integrate_interval(edge, t, y)) return true;
-    voltage_ = pwm_.voltage(edge);
-    reset(t, y);
   }
   return integrate_interval(t_end, t, y);
 }

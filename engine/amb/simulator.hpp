@@ -80,7 +80,8 @@ struct SimulationSummary {
   double wall_time = 0;
   double realtime_factor = 0;     ///< simulated / wall-clock seconds
   long samples = 0;               ///< rows written to the sink
-  long segments = 0;              ///< integration intervals between restarts of the integrator
+  long segments = 0;              ///< integration intervals (between switching edges and sampling instants)
+  long restarts = 0;              ///< integrator restarts: where the right-hand side changes at a period start
   long steps = 0;                 ///< integrator steps taken
   long rhs_evaluations = 0;
   std::string method;             ///< integrator and table used
