@@ -28,33 +28,31 @@ void MagneticPlant::update_hysteresis(const PlantState& before, const PlantState
   hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
-void MagneticPlant::exact_network(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
-  q = network_.pole_response(x, y);
-  pinv = (network_.linkage() * q).inverse();
+MagneticPlant::FluxMap MagneticPlant::exact_flux_map(double x, double y) const {
+  const ReluctanceNetwork::PoleResponse q = network_.pole_response(x, y);
+  const Eigen::Matrix4d pinv = (network_.linkage() * q).inverse();
+  FluxMap m;
+  m << pinv, q * pinv;
+  return m;
 }
 
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
 void MagneticPlant::expand_at(double x, double y) const {
   Expansion& e = expansion_;
   const double h = 1e-8;
-  Q qxp, qxm, qyp, qym;
-  Eigen::Matrix4d pxp, pxm, pyp, pym;
-  exact_network(x, y, e.q0, e.pinv0);
-  exact_network(x + h, y, qxp, pxp), exact_network(x - h, y, qxm, pxm);
-  exact_network(x, y + h, qyp, pyp), exact_network(x, y - h, qym, pym);
-  e.qx = (qxp - qxm) / (2 * h), e.qy = (qyp - qym) / (2 * h);
-  e.pinvx = (pxp - pxm) / (2 * h), e.pinvy = (pyp - pym) / (2 * h);
+  e.m0 = exact_flux_map(x, y);
+  e.mx = (exact_flux_map(x + h, y) - exact_flux_map(x - h, y)) / (2 * h);
+  e.my = (exact_flux_map(x, y + h) - exact_flux_map(x, y - h)) / (2 * h);
   e.x0 = x, e.y0 = y;
 }
 
-void MagneticPlant::network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const {
-  if (options_.network_refresh_distance <= 0) return exact_network(x, y, q, pinv);
+Eigen::Matrix<double, kMagnets + kPoles, 1> MagneticPlant::linear_network(double x, double y,
+                                                                          const Eigen::Vector4d& phi) const {
+  if (options_.network_refresh_distance <= 0) return exact_flux_map(x, y) * phi;
   const Expansion& e = expansion_;
   if ((x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) >
       options_.network_refresh_distance * options_.network_refresh_distance) expand_at(x, y);
-  const double dx = x - e.x0, dy = y - e.y0;
-  q = e.q0 + dx * e.qx + dy * e.qy;
-  pinv = e.pinv0 + dx * e.pinvx + dy * e.pinvy;
+  return e.m0 * phi + (x - e.x0) * (e.mx * phi) + (y - e.y0) * (e.my * phi);
 }
 
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
@@ -66,11 +64,9 @@ PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& 
     // Nonlinear iron: the MMF for these fluxes is iterated, warm-started from the last permeabilities.
     o.magnetic = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf);
   } else {
-    Q q;
-    Eigen::Matrix4d pinv;
-    network_at(x, y, q, pinv);
-    mmf = pinv * phi;
-    o.magnetic = network_.state_from_pole_flux(q * mmf);
+    const Eigen::Matrix<double, kMagnets + kPoles, 1> r = linear_network(x, y, phi);
+    mmf = r.head<kMagnets>();
+    o.magnetic = network_.state_from_pole_flux(r.tail<kPoles>());
   }
   if (hysteresis_) mmf += coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
   o.magnetizing = mmf / turns_;

@@ -30,9 +30,9 @@ struct PlantOutputs {
 
 /// Options of the plant's evaluation.
 struct PlantOptions {
-  /// The network is solved exactly at an expansion point and used to first order around it
-  /// (Q(x, y) ≈ Q0 + ∂Q/∂x Δx + ∂Q/∂y Δy, likewise P⁻¹); a new point is taken once the rotor has moved
-  /// this far. The neglected second-order term is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm.
+  /// The network is solved exactly at an expansion point and used to first order around it: the linear
+  /// map from magnet fluxes to magnet MMFs and pole fluxes, M(x, y) = [P⁻¹; Q P⁻¹] ≈ M0 + ∂M/∂x Δx +
+  /// ∂M/∂y Δy; a new point is taken once the rotor has moved this far. The neglected second-order term is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm.
   /// 0 = solve the network exactly at every evaluation.
   double network_refresh_distance = 0.5e-6;
 };
@@ -59,16 +59,17 @@ class MagneticPlant {
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
 
  private:
-  using Q = ReluctanceNetwork::PoleResponse;
-  // Pole response and inverse permeance at (x0, y0) with their first derivatives.
+  /// Magnet fluxes → [magnet MMFs (rows 0–3); pole fluxes (rows 4–11)] of the unsaturated network.
+  using FluxMap = Eigen::Matrix<double, kMagnets + kPoles, kMagnets>;
+  // The flux map at (x0, y0) with its first derivatives.
   struct Expansion {
     double x0 = 1e300, y0 = 1e300;
-    Q q0, qx, qy;
-    Eigen::Matrix4d pinv0, pinvx, pinvy;
+    FluxMap m0, mx, my;
   };
-  void exact_network(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;
+  FluxMap exact_flux_map(double x, double y) const;
   void expand_at(double x, double y) const;
-  void network_at(double x, double y, Q& q, Eigen::Matrix4d& pinv) const;
+  /// [MMFs; pole fluxes] for magnet fluxes phi at (x, y).
+  Eigen::Matrix<double, kMagnets + kPoles, 1> linear_network(double x, double y, const Eigen::Vector4d& phi) const;
 
   ReluctanceNetwork network_;
   PlantOptions options_;

@@ -32,9 +32,15 @@ class StreamingDecimator {
   int channels_, factor_;
   Emit emit_;
   FirFilter filter_;
-  std::vector<double> history_;  ///< ring buffer: taps × channels
+  Eigen::VectorXd reversed_taps_;  ///< oldest sample's tap first
+  /// Ring buffer of the last `taps` samples, one row each, stored twice (rows s and s + taps), so that the
+  /// window ending at the newest sample is always one block, each channel's part of it contiguous: the
+  /// output is one dot product per channel.
+  Eigen::MatrixXd history_;
+  long taps_ = 0, slot_ = -1;   ///< slot_: the newest sample's column
+  long until_output_ = 0;       ///< samples still to push before the next output is complete
   long pushed_ = 0, written_ = 0;
-  std::vector<double> out_;
+  Eigen::VectorXd out_;
 };
 
 }  // namespace ambstudio::spectral
