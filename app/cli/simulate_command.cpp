@@ -90,6 +90,9 @@ CommandResult run_simulation(const SimulateArgs& a) {
                {"segments", s.segments},
                {"restarts", s.restarts},
                {"rhs_evaluations", s.rhs_evaluations},
+               {"network", {{"expansions", s.network.expansions},
+                            {"largest_saturation_error", s.network.largest_error},
+                            {"flux_radius", s.network.flux_radius}}},
                {"method", s.method}};
   if (!a.out.empty()) r.summary["out"] = a.out;
   r.text = std::string(s.levitated ? "levitated" : "delevitated at t = " + std::to_string(s.delevitation_time) + " s") +

@@ -1,5 +1,6 @@
 #include "amb/magnetic_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ambstudio::amb {
@@ -15,6 +16,8 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
       misalignment_x_(p.misalignment_x),
       misalignment_y_(p.misalignment_y),
       eddy_(p.eddy_currents),
+      flux_radius_(0.1 * options.max_flux_radius),
+      position_radius_(options.network_refresh_distance),
       saturated_permeability_(network_.linear_permeability()),
       hysteresis_(p.hysteresis) {
   const auto& g = network_.geometry();
@@ -28,46 +31,135 @@ void MagneticPlant::update_hysteresis(const PlantState& before, const PlantState
   hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
-MagneticPlant::FluxMap MagneticPlant::exact_flux_map(double x, double y) const {
-  const ReluctanceNetwork::PoleResponse q = network_.pole_response(x, y);
-  const Eigen::Matrix4d pinv = (network_.linkage() * q).inverse();
-  FluxMap m;
-  m << pinv, q * pinv;
-  return m;
-}
-
+namespace {
 // Central differences over ±h give the derivatives to O(h²); h is far below any geometric scale.
-void MagneticPlant::expand_at(double x, double y) const {
-  Expansion& e = expansion_;
-  const double h = 1e-8;
-  e.m0 = exact_flux_map(x, y);
-  e.mx = (exact_flux_map(x + h, y) - exact_flux_map(x - h, y)) / (2 * h);
-  e.my = (exact_flux_map(x, y + h) - exact_flux_map(x, y - h)) / (2 * h);
-  e.x0 = x, e.y0 = y;
+constexpr double kPositionStep = 1e-8;
+
+// Relative error of b against the reference a, per block (MMFs, pole fluxes).
+double relative_error(const Eigen::Matrix<double, kMagnets + kPoles, 1>& a,
+                      const Eigen::Matrix<double, kMagnets + kPoles, 1>& b) {
+  return std::max((a.head<kMagnets>() - b.head<kMagnets>()).cwiseAbs().maxCoeff() / a.head<kMagnets>().cwiseAbs().maxCoeff(),
+                  (a.tail<kPoles>() - b.tail<kPoles>()).cwiseAbs().maxCoeff() / a.tail<kPoles>().cwiseAbs().maxCoeff());
+}
+}  // namespace
+
+MagneticPlant::FirstOrderMap MagneticPlant::expand_map(double x, double y, const IronPermeability& mu) const {
+  const double h = kPositionStep;
+  return {network_.flux_map(x, y, mu),
+          (network_.flux_map(x + h, y, mu) - network_.flux_map(x - h, y, mu)) / (2 * h),
+          (network_.flux_map(x, y + h, mu) - network_.flux_map(x, y - h, mu)) / (2 * h)};
 }
 
-Eigen::Matrix<double, kMagnets + kPoles, 1> MagneticPlant::linear_network(double x, double y,
-                                                                          const Eigen::Vector4d& phi) const {
-  if (options_.network_refresh_distance <= 0) return exact_flux_map(x, y) * phi;
+MagneticPlant::NetworkSolution MagneticPlant::iterated_solution(double x, double y, const Eigen::Vector4d& phi) const {
+  Eigen::Vector4d mmf;
+  const MagneticState s = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf);
+  NetworkSolution r;
+  r << mmf, s.pole_flux;
+  return r;
+}
+
+MagneticPlant::NetworkSolution MagneticPlant::predict(double x, double y, const Eigen::Vector4d& phi) const {
   const Expansion& e = expansion_;
-  if ((x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) >
-      options_.network_refresh_distance * options_.network_refresh_distance) expand_at(x, y);
-  return e.m0 * phi + (x - e.x0) * (e.mx * phi) + (y - e.y0) * (e.my * phi);
+  const double dx = x - e.x0, dy = y - e.y0;
+  if (!network_.saturates()) return e.m.m0 * phi + dx * (e.m.mx * phi) + dy * (e.m.my * phi);
+  const Eigen::Vector4d dphi = phi - e.phi0;
+  return e.s0 + dx * e.sx + dy * e.sy + e.d.m0 * dphi + dx * (e.d.mx * dphi) + dy * (e.d.my * dphi);
+}
+
+// A radius checked at a probe: grown up to 2× (at most `largest`), then shrunk while the expansion's error
+// there exceeds the tolerance; the error is second order in the distance, c·ρ², so ρ·√(tol/error) would
+// just meet it (0.9 of it, at most 3 shrinks, at least 10⁻³·largest).
+template <class ErrorAt>
+double MagneticPlant::probed_radius(double radius, double largest, ErrorAt error_at) const {
+  radius = std::min(2 * radius, largest);
+  double error = error_at(radius);
+  for (int k = 0; k < 3 && error > options_.saturation_tolerance && radius > 1e-3 * largest; ++k) {
+    radius = std::max(1e-3 * largest, 0.9 * radius * std::sqrt(options_.saturation_tolerance / error));
+    error = error_at(radius);
+  }
+  statistics_.largest_error = std::max(statistics_.largest_error, error);
+  return radius;
+}
+
+void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4d& phi) const {
+  Expansion& e = expansion_;
+  // The probes look where the state is heading: along the last change of the fluxes and of the position
+  // (the first point: all fluxes scaled, the rotor moving in y).
+  const bool first = statistics_.expansions == 0;
+  Eigen::Vector4d flux_direction = first ? phi : Eigen::Vector4d(phi - e.phi0);
+  if (!(flux_direction.cwiseAbs().maxCoeff() > 0)) flux_direction = phi;
+  flux_direction /= flux_direction.cwiseAbs().maxCoeff();
+  Eigen::Vector2d position_direction(x - e.x0, y - e.y0);
+  if (first || !(position_direction.norm() > 0)) position_direction = Eigen::Vector2d(0, 1);
+  position_direction.normalize();
+
+  const double h = kPositionStep;
+  e.x0 = x, e.y0 = y, e.phi0 = phi;
+  e.s0 = iterated_solution(x, y, phi);
+  const IronPermeability mu = saturated_permeability_;  // the permeabilities of this solution
+  e.sx = (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h);
+  e.sy = (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h);
+  const ReluctanceNetwork::IronFluxDensity b = network_.iron_flux_density(x, y, mu, e.s0.head<kMagnets>());
+  e.d = expand_map(x, y, network_.differential_permeability(b));
+  // The radii's errors depend on how deep the iron is in saturation: they are checked again once it is
+  // 2 % deeper than at the last check, and at least every 64 points.
+  const double level = network_.saturation_level(b);
+  if (first || level > 1.02 * probed_level_ || statistics_.expansions - probed_at_ >= 64) {
+    const double scale = phi.cwiseAbs().maxCoeff();
+    flux_radius_ = probed_radius(flux_radius_, options_.max_flux_radius, [&](double r) {
+      const Eigen::Vector4d probe = phi + r * scale * flux_direction;
+      return relative_error(iterated_solution(x, y, probe), predict(x, y, probe));
+    });
+    position_radius_ = probed_radius(position_radius_, options_.network_refresh_distance, [&](double r) {
+      const Eigen::Vector2d probe = Eigen::Vector2d(x, y) + r * position_direction;
+      return relative_error(iterated_solution(probe.x(), probe.y(), phi), predict(probe.x(), probe.y(), phi));
+    });
+    probed_level_ = level, probed_at_ = statistics_.expansions;
+  }
+  saturated_permeability_ = mu;
+  ++statistics_.expansions;
+  statistics_.flux_radius = flux_radius_;
+  statistics_.position_radius = position_radius_;
+}
+
+MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double y, const Eigen::Vector4d& phi) const {
+  const bool saturates = network_.saturates();
+  if (options_.network_refresh_distance <= 0)
+    return saturates ? iterated_solution(x, y, phi) : NetworkSolution(network_.flux_map(x, y, network_.linear_permeability()) * phi);
+  const Expansion& e = expansion_;
+  const double radius = saturates ? position_radius_ : options_.network_refresh_distance;
+  bool refresh = (x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) > radius * radius;
+  if (saturates && !refresh) refresh = (phi - e.phi0).cwiseAbs().maxCoeff() > flux_radius_ * e.phi0.cwiseAbs().maxCoeff();
+  if (saturates && iterate_for_ > 0) {
+    --iterate_for_, ++statistics_.iterated;
+    return iterated_solution(x, y, phi);
+  }
+  if (refresh) {
+    if (saturates && statistics_.expansions > 0) mean_served_ = 0.75 * mean_served_ + 0.25 * double(served_);
+    if (saturates && mean_served_ < options_.min_evaluations_per_expansion) {
+      mean_served_ = 16, iterate_for_ = 512;  // points too short-lived to pay for themselves (see PlantOptions)
+      return network_solution(x, y, phi);
+    }
+    served_ = 0;
+    if (saturates) {
+      expand_saturated_at(x, y, phi);
+    } else {
+      expansion_.x0 = x, expansion_.y0 = y;
+      expansion_.m = expand_map(x, y, network_.linear_permeability());
+      ++statistics_.expansions;
+    }
+  }
+  ++served_;
+  return predict(x, y, phi);
 }
 
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
   const double x = s(4) + misalignment_x_, y = s(5) + misalignment_y_;
   const Eigen::Vector4d phi = s.head<4>();
   PlantOutputs o;
-  Eigen::Vector4d mmf;
-  if (network_.saturates()) {
-    // Nonlinear iron: the MMF for these fluxes is iterated, warm-started from the last permeabilities.
-    o.magnetic = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf);
-  } else {
-    const Eigen::Matrix<double, kMagnets + kPoles, 1> r = linear_network(x, y, phi);
-    mmf = r.head<kMagnets>();
-    o.magnetic = network_.state_from_pole_flux(r.tail<kPoles>());
-  }
+  const NetworkSolution r = network_solution(x, y, phi);
+  Eigen::Vector4d mmf = r.head<kMagnets>();
+  o.magnetic = network_.state_from_pole_flux(r.tail<kPoles>());
   if (hysteresis_) mmf += coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
   o.magnetizing = mmf / turns_;
   o.current = coil_current(o.magnetizing, v);

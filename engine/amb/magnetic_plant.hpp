@@ -32,9 +32,35 @@ struct PlantOutputs {
 struct PlantOptions {
   /// The network is solved exactly at an expansion point and used to first order around it: the linear
   /// map from magnet fluxes to magnet MMFs and pole fluxes, M(x, y) = [P⁻¹; Q P⁻¹] ≈ M0 + ∂M/∂x Δx +
-  /// ∂M/∂y Δy; a new point is taken once the rotor has moved this far. The neglected second-order term is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm.
-  /// 0 = solve the network exactly at every evaluation.
+  /// ∂M/∂y Δy; a new point is taken once the rotor has moved this far. The neglected second-order term
+  /// is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm. 0 = solve the network exactly (with
+  /// saturation: iterate it) at every evaluation.
   double network_refresh_distance = 0.5e-6;
+  /// Saturating iron: at an expansion point (x0, y0, φ0) the network is iterated, also at x0 ± h and
+  /// y0 ± h; around it the MMFs and pole fluxes are S(x, y) + D(x, y)·(φ − φ0), with S the iterated
+  /// solution at φ0 to first order in position and D the network linearized there (iron at its
+  /// differential permeabilities), also to first order in position. A new point is taken once the rotor
+  /// has moved farther than a position radius (at most network_refresh_distance) or the relative flux
+  /// change max|φ − φ0|/max|φ0| exceeds a flux radius. Both radii are checked at every new point: the new
+  /// expansion is compared with iterated solutions at the radius ahead, along the last change of the
+  /// fluxes (position fixed) and of the position (fluxes fixed); each error is second order in its
+  /// distance, so each radius is scaled until its error is within `saturation_tolerance` (relative).
+  double saturation_tolerance = 1e-6;
+  double max_flux_radius = 0.05;  ///< largest radius (relative flux change)
+  /// An expansion point costs several iterated solutions; where the radii are so small that points serve
+  /// fewer than this many evaluations each on average (a moving average over the last few points: deep
+  /// saturation with large ripple, fast transients), the network is iterated directly for the next 512
+  /// evaluations instead, then expansion is tried again. 0 = always expand.
+  double min_evaluations_per_expansion = 4;
+};
+
+/// How the plant's network evaluations were obtained (for a run's summary).
+struct NetworkStatistics {
+  long expansions = 0;             ///< exact (iterated) network solutions taken as expansion points
+  long iterated = 0;               ///< evaluations that iterated the saturated network directly
+  double largest_error = 0;        ///< largest relative error of a saturated expansion at its checked radii
+  double flux_radius = 0;          ///< the adapted flux radius at the end (saturation)
+  double position_radius = 0;      ///< the adapted position radius at the end (saturation) [m]
 };
 
 class MagneticPlant {
@@ -54,29 +80,50 @@ class MagneticPlant {
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 
   const ReluctanceNetwork& network() const { return network_; }
+  const NetworkStatistics& network_statistics() const { return statistics_; }
   /// Moves the hysteresis memory for the change of magnet fluxes from `before` to `after`.
   void update_hysteresis(const PlantState& before, const PlantState& after);
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
 
  private:
-  /// Magnet fluxes → [magnet MMFs (rows 0–3); pole fluxes (rows 4–11)] of the unsaturated network.
-  using FluxMap = Eigen::Matrix<double, kMagnets + kPoles, kMagnets>;
-  // The flux map at (x0, y0) with its first derivatives.
-  struct Expansion {
-    double x0 = 1e300, y0 = 1e300;
+  using FluxMap = ReluctanceNetwork::FluxMap;
+  using NetworkSolution = Eigen::Matrix<double, kMagnets + kPoles, 1>;  ///< [magnet MMFs; pole fluxes]
+  /// A flux map to first order in position: m0 + Δx·mx + Δy·my.
+  struct FirstOrderMap {
     FluxMap m0, mx, my;
   };
-  FluxMap exact_flux_map(double x, double y) const;
-  void expand_at(double x, double y) const;
+  // The expansion point and what is kept around it.
+  struct Expansion {
+    double x0 = 1e300, y0 = 1e300;
+    Eigen::Vector4d phi0 = Eigen::Vector4d::Zero();
+    FirstOrderMap m;                      ///< linear iron: the network's flux map
+    NetworkSolution s0, sx, sy;           ///< saturation: the solution at φ0, to first order in position
+    FirstOrderMap d;                      ///< saturation: the linearized network
+  };
+  FirstOrderMap expand_map(double x, double y, const IronPermeability& mu) const;
+  NetworkSolution predict(double x, double y, const Eigen::Vector4d& phi) const;
   /// [MMFs; pole fluxes] for magnet fluxes phi at (x, y).
-  Eigen::Matrix<double, kMagnets + kPoles, 1> linear_network(double x, double y, const Eigen::Vector4d& phi) const;
+  NetworkSolution network_solution(double x, double y, const Eigen::Vector4d& phi) const;
+  /// The saturated network iterated (warm start: the last permeabilities).
+  NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi) const;
+  void expand_saturated_at(double x, double y, const Eigen::Vector4d& phi) const;
+  template <class ErrorAt>
+  double probed_radius(double radius, double largest, ErrorAt error_at) const;
 
   ReluctanceNetwork network_;
   PlantOptions options_;
   mutable Expansion expansion_;
+  mutable NetworkStatistics statistics_;
   double turns_, resistance_, eddy_resistance_, mass_, gravity_;
   double misalignment_x_, misalignment_y_;  ///< magnetic centre offset: the network sees x + mx, y + my
   bool eddy_;
+  mutable double flux_radius_;      ///< saturation: the adapted radius (relative flux change)
+  mutable double position_radius_;  ///< saturation: the adapted radius in position (≤ network_refresh_distance)
+  mutable long served_ = 0;         ///< saturation: evaluations served by the current expansion point
+  mutable double mean_served_ = 16; ///< saturation: moving average of served_ over the last points
+  mutable double probed_level_ = 0; ///< saturation: ReluctanceNetwork::saturation_level at the last radius check
+  mutable long probed_at_ = 0;      ///< saturation: expansion point of the last radius check
+  mutable long iterate_for_ = 0;    ///< saturation: evaluations still to iterate directly
   mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
   bool hysteresis_;
   double coercive_mmf_ = 0;   ///< H_c · (iron path length of a magnet)

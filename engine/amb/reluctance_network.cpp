@@ -1,5 +1,6 @@
 #include "amb/reluctance_network.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -7,7 +8,36 @@
 namespace ambstudio::amb {
 namespace {
 constexpr int kMaxSaturationIterations = 400;
-constexpr double kSaturationTolerance = 1e-10;  // relative change of every branch permeability
+constexpr double kSaturationTolerance = 1e-10;  // unrelaxed relative change of every branch permeability
+
+// Solves A X = B in place for a small symmetric positive definite A (the grounded nodal matrix) by
+// Cholesky, in plain loops: Eigen's LDLT hands a 15×15 system with several right-hand sides to its
+// blocked general-size kernels, which cost several times more at this size (measured with callgrind).
+template <int N, int M>
+void cholesky_solve_in_place(Eigen::Matrix<double, N, N>& a, Eigen::Matrix<double, N, M>& b) {
+  for (int j = 0; j < N; ++j) {  // a ← L (lower triangle), a = L Lᵀ
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    a(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < N; ++i) {
+      double v = a(i, j);
+      for (int k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
+      a(i, j) = v / a(j, j);
+    }
+  }
+  for (int c = 0; c < M; ++c) {
+    for (int i = 0; i < N; ++i) {  // L z = b
+      double v = b(i, c);
+      for (int k = 0; k < i; ++k) v -= a(i, k) * b(k, c);
+      b(i, c) = v / a(i, i);
+    }
+    for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = z
+      double v = b(i, c);
+      for (int k = i + 1; k < N; ++k) v -= a(k, i) * b(k, c);
+      b(i, c) = v / a(i, i);
+    }
+  }
+}
 }  // namespace
 
 ReluctanceNetwork::ReluctanceNetwork(const SystemParameters& p)
@@ -17,7 +47,8 @@ ReluctanceNetwork::ReluctanceNetwork(const SystemParameters& p)
       saturation_(p.saturation && p.iron_reluctance),
       mu_r_(p.relative_permeability),
       b_sat_(p.saturation_flux_density),
-      sharpness_(p.saturation_sharpness) {
+      sharpness_(p.saturation_sharpness),
+      integer_sharpness_(sharpness_ == std::round(sharpness_) && sharpness_ <= 16 ? int(sharpness_) : 0) {
   // Each pole carries half of its magnet's turns; a magnet links the mean of its two (signed) pole fluxes.
   for (int k = 0; k < kPoles; ++k) {
     mmf_to_poles_(k, geometry_.pole_magnet[k]) = 0.5 * geometry_.pole_polarity[k];
@@ -25,9 +56,25 @@ ReluctanceNetwork::ReluctanceNetwork(const SystemParameters& p)
   }
 }
 
+// (|B|/B_sat)^n, by multiplication for an integer n (the default 6): std::pow was ≈ 10 % of a saturated run.
+double ReluctanceNetwork::saturation_ratio_power(double b) const {
+  const double r = std::abs(b) / b_sat_;
+  if (integer_sharpness_ <= 0) return std::pow(r, sharpness_);
+  double p = 1;
+  for (int k = 0; k < integer_sharpness_; ++k) p *= r;
+  return p;
+}
+
 double ReluctanceNetwork::permeability_at(double b) const {
   if (!saturation_) return mu_r_;
-  return 1.0 + (mu_r_ - 1.0) / (1.0 + std::pow(std::abs(b) / b_sat_, sharpness_));
+  return 1.0 + (mu_r_ - 1.0) / (1.0 + saturation_ratio_power(b));
+}
+
+double ReluctanceNetwork::differential_permeability_at(double b) const {
+  if (!saturation_) return mu_r_;
+  const double s = saturation_ratio_power(b), mu = permeability_at(b);
+  // −B μ'(B) = (μr − 1) n s / (1 + s)², s = (|B|/B_sat)^n.
+  return mu * mu / (mu + (mu_r_ - 1.0) * sharpness_ * s / ((1 + s) * (1 + s)));
 }
 
 std::array<double, kIronBranches> ReluctanceNetwork::iron_areas() const {
@@ -68,30 +115,29 @@ ReluctanceNetwork::Response ReluctanceNetwork::full_network(double x, double y, 
     link(k, (k + 1) % kPoles, cb[k]);
     link(8 + k, 8 + (k + 1) % kPoles, cr[k]);
   }
-  // Right-hand sides for unit pole MMFs: the source pushes flux out of b_k into the pole.
-  Eigen::Matrix<double, 16, kPoles> rhs = Eigen::Matrix<double, 16, kPoles>::Zero();
-  for (int k = 0; k < kPoles; ++k) rhs(k, k) = -g[k], rhs(8 + k, k) = g[k];
+  // Right-hand sides for unit magnet MMFs: pole k's source (mmf_to_poles_(k, m) per unit of magnet m's
+  // MMF) pushes flux out of b_k into the pole.
+  Eigen::Matrix<double, 16, kMagnets> rhs = Eigen::Matrix<double, 16, kMagnets>::Zero();
+  for (int k = 0; k < kPoles; ++k) rhs.row(k) = -g[k] * mmf_to_poles_.row(k), rhs.row(8 + k) = g[k] * mmf_to_poles_.row(k);
   // Ground r0: drop row and column 8.
   const int keep[15] = {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15};
   Eigen::Matrix<double, 15, 15> Gr;
-  Eigen::Matrix<double, 15, kPoles> Br;
+  Eigen::Matrix<double, 15, kMagnets> psi_r;
   for (int i = 0; i < 15; ++i) {
-    Br.row(i) = rhs.row(keep[i]);
+    psi_r.row(i) = rhs.row(keep[i]);
     for (int j = 0; j < 15; ++j) Gr(i, j) = G(keep[i], keep[j]);
   }
-  const Eigen::Matrix<double, 15, kPoles> psi_r = Gr.ldlt().solve(Br);
-  Eigen::Matrix<double, 16, kPoles> psi = Eigen::Matrix<double, 16, kPoles>::Zero();
+  cholesky_solve_in_place(Gr, psi_r);
+  Eigen::Matrix<double, 16, kMagnets> psi = Eigen::Matrix<double, 16, kMagnets>::Zero();
   for (int i = 0; i < 15; ++i) psi.row(keep[i]) = psi_r.row(i);
-  // Branch fluxes per unit pole MMF, then per unit magnet MMF.
-  Eigen::Matrix<double, kIronBranches, kPoles> T;
+  // Branch fluxes per unit magnet MMF.
+  Eigen::Matrix<double, kIronBranches, kMagnets> per_magnet;
   for (int k = 0; k < kPoles; ++k) {
     const int n = (k + 1) % kPoles;
-    T.row(k) = g[k] * (psi.row(k) - psi.row(8 + k));
-    T(k, k) += g[k];
-    T.row(kPoles + k) = cb[k] * (psi.row(k) - psi.row(n));
-    T.row(2 * kPoles + k) = cr[k] * (psi.row(8 + k) - psi.row(8 + n));
+    per_magnet.row(k) = g[k] * (psi.row(k) - psi.row(8 + k) + mmf_to_poles_.row(k));
+    per_magnet.row(kPoles + k) = cb[k] * (psi.row(k) - psi.row(n));
+    per_magnet.row(2 * kPoles + k) = cr[k] * (psi.row(8 + k) - psi.row(8 + n));
   }
-  const Eigen::Matrix<double, kIronBranches, kMagnets> per_magnet = T * mmf_to_poles_;
   return {per_magnet.topRows<kPoles>(), per_magnet};
 }
 
@@ -135,12 +181,18 @@ IronPermeability ReluctanceNetwork::updated_permeability(const Eigen::Matrix<dou
   const auto area = iron_areas();
   IronPermeability target;
   for (int j = 0; j < kIronBranches; ++j) target(j) = permeability_at(flux(j) / area[j]);
-  // Fixed-point steps in log μ: full steps while they contract (fast from a warm start), halved whenever
-  // the update grows (deep saturation, where μ(B) is steep and full steps would oscillate).
-  const double change = ((target.array() / previous.array()).log().abs()).maxCoeff();
-  if (change > r.last_change) r.weight = std::max(r.weight / 2, 1.0 / 64);
-  r.last_change = change;
-  return (previous.array().log() * (1 - r.weight) + target.array().log() * r.weight).exp().matrix();
+  // Relaxed fixed-point steps in log μ, μ ← μ + w·d with d = log μ(B) − log μ. Near saturation μ(B) is
+  // steep and the plain map's slope λ approaches −1 (the iterates flip between two states). The ratio of
+  // successive steps, ρ = d_k·d_{k−1}/|d_{k−1}|² = 1 + (λ − 1)·w, estimates λ; w = 1/(1 − λ) = w/(1 − ρ)
+  // removes it (an Aitken-type secant weight). In the linear range λ ≈ 0 and w returns to 1.
+  const IronPermeability update = (target.array() / previous.array()).log().matrix();
+  const double last = r.last_update.squaredNorm();
+  if (last > 0) {
+    const double rho = update.dot(r.last_update) / last;
+    r.weight = std::clamp(rho < 1 ? r.weight / (1 - rho) : r.weight / 2, 1.0 / 64, 1.0);
+  }
+  r.last_update = update;
+  return (previous.array().log() + r.weight * update.array()).exp().matrix();
 }
 
 MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d& magnet_mmf) const {
@@ -150,7 +202,7 @@ MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d
     const Response r = response(x, y, mu);
     if (!saturation_) return state_from_pole_flux(r.pole * magnet_mmf);
     const IronPermeability next = updated_permeability(r.iron * magnet_mmf, mu, relax);
-    const bool converged = ((next - mu).cwiseAbs().array() <= kSaturationTolerance * mu.array()).all();
+    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // unrelaxed step
     mu = next;
     if (converged) return state_from_pole_flux(response(x, y, mu).pole * magnet_mmf);
   }
@@ -165,7 +217,7 @@ MagneticState ReluctanceNetwork::solve_for_flux(double x, double y, const Eigen:
     mmf = (linkage_ * r.pole).partialPivLu().solve(phi);
     if (!saturation_) return state_from_pole_flux(r.pole * mmf);
     const IronPermeability next = updated_permeability(r.iron * mmf, mu, relax);
-    const bool converged = ((next - mu).cwiseAbs().array() <= kSaturationTolerance * mu.array()).all();
+    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // unrelaxed step
     mu = next;
     if (converged) {
       const Response f = response(x, y, mu);
@@ -187,6 +239,26 @@ MagneticState ReluctanceNetwork::state_from_pole_flux(const PoleVector& flux) co
 
 Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
   return linkage_ * s.pole_flux;
+}
+
+ReluctanceNetwork::FluxMap ReluctanceNetwork::flux_map(double x, double y, const IronPermeability& mu) const {
+  const PoleResponse q = response(x, y, mu).pole;
+  const Eigen::Matrix4d pinv = (linkage_ * q).inverse();
+  FluxMap m;
+  m << pinv, q * pinv;
+  return m;
+}
+
+ReluctanceNetwork::IronFluxDensity ReluctanceNetwork::iron_flux_density(double x, double y, const IronPermeability& mu,
+                                                                       const Eigen::Vector4d& mmf) const {
+  const auto area = iron_areas();
+  return (response(x, y, mu).iron * mmf).cwiseQuotient(IronFluxDensity::Map(area.data()));
+}
+
+IronPermeability ReluctanceNetwork::differential_permeability(const IronFluxDensity& b) const {
+  IronPermeability d;
+  for (int j = 0; j < kIronBranches; ++j) d(j) = differential_permeability_at(b(j));
+  return d;
 }
 
 Eigen::Matrix4d ReluctanceNetwork::permeance(double x, double y) const { return linkage_ * pole_response(x, y); }

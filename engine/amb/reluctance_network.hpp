@@ -54,6 +54,22 @@ class ReluctanceNetwork {
   MagneticState solve_for_flux(double x, double y, const Eigen::Vector4d& magnet_flux, IronPermeability& mu,
                                Eigen::Vector4d& magnet_mmf) const;
 
+  /// The network with the iron at permeabilities mu, as a linear map from magnet fluxes (per turn) to
+  /// [magnet MMFs (rows 0–3); pole fluxes (rows 4–11)]: [P⁻¹; Q P⁻¹].
+  using FluxMap = Eigen::Matrix<double, kMagnets + kPoles, kMagnets>;
+  FluxMap flux_map(double x, double y, const IronPermeability& mu) const;
+
+  /// Flux density of every iron branch that the magnet MMFs drive through the network with permeabilities
+  /// mu [T].
+  using IronFluxDensity = Eigen::Matrix<double, kIronBranches, 1>;
+  IronFluxDensity iron_flux_density(double x, double y, const IronPermeability& mu, const Eigen::Vector4d& magnet_mmf) const;
+  /// Differential relative permeability of every iron branch, μ_d = (1/μ0)·dB/dH, at these flux
+  /// densities: at the flux densities of a saturated solution (solve_for_flux), the network with μ_d is
+  /// the saturated network linearized there. Equal to μr without saturation.
+  IronPermeability differential_permeability(const IronFluxDensity& b) const;
+  /// max |B|/B_sat over the iron branches (0 without saturation): how far into saturation the iron is.
+  double saturation_level(const IronFluxDensity& b) const { return saturation_ ? b.cwiseAbs().maxCoeff() / b_sat_ : 0.0; }
+
   /// Permeance matrix P(x, y) of the unsaturated network: magnet fluxes φ = P · MMF, with φ_m the flux
   /// linked by magnet m's coil per turn (λ_m = N_magnet φ_m). The coil inductance matrix is N_magnet² · P.
   Eigen::Matrix4d permeance(double x, double y) const;
@@ -70,6 +86,8 @@ class ReluctanceNetwork {
   IronPermeability linear_permeability() const { return IronPermeability::Constant(mu_r_); }
   /// μr(B) of the saturation model (μr when saturation is off).
   double permeability_at(double flux_density) const;
+  /// μ_d(B) = μ(B)² / (μ(B) − B μ'(B)) of the saturation model: B = μ0 μ(B) H ⇒ dB/dH = μ0 μ²/(μ − B μ').
+  double differential_permeability_at(double flux_density) const;
 
  private:
   std::array<double, kPoles> pole_conductance(double x, double y, const IronPermeability& mu) const;
@@ -80,7 +98,7 @@ class ReluctanceNetwork {
   /// Step size control of the permeability fixed point.
   struct Relaxation {
     double weight = 1.0;
-    double last_change = 1e300;
+    IronPermeability last_update = IronPermeability::Zero();  ///< the previous unrelaxed step in log μ
   };
   /// New branch permeabilities from branch fluxes (relaxed for convergence).
   IronPermeability updated_permeability(const Eigen::Matrix<double, kIronBranches, 1>& iron_flux,
@@ -89,6 +107,8 @@ class ReluctanceNetwork {
   BearingGeometry geometry_;
   bool cross_coupling_, iron_, saturation_;
   double mu_r_, b_sat_, sharpness_;
+  int integer_sharpness_;  ///< sharpness_ if it is a small integer, else 0
+  double saturation_ratio_power(double flux_density) const;
   Eigen::Matrix<double, kMagnets, kPoles> linkage_ = Eigen::Matrix<double, kMagnets, kPoles>::Zero();
   Eigen::Matrix<double, kPoles, kMagnets> mmf_to_poles_ = Eigen::Matrix<double, kPoles, kMagnets>::Zero();
 };

@@ -44,7 +44,7 @@ void check(int flag, const char* call) {
 class Run {
  public:
   Run(const SystemParameters& p, const SimulationOptions& o, SignalSink& sink)
-      : p_(p), o_(o), sink_(sink), plant_(p), Tsw_(1.0 / p.switching_frequency),
+      : p_(p), o_(o), sink_(sink), plant_(p, o.plant), Tsw_(1.0 / p.switching_frequency),
         ratio_(static_cast<int>(std::lround(p.switching_frequency / p.control_frequency))),
         controller_x_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency),
         controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
@@ -441,6 +441,7 @@ SimulationSummary Run::execute() {
   long nfe = 0;
   ERKStepGetNumRhsEvals(in_.mem, &nfe);
   summary_.rhs_evaluations = nfe + piece_derivatives_;
+  summary_.network = plant_.network_statistics();
   summary_.samples = decimator_->written();
   summary_.dcm = dcm_;
   summary_.simulated_time = t;

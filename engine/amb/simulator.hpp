@@ -53,6 +53,7 @@ struct SimulationOptions {
   /// adaptive run); 0 = adaptive steps with error control at relative_tolerance.
   double fixed_step = 25e-6;
   double relative_tolerance = 1e-7;   ///< ARKODE tolerance (adaptive steps); absolute tolerances scale with each state
+  PlantOptions plant;                 ///< how the plant evaluates its network (expansion, saturation tolerance)
   std::uint64_t seed = 1;             ///< random effects (sensor noise): same seed, same bits
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
@@ -85,6 +86,7 @@ struct SimulationSummary {
   long steps = 0;                 ///< integrator steps taken
   long rhs_evaluations = 0;
   std::string method;             ///< integrator and table used
+  NetworkStatistics network;      ///< the plant's network evaluations (expansion points, saturation error)
   std::optional<DcmCalibration> dcm;  ///< the DCM conversion used (self-sensing systems)
 };
 

@@ -1,9 +1,15 @@
 // Simulator speed (issue: nonlinear AMB simulator). Figures:
 // - SelfSensingOneSecond: one simulated second of the self-sensing AMB (table 2.2) at full PWM resolution,
-//   eddy currents, full reluctance network with iron, recorded at 1 MHz and decimated to 10 kHz,
-//   single core; counter realtime_factor = simulated seconds per wall second (target ≥ 10).
+//   eddy currents, full reluctance network with iron, DCM self-sensing, recorded at 1 MHz and decimated
+//   to 10 kHz, single core; counter realtime_factor = simulated seconds per wall second of the run (the
+//   benchmark's time adds the DCM calibration). Target ≥ 10.
+//   Arg 0: 0 = every signal recorded, 1 = the y loop's identification signals (reference, controller
+//   output, position, DCM estimate; no plant outputs at 1 MHz). Arg 1: 1 = all nonlinear effects on
+//   (saturating iron and hysteresis as well).
 // - Batch/threads: eight 50 ms runs of the sensed AMB on 1 and 2 threads (scaling).
 #include <benchmark/benchmark.h>
+
+#include <map>
 
 #include "amb/batch_runner.hpp"
 
@@ -12,22 +18,29 @@ using namespace ambstudio::amb;
 
 namespace {
 
-// Arg 0: every signal recorded; arg 1: the y loop's identification signals (reference, controller output,
-// position, DCM estimate), which need no plant outputs at 1 MHz.
 void SelfSensingOneSecond(benchmark::State& state) {
-  const SystemParameters p = load_system("self_sensing", {{"eddy_currents", "true"}});
+  std::map<std::string, std::string> effects = {{"eddy_currents", "true"}};
+  if (state.range(1) == 1) effects.insert({{"saturation", "true"}, {"hysteresis", "true"}});
+  const SystemParameters p = load_system("self_sensing", effects);
   SimulationOptions o;
   o.duration = 1.0;
   o.output_rate_hz = 10000;
   if (state.range(0) == 1) o.signals = {"ref_y", "u_y", "y", "y_dcm"};
-  double factor = 0;
+  SimulationSummary summary;
   for (auto _ : state) {
     NullSink sink;
-    factor = simulate(p, o, sink).realtime_factor;
+    summary = simulate(p, o, sink);
   }
-  state.counters["realtime_factor"] = factor;
+  state.counters["realtime_factor"] = summary.realtime_factor;
+  state.counters["steps"] = double(summary.steps);
+  state.counters["rhs"] = double(summary.rhs_evaluations);
+  state.counters["expansions"] = double(summary.network.expansions);
 }
-BENCHMARK(SelfSensingOneSecond)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(SelfSensingOneSecond)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"signals", "all_effects"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 void Batch(benchmark::State& state) {
   jobs::ThreadPool pool(static_cast<int>(state.range(0)));

@@ -174,3 +174,42 @@ TEST(Saturation, NegligibleAtTheBiasFluxAndInverseSolveRoundTrips) {
   EXPECT_LT((back - big).norm(), 1e-6 * big.norm());
   EXPECT_THROW(load_system("sensed", {{"saturation", "true"}, {"iron_reluctance", "false"}}), InvalidInput);
 }
+
+TEST(Saturation, DifferentialPermeabilityIsTheSlopeOfTheBHCurve) {
+  // Second method: (1/μ0)·dB/dH by central differences of H(B) = B/(μ0 μ(B)).
+  const ReluctanceNetwork net(load_system("sensed", {{"saturation", "true"}}));
+  const auto field = [&](double b) { return b / (kMu0 * net.permeability_at(b)); };
+  for (double b : {0.3, 1.0, 1.2, 1.6, 2.5, -1.4}) {
+    const double db = 1e-6, slope = 2 * db / (field(b + db) - field(b - db)) / kMu0;
+    EXPECT_NEAR(net.differential_permeability_at(b), slope, 1e-6 * slope) << "B = " << b;
+  }
+  EXPECT_EQ(ReluctanceNetwork(load_system("sensed")).differential_permeability_at(1.5), 4000.0);  // linear iron
+}
+
+TEST(Saturation, LinearizedNetworkIsTheJacobianOfTheIteratedNetwork) {
+  // Second method: central differences of the iterated saturated network in the magnet fluxes, deep in
+  // saturation (B_sat 0.35 T, one magnet at twice the bias).
+  const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", "0.35"}});
+  const ReluctanceNetwork net(p);
+  const double x = 20e-6, y = 50e-6;
+  const Eigen::Vector4d big = p.turns_per_magnet() * Eigen::Vector4d(6, 3, 1.5, 3);
+  const Eigen::Vector4d phi = net.magnet_flux(net.solve(x, y, big));
+  IronPermeability mu = net.linear_permeability();
+  Eigen::Vector4d mmf;
+  net.solve_for_flux(x, y, phi, mu, mmf);
+  const ReluctanceNetwork::FluxMap jacobian = net.flux_map(x, y, net.differential_permeability(net.iron_flux_density(x, y, mu, mmf)));
+  for (int m = 0; m < kMagnets; ++m) {
+    const double h = 1e-5 * phi.cwiseAbs().maxCoeff();
+    Eigen::Vector4d up = phi, down = phi, mmf_up, mmf_down;
+    up(m) += h, down(m) -= h;
+    IronPermeability mu_up = mu, mu_down = mu;
+    const PoleVector pole_up = net.solve_for_flux(x, y, up, mu_up, mmf_up).pole_flux;
+    const PoleVector pole_down = net.solve_for_flux(x, y, down, mu_down, mmf_down).pole_flux;
+    const Eigen::Vector4d dmmf = (mmf_up - mmf_down) / (2 * h);
+    const PoleVector dpole = (pole_up - pole_down) / (2 * h);
+    EXPECT_LT((jacobian.col(m).head<kMagnets>() - dmmf).norm(), 1e-5 * dmmf.norm()) << "magnet " << m + 1;
+    EXPECT_LT((jacobian.col(m).tail<kPoles>() - dpole).norm(), 1e-5 * dpole.norm()) << "magnet " << m + 1;
+  }
+  // Saturated iron needs more MMF per flux than its secant network: μ_d < μ(B) there.
+  EXPECT_GT(jacobian.col(0).head<kMagnets>()(0), net.flux_map(x, y, mu).col(0).head<kMagnets>()(0));
+}

@@ -229,6 +229,42 @@ TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
   EXPECT_LT((a.magnetic.force - b.magnetic.force).norm(), 1e-5 * b.magnetic.force.norm() + 1e-6);
 }
 
+TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
+  // Second method: the expanded saturated network against iterating it at every evaluation, along a path
+  // that moves the rotor by 20 µm and the fluxes by ±15 %, with the bias partly in saturation (B_sat
+  // 0.45 T: the iron's permeability is down ≈ 7 % at the 0.29 T bias) and deep in it (B_sat 0.2 T).
+  for (const char* saturation_flux_density : {"0.45", "0.2"}) {
+    const SystemParameters p =
+        load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", saturation_flux_density}});
+    const MagneticPlant approx(p, {.min_evaluations_per_expansion = 0}), exact(p, {.network_refresh_distance = 0});
+    const PlantState start = exact.state_with_currents(30e-6, -50e-6, Eigen::Vector4d(3.4, 2.9, 2.6, 3.1));
+    const Eigen::Vector4d v(50, -50, 50, -50);
+    double worst_current = 0, worst_force = 0;
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n;
+      PlantState s = start;
+      s.head<4>().array() *= 1 + 0.15 * Eigen::Array4d(std::sin(3 * a), std::cos(5 * a), std::sin(7 * a + 1), std::cos(2 * a));
+      s(4) += 20e-6 * std::sin(a), s(5) += 20e-6 * (1 - std::cos(a));
+      const PlantOutputs e = exact.outputs(s, v), x = approx.outputs(s, v);
+      worst_current = std::max(worst_current, (x.magnetizing - e.magnetizing).cwiseAbs().maxCoeff() / e.magnetizing.cwiseAbs().maxCoeff());
+      worst_force = std::max(worst_force, (x.magnetic.force - e.magnetic.force).norm() / e.magnetic.force.norm());
+    }
+    const NetworkStatistics& stats = approx.network_statistics();
+    std::cout << "B_sat " << saturation_flux_density << " T: " << stats.expansions << " expansion points for " << n
+              << " evaluations; worst relative error: magnetizing current " << worst_current << ", force "
+              << worst_force << "; the expansions' own check " << stats.largest_error << "\n";
+    // The tolerance (1e-6) is checked along the directions the state last moved in, and again only once
+    // the iron is 2 % deeper in saturation; the path turns away from those directions, and the net force
+    // is a difference of pole forces several times larger than it.
+    EXPECT_LT(worst_current, 5e-6);
+    EXPECT_LT(worst_force, 3e-5);
+    EXPECT_LE(stats.largest_error, PlantOptions{}.saturation_tolerance);
+    EXPECT_EQ(stats.iterated, 0);
+    if (std::string(saturation_flux_density) == "0.45") EXPECT_LT(stats.expansions, n / 3);
+  }
+}
+
 TEST(BatchRunner, ResultsIndependentOfThreadCount) {
   std::vector<SimulationJob> jobs;
   for (int k = 0; k < 3; ++k) {
@@ -396,6 +432,31 @@ TEST(AmbSimulator, SaturatingIronLevitatesAndBarelyChangesTheSensedResponse) {
   EXPECT_TRUE(s.levitated);
   const double diff = (lin.column("y") - sat.column("y")).cwiseAbs().maxCoeff();
   EXPECT_LT(diff, 0.01 * lin.column("y").cwiseAbs().maxCoeff());
+}
+
+TEST(AmbSimulator, SaturatedExpansionAgreesWithIteratingTheNetwork) {
+  // Second method: the same run with the saturated network iterated at every evaluation. Partly saturated
+  // iron (B_sat 0.45 T), eddy currents, hysteresis, a 20 µm multisine on the reference.
+  const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", "0.45"},
+                                                    {"eddy_currents", "true"}, {"hysteresis", "true"}});
+  SimulationOptions o;
+  o.duration = 0.03;
+  o.output_rate_hz = 100000;
+  o.injection = signals_multisine_20um(o.duration);
+  o.injection_rate_hz = 10000;
+  o.signals = {"y", "i1", "force_y"};
+  MemorySink expanded, iterated;
+  const SimulationSummary s = simulate(p, o, expanded);
+  o.plant.network_refresh_distance = 0;
+  simulate(p, o, iterated);
+  const double dy = (expanded.column("y") - iterated.column("y")).cwiseAbs().maxCoeff();
+  const double di = (expanded.column("i1") - iterated.column("i1")).cwiseAbs().maxCoeff();
+  const double df = (expanded.column("force_y") - iterated.column("force_y")).cwiseAbs().maxCoeff();
+  std::cout << "expanded vs iterated: |dy| " << dy << " m, |di1| " << di << " A, |dF_y| " << df << " N; "
+            << s.network.expansions << " expansion points\n";
+  EXPECT_LT(dy, 1e-9);   // m (the rotor moves ≈ 40 µm)
+  EXPECT_LT(di, 1e-4);   // A (of ≈ 3 A)
+  EXPECT_LT(df, 1e-2);   // N (of ≈ 30 N)
 }
 
 TEST(Hysteresis, PlayOperatorGivesALoopOfHalfWidthCoerciveMmf) {
