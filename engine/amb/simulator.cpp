@@ -44,7 +44,7 @@ void check(int flag, const char* call) {
 class Run {
  public:
   Run(const SystemParameters& p, const SimulationOptions& o, SignalSink& sink)
-      : p_(p), o_(o), sink_(sink), plant_(p, o.plant), Tsw_(1.0 / p.switching_frequency),
+      : p_(p), o_(o), sink_(sink), plant_(p, o.plant), recorder_(plant_), Tsw_(1.0 / p.switching_frequency),
         ratio_(static_cast<int>(std::lround(p.switching_frequency / p.control_frequency))),
         controller_x_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency),
         controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
@@ -127,7 +127,10 @@ class Run {
   const SystemParameters& p_;
   const SimulationOptions& o_;
   SignalSink& sink_;
-  MagneticPlant plant_;
+  // The plant of the dynamics (right-hand side, amplifier samples, DCM ripple), and a copy for the record:
+  // the network's expansion points follow the evaluations, so the record has its own and what is recorded
+  // cannot change the dynamics (both keep the same hysteresis memory).
+  MagneticPlant plant_, recorder_;
   double Tsw_;
   int ratio_;
   PositionController controller_x_, controller_y_;
@@ -242,7 +245,7 @@ void Run::record(double t, const PlantState& s) {
   for (int m = 0; m < kMagnets; ++m) row[c++] = duty_(m);
   if (p_.dcm_self_sensing) row[c++] = i_max_, row[c++] = b_hat_, row[c++] = y_dcm_;
   if (record_outputs_) {
-    const PlantOutputs out = plant_.outputs(s, v);
+    const PlantOutputs out = recorder_.outputs(s, v);
     for (int m = 0; m < kMagnets; ++m) row[c++] = out.current(m);
     row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
     for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
@@ -385,10 +388,11 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
     for (const double edge : pwm_.sorted_edges()) {
       if (edge >= t_reached) break;
       const PlantState at_edge = trajectory_.at(edge);
-      plant_.update_hysteresis(previous, at_edge);
+      plant_.update_hysteresis(previous, at_edge), recorder_.update_hysteresis(previous, at_edge);
       previous = at_edge;
     }
-    plant_.update_hysteresis(previous, trajectory_.at(t_reached));
+    const PlantState end = trajectory_.at(t_reached);
+    plant_.update_hysteresis(previous, end), recorder_.update_hysteresis(previous, end);
   }
 }
 

@@ -203,17 +203,23 @@ TEST(AmbSimulator, FixedStepsBetweenEdgesAgreeWithTightErrorControl) {
   EXPECT_LT((fixed.column("force_y") - adaptive.column("force_y")).cwiseAbs().maxCoeff(), 1e-3);  // N
 }
 
-// A selection records the same bits as the full record: it changes what is kept, not the dynamics.
+// A selection records the same bits as the full record: it changes what is kept, not the dynamics (also
+// when it leaves out the plant's outputs, which are then not evaluated at 1 MHz), with linear and with
+// saturating iron.
 TEST(AmbSimulator, SignalSelectionKeepsTheFullRecordsColumns) {
-  const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}});
-  SimulationOptions o;
-  o.duration = 0.005;
-  o.output_rate_hz = 100000;
-  const MemorySink all = run(p, o);
-  o.signals = {"B3", "y", "u_y"};
-  const MemorySink some = run(p, o);
-  EXPECT_EQ(some.names, o.signals);
-  for (const auto& n : o.signals) EXPECT_EQ(some.column(n), all.column(n)) << n;
+  for (const char* saturation : {"false", "true"}) {
+    const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}, {"saturation", saturation}});
+    SimulationOptions o;
+    o.duration = 0.005;
+    o.output_rate_hz = 100000;
+    const MemorySink all = run(p, o);
+    for (const std::vector<std::string>& selection : {std::vector<std::string>{"B3", "y", "u_y"}, {"y", "u_y"}}) {
+      o.signals = selection;
+      const MemorySink some = run(p, o);
+      EXPECT_EQ(some.names, o.signals);
+      for (const auto& n : o.signals) EXPECT_EQ(some.column(n), all.column(n)) << n << ", saturation " << saturation;
+    }
+  }
 }
 
 TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
