@@ -94,13 +94,19 @@ void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4
   position_direction.normalize();
 
   const double h = kPositionStep;
-  e.x0 = x, e.y0 = y, e.phi0 = phi;
+  e.x0 = x, e.y0 = y, e.phi0 = phi;  // (the rotor's own frame: x, y include the misalignment)
   e.s0 = iterated_solution(x, y, phi);
   const IronPermeability mu = saturated_permeability_;  // the permeabilities of this solution
-  e.sx = (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h);
-  e.sy = (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h);
   const ReluctanceNetwork::IronFluxDensity b = network_.iron_flux_density(x, y, mu, e.s0.head<kMagnets>());
-  e.d = expand_map(x, y, network_.differential_permeability(b));
+  const IronPermeability mu_d = network_.differential_permeability(b);
+  e.d = expand_map(x, y, mu_d);
+  if (network_.has_position_tangent()) {
+    const Eigen::Matrix<double, kMagnets + kPoles, 2> tangent = network_.position_tangent(x, y, mu_d, e.s0.tail<kPoles>());
+    e.sx = tangent.col(0), e.sy = tangent.col(1);
+  } else {
+    e.sx = (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h);
+    e.sy = (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h);
+  }
   // The radii's errors depend on how deep the iron is in saturation: they are checked again once it is
   // 2 % deeper than at the last check, and at least every 64 points.
   const double level = network_.saturation_level(b);

@@ -51,7 +51,7 @@ struct PlantOptions {
   /// fewer than this many evaluations each on average (a moving average over the last few points: deep
   /// saturation with large ripple, fast transients), the network is iterated directly for the next 512
   /// evaluations instead, then expansion is tried again. 0 = always expand.
-  double min_evaluations_per_expansion = 4;
+  double min_evaluations_per_expansion = 3;
 };
 
 /// How the plant's network evaluations were obtained (for a run's summary).

@@ -98,8 +98,11 @@ std::array<double, kPoles> ReluctanceNetwork::pole_conductance(double x, double 
 }
 
 // Nodal analysis: back-iron nodes b0…b7 (unknowns 0…7) and rotor nodes r0…r7 (8…15); r0 is the
-// reference potential, so 15 unknowns. Pole branch k: Φk = gk (ψ_bk − ψ_rk + Fk), Fk = pole MMF.
-ReluctanceNetwork::Response ReluctanceNetwork::full_network(double x, double y, const IronPermeability& mu) const {
+// reference potential, so 15 unknowns. Pole branch k: Φk = gk (ψ_bk − ψ_rk + Fk), Fk = pole MMF. The
+// branch fluxes for M source patterns: column c of `sources` is the MMF of each pole branch.
+template <int M>
+Eigen::Matrix<double, kIronBranches, M> ReluctanceNetwork::full_network_fluxes(
+    double x, double y, const IronPermeability& mu, const Eigen::Matrix<double, kPoles, M>& sources) const {
   const auto g = pole_conductance(x, y, mu);
   std::array<double, kPoles> cb{}, cr{};
   for (int k = 0; k < kPoles; ++k) {
@@ -115,30 +118,55 @@ ReluctanceNetwork::Response ReluctanceNetwork::full_network(double x, double y, 
     link(k, (k + 1) % kPoles, cb[k]);
     link(8 + k, 8 + (k + 1) % kPoles, cr[k]);
   }
-  // Right-hand sides for unit magnet MMFs: pole k's source (mmf_to_poles_(k, m) per unit of magnet m's
-  // MMF) pushes flux out of b_k into the pole.
-  Eigen::Matrix<double, 16, kMagnets> rhs = Eigen::Matrix<double, 16, kMagnets>::Zero();
-  for (int k = 0; k < kPoles; ++k) rhs.row(k) = -g[k] * mmf_to_poles_.row(k), rhs.row(8 + k) = g[k] * mmf_to_poles_.row(k);
+  // A pole's source pushes flux out of b_k into the pole.
+  Eigen::Matrix<double, 16, M> rhs = Eigen::Matrix<double, 16, M>::Zero();
+  for (int k = 0; k < kPoles; ++k) rhs.row(k) = -g[k] * sources.row(k), rhs.row(8 + k) = g[k] * sources.row(k);
   // Ground r0: drop row and column 8.
   const int keep[15] = {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15};
   Eigen::Matrix<double, 15, 15> Gr;
-  Eigen::Matrix<double, 15, kMagnets> psi_r;
+  Eigen::Matrix<double, 15, M> psi_r;
   for (int i = 0; i < 15; ++i) {
     psi_r.row(i) = rhs.row(keep[i]);
     for (int j = 0; j < 15; ++j) Gr(i, j) = G(keep[i], keep[j]);
   }
   cholesky_solve_in_place(Gr, psi_r);
-  Eigen::Matrix<double, 16, kMagnets> psi = Eigen::Matrix<double, 16, kMagnets>::Zero();
+  Eigen::Matrix<double, 16, M> psi = Eigen::Matrix<double, 16, M>::Zero();
   for (int i = 0; i < 15; ++i) psi.row(keep[i]) = psi_r.row(i);
-  // Branch fluxes per unit magnet MMF.
-  Eigen::Matrix<double, kIronBranches, kMagnets> per_magnet;
+  Eigen::Matrix<double, kIronBranches, M> flux;
   for (int k = 0; k < kPoles; ++k) {
     const int n = (k + 1) % kPoles;
-    per_magnet.row(k) = g[k] * (psi.row(k) - psi.row(8 + k) + mmf_to_poles_.row(k));
-    per_magnet.row(kPoles + k) = cb[k] * (psi.row(k) - psi.row(n));
-    per_magnet.row(2 * kPoles + k) = cr[k] * (psi.row(8 + k) - psi.row(8 + n));
+    flux.row(k) = g[k] * (psi.row(k) - psi.row(8 + k) + sources.row(k));
+    flux.row(kPoles + k) = cb[k] * (psi.row(k) - psi.row(n));
+    flux.row(2 * kPoles + k) = cr[k] * (psi.row(8 + k) - psi.row(8 + n));
   }
+  return flux;
+}
+
+ReluctanceNetwork::Response ReluctanceNetwork::full_network(double x, double y, const IronPermeability& mu) const {
+  const Eigen::Matrix<double, kIronBranches, kMagnets> per_magnet = full_network_fluxes(x, y, mu, mmf_to_poles_);
   return {per_magnet.topRows<kPoles>(), per_magnet};
+}
+
+// The gap reluctance of pole k changes by δR_k = δgap_k/(μ0 A) with the rotor; in the linearized network
+// (branch law δΦk = g_d,k (δψ_bk − δψ_rk + δFk − δR_k Φk)) that is an extra pole source −δR_k Φk. With
+// Q_p the pole fluxes per unit pole source and Q_m = Q_p · (sources per unit magnet MMF), fixed magnet
+// fluxes (L δΦ = 0) need δF = −(L Q_m)⁻¹ L Q_p s, and δΦ = Q_m δF + Q_p s.
+Eigen::Matrix<double, kMagnets + kPoles, 2> ReluctanceNetwork::position_tangent(double x, double y,
+                                                                                const IronPermeability& mu_d,
+                                                                                const PoleVector& pole_flux) const {
+  const Eigen::Matrix<double, kPoles, kPoles> q_pole =
+      full_network_fluxes<kPoles>(x, y, mu_d, Eigen::Matrix<double, kPoles, kPoles>::Identity()).topRows<kPoles>();
+  const PoleResponse q_magnet = q_pole * mmf_to_poles_;
+  const auto constrained = (linkage_ * q_magnet).partialPivLu();
+  Eigen::Matrix<double, kMagnets + kPoles, 2> tangent;
+  for (int axis = 0; axis < 2; ++axis) {
+    PoleVector source;  // per unit displacement: −(∂gap_k/∂axis)/(μ0 A) Φk, with ∂gap_k/∂x = −cos, ∂/∂y = −sin
+    for (int k = 0; k < kPoles; ++k)
+      source(k) = (axis == 0 ? geometry_.pole_cos[k] : geometry_.pole_sin[k]) / (kMu0 * geometry_.pole_area) * pole_flux(k);
+    const Eigen::Vector4d dmmf = -constrained.solve(linkage_ * (q_pole * source));
+    tangent.col(axis) << dmmf, q_magnet * dmmf + q_pole * source;
+  }
+  return tangent;
 }
 
 // No iron: all pole roots share one potential and so do all rotor points; Σ Φk = 0 fixes the difference:
@@ -202,9 +230,11 @@ MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d
     const Response r = response(x, y, mu);
     if (!saturation_) return state_from_pole_flux(r.pole * magnet_mmf);
     const IronPermeability next = updated_permeability(r.iron * magnet_mmf, mu, relax);
-    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // unrelaxed step
+    // Converged: the permeabilities this solution used are those of its own flux densities to within the
+    // tolerance (the unrelaxed step), so it is returned as it is.
+    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;
     mu = next;
-    if (converged) return state_from_pole_flux(response(x, y, mu).pole * magnet_mmf);
+    if (converged) return state_from_pole_flux(r.pole * magnet_mmf);
   }
   throw NumericalFailure("reluctance network: the saturating iron did not converge (flux far beyond saturation)");
 }
@@ -217,13 +247,9 @@ MagneticState ReluctanceNetwork::solve_for_flux(double x, double y, const Eigen:
     mmf = (linkage_ * r.pole).partialPivLu().solve(phi);
     if (!saturation_) return state_from_pole_flux(r.pole * mmf);
     const IronPermeability next = updated_permeability(r.iron * mmf, mu, relax);
-    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // unrelaxed step
+    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // as in solve()
     mu = next;
-    if (converged) {
-      const Response f = response(x, y, mu);
-      mmf = (linkage_ * f.pole).partialPivLu().solve(phi);
-      return state_from_pole_flux(f.pole * mmf);
-    }
+    if (converged) return state_from_pole_flux(r.pole * mmf);
   }
   throw NumericalFailure("reluctance network: the saturating iron did not converge (flux far beyond saturation)");
 }

@@ -67,6 +67,12 @@ class ReluctanceNetwork {
   /// densities: at the flux densities of a saturated solution (solve_for_flux), the network with μ_d is
   /// the saturated network linearized there. Equal to μr without saturation.
   IronPermeability differential_permeability(const IronFluxDensity& b) const;
+  /// Whether position_tangent() is available (the full network; else use differences).
+  bool has_position_tangent() const { return cross_coupling_ && iron_; }
+  /// d[magnet MMFs; pole fluxes]/d(x, y) at fixed magnet fluxes, of the network linearized at a solution
+  /// with these pole fluxes (iron at its differential permeabilities mu_d there): columns x, y.
+  Eigen::Matrix<double, kMagnets + kPoles, 2> position_tangent(double x, double y, const IronPermeability& mu_d,
+                                                               const PoleVector& pole_flux) const;
   /// max |B|/B_sat over the iron branches (0 without saturation): how far into saturation the iron is.
   double saturation_level(const IronFluxDensity& b) const { return saturation_ ? b.cwiseAbs().maxCoeff() / b_sat_ : 0.0; }
 
@@ -93,6 +99,9 @@ class ReluctanceNetwork {
   std::array<double, kPoles> pole_conductance(double x, double y, const IronPermeability& mu) const;
   std::array<double, kIronBranches> iron_areas() const;
   Response full_network(double x, double y, const IronPermeability& mu) const;
+  template <int M>
+  Eigen::Matrix<double, kIronBranches, M> full_network_fluxes(double x, double y, const IronPermeability& mu,
+                                                              const Eigen::Matrix<double, kPoles, M>& sources) const;
   Response gaps_only(double x, double y) const;
   Response decoupled(double x, double y, const IronPermeability& mu) const;
   /// Step size control of the permeability fixed point.

@@ -213,3 +213,30 @@ TEST(Saturation, LinearizedNetworkIsTheJacobianOfTheIteratedNetwork) {
   // Saturated iron needs more MMF per flux than its secant network: μ_d < μ(B) there.
   EXPECT_GT(jacobian.col(0).head<kMagnets>()(0), net.flux_map(x, y, mu).col(0).head<kMagnets>()(0));
 }
+
+TEST(Saturation, PositionTangentIsTheDerivativeOfTheIteratedNetwork) {
+  // Second method: central differences in x and y of the iterated saturated network at fixed magnet
+  // fluxes, deep in saturation (B_sat 0.35 T).
+  const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", "0.35"}});
+  const ReluctanceNetwork net(p);
+  const double x = 20e-6, y = 50e-6, h = 1e-8;
+  const Eigen::Vector4d phi = net.magnet_flux(net.solve(x, y, p.turns_per_magnet() * Eigen::Vector4d(6, 3, 1.5, 3)));
+  const auto solution = [&](double px, double py) {
+    IronPermeability mu = net.linear_permeability();
+    Eigen::Vector4d mmf;
+    const PoleVector pole = net.solve_for_flux(px, py, phi, mu, mmf).pole_flux;
+    Eigen::Matrix<double, kMagnets + kPoles, 1> r;
+    r << mmf, pole;
+    return std::make_pair(r, mu);
+  };
+  const auto [centre, mu] = solution(x, y);
+  const auto mu_d = net.differential_permeability(net.iron_flux_density(x, y, mu, centre.head<kMagnets>()));
+  ASSERT_TRUE(net.has_position_tangent());
+  const auto tangent = net.position_tangent(x, y, mu_d, centre.tail<kPoles>());
+  const auto dx = ((solution(x + h, y).first - solution(x - h, y).first) / (2 * h)).eval();
+  const auto dy = ((solution(x, y + h).first - solution(x, y - h).first) / (2 * h)).eval();
+  EXPECT_LT((tangent.col(0) - dx).head<kMagnets>().norm(), 1e-4 * dx.head<kMagnets>().norm());
+  EXPECT_LT((tangent.col(0) - dx).tail<kPoles>().norm(), 1e-4 * dx.tail<kPoles>().norm());
+  EXPECT_LT((tangent.col(1) - dy).head<kMagnets>().norm(), 1e-4 * dy.head<kMagnets>().norm());
+  EXPECT_LT((tangent.col(1) - dy).tail<kPoles>().norm(), 1e-4 * dy.tail<kPoles>().norm());
+}
