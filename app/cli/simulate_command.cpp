@@ -89,6 +89,7 @@ CommandResult run_simulation(const SimulateArgs& a) {
                {"wall_time", s.wall_time},
                {"segments", s.segments},
                {"restarts", s.restarts},
+               {"comparator_events", s.comparator_events},
                {"rhs_evaluations", s.rhs_evaluations},
                {"network", {{"expansions", s.network.expansions},
                             {"largest_saturation_error", s.network.largest_error},

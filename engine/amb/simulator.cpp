@@ -94,19 +94,31 @@ class Run {
   static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
     auto* r = static_cast<Run*>(self);
     try {
-      const Eigen::Map<const PlantState> state(N_VGetArrayPointer(y));
+      const Eigen::Map<const PlantState> state(NV_DATA_S(y));
       const Eigen::Vector4d v = r->voltage_at(t);
       const PlantState f = r->derivative(t, state, v);
       r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v};
-      Eigen::Map<PlantState>(N_VGetArrayPointer(ydot)) = f;
+      Eigen::Map<PlantState>(NV_DATA_S(ydot)) = f;
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
     }
     return 0;
   }
-  static int contact(double, N_Vector y, double* g, void* self) {
-    const double* s = N_VGetArrayPointer(y);
-    g[0] = static_cast<Run*>(self)->p_.retainer_clearance - std::sqrt(s[4] * s[4] + s[5] * s[5]);
+  // Root functions (state-dependent events): the overcurrent comparators of the four coils, limit − i_m
+  // (if a current limit is set), then the retainer contact, clearance − |(x, y)| (while watched).
+  static int roots(double t, N_Vector y, double* g, void* self) {
+    auto* r = static_cast<Run*>(self);
+    const Eigen::Map<const PlantState> s(NV_DATA_S(y));
+    int k = 0;
+    if (r->comparators_) {
+      try {
+        const Eigen::Vector4d i = r->plant_.outputs(s, r->voltage_at(t)).current;
+        for (int m = 0; m < kMagnets; ++m) g[k++] = r->p_.amplifier_current_limit - i(m);
+      } catch (const NumericalFailure&) {
+        return -1;
+      }
+    }
+    if (r->watching_retainer_) g[k++] = r->p_.retainer_clearance - std::sqrt(s(4) * s(4) + s(5) * s(5));
     return 0;
   }
 
@@ -115,6 +127,9 @@ class Run {
   void control_step(double t, const PlantState& s);
   void amplifier_step(const Eigen::Vector4d& coil_currents);
   void reset(double t, const PlantState& y);
+  void watch_retainer(const PlantState& s);
+  void set_root_functions();
+  bool handle_roots(double t, PlantState& y);
   bool integrate_interval(double stop, double& t, PlantState& y);
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
@@ -139,6 +154,8 @@ class Run {
   PwmPeriod pwm_;                 ///< the current switching period
   double edge_fuzz_ = 0;           ///< see voltage_at()
   bool restart_ = true;            ///< the right-hand side changed at the current time: restart ARKODE
+  bool watching_retainer_ = false; ///< the contact root function is active
+  bool comparators_ = false;       ///< the overcurrent comparators' root functions are active
   DenseTrajectory trajectory_;     ///< the current period's steps
   long piece_derivatives_ = 0;     ///< right-hand sides evaluated for the Hermite pieces' ends
   std::array<Evaluation, 4> recent_;
@@ -293,30 +310,77 @@ void Run::setup_integrator(const PlantState& s) {
   for (int k = 0; k < 4; ++k) tol[k] = o_.relative_tolerance * phi_scale;
   tol[4] = tol[5] = o_.relative_tolerance * p_.retainer_clearance;
   tol[6] = tol[7] = o_.relative_tolerance * p_.retainer_clearance * p_.control_frequency;
-  std::copy(s.data(), s.data() + kPlantStates, N_VGetArrayPointer(in_.y));
+  std::copy(s.data(), s.data() + kPlantStates, NV_DATA_S(in_.y));
   in_.mem = ERKStepCreate(&Run::rhs, 0.0, in_.y, in_.ctx);
   if (!in_.mem) throw NumericalFailure("ARKODE ERKStepCreate failed");
   check(ERKStepSetUserData(in_.mem, this), "ERKStepSetUserData");
   check(ERKStepSVtolerances(in_.mem, o_.relative_tolerance, in_.abstol), "ERKStepSVtolerances");
   check(ERKStepSetTableNum(in_.mem, ARKODE_BOGACKI_SHAMPINE_4_2_3), "ERKStepSetTableNum");
   check(ERKStepSetMaxNumSteps(in_.mem, 100000), "ERKStepSetMaxNumSteps");
-  check(ERKStepRootInit(in_.mem, 1, &Run::contact), "ERKStepRootInit");
+  comparators_ = p_.amplifier_current_limit > 0;
+  if (comparators_) set_root_functions();
+  watch_retainer(s);
   char steps[64];
   if (o_.fixed_step > 0) std::snprintf(steps, sizeof steps, "fixed steps <= %g us", o_.fixed_step * 1e6);
   else std::snprintf(steps, sizeof steps, "adaptive steps, rtol %g", o_.relative_tolerance);
   summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), stopped at every switching edge, ") + steps;
 }
 
+// The contact root function is watched only while the retainer is within reach: beyond half the clearance,
+// or closer than four periods at the present speed. Far from it ARKODE's root checks (≈ 4 % of a run) are
+// switched off; the rotor cannot cover the remaining distance within one switching period.
+void Run::watch_retainer(const PlantState& s) {
+  const double r = std::sqrt(s(4) * s(4) + s(5) * s(5)), speed = std::sqrt(s(6) * s(6) + s(7) * s(7));
+  const bool near = r > 0.5 * p_.retainer_clearance || 4 * speed * Tsw_ > p_.retainer_clearance - r;
+  if (near == watching_retainer_) return;
+  watching_retainer_ = near;
+  set_root_functions();
+}
+
+void Run::set_root_functions() {
+  const int n = (comparators_ ? kMagnets : 0) + (watching_retainer_ ? 1 : 0);
+  check(ERKStepRootInit(in_.mem, n, n > 0 ? &Run::roots : nullptr), "ERKStepRootInit");
+  if (n == 0) return;
+  // A comparator trips on a rising current (limit − i falling); contact in either direction.
+  std::array<int, kMagnets + 1> direction;
+  direction.fill(-1);
+  if (watching_retainer_) direction[n - 1] = 0;
+  check(ERKStepSetRootDirection(in_.mem, direction.data()), "ERKStepSetRootDirection");
+}
+
+// At a root: a comparator that trips during its coil's +V pulse ends the pulse there (cycle-by-cycle
+// current limiting; the voltage changes, so ARKODE restarts). Contact is delevitation: the run stops, or
+// the rotor is put back just inside the retainer, its outward velocity removed. Returns true if the run
+// stops.
+bool Run::handle_roots(double t, PlantState& y) {
+  std::array<int, kMagnets + 1> found{};
+  check(ERKStepGetRootInfo(in_.mem, found.data()), "ERKStepGetRootInfo");
+  bool restart = false;
+  if (comparators_)
+    for (int m = 0; m < kMagnets; ++m)
+      if (found[m] != 0 && pwm_.on(m) <= t && t < pwm_.off(m)) pwm_.off(m) = t, ++summary_.comparator_events, restart = true;
+  if (watching_retainer_ && found[(comparators_ ? kMagnets : 0)] != 0) {
+    if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
+    if (o_.on_contact == ContactBehaviour::Stop) return true;
+    const double r = std::sqrt(y(4) * y(4) + y(5) * y(5)), nx = y(4) / r, ny = y(5) / r;
+    y(4) = nx * p_.retainer_clearance * (1 - 1e-9), y(5) = ny * p_.retainer_clearance * (1 - 1e-9);
+    const double vr = y(6) * nx + y(7) * ny;
+    if (vr > 0) y(6) -= vr * nx, y(7) -= vr * ny;
+    restart = true;
+  }
+  if (restart) reset(t, y);
+  return false;
+}
+
 void Run::reset(double t, const PlantState& y) {
-  std::copy(y.data(), y.data() + kPlantStates, N_VGetArrayPointer(in_.y));
+  std::copy(y.data(), y.data() + kPlantStates, NV_DATA_S(in_.y));
   check(ERKStepReset(in_.mem, t, in_.y), "ERKStepReset");
   ++summary_.restarts;
 }
 
 // Integrates from t to `stop` (an edge or the period's end; the right-hand side is smooth in between) one
 // ARKODE step at a time, keeping every step as a Hermite piece. Returns true if the run stops at retainer
-// contact; with clamping the rotor is put back just inside the retainer, its outward velocity removed, and
-// ARKODE restarted there.
+// contact (see handle_roots).
 bool Run::integrate_interval(double stop, double& t, PlantState& y) {
   if (stop - t <= edge_fuzz_) return false;
   if (restart_) reset(t, y), restart_ = false;
@@ -331,26 +395,23 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
   }
   ++summary_.segments;
-  const Eigen::Vector4d v = voltage_at(0.5 * (t + stop));
+  Eigen::Vector4d v = voltage_at(0.5 * (t + stop));
   PlantState f = derivative_on_interval(t, y, v);
   while (t < stop - edge_fuzz_) {
     double tret = t;
     const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
     check(flag, "ERKStepEvolve");
     ++summary_.steps;
-    const PlantState y_new = Eigen::Map<const PlantState>(N_VGetArrayPointer(in_.y));
+    const PlantState y_new = Eigen::Map<const PlantState>(NV_DATA_S(in_.y));
     const PlantState f_new = derivative_on_interval(tret, y_new, v);
     trajectory_.add({t, tret, y, y_new, f, f_new});
     t = tret, y = y_new, f = f_new;
     if (flag != ARK_ROOT_RETURN) continue;
-    if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
-    if (o_.on_contact == ContactBehaviour::Stop) return true;
-    const double r = std::sqrt(y(4) * y(4) + y(5) * y(5)), nx = y(4) / r, ny = y(5) / r;
-    y(4) = nx * p_.retainer_clearance * (1 - 1e-9), y(5) = ny * p_.retainer_clearance * (1 - 1e-9);
-    const double vr = y(6) * nx + y(7) * ny;
-    if (vr > 0) y(6) -= vr * nx, y(7) -= vr * ny;
-    reset(t, y);
+    const long restarts = summary_.restarts;
+    if (handle_roots(t, y)) return true;
+    if (summary_.restarts == restarts) continue;
     check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+    v = voltage_at(0.5 * (t + stop));
     f = derivative_on_interval(t, y, v);
   }
   t = stop;  // ARKODE returns the stop time itself
@@ -435,6 +496,7 @@ SimulationSummary Run::execute() {
     // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
     const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
     pwm_ = PwmPeriod::centre_aligned(t0, Tsw_, p_.supply_voltage, duty_, dead);
+    watch_retainer(y);
     stopped = integrate_period(std::min((k + 1) * Tsw_, o_.duration), t, y);
     after_period(t, stopped, total_samples, next_sample);
     if (o_.progress && k % 2000 == 0) o_.progress(double(k) / periods, "simulating");

@@ -85,6 +85,7 @@ struct SimulationSummary {
   long restarts = 0;              ///< integrator restarts: where the right-hand side changes at a period start
   long steps = 0;                 ///< integrator steps taken
   long rhs_evaluations = 0;
+  long comparator_events = 0;     ///< +V pulses ended by the overcurrent comparators (amplifier_current_limit)
   std::string method;             ///< integrator and table used
   NetworkStatistics network;      ///< the plant's network evaluations (expansion points, saturation error)
   std::optional<DcmCalibration> dcm;  ///< the DCM conversion used (self-sensing systems)

@@ -67,6 +67,7 @@ const std::vector<NumberKey>& number_keys() {
       {"imbalance_force", &P::imbalance_force, "N", "rotating imbalance force amplitude"},
       {"rotation_speed", &P::rotation_speed, "Hz", "rotor speed of the imbalance force"},
       {"amplifier_dead_time", &P::amplifier_dead_time, "s", "bridge dead time (turn-on delay for positive current)"},
+      {"amplifier_current_limit", &P::amplifier_current_limit, "A", "overcurrent comparator: a coil reaching it ends its +V pulse for the period (0 = none)"},
       {"misalignment_x", &P::misalignment_x, "m", "stator magnetic centre offset from the sensor origin, x"},
       {"misalignment_y", &P::misalignment_y, "m", "stator magnetic centre offset from the sensor origin, y"},
   };
@@ -225,8 +226,10 @@ void validate(const SystemParameters& p, const std::string& where) {
   }
   for (auto [v, k] : {std::pair{p.sensor_delay, "sensor_delay"}, {p.sensor_noise, "sensor_noise"},
                       {p.imbalance_force, "imbalance_force"}, {p.rotation_speed, "rotation_speed"},
-                      {p.amplifier_dead_time, "amplifier_dead_time"}})
+                      {p.amplifier_dead_time, "amplifier_dead_time"}, {p.amplifier_current_limit, "amplifier_current_limit"}})
     non_negative(v, k);
+  require(p.amplifier_current_limit == 0 || p.amplifier_current_limit > p.bias_current,
+          where + ": key 'amplifier_current_limit'", "must exceed bias_current (or be 0 = no limit)");
   require(p.sensor_delay <= 0.1, where + ": key 'sensor_delay'", "must not exceed 0.1 s");
   require(p.sensor_gain_error > -1, where + ": key 'sensor_gain_error'", "must be greater than -1");
   require(p.amplifier_dead_time < 0.25 / std::max(p.switching_frequency, 1.0), where + ": key 'amplifier_dead_time'",

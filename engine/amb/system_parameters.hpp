@@ -50,6 +50,7 @@ struct SystemParameters {
   double imbalance_force = 0;      ///< N, rotating force m_u·e·ω² at rotation_speed
   double rotation_speed = 0;       ///< Hz (rev/s)
   double amplifier_dead_time = 0;  ///< s, turn-on delay of the bridge for positive current
+  double amplifier_current_limit = 0;  ///< A, cycle-by-cycle overcurrent comparator (0 = none)
   double misalignment_x = 0;       ///< m, offset of the stator's magnetic centre from the sensor origin
   double misalignment_y = 0;       ///< m
 

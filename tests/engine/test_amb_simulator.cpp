@@ -419,6 +419,28 @@ TEST(AmbEffects, DeadTimeIsCompensatedByALongerDuty) {
   EXPECT_NEAR(dd, 1e-6 * 20000, 0.1 * 0.02);
 }
 
+TEST(AmbEffects, OvercurrentComparatorEndsThePulseAtTheLimit) {
+  // A cycle-by-cycle comparator: root finding puts each event where the coil current equals the limit, so
+  // the current never exceeds it (checked at 1 MHz), whereas without the limit the PI loop drives coil 1
+  // past 4.3 A (bias 3 A + a 1.5 A step at the controller output, before the position loop answers).
+  SimulationOptions o;
+  o.duration = 0.02;
+  o.output_rate_hz = 1e6;
+  o.point = InjectionPoint::ControllerOutput;
+  o.injection = Eigen::MatrixXd::Constant(1, 1, 1.5);
+  o.injection_rate_hz = 1.0 / o.duration;
+  o.signals = {"i1", "duty1"};
+  const MemorySink free = run(load_system("sensed"), o);
+  MemorySink limited;
+  const SimulationSummary s = simulate(load_system("sensed", {{"amplifier_current_limit", "4.0"}}), o, limited);
+  EXPECT_GT(free.column("i1").maxCoeff(), 4.3);
+  EXPECT_LT(limited.column("i1").maxCoeff(), 4.0 + 1e-6);
+  EXPECT_GT(limited.column("i1").maxCoeff(), 4.0 - 1e-3);  // it does reach the limit
+  EXPECT_GT(s.comparator_events, 10);  // during the transient; then the position loop takes the step back
+  EXPECT_THROW(load_system("sensed", {{"amplifier_current_limit", "2.0"}}), InvalidInput);  // below the bias
+  EXPECT_THROW(load_system("sensed", {{"amplifier_current_limit", "-1"}}), InvalidInput);
+}
+
 TEST(AmbEffects, SensorNoiseIsSeeded) {
   const SystemParameters p = load_system("sensed", {{"sensor_noise", "1e-6"}});
   SimulationOptions o = run_for(0.01);
