@@ -384,20 +384,26 @@ void Run::reset(double t, const PlantState& y) {
 bool Run::integrate_interval(double stop, double& t, PlantState& y) {
   if (stop - t <= edge_fuzz_) return false;
   if (restart_) reset(t, y), restart_ = false;
-  check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
-  if (o_.fixed_step > 0) {
-    // Equal fixed steps: ARKODE skips the error estimate and step adaptation (≈ 40 % of its
-    // time here).
-    check(ERKStepSetFixedStep(in_.mem, (stop - t) / std::ceil((stop - t) / o_.fixed_step - 1e-9)), "ERKStepSetFixedStep");
-  } else {
+  const bool fixed = o_.fixed_step > 0;
+  if (!fixed) {
     // The dynamics between edges are smooth and slow compared with a switching period: try the whole
     // interval as the next step (error control still rejects it if too long).
+    check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
     check(ERKStepSetInitStep(in_.mem, stop - t), "ERKStepSetInitStep");
   }
   ++summary_.segments;
   Eigen::Vector4d v = voltage_at(0.5 * (t + stop));
   PlantState f = derivative_on_interval(t, y, v);
   while (t < stop - edge_fuzz_) {
+    if (fixed) {
+      // Equal fixed steps ending on the edge, measured from ARKODE's own time: ARKODE skips the error
+      // estimate and step adaptation, and without a stop time it returns its step's end as it is (a stop
+      // time costs an interpolation there, ≈ 7 % of a run).
+      double now = t;
+      check(ERKStepGetCurrentTime(in_.mem, &now), "ERKStepGetCurrentTime");
+      const double steps = std::max(1.0, std::ceil((stop - now) / o_.fixed_step - 1e-9));
+      check(ERKStepSetFixedStep(in_.mem, (stop - now) / steps), "ERKStepSetFixedStep");
+    }
     double tret = t;
     const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
     check(flag, "ERKStepEvolve");
@@ -410,7 +416,7 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     const long restarts = summary_.restarts;
     if (handle_roots(t, y)) return true;
     if (summary_.restarts == restarts) continue;
-    check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
+    if (!fixed) check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
     v = voltage_at(0.5 * (t + stop));
     f = derivative_on_interval(t, y, v);
   }
