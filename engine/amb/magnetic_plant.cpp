@@ -159,15 +159,20 @@ MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double 
   return predict(x, y, phi);
 }
 
+MagneticPlant::NetworkSolution MagneticPlant::network_at(const PlantState& s) const {
+  return network_solution(s(4) + misalignment_x_, s(5) + misalignment_y_, s.head<4>());
+}
+
+Eigen::Vector4d MagneticPlant::magnetizing_current(const NetworkSolution& r) const {
+  if (!hysteresis_) return r.head<kMagnets>() / turns_;
+  return (r.head<kMagnets>() + coercive_mmf_ * hysteresis_state_) / turns_;  // the coil also supplies the coercive MMF
+}
+
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
-  const double x = s(4) + misalignment_x_, y = s(5) + misalignment_y_;
-  const Eigen::Vector4d phi = s.head<4>();
+  const NetworkSolution r = network_at(s);
   PlantOutputs o;
-  const NetworkSolution r = network_solution(x, y, phi);
-  Eigen::Vector4d mmf = r.head<kMagnets>();
   o.magnetic = network_.state_from_pole_flux(r.tail<kPoles>());
-  if (hysteresis_) mmf += coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
-  o.magnetizing = mmf / turns_;
+  o.magnetizing = magnetizing_current(r);
   o.current = coil_current(o.magnetizing, v);
   o.emf = v - resistance_ * o.current;
   return o;
@@ -179,14 +184,16 @@ Eigen::Vector4d MagneticPlant::coil_current(const Eigen::Vector4d& magnetizing, 
   return (magnetizing + v / eddy_resistance_) / (1.0 + resistance_ / eddy_resistance_);
 }
 
+// Only what the dynamics need (the same quantities as outputs()).
 PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& f_ext) const {
-  const PlantOutputs o = outputs(s, v);
+  const NetworkSolution r = network_at(s);
+  const Eigen::Vector2d force = network_.force(r.tail<kPoles>());
   PlantState d;
-  d.head<4>() = o.emf / turns_;
+  d.head<4>() = (v - resistance_ * coil_current(magnetizing_current(r), v)) / turns_;  // e/N
   d(4) = s(6);
   d(5) = s(7);
-  d(6) = (o.magnetic.force.x() + f_ext.x()) / mass_;
-  d(7) = (o.magnetic.force.y() + f_ext.y()) / mass_ - gravity_;
+  d(6) = (force.x() + f_ext.x()) / mass_;
+  d(7) = (force.y() + f_ext.y()) / mass_ - gravity_;
   return d;
 }
 

@@ -104,6 +104,8 @@ class MagneticPlant {
   NetworkSolution predict(double x, double y, const Eigen::Vector4d& phi) const;
   /// [MMFs; pole fluxes] for magnet fluxes phi at (x, y).
   NetworkSolution network_solution(double x, double y, const Eigen::Vector4d& phi) const;
+  NetworkSolution network_at(const PlantState& s) const;  ///< at the state's fluxes and rotor position
+  Eigen::Vector4d magnetizing_current(const NetworkSolution& r) const;  ///< F/N with the coercive MMF
   /// The saturated network iterated (warm start: the last permeabilities).
   NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi) const;
   void expand_saturated_at(double x, double y, const Eigen::Vector4d& phi) const;

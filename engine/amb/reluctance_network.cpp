@@ -51,6 +51,8 @@ ReluctanceNetwork::ReluctanceNetwork(const SystemParameters& p)
       integer_sharpness_(sharpness_ == std::round(sharpness_) && sharpness_ <= 16 ? int(sharpness_) : 0) {
   // Each pole carries half of its magnet's turns; a magnet links the mean of its two (signed) pole fluxes.
   for (int k = 0; k < kPoles; ++k) {
+    pull_x_(k) = geometry_.pole_cos[k] / (2 * kMu0 * geometry_.pole_area);
+    pull_y_(k) = geometry_.pole_sin[k] / (2 * kMu0 * geometry_.pole_area);
     mmf_to_poles_(k, geometry_.pole_magnet[k]) = 0.5 * geometry_.pole_polarity[k];
     linkage_(geometry_.pole_magnet[k], k) = 0.5 * geometry_.pole_polarity[k];
   }
@@ -258,9 +260,14 @@ MagneticState ReluctanceNetwork::state_from_pole_flux(const PoleVector& flux) co
   MagneticState s;
   s.pole_flux = flux;
   s.flux_density = flux / geometry_.pole_area;
-  const PoleVector pull = s.flux_density.cwiseAbs2() * (geometry_.pole_area / (2 * kMu0));  // B²A/(2μ0)
-  s.force = {PoleVector::Map(geometry_.pole_cos.data()).dot(pull), PoleVector::Map(geometry_.pole_sin.data()).dot(pull)};
+  s.force = force(flux);
   return s;
+}
+
+// Pole k pulls with B²A/(2μ0) = Φk²/(2μ0 A) along its axis.
+Eigen::Vector2d ReluctanceNetwork::force(const PoleVector& flux) const {
+  const PoleVector square = flux.cwiseAbs2();
+  return {pull_x_.dot(square), pull_y_.dot(square)};
 }
 
 Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {

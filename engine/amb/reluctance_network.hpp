@@ -84,6 +84,8 @@ class ReluctanceNetwork {
   Eigen::Vector4d magnet_flux(const MagneticState& s) const;
   /// Pole fluxes, flux densities and force for given pole fluxes.
   MagneticState state_from_pole_flux(const PoleVector& pole_flux) const;
+  /// The force on the rotor (x, y) of these pole fluxes [N].
+  Eigen::Vector2d force(const PoleVector& pole_flux) const;
   /// The 4×8 map from pole fluxes to magnet fluxes (½ · polarity on the magnet's two poles).
   const Eigen::Matrix<double, kMagnets, kPoles>& linkage() const { return linkage_; }
 
@@ -120,6 +122,7 @@ class ReluctanceNetwork {
   double saturation_ratio_power(double flux_density) const;
   Eigen::Matrix<double, kMagnets, kPoles> linkage_ = Eigen::Matrix<double, kMagnets, kPoles>::Zero();
   Eigen::Matrix<double, kPoles, kMagnets> mmf_to_poles_ = Eigen::Matrix<double, kPoles, kMagnets>::Zero();
+  PoleVector pull_x_, pull_y_;  ///< force per squared pole flux: cos, sin of the pole axis / (2 μ0 A)
 };
 
 }  // namespace ambstudio::amb

@@ -175,6 +175,8 @@ class Run {
   std::vector<int> columns_;       ///< recorded columns of the full row
   std::vector<double> selected_;   ///< the recorded row
   bool record_outputs_ = false;    ///< a recorded signal needs the plant's outputs
+  bool record_voltages_ = false;   ///< a recorded signal needs the coil voltages
+  double max_radial_squared_ = 0;  ///< of the recorded samples
   std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
 };
@@ -251,7 +253,7 @@ void Run::measure_ripple(double t_reached) {
 }
 
 void Run::record(double t, const PlantState& s) {
-  const Eigen::Vector4d v = pwm_.voltage(t);
+  const Eigen::Vector4d v = record_voltages_ ? pwm_.voltage(t) : Eigen::Vector4d::Zero();
   double row[48];
   int c = 0;
   for (int k = 4; k < 8; ++k) row[c++] = s(k);
@@ -268,7 +270,7 @@ void Run::record(double t, const PlantState& s) {
     for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
   }
   for (std::size_t k = 0; k < columns_.size(); ++k) selected_[k] = row[columns_[k]];
-  summary_.max_radial_m = std::max(summary_.max_radial_m, std::sqrt(s(4) * s(4) + s(5) * s(5)));
+  max_radial_squared_ = std::max(max_radial_squared_, s(4) * s(4) + s(5) * s(5));
   if (delay_samples_ > 0) {
     history_.emplace_back(s(4), s(5));
     if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
@@ -292,7 +294,9 @@ std::vector<std::string> Run::select_columns() {
     require(std::count(names.begin(), names.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
     columns_.push_back(static_cast<int>(it - all.begin()));
     record_outputs_ = record_outputs_ || columns_.back() >= first_output;
+    record_voltages_ = record_voltages_ || (n.size() == 2 && n[0] == 'v' && n[1] >= '1' && n[1] <= '4');
   }
+  record_voltages_ = record_voltages_ || record_outputs_;  // the outputs depend on the voltages (eddy branch)
   selected_.resize(columns_.size());
   return names;
 }
@@ -446,7 +450,13 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   while (next_sample < total_samples) {
     const double ts = double(next_sample) / kBaseRate;
     if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
-    record(ts, trajectory_.at(ts));
+    if (record_outputs_) {
+      record(ts, trajectory_.at(ts));
+    } else {  // the fluxes are not recorded: only the mechanical states are interpolated
+      PlantState s = PlantState::Zero();
+      s.tail<4>() = trajectory_.segment_at<4, 4>(ts);
+      record(ts, s);
+    }
     ++next_sample;
   }
   if (measuring_) measure_ripple(t_reached);
@@ -515,6 +525,7 @@ SimulationSummary Run::execute() {
   summary_.rhs_evaluations = nfe + piece_derivatives_;
   summary_.network = plant_.network_statistics();
   summary_.samples = decimator_->written();
+  summary_.max_radial_m = std::sqrt(max_radial_squared_);
   summary_.dcm = dcm_;
   summary_.simulated_time = t;
   summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
