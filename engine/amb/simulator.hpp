@@ -2,8 +2,9 @@
 // The nonlinear 2-DOF AMB simulation (reference chapter 2): digital position controllers, four two-state
 // switching amplifiers with PI current loops in differential driving mode, and the magnetic plant
 // (reluctance network, coils, point mass). Continuous states are integrated with SUNDIALS ARKODE
-// (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and hit
-// exactly as stop times; the retainer-bearing contact is found by root finding.
+// (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and end
+// integration intervals exactly; the retainer-bearing contact and the overcurrent comparators are found
+// by root finding.
 #include <functional>
 #include <cstdint>
 #include <deque>
