@@ -69,10 +69,10 @@ class Run {
     if (o_.hold_rotor) d.tail<4>().setZero();
     return d;
   }
-  // The coil voltages the right-hand side sees at t. ARKODE is not restarted at an edge: it steps exactly
-  // to it (stop time) and its last stage there, which is also the next step's first stage (FSAL), must see
-  // the edge's new level. ARKODE lands within a few ulp below the stop time, hence the fuzz, which is far
-  // above that (≈ 1e-20 s) and far below any interval between edges.
+  // The coil voltages the right-hand side sees at t. ARKODE is not restarted at an edge: its step ends on
+  // it, and its last stage there, which is also the next step's first stage (FSAL), must see the edge's new
+  // level. ARKODE lands within a few ulp of the edge, hence the fuzz, which is far above that (≈ 1e-16 s)
+  // and far below any interval between edges.
   Eigen::Vector4d voltage_at(double t) const { return pwm_.voltage(t + edge_fuzz_); }
   // The Hermite pieces need f at both ends of every step, with the step's own voltages. ARKODE has just
   // evaluated f there (its FSAL stage), but at an edge with the new voltages: since dφ/dt is affine in the
@@ -327,7 +327,7 @@ void Run::setup_integrator(const PlantState& s) {
   char steps[64];
   if (o_.fixed_step > 0) std::snprintf(steps, sizeof steps, "fixed steps <= %g us", o_.fixed_step * 1e6);
   else std::snprintf(steps, sizeof steps, "adaptive steps, rtol %g", o_.relative_tolerance);
-  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), stopped at every switching edge, ") + steps;
+  summary_.method = std::string("ARKODE ERKStep, Bogacki-Shampine 3(2), steps ending on every switching edge, ") + steps;
 }
 
 // The contact root function is watched only while the retainer is within reach: beyond half the clearance,
