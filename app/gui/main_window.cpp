@@ -141,7 +141,7 @@ void MainWindow::run_simulation(const SimulationRequest& request) {
     tree_->expandAll();
   });
   jobs_->start(label, [request, record, retainer](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
-    const amb::SystemParameters p = amb::load_system(request.system.toStdString());
+    const amb::SystemParameters p = amb::load_system(request.system.toStdString(), request.overrides());
     *retainer = p.retainer_clearance;
     amb::SimulationOptions o;
     o.duration = request.duration;

@@ -1,23 +1,52 @@
 #include "app/gui/simulation_dialog.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
 #include <QLineEdit>
+
+#include "amb/system_parameters.hpp"
 
 namespace ambstudio::gui {
 
+std::map<std::string, std::string> SimulationRequest::overrides() const {
+  std::map<std::string, std::string> o;
+  for (const auto& [key, on] : switches) o[key] = on ? "true" : "false";
+  for (const QString& item : other_keys.split(',', Qt::SkipEmptyParts)) {
+    const auto [key, value] = amb::parse_override(item.trimmed().toStdString());
+    o[key] = value;
+  }
+  return o;
+}
+
 SimulationDialog::SimulationDialog(QWidget* parent)
     : QDialog(parent), system_(new QComboBox), point_(new QComboBox), axis_(new QComboBox),
-      duration_(new QDoubleSpinBox), rate_(new QDoubleSpinBox), excitation_(new QLineEdit) {
+      duration_(new QDoubleSpinBox), rate_(new QDoubleSpinBox), excitation_(new QLineEdit), other_keys_(new QLineEdit) {
   setWindowTitle("Simulate AMB");
-  system_->addItems({"sensed", "self_sensing"});
+  for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
+  system_->setCurrentText(SimulationRequest{}.system);
   point_->addItems({"1 reference", "2 controller output", "3 output"});
   axis_->addItems({"y", "x", "xy"});
   duration_->setRange(0.001, 100), duration_->setDecimals(3), duration_->setValue(0.2), duration_->setSuffix(" s");
   rate_->setRange(1000, 1e6), rate_->setDecimals(0), rate_->setValue(10000), rate_->setSuffix(" Hz");
   excitation_->setPlaceholderText("e.g. sweep:amplitude=50e-6,f0=5,f1=300");
+  other_keys_->setPlaceholderText("e.g. amplifier_current_limit=4, sensor_noise=1e-7");
+  // One check box per switch of the system file, with its description as tool tip.
+  auto* effects = new QGroupBox("Effects");
+  auto* grid = new QGridLayout(effects);
+  int n = 0;
+  for (const auto& info : amb::parameter_catalogue()) {
+    if (!info.is_switch) continue;
+    auto* box = new QCheckBox(QString::fromStdString(info.key));
+    box->setToolTip(QString::fromStdString(info.description));
+    grid->addWidget(box, n / 2, n % 2);
+    switches_[info.key] = box;
+    ++n;
+  }
   auto* form = new QFormLayout(this);
   form->addRow("System", system_);
   form->addRow("Duration", duration_);
@@ -25,15 +54,31 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   form->addRow("Excitation", excitation_);
   form->addRow("Injection point", point_);
   form->addRow("Axis", axis_);
+  form->addRow(effects);
+  form->addRow("Other keys", other_keys_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   form->addRow(buttons);
+  connect(system_, &QComboBox::currentTextChanged, this, [this] { show_switches_of_system(); });
+  show_switches_of_system();
+}
+
+void SimulationDialog::show_switches_of_system() {
+  const amb::SystemParameters p = amb::load_system(system_->currentText().toStdString());
+  for (auto& [key, box] : switches_) box->setChecked(amb::switch_value(p, key));
+}
+
+QCheckBox* SimulationDialog::switch_box(const std::string& key) const {
+  const auto it = switches_.find(key);
+  return it == switches_.end() ? nullptr : it->second;
 }
 
 SimulationRequest SimulationDialog::request() const {
-  return {system_->currentText(), duration_->value(), rate_->value(), excitation_->text().trimmed(),
-          point_->currentIndex() + 1, axis_->currentText()};
+  SimulationRequest r{system_->currentText(), duration_->value(), rate_->value(), excitation_->text().trimmed(),
+                      point_->currentIndex() + 1, axis_->currentText(), {}, other_keys_->text().trimmed()};
+  for (const auto& [key, box] : switches_) r.switches[key] = box->isChecked();
+  return r;
 }
 
 }  // namespace ambstudio::gui

@@ -159,6 +159,12 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
 
 }  // namespace
 
+bool switch_value(const SystemParameters& p, const std::string& key) {
+  for (const auto& k : switch_keys())
+    if (key == k.key) return p.*k.member;
+  throw InvalidInput("system: '" + key + "' is not a switch");
+}
+
 const std::vector<ParameterInfo>& parameter_catalogue() {
   static const std::vector<ParameterInfo> c = [] {
     std::vector<ParameterInfo> v;

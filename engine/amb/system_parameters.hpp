@@ -76,6 +76,8 @@ struct ParameterInfo {
   bool is_switch = false;
 };
 const std::vector<ParameterInfo>& parameter_catalogue();
+/// The value of switch `key` in p. Throws InvalidInput for a key that is not a switch.
+bool switch_value(const SystemParameters& p, const std::string& key);
 
 /// Names of the bundled systems ("sensed", "self_sensing").
 std::vector<std::string> bundled_system_names();

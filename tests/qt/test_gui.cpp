@@ -1,8 +1,11 @@
 // GUI: the main window opens a model into a Bode dock; jobs run without blocking the event loop.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
+#include <QComboBox>
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QStatusBar>
 #include <QTimer>
 #include <filesystem>
 #include <thread>
@@ -10,6 +13,8 @@
 #include "app/gui/job_runner.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/project_model.hpp"
+#include "app/gui/simulation_dialog.hpp"
+#include "core/errors.hpp"
 #include "io/model_file.hpp"
 #include "lti/transfer_function.hpp"
 
@@ -84,4 +89,42 @@ TEST(MainWindow, RunsASimulationInTheBackgroundAndOpensItsPlots) {
   while (w.dock_count() < docks + 3 && clock.elapsed() < 30000) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
   EXPECT_EQ(w.dock_count(), docks + 3);  // position, currents, orbit
   EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 1);
+}
+
+TEST(SimulationDialog, ShowsTheSystemsEffectSwitchesAndPassesOverrides) {
+  gui::SimulationDialog dialog;
+  ASSERT_NE(dialog.switch_box("saturation"), nullptr);
+  ASSERT_NE(dialog.switch_box("eddy_currents"), nullptr);
+  // As the system files have them: the sensed AMB without eddy currents, the self-sensing one with them.
+  dialog.system_box()->setCurrentText("sensed");
+  EXPECT_FALSE(dialog.switch_box("eddy_currents")->isChecked());
+  dialog.system_box()->setCurrentText("self_sensing");
+  EXPECT_TRUE(dialog.switch_box("eddy_currents")->isChecked());
+  EXPECT_TRUE(dialog.switch_box("dcm_self_sensing")->isChecked());
+  dialog.switch_box("saturation")->setChecked(true);
+  gui::SimulationRequest r = dialog.request();
+  r.other_keys = "amplifier_current_limit=4.5, sensor_noise=1e-7";
+  const auto o = r.overrides();
+  EXPECT_EQ(o.at("saturation"), "true");
+  EXPECT_EQ(o.at("gravity"), "true");
+  EXPECT_EQ(o.at("amplifier_current_limit"), "4.5");
+  EXPECT_EQ(o.at("sensor_noise"), "1e-7");
+  r.other_keys = "amplifier_current_limit";
+  EXPECT_THROW(r.overrides(), InvalidInput);
+}
+
+TEST(MainWindow, ASimulationWithABadKeyReportsTheErrorAndOpensNoPlots) {
+  gui::MainWindow w;
+  const int docks = w.dock_count();
+  gui::SimulationRequest r;
+  r.duration = 0.01;
+  r.other_keys = "no_such_key=1";
+  w.run_simulation(r);
+  QElapsedTimer clock;
+  clock.start();
+  while (!w.statusBar()->currentMessage().contains("failed") && clock.elapsed() < 10000)
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("unknown key 'no_such_key'")) << w.statusBar()->currentMessage().toStdString();
+  EXPECT_EQ(w.dock_count(), docks);
+  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 0);
 }
