@@ -143,9 +143,12 @@ MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double 
   if (refresh) {
     if (saturates && statistics_.expansions > 0) mean_served_ = 0.75 * mean_served_ + 0.25 * double(served_);
     if (saturates && mean_served_ < options_.min_evaluations_per_expansion) {
-      mean_served_ = 16, iterate_for_ = 512;  // points too short-lived to pay for themselves (see PlantOptions)
+      // Points too short-lived to pay for themselves (see PlantOptions): iterate for a while, twice as
+      // long as last time if that was in vain too.
+      mean_served_ = 16, iterate_for_ = iterate_next_, iterate_next_ = std::min(2 * iterate_next_, 1024L);
       return network_solution(x, y, phi);
     }
+    if (saturates && mean_served_ > 2 * options_.min_evaluations_per_expansion) iterate_next_ = 64;
     served_ = 0;
     if (saturates) {
       expand_saturated_at(x, y, phi);

@@ -49,8 +49,9 @@ struct PlantOptions {
   double max_flux_radius = 0.05;  ///< largest radius (relative flux change)
   /// An expansion point costs several iterated solutions; where the radii are so small that points serve
   /// fewer than this many evaluations each on average (a moving average over the last few points: deep
-  /// saturation with large ripple, fast transients), the network is iterated directly for the next 512
-  /// evaluations instead, then expansion is tried again. 0 = always expand.
+  /// saturation with large ripple, fast transients), the network is iterated directly for the next 64
+  /// evaluations instead (doubling, up to 1024, while expanding keeps failing), then expansion is tried
+  /// again. 0 = always expand.
   double min_evaluations_per_expansion = 3;
 };
 
@@ -126,6 +127,7 @@ class MagneticPlant {
   mutable double probed_level_ = 0; ///< saturation: ReluctanceNetwork::saturation_level at the last radius check
   mutable long probed_at_ = 0;      ///< saturation: expansion point of the last radius check
   mutable long iterate_for_ = 0;    ///< saturation: evaluations still to iterate directly
+  mutable long iterate_next_ = 64;  ///< saturation: length of the next stretch of direct iteration
   mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
   bool hysteresis_;
   double coercive_mmf_ = 0;   ///< H_c · (iron path length of a magnet)
