@@ -44,6 +44,10 @@ double relative_error(const Eigen::Matrix<double, kMagnets + kPoles, 1>& a,
 }  // namespace
 
 MagneticPlant::FirstOrderMap MagneticPlant::expand_map(double x, double y, const IronPermeability& mu) const {
+  if (network_.has_linearization()) {
+    const ReluctanceNetwork::Linearization l = network_.linearize(x, y, mu, PoleVector::Zero());
+    return {l.m, l.mx, l.my};
+  }
   const double h = kPositionStep;
   return {network_.flux_map(x, y, mu),
           (network_.flux_map(x + h, y, mu) - network_.flux_map(x - h, y, mu)) / (2 * h),
@@ -99,11 +103,12 @@ void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4
   const IronPermeability mu = saturated_permeability_;  // the permeabilities of this solution
   const ReluctanceNetwork::IronFluxDensity b = network_.iron_flux_density(x, y, mu, e.s0.head<kMagnets>());
   const IronPermeability mu_d = network_.differential_permeability(b);
-  e.d = expand_map(x, y, mu_d);
-  if (network_.has_position_tangent()) {
-    const Eigen::Matrix<double, kMagnets + kPoles, 2> tangent = network_.position_tangent(x, y, mu_d, e.s0.tail<kPoles>());
-    e.sx = tangent.col(0), e.sy = tangent.col(1);
+  if (network_.has_linearization()) {  // the linearized network and the tangent from one solve
+    const ReluctanceNetwork::Linearization l = network_.linearize(x, y, mu_d, e.s0.tail<kPoles>());
+    e.d = {l.m, l.mx, l.my};
+    e.sx = l.tangent.col(0), e.sy = l.tangent.col(1);
   } else {
+    e.d = expand_map(x, y, mu_d);
     e.sx = (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h);
     e.sy = (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h);
   }

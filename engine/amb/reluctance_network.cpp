@@ -149,26 +149,31 @@ ReluctanceNetwork::Response ReluctanceNetwork::full_network(double x, double y, 
   return {per_magnet.topRows<kPoles>(), per_magnet};
 }
 
-// The gap reluctance of pole k changes by δR_k = δgap_k/(μ0 A) with the rotor; in the linearized network
-// (branch law δΦk = g_d,k (δψ_bk − δψ_rk + δFk − δR_k Φk)) that is an extra pole source −δR_k Φk. With
-// Q_p the pole fluxes per unit pole source and Q_m = Q_p · (sources per unit magnet MMF), fixed magnet
-// fluxes (L δΦ = 0) need δF = −(L Q_m)⁻¹ L Q_p s, and δΦ = Q_m δF + Q_p s.
-Eigen::Matrix<double, kMagnets + kPoles, 2> ReluctanceNetwork::position_tangent(double x, double y,
-                                                                                const IronPermeability& mu_d,
-                                                                                const PoleVector& pole_flux) const {
+// The gap reluctance of pole k changes by δR_k = δgap_k/(μ0 A) with the rotor (∂gap_k/∂x = −cos, ∂/∂y =
+// −sin); in the network (branch law Φk = g_k (ψ_bk − ψ_rk + Fk − δR_k Φk)) that is an extra pole source
+// c_k Φk δx, c_k = cos/(μ0 A) (sin for y). With Q_p the pole fluxes per unit pole source and Q_m = Q_p ·
+// (sources per unit magnet MMF):
+//   fixed MMFs:          ∂Q_m = Q_p diag(c) Q_m,  P = L Q_m,  ∂P⁻¹ = −P⁻¹ L ∂Q_m P⁻¹;
+//   fixed magnet fluxes: δF = −P⁻¹ L Q_p s,  δΦ = Q_m δF + Q_p s,  s = c ∘ Φ.
+ReluctanceNetwork::Linearization ReluctanceNetwork::linearize(double x, double y, const IronPermeability& mu,
+                                                              const PoleVector& pole_flux) const {
   const Eigen::Matrix<double, kPoles, kPoles> q_pole =
-      full_network_fluxes<kPoles>(x, y, mu_d, Eigen::Matrix<double, kPoles, kPoles>::Identity()).topRows<kPoles>();
+      full_network_fluxes<kPoles>(x, y, mu, Eigen::Matrix<double, kPoles, kPoles>::Identity()).topRows<kPoles>();
   const PoleResponse q_magnet = q_pole * mmf_to_poles_;
-  const auto constrained = (linkage_ * q_magnet).partialPivLu();
-  Eigen::Matrix<double, kMagnets + kPoles, 2> tangent;
+  const Eigen::Matrix4d pinv = (linkage_ * q_magnet).inverse();
+  Linearization l;
+  l.m << pinv, q_magnet * pinv;
   for (int axis = 0; axis < 2; ++axis) {
-    PoleVector source;  // per unit displacement: −(∂gap_k/∂axis)/(μ0 A) Φk, with ∂gap_k/∂x = −cos, ∂/∂y = −sin
-    for (int k = 0; k < kPoles; ++k)
-      source(k) = (axis == 0 ? geometry_.pole_cos[k] : geometry_.pole_sin[k]) / (kMu0 * geometry_.pole_area) * pole_flux(k);
-    const Eigen::Vector4d dmmf = -constrained.solve(linkage_ * (q_pole * source));
-    tangent.col(axis) << dmmf, q_magnet * dmmf + q_pole * source;
+    const PoleVector c = PoleVector::Map(axis == 0 ? geometry_.pole_cos.data() : geometry_.pole_sin.data()) /
+                         (kMu0 * geometry_.pole_area);
+    const PoleResponse dq = q_pole * c.asDiagonal() * q_magnet;
+    const Eigen::Matrix4d dpinv = -pinv * (linkage_ * dq) * pinv;
+    (axis == 0 ? l.mx : l.my) << dpinv, dq * pinv + q_magnet * dpinv;
+    const PoleVector source = c.cwiseProduct(pole_flux);
+    const Eigen::Vector4d dmmf = -pinv * (linkage_ * (q_pole * source));
+    l.tangent.col(axis) << dmmf, q_magnet * dmmf + q_pole * source;
   }
-  return tangent;
+  return l;
 }
 
 // No iron: all pole roots share one potential and so do all rotor points; Σ Φk = 0 fixes the difference:

@@ -67,12 +67,18 @@ class ReluctanceNetwork {
   /// densities: at the flux densities of a saturated solution (solve_for_flux), the network with μ_d is
   /// the saturated network linearized there. Equal to μr without saturation.
   IronPermeability differential_permeability(const IronFluxDensity& b) const;
-  /// Whether position_tangent() is available (the full network; else use differences).
-  bool has_position_tangent() const { return cross_coupling_ && iron_; }
-  /// d[magnet MMFs; pole fluxes]/d(x, y) at fixed magnet fluxes, of the network linearized at a solution
-  /// with these pole fluxes (iron at its differential permeabilities mu_d there): columns x, y.
-  Eigen::Matrix<double, kMagnets + kPoles, 2> position_tangent(double x, double y, const IronPermeability& mu_d,
-                                                               const PoleVector& pole_flux) const;
+  /// The network with permeabilities mu to first order in the rotor position, from one solve for unit
+  /// pole sources: the flux map m with ∂m/∂x, ∂m/∂y at fixed permeabilities, and the tangent
+  /// d[magnet MMFs; pole fluxes]/d(x, y) at fixed magnet fluxes of a solution with these pole fluxes
+  /// (columns x, y). With mu the differential permeabilities of a saturated solution, the tangent is the
+  /// saturated network's.
+  struct Linearization {
+    FluxMap m, mx, my;
+    Eigen::Matrix<double, kMagnets + kPoles, 2> tangent;
+  };
+  /// Whether linearize() is available (the full network; otherwise use differences).
+  bool has_linearization() const { return cross_coupling_ && iron_; }
+  Linearization linearize(double x, double y, const IronPermeability& mu, const PoleVector& pole_flux) const;
   /// max |B|/B_sat over the iron branches (0 without saturation): how far into saturation the iron is.
   double saturation_level(const IronFluxDensity& b) const { return saturation_ ? b.cwiseAbs().maxCoeff() / b_sat_ : 0.0; }
 

@@ -231,12 +231,32 @@ TEST(Saturation, PositionTangentIsTheDerivativeOfTheIteratedNetwork) {
   };
   const auto [centre, mu] = solution(x, y);
   const auto mu_d = net.differential_permeability(net.iron_flux_density(x, y, mu, centre.head<kMagnets>()));
-  ASSERT_TRUE(net.has_position_tangent());
-  const auto tangent = net.position_tangent(x, y, mu_d, centre.tail<kPoles>());
+  ASSERT_TRUE(net.has_linearization());
+  const auto tangent = net.linearize(x, y, mu_d, centre.tail<kPoles>()).tangent;
   const auto dx = ((solution(x + h, y).first - solution(x - h, y).first) / (2 * h)).eval();
   const auto dy = ((solution(x, y + h).first - solution(x, y - h).first) / (2 * h)).eval();
   EXPECT_LT((tangent.col(0) - dx).head<kMagnets>().norm(), 1e-4 * dx.head<kMagnets>().norm());
   EXPECT_LT((tangent.col(0) - dx).tail<kPoles>().norm(), 1e-4 * dx.tail<kPoles>().norm());
   EXPECT_LT((tangent.col(1) - dy).head<kMagnets>().norm(), 1e-4 * dy.head<kMagnets>().norm());
   EXPECT_LT((tangent.col(1) - dy).tail<kPoles>().norm(), 1e-4 * dy.tail<kPoles>().norm());
+}
+
+TEST(ReluctanceNetwork, FluxMapDerivativesMatchDifferences) {
+  // Second method: central differences of flux_map in x and y, for the linear iron and for the iron at
+  // differential permeabilities of a saturated solution (B_sat 0.35 T).
+  const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", "0.35"}});
+  const ReluctanceNetwork net(p);
+  const double x = 20e-6, y = 50e-6, h = 1e-8;
+  IronPermeability mu = net.linear_permeability();
+  Eigen::Vector4d mmf;
+  const Eigen::Vector4d phi = net.magnet_flux(net.solve(x, y, p.turns_per_magnet() * Eigen::Vector4d(6, 3, 1.5, 3)));
+  net.solve_for_flux(x, y, phi, mu, mmf);
+  for (const IronPermeability& m : {net.linear_permeability(), net.differential_permeability(net.iron_flux_density(x, y, mu, mmf))}) {
+    const auto l = net.linearize(x, y, m, PoleVector::Zero());
+    const ReluctanceNetwork::FluxMap dx = (net.flux_map(x + h, y, m) - net.flux_map(x - h, y, m)) / (2 * h);
+    const ReluctanceNetwork::FluxMap dy = (net.flux_map(x, y + h, m) - net.flux_map(x, y - h, m)) / (2 * h);
+    EXPECT_LT((l.m - net.flux_map(x, y, m)).norm(), 1e-12 * l.m.norm());
+    EXPECT_LT((l.mx - dx).norm(), 1e-5 * dx.norm());
+    EXPECT_LT((l.my - dy).norm(), 1e-5 * dy.norm());
+  }
 }
