@@ -153,7 +153,7 @@ class Run {
   Eigen::Vector4d current_reference_, duty_ = Eigen::Vector4d::Constant(0.5);
   PwmPeriod pwm_;                 ///< the current switching period
   double edge_fuzz_ = 0;           ///< see voltage_at()
-  bool restart_ = true;            ///< the right-hand side changed at the current time: restart ARKODE
+  bool restart_ = true;            ///< the right-hand side or the root functions changed: restart ARKODE
   bool watching_retainer_ = false; ///< the contact root function is active
   bool comparators_ = false;       ///< the overcurrent comparators' root functions are active
   DenseTrajectory trajectory_;     ///< the current period's steps
@@ -341,9 +341,12 @@ void Run::watch_retainer(const PlantState& s) {
   set_root_functions();
 }
 
+// ARKODE evaluates new root functions at the start of an integration only (its initial setup), so a
+// change takes a restart.
 void Run::set_root_functions() {
   const int n = (comparators_ ? kMagnets : 0) + (watching_retainer_ ? 1 : 0);
   check(ERKStepRootInit(in_.mem, n, n > 0 ? &Run::roots : nullptr), "ERKStepRootInit");
+  restart_ = true;
   if (n == 0) return;
   // A comparator trips on a rising current (limit − i falling); contact in either direction.
   std::array<int, kMagnets + 1> direction;
