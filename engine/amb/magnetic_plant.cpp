@@ -25,9 +25,9 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
   width_flux_ = p.hysteresis_width * g.pole_area;
 }
 
-void MagneticPlant::update_hysteresis(const PlantState& before, const PlantState& after) {
+void MagneticPlant::update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after) {
   if (!hysteresis_) return;
-  const Eigen::Vector4d change = (after.head<4>() - before.head<4>()) / width_flux_;
+  const Eigen::Vector4d change = (flux_after - flux_before) / width_flux_;
   hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
@@ -54,9 +54,10 @@ MagneticPlant::FirstOrderMap MagneticPlant::expand_map(double x, double y, const
           (network_.flux_map(x, y + h, mu) - network_.flux_map(x, y - h, mu)) / (2 * h)};
 }
 
-MagneticPlant::NetworkSolution MagneticPlant::iterated_solution(double x, double y, const Eigen::Vector4d& phi) const {
+MagneticPlant::NetworkSolution MagneticPlant::iterated_solution(double x, double y, const Eigen::Vector4d& phi,
+                                                                ReluctanceNetwork::IronFluxDensity* iron) const {
   Eigen::Vector4d mmf;
-  const MagneticState s = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf);
+  const MagneticState s = network_.solve_for_flux(x, y, phi, saturated_permeability_, mmf, iron);
   NetworkSolution r;
   r << mmf, s.pole_flux;
   return r;
@@ -99,9 +100,9 @@ void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4
 
   const double h = kPositionStep;
   e.x0 = x, e.y0 = y, e.phi0 = phi;  // (the rotor's own frame: x, y include the misalignment)
-  e.s0 = iterated_solution(x, y, phi);
+  ReluctanceNetwork::IronFluxDensity b;
+  e.s0 = iterated_solution(x, y, phi, &b);
   const IronPermeability mu = saturated_permeability_;  // the permeabilities of this solution
-  const ReluctanceNetwork::IronFluxDensity b = network_.iron_flux_density(x, y, mu, e.s0.head<kMagnets>());
   const IronPermeability mu_d = network_.differential_permeability(b);
   if (network_.has_linearization()) {  // the linearized network and the tangent from one solve
     const ReluctanceNetwork::Linearization l = network_.linearize(x, y, mu_d, e.s0.tail<kPoles>());

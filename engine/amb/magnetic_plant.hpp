@@ -82,8 +82,8 @@ class MagneticPlant {
 
   const ReluctanceNetwork& network() const { return network_; }
   const NetworkStatistics& network_statistics() const { return statistics_; }
-  /// Moves the hysteresis memory for the change of magnet fluxes from `before` to `after`.
-  void update_hysteresis(const PlantState& before, const PlantState& after);
+  /// Moves the hysteresis memory for the change of the magnet fluxes (per turn) from `before` to `after`.
+  void update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after);
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
 
  private:
@@ -108,7 +108,8 @@ class MagneticPlant {
   NetworkSolution network_at(const PlantState& s) const;  ///< at the state's fluxes and rotor position
   Eigen::Vector4d magnetizing_current(const NetworkSolution& r) const;  ///< F/N with the coercive MMF
   /// The saturated network iterated (warm start: the last permeabilities).
-  NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi) const;
+  NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi,
+                                    ReluctanceNetwork::IronFluxDensity* iron = nullptr) const;
   void expand_saturated_at(double x, double y, const Eigen::Vector4d& phi) const;
   template <class ErrorAt>
   double probed_radius(double radius, double largest, ErrorAt error_at) const;

@@ -247,16 +247,23 @@ MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d
 }
 
 MagneticState ReluctanceNetwork::solve_for_flux(double x, double y, const Eigen::Vector4d& phi, IronPermeability& mu,
-                                                Eigen::Vector4d& mmf) const {
+                                                Eigen::Vector4d& mmf, IronFluxDensity* iron_flux_density) const {
+  const auto area = iron_areas();
   Relaxation relax;
   for (int it = 0; it < kMaxSaturationIterations; ++it) {
     const Response r = response(x, y, mu);
     mmf = (linkage_ * r.pole).partialPivLu().solve(phi);
-    if (!saturation_) return state_from_pole_flux(r.pole * mmf);
-    const IronPermeability next = updated_permeability(r.iron * mmf, mu, relax);
-    const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // as in solve()
-    mu = next;
-    if (converged) return state_from_pole_flux(r.pole * mmf);
+    const Eigen::Matrix<double, kIronBranches, 1> iron_flux = r.iron * mmf;
+    bool converged = !saturation_;
+    if (saturation_) {
+      const IronPermeability next = updated_permeability(iron_flux, mu, relax);
+      converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // as in solve()
+      mu = next;
+    }
+    if (converged) {
+      if (iron_flux_density) *iron_flux_density = iron_flux.cwiseQuotient(IronFluxDensity::Map(area.data()));
+      return state_from_pole_flux(r.pole * mmf);
+    }
   }
   throw NumericalFailure("reluctance network: the saturating iron did not converge (flux far beyond saturation)");
 }

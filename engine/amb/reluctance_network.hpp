@@ -49,10 +49,14 @@ class ReluctanceNetwork {
   /// included when switched on). Throws NumericalFailure if a pole touches or saturation does not converge.
   MagneticState solve(double x, double y, const Eigen::Vector4d& magnet_mmf) const;
 
+  /// Flux density of every iron branch [T].
+  using IronFluxDensity = Eigen::Matrix<double, kIronBranches, 1>;
+
   /// The magnet MMFs that produce magnet fluxes φ (per turn), and the resulting magnetic state; with
   /// saturation this is the nonlinear inverse, iterated from `mu` (updated in place, a warm start).
+  /// `iron_flux_density`, if given, receives the iron branches' flux densities of the solution.
   MagneticState solve_for_flux(double x, double y, const Eigen::Vector4d& magnet_flux, IronPermeability& mu,
-                               Eigen::Vector4d& magnet_mmf) const;
+                               Eigen::Vector4d& magnet_mmf, IronFluxDensity* iron_flux_density = nullptr) const;
 
   /// The network with the iron at permeabilities mu, as a linear map from magnet fluxes (per turn) to
   /// [magnet MMFs (rows 0–3); pole fluxes (rows 4–11)]: [P⁻¹; Q P⁻¹].
@@ -60,8 +64,7 @@ class ReluctanceNetwork {
   FluxMap flux_map(double x, double y, const IronPermeability& mu) const;
 
   /// Flux density of every iron branch that the magnet MMFs drive through the network with permeabilities
-  /// mu [T].
-  using IronFluxDensity = Eigen::Matrix<double, kIronBranches, 1>;
+  /// mu.
   IronFluxDensity iron_flux_density(double x, double y, const IronPermeability& mu, const Eigen::Vector4d& magnet_mmf) const;
   /// Differential relative permeability of every iron branch, μ_d = (1/μ0)·dB/dH, at these flux
   /// densities: at the flux densities of a saturated solution (solve_for_flux), the network with μ_d is

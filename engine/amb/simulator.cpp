@@ -464,14 +464,15 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   }
   if (measuring_) measure_ripple(t_reached);
   if (p_.hysteresis) {
-    PlantState previous = trajectory_.at(pwm_.t0);
+    const auto flux_at = [this](double t) { return trajectory_.segment_at<0, kMagnets>(t); };
+    Eigen::Vector4d previous = flux_at(pwm_.t0);
     for (const double edge : pwm_.sorted_edges()) {
       if (edge >= t_reached) break;
-      const PlantState at_edge = trajectory_.at(edge);
+      const Eigen::Vector4d at_edge = flux_at(edge);
       plant_.update_hysteresis(previous, at_edge), recorder_.update_hysteresis(previous, at_edge);
       previous = at_edge;
     }
-    const PlantState end = trajectory_.at(t_reached);
+    const Eigen::Vector4d end = flux_at(t_reached);
     plant_.update_hysteresis(previous, end), recorder_.update_hysteresis(previous, end);
   }
 }
