@@ -92,8 +92,10 @@ CommandResult run_simulation(const SimulateArgs& a) {
                {"comparator_events", s.comparator_events},
                {"rhs_evaluations", s.rhs_evaluations},
                {"network", {{"expansions", s.network.expansions},
+                            {"iterated", s.network.iterated},
                             {"largest_saturation_error", s.network.largest_error},
-                            {"flux_radius", s.network.flux_radius}}},
+                            {"flux_radius", s.network.flux_radius},
+                            {"position_radius_m", s.network.position_radius}}},
                {"method", s.method}};
   if (!a.out.empty()) r.summary["out"] = a.out;
   r.text = std::string(s.levitated ? "levitated" : "delevitated at t = " + std::to_string(s.delevitation_time) + " s") +

@@ -37,7 +37,8 @@ struct Problem {
 int electrical_rhs(double, N_Vector y, N_Vector ydot, void* user) {
   auto* problem = static_cast<Problem*>(user);
   ++problem->rhs;
-  PlantState d = problem->plant->derivative(Eigen::Map<const PlantState>(NV_DATA_S(y)), problem->voltage, Eigen::Vector2d::Zero());
+  const Eigen::Map<const PlantState> state(NV_DATA_S(y));
+  PlantState d = problem->plant->derivative(state, problem->voltage, Eigen::Vector2d::Zero());
   d.tail<4>().setZero();  // rotor held
   Eigen::Map<PlantState>(NV_DATA_S(ydot)) = d;
   return 0;
