@@ -17,9 +17,14 @@ class DenseTrajectory {
     PlantState ya, yb, fa, fb;
   };
   void clear() { pieces_.clear(), cursor_ = 0; }
-  void add(const Piece& p) { pieces_.push_back(p); }
+  /// Keeps the piece as the cubic c0 + c1 u + c2 u² + c3 u³ in u = (t − ta)/h, the Hermite interpolant of
+  /// its ends: every later evaluation then costs three multiply-adds per state.
+  void add(const Piece& p) {
+    const double h = p.tb - p.ta;
+    pieces_.push_back({p.ta, h, p.ya, h * p.fa, 3 * (p.yb - p.ya) - h * (2 * p.fa + p.fb),
+                       2 * (p.ya - p.yb) + h * (p.fa + p.fb)});
+  }
   bool empty() const { return pieces_.empty(); }
-  double end_time() const { return pieces_.back().tb; }
 
   /// State at t; t outside the pieces is clamped to their span. Queries in increasing t are O(1).
   PlantState at(double t) { return segment_at<0, kPlantStates>(t); }
@@ -27,18 +32,19 @@ class DenseTrajectory {
   template <int start, int n>
   Eigen::Matrix<double, n, 1> segment_at(double t) {
     if (cursor_ >= pieces_.size() || t < pieces_[cursor_].ta) cursor_ = 0;
-    while (cursor_ + 1 < pieces_.size() && t > pieces_[cursor_].tb) ++cursor_;
-    const Piece& p = pieces_[cursor_];
-    const double h = p.tb - p.ta;
-    if (h <= 0) return p.yb.template segment<n>(start);
-    const double u = std::clamp((t - p.ta) / h, 0.0, 1.0), w = 1 - u;
-    // Hermite basis: (1 + 2u)w², u w², u²(3 − 2u), −u² w.
-    return ((1 + 2 * u) * w * w) * p.ya.template segment<n>(start) + (h * u * w * w) * p.fa.template segment<n>(start) +
-           (u * u * (3 - 2 * u)) * p.yb.template segment<n>(start) - (h * u * u * w) * p.fb.template segment<n>(start);
+    while (cursor_ + 1 < pieces_.size() && t > pieces_[cursor_].ta + pieces_[cursor_].h) ++cursor_;
+    const Cubic& c = pieces_[cursor_];
+    const double u = c.h > 0 ? std::clamp((t - c.ta) / c.h, 0.0, 1.0) : 1.0;
+    return c.c0.template segment<n>(start) +
+           u * (c.c1.template segment<n>(start) + u * (c.c2.template segment<n>(start) + u * c.c3.template segment<n>(start)));
   }
 
  private:
-  std::vector<Piece> pieces_;
+  struct Cubic {
+    double ta, h;
+    PlantState c0, c1, c2, c3;
+  };
+  std::vector<Cubic> pieces_;
   std::size_t cursor_ = 0;
 };
 
