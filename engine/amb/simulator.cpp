@@ -172,7 +172,12 @@ class Run {
   std::mt19937_64 rng_{o_.seed};
   std::normal_distribution<double> normal_;
   Integrator in_;
-  std::vector<int> columns_;       ///< recorded columns of the full row
+  // The recorded row: each column reads one value of the sample (state, voltages, plant outputs) or of the
+  // held discrete signals.
+  std::vector<const double*> sources_;
+  PlantState sample_state_ = PlantState::Zero();
+  Eigen::Vector4d sample_voltage_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix<double, kMagnets + 2 + kPoles, 1> sample_outputs_ = Eigen::Matrix<double, kMagnets + 2 + kPoles, 1>::Zero();
   std::vector<double> selected_;   ///< the recorded row
   bool record_outputs_ = false;    ///< a recorded signal needs the plant's outputs
   bool record_voltages_ = false;   ///< a recorded signal needs the coil voltages
@@ -253,23 +258,13 @@ void Run::measure_ripple(double t_reached) {
 }
 
 void Run::record(double t, const PlantState& s) {
-  const Eigen::Vector4d v = record_voltages_ ? pwm_.voltage(t) : Eigen::Vector4d::Zero();
-  double row[48];
-  int c = 0;
-  for (int k = 4; k < 8; ++k) row[c++] = s(k);
-  row[c++] = reference_.x(), row[c++] = reference_.y();
-  row[c++] = command_.x(), row[c++] = command_.y();
-  for (int m = 0; m < kMagnets; ++m) row[c++] = current_reference_(m);
-  for (int m = 0; m < kMagnets; ++m) row[c++] = v(m);
-  for (int m = 0; m < kMagnets; ++m) row[c++] = duty_(m);
-  if (p_.dcm_self_sensing) row[c++] = i_max_, row[c++] = b_hat_, row[c++] = y_dcm_;
+  sample_state_ = s;
+  if (record_voltages_) sample_voltage_ = pwm_.voltage(t);
   if (record_outputs_) {
-    const PlantOutputs out = recorder_.outputs(s, v);
-    for (int m = 0; m < kMagnets; ++m) row[c++] = out.current(m);
-    row[c++] = out.magnetic.force.x(), row[c++] = out.magnetic.force.y();
-    for (int k = 0; k < kPoles; ++k) row[c++] = out.magnetic.flux_density[k];
+    const PlantOutputs out = recorder_.outputs(s, sample_voltage_);
+    sample_outputs_ << out.current, out.magnetic.force, out.magnetic.flux_density;
   }
-  for (std::size_t k = 0; k < columns_.size(); ++k) selected_[k] = row[columns_[k]];
+  for (std::size_t k = 0; k < sources_.size(); ++k) selected_[k] = *sources_[k];
   max_radial_squared_ = std::max(max_radial_squared_, s(4) * s(4) + s(5) * s(5));
   if (delay_samples_ > 0) {
     history_.emplace_back(s(4), s(5));
@@ -284,6 +279,15 @@ std::vector<std::string> Run::select_columns() {
   const std::vector<std::string> all = recorded_signal_names(p_);
   const std::vector<std::string> names = o_.signals.empty() ? all : o_.signals;
   const int first_output = static_cast<int>(all.size()) - (kMagnets + 2 + kPoles);  // i1…i4, force_x/y, B1…B8
+  // Where each signal of recorded_signal_names() is read from, in its order.
+  std::vector<const double*> source;
+  for (int k = 4; k < kPlantStates; ++k) source.push_back(sample_state_.data() + k);
+  for (const Eigen::Vector2d* v : {&reference_, &command_})
+    for (int a = 0; a < 2; ++a) source.push_back(v->data() + a);
+  for (const Eigen::Vector4d* v : {&current_reference_, &sample_voltage_, &duty_})
+    for (int m = 0; m < kMagnets; ++m) source.push_back(v->data() + m);
+  if (p_.dcm_self_sensing) source.insert(source.end(), {&i_max_, &b_hat_, &y_dcm_});
+  for (int k = 0; k < sample_outputs_.size(); ++k) source.push_back(sample_outputs_.data() + k);
   for (const std::string& n : names) {
     const auto it = std::find(all.begin(), all.end(), n);
     if (it == all.end()) {
@@ -292,12 +296,13 @@ std::vector<std::string> Run::select_columns() {
       require(false, "simulation signals", "no signal named '" + n + "' (expected one of " + known + ")");
     }
     require(std::count(names.begin(), names.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
-    columns_.push_back(static_cast<int>(it - all.begin()));
-    record_outputs_ = record_outputs_ || columns_.back() >= first_output;
+    const int column = static_cast<int>(it - all.begin());
+    sources_.push_back(source[column]);
+    record_outputs_ = record_outputs_ || column >= first_output;
     record_voltages_ = record_voltages_ || (n.size() == 2 && n[0] == 'v' && n[1] >= '1' && n[1] <= '4');
   }
   record_voltages_ = record_voltages_ || record_outputs_;  // the outputs depend on the voltages (eddy branch)
-  selected_.resize(columns_.size());
+  selected_.resize(sources_.size());
   return names;
 }
 
