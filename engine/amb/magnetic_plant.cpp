@@ -138,14 +138,14 @@ MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double 
   const bool saturates = network_.saturates();
   if (options_.network_refresh_distance <= 0)
     return saturates ? iterated_solution(x, y, phi) : NetworkSolution(network_.flux_map(x, y, network_.linear_permeability()) * phi);
-  const Expansion& e = expansion_;
-  const double radius = saturates ? position_radius_ : options_.network_refresh_distance;
-  bool refresh = (x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) > radius * radius;
-  if (saturates && !refresh) refresh = (phi - e.phi0).cwiseAbs().maxCoeff() > flux_radius_ * e.phi0.cwiseAbs().maxCoeff();
   if (saturates && iterate_for_ > 0) {
     --iterate_for_, ++statistics_.iterated;
     return iterated_solution(x, y, phi);
   }
+  const Expansion& e = expansion_;
+  const double radius = saturates ? position_radius_ : options_.network_refresh_distance;
+  bool refresh = (x - e.x0) * (x - e.x0) + (y - e.y0) * (y - e.y0) > radius * radius;
+  if (saturates && !refresh) refresh = (phi - e.phi0).cwiseAbs().maxCoeff() > flux_radius_ * e.phi0.cwiseAbs().maxCoeff();
   if (refresh) {
     if (saturates && statistics_.expansions > 0) mean_served_ = 0.75 * mean_served_ + 0.25 * double(served_);
     if (saturates && mean_served_ < options_.min_evaluations_per_expansion) {

@@ -20,6 +20,16 @@
 
 using namespace ambstudio;
 
+namespace {
+// Turns the event loop until `done()` holds or `timeout_ms` have passed.
+template <class Done>
+void process_events_until(Done done, int timeout_ms) {
+  QElapsedTimer clock;
+  clock.start();
+  while (!done() && clock.elapsed() < timeout_ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+}  // namespace
+
 TEST(MainWindow, OpensAModelIntoABodeDockAndRefusesABadOne) {
   gui::MainWindow w;
   w.show();
@@ -53,9 +63,7 @@ TEST(JobRunner, EventLoopKeepsTurningWhileAJobRuns) {
     }
     return QString("ok");
   });
-  QElapsedTimer clock;
-  clock.start();
-  while (!done && clock.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  process_events_until([&] { return done; }, 10000);
   ASSERT_TRUE(done);
   EXPECT_EQ(message, "ok");
   EXPECT_EQ(progress_calls, 10);
@@ -70,9 +78,7 @@ TEST(JobRunner, CancellationAndFailureAreReported) {
   runner.start("failing", [](const jobs::ProgressCallback&, const jobs::CancellationToken&) -> QString {
     throw std::runtime_error("boom");
   });
-  QElapsedTimer clock;
-  clock.start();
-  while (error.isEmpty() && clock.elapsed() < 10000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  process_events_until([&] { return !error.isEmpty(); }, 10000);
   EXPECT_EQ(error, "boom");
 }
 
@@ -84,9 +90,7 @@ TEST(MainWindow, RunsASimulationInTheBackgroundAndOpensItsPlots) {
   r.excitation = "multisine:amplitude=10e-6,f0=5,f1=100";
   w.run_simulation(r);
   EXPECT_EQ(w.dock_count(), docks);  // returned at once; the job runs on the engine's pool
-  QElapsedTimer clock;
-  clock.start();
-  while (w.dock_count() < docks + 3 && clock.elapsed() < 30000) QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  process_events_until([&] { return w.dock_count() >= docks + 3; }, 30000);
   EXPECT_EQ(w.dock_count(), docks + 3);  // position, currents, orbit
   EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 1);
 }
@@ -120,10 +124,7 @@ TEST(MainWindow, ASimulationWithABadKeyReportsTheErrorAndOpensNoPlots) {
   r.duration = 0.01;
   r.other_keys = "no_such_key=1";
   w.run_simulation(r);
-  QElapsedTimer clock;
-  clock.start();
-  while (!w.statusBar()->currentMessage().contains("failed") && clock.elapsed() < 10000)
-    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  process_events_until([&] { return w.statusBar()->currentMessage().contains("failed"); }, 10000);
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("unknown key 'no_such_key'")) << w.statusBar()->currentMessage().toStdString();
   EXPECT_EQ(w.dock_count(), docks);
   EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 0);
