@@ -211,11 +211,15 @@ ReluctanceNetwork::Response ReluctanceNetwork::response(double x, double y, cons
   return !cross_coupling_ ? decoupled(x, y, mu) : iron_ ? full_network(x, y, mu) : gaps_only(x, y);
 }
 
-IronPermeability ReluctanceNetwork::updated_permeability(const Eigen::Matrix<double, kIronBranches, 1>& flux,
-                                                         const IronPermeability& previous, Relaxation& r) const {
+ReluctanceNetwork::IronFluxDensity ReluctanceNetwork::flux_density(const Eigen::Matrix<double, kIronBranches, 1>& flux) const {
   const auto area = iron_areas();
+  return flux.cwiseQuotient(IronFluxDensity::Map(area.data()));
+}
+
+IronPermeability ReluctanceNetwork::updated_permeability(const IronFluxDensity& b, const IronPermeability& previous,
+                                                         Relaxation& r) const {
   IronPermeability target;
-  for (int j = 0; j < kIronBranches; ++j) target(j) = permeability_at(flux(j) / area[j]);
+  for (int j = 0; j < kIronBranches; ++j) target(j) = permeability_at(b(j));
   // Relaxed fixed-point steps in log μ, μ ← μ + w·d with d = log μ(B) − log μ. Near saturation μ(B) is
   // steep and the plain map's slope λ approaches −1 (the iterates flip between two states). The ratio of
   // successive steps, ρ = d_k·d_{k−1}/|d_{k−1}|² = 1 + (λ − 1)·w, estimates λ; w = 1/(1 − λ) = w/(1 − ρ)
@@ -236,7 +240,7 @@ MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d
   for (int it = 0; it < kMaxSaturationIterations; ++it) {
     const Response r = response(x, y, mu);
     if (!saturation_) return state_from_pole_flux(r.pole * magnet_mmf);
-    const IronPermeability next = updated_permeability(r.iron * magnet_mmf, mu, relax);
+    const IronPermeability next = updated_permeability(flux_density(r.iron * magnet_mmf), mu, relax);
     // Converged: the permeabilities this solution used are those of its own flux densities to within the
     // tolerance (the unrelaxed step), so it is returned as it is.
     const bool converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;
@@ -248,20 +252,19 @@ MagneticState ReluctanceNetwork::solve(double x, double y, const Eigen::Vector4d
 
 MagneticState ReluctanceNetwork::solve_for_flux(double x, double y, const Eigen::Vector4d& phi, IronPermeability& mu,
                                                 Eigen::Vector4d& mmf, IronFluxDensity* iron_flux_density) const {
-  const auto area = iron_areas();
   Relaxation relax;
   for (int it = 0; it < kMaxSaturationIterations; ++it) {
     const Response r = response(x, y, mu);
     mmf = (linkage_ * r.pole).partialPivLu().solve(phi);
-    const Eigen::Matrix<double, kIronBranches, 1> iron_flux = r.iron * mmf;
+    const IronFluxDensity b = flux_density(r.iron * mmf);
     bool converged = !saturation_;
     if (saturation_) {
-      const IronPermeability next = updated_permeability(iron_flux, mu, relax);
+      const IronPermeability next = updated_permeability(b, mu, relax);
       converged = relax.last_update.cwiseAbs().maxCoeff() <= kSaturationTolerance;  // as in solve()
       mu = next;
     }
     if (converged) {
-      if (iron_flux_density) *iron_flux_density = iron_flux.cwiseQuotient(IronFluxDensity::Map(area.data()));
+      if (iron_flux_density) *iron_flux_density = b;
       return state_from_pole_flux(r.pole * mmf);
     }
   }
@@ -296,8 +299,7 @@ ReluctanceNetwork::FluxMap ReluctanceNetwork::flux_map(double x, double y, const
 
 ReluctanceNetwork::IronFluxDensity ReluctanceNetwork::iron_flux_density(double x, double y, const IronPermeability& mu,
                                                                        const Eigen::Vector4d& mmf) const {
-  const auto area = iron_areas();
-  return (response(x, y, mu).iron * mmf).cwiseQuotient(IronFluxDensity::Map(area.data()));
+  return flux_density(response(x, y, mu).iron * mmf);
 }
 
 IronPermeability ReluctanceNetwork::differential_permeability(const IronFluxDensity& b) const {

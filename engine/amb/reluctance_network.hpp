@@ -120,9 +120,11 @@ class ReluctanceNetwork {
     double weight = 1.0;
     IronPermeability last_update = IronPermeability::Zero();  ///< the previous unrelaxed step in log μ
   };
-  /// New branch permeabilities from branch fluxes (relaxed for convergence).
-  IronPermeability updated_permeability(const Eigen::Matrix<double, kIronBranches, 1>& iron_flux,
-                                        const IronPermeability& previous, Relaxation& relaxation) const;
+  /// Branch fluxes → branch flux densities.
+  IronFluxDensity flux_density(const Eigen::Matrix<double, kIronBranches, 1>& branch_flux) const;
+  /// New branch permeabilities from branch flux densities (relaxed for convergence).
+  IronPermeability updated_permeability(const IronFluxDensity& flux_density, const IronPermeability& previous,
+                                        Relaxation& relaxation) const;
 
   BearingGeometry geometry_;
   bool cross_coupling_, iron_, saturation_;
