@@ -21,7 +21,7 @@ class DenseTrajectory {
   /// its ends: every later evaluation then costs three multiply-adds per state.
   void add(const Piece& p) {
     const double h = p.tb - p.ta;
-    pieces_.push_back({p.ta, h, p.ya, h * p.fa, 3 * (p.yb - p.ya) - h * (2 * p.fa + p.fb),
+    pieces_.push_back({p.ta, h, h > 0 ? 1 / h : 0.0, p.ya, h * p.fa, 3 * (p.yb - p.ya) - h * (2 * p.fa + p.fb),
                        2 * (p.ya - p.yb) + h * (p.fa + p.fb)});
   }
   bool empty() const { return pieces_.empty(); }
@@ -34,14 +34,14 @@ class DenseTrajectory {
     if (cursor_ >= pieces_.size() || t < pieces_[cursor_].ta) cursor_ = 0;
     while (cursor_ + 1 < pieces_.size() && t > pieces_[cursor_].ta + pieces_[cursor_].h) ++cursor_;
     const Cubic& c = pieces_[cursor_];
-    const double u = c.h > 0 ? std::clamp((t - c.ta) / c.h, 0.0, 1.0) : 1.0;
+    const double u = c.h > 0 ? std::clamp((t - c.ta) * c.inverse_h, 0.0, 1.0) : 1.0;
     return c.c0.template segment<n>(start) +
            u * (c.c1.template segment<n>(start) + u * (c.c2.template segment<n>(start) + u * c.c3.template segment<n>(start)));
   }
 
  private:
   struct Cubic {
-    double ta, h;
+    double ta, h, inverse_h;
     PlantState c0, c1, c2, c3;
   };
   std::vector<Cubic> pieces_;

@@ -22,6 +22,9 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
       hysteresis_(p.hysteresis) {
   const auto& g = network_.geometry();
   coercive_mmf_ = p.coercive_field * (2 * g.pole_length + g.backiron_length + g.rotor_length);
+  flux_rate_per_volt_ = 1.0 / (turns_ * (eddy_ ? 1.0 + resistance_ / eddy_resistance_ : 1.0));
+  flux_rate_per_mmf_ = flux_rate_per_volt_ * resistance_ / turns_;
+  inverse_mass_ = 1.0 / mass_;
   width_flux_ = p.hysteresis_width * g.pole_area;
 }
 
@@ -193,16 +196,18 @@ Eigen::Vector4d MagneticPlant::coil_current(const Eigen::Vector4d& magnetizing, 
   return (magnetizing + v / eddy_resistance_) / (1.0 + resistance_ / eddy_resistance_);
 }
 
-// Only what the dynamics need (the same quantities as outputs()).
+// Only what the dynamics need (the same quantities as outputs()): with i_mag = F/N, dφ/dt = e/N =
+// (v − R i_mag)/(N (1 + R/R_e)) (eddy branch; without it R/R_e = 0) = a·v − b·F, a = flux_rate_per_volt().
 PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& f_ext) const {
   const NetworkSolution r = network_at(s);
   const Eigen::Vector2d force = network_.force(r.tail<kPoles>());
   PlantState d;
-  d.head<4>() = (v - resistance_ * coil_current(magnetizing_current(r), v)) / turns_;  // e/N
+  const Eigen::Vector4d mmf = hysteresis_ ? Eigen::Vector4d(r.head<kMagnets>() + coercive_mmf_ * hysteresis_state_)
+                                          : Eigen::Vector4d(r.head<kMagnets>());
+  d.head<4>() = flux_rate_per_volt() * v - flux_rate_per_mmf_ * mmf;
   d(4) = s(6);
   d(5) = s(7);
-  d(6) = (force.x() + f_ext.x()) / mass_;
-  d(7) = (force.y() + f_ext.y()) / mass_ - gravity_;
+  d.tail<2>() = (force + f_ext) * inverse_mass_ - Eigen::Vector2d(0, gravity_);
   return d;
 }
 

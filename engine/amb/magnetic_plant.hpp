@@ -76,7 +76,7 @@ class MagneticPlant {
   Eigen::Vector4d coil_current(const Eigen::Vector4d& magnetizing, const Eigen::Vector4d& v) const;
   /// dφ/dt per volt of coil voltage at fixed magnetizing current: 1/N, or 1/(N(1 + R/R_e)) with eddy
   /// currents (e = (v − R i_mag)/(1 + R/R_e)). The flux is affine in the voltage with this slope.
-  double flux_rate_per_volt() const { return 1.0 / (turns_ * (eddy_ ? 1.0 + resistance_ / eddy_resistance_ : 1.0)); }
+  double flux_rate_per_volt() const { return flux_rate_per_volt_; }
   /// State with the rotor at (x, y), at rest, carrying the given coil currents (no eddy current).
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 
@@ -132,6 +132,9 @@ class MagneticPlant {
   mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
   bool hysteresis_;
   double coercive_mmf_ = 0;   ///< H_c · (iron path length of a magnet)
+  double flux_rate_per_volt_ = 0;  ///< 1/(N(1 + R/R_e)), see flux_rate_per_volt()
+  double flux_rate_per_mmf_ = 0;   ///< R/(N²(1 + R/R_e)): dφ/dt per ampere-turn of magnetizing MMF
+  double inverse_mass_ = 0;
   double width_flux_ = 0;     ///< hysteresis width in magnet flux (per turn)
   Eigen::Vector4d hysteresis_state_ = Eigen::Vector4d::Zero();
 };
