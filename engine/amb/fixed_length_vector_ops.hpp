@@ -41,11 +41,12 @@ struct FixedLengthVectorOps {
   }
   static double weighted_square_sum(N_Vector x, N_Vector w) {
     const double *xd = data(x), *wd = data(w);
-    double s = 0;
-    for (int i = 0; i < N; ++i) s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-    return s;
+    double s[2] = {0, 0};  // two partial sums: no single chain of dependent additions
+    for (int i = 0; i < N; ++i) s[i % 2] += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+    return s[0] + s[1];
   }
-  static double weighted_rms_norm(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w) / N); }
+  // ARKODE takes this norm of the solution after every step (its "too much accuracy" check).
+  static double weighted_rms_norm(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w) * (1.0 / N)); }
 
   /// Installs the operations on a serial vector of length N (before it is cloned by the integrator).
   static void install(N_Vector v) {

@@ -279,11 +279,6 @@ MagneticState ReluctanceNetwork::state_from_pole_flux(const PoleVector& flux) co
   return s;
 }
 
-// Pole k pulls with B²A/(2μ0) = Φk²/(2μ0 A) along its axis.
-Eigen::Vector2d ReluctanceNetwork::force(const PoleVector& flux) const {
-  const PoleVector square = flux.cwiseAbs2();
-  return {pull_x_.dot(square), pull_y_.dot(square)};
-}
 
 Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
   return linkage_ * s.pole_flux;

@@ -93,8 +93,12 @@ class ReluctanceNetwork {
   Eigen::Vector4d magnet_flux(const MagneticState& s) const;
   /// Pole fluxes, flux densities and force for given pole fluxes.
   MagneticState state_from_pole_flux(const PoleVector& pole_flux) const;
-  /// The force on the rotor (x, y) of these pole fluxes [N].
-  Eigen::Vector2d force(const PoleVector& pole_flux) const;
+  /// The force on the rotor (x, y) of these pole fluxes [N]: pole k pulls with B²A/(2μ0) = Φk²/(2μ0 A)
+  /// along its axis.
+  Eigen::Vector2d force(const PoleVector& pole_flux) const {
+    const PoleVector square = pole_flux.cwiseAbs2();
+    return {pull_x_.dot(square), pull_y_.dot(square)};
+  }
   /// The 4×8 map from pole fluxes to magnet fluxes (½ · polarity on the magnet's two poles).
   const Eigen::Matrix<double, kMagnets, kPoles>& linkage() const { return linkage_; }
 
