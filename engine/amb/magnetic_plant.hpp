@@ -72,6 +72,9 @@ class MagneticPlant {
   PlantOutputs outputs(const PlantState& s, const Eigen::Vector4d& v) const;
   /// ds/dt for state s, coil voltages v and an external force on the rotor.
   PlantState derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& external_force) const;
+  /// The magnetizing currents F/N of state s alone (what outputs() computes first; for the amplifiers'
+  /// current samples and the DCM ripple, which need nothing else).
+  Eigen::Vector4d magnetizing_current(const PlantState& s) const { return magnetizing_current(network_at(s)); }
   /// Coil currents for given magnetizing currents and voltages (they differ by the eddy branch's e/R_e).
   Eigen::Vector4d coil_current(const Eigen::Vector4d& magnetizing, const Eigen::Vector4d& v) const;
   /// dφ/dt per volt of coil voltage at fixed magnetizing current: 1/N, or 1/(N(1 + R/R_e)) with eddy

@@ -246,7 +246,7 @@ void Run::measure_ripple(double t_reached) {
   std::array<double, 4> points = {pwm_.t0, pwm_.on(0), pwm_.off(0), t_reached};
   for (int k = 1; k < 4; ++k) points[k] = std::clamp(points[k], pwm_.t0, t_reached);
   std::array<Eigen::Vector4d, 4> magnetizing;
-  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.outputs(trajectory_.at(points[k]), pwm_.voltage(points[k])).magnetizing;
+  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.magnetizing_current(trajectory_.at(points[k]));
   for (int k = 0; k < 3; ++k) {
     if (points[k + 1] <= points[k]) continue;
     const Eigen::Vector4d v = pwm_.voltage(0.5 * (points[k] + points[k + 1]));
@@ -516,7 +516,7 @@ SimulationSummary Run::execute() {
     if (measuring_) finish_measurement();
     measuring_ = p_.dcm_self_sensing && k % 2 == 1;
     if (k % ratio_ == 0) control_step(t0, y);
-    const Eigen::Vector4d i_start = plant_.outputs(y, low).current;  // sampled by the amplifiers
+    const Eigen::Vector4d i_start = plant_.coil_current(plant_.magnetizing_current(y), low);  // sampled by the amplifiers
     amplifier_step(i_start);
     // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
     const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
