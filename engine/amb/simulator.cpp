@@ -22,6 +22,7 @@ namespace ambstudio::amb {
 namespace {
 
 constexpr double kBaseRate = 1e6;  // internal recording rate, as in the reference (section 3.5)
+constexpr double kBasePeriod = 1.0 / kBaseRate;  // (a multiplication per sample instead of a division)
 
 // SUNDIALS resources, freed in reverse order.
 struct Integrator {
@@ -456,7 +457,7 @@ bool Run::integrate_period(double t_end, double& t, PlantState& y) {
 void Run::after_period(double t_reached, bool stopped, long total_samples, long& next_sample) {
   constexpr double eps = 1e-12;
   while (next_sample < total_samples) {
-    const double ts = double(next_sample) / kBaseRate;
+    const double ts = double(next_sample) * kBasePeriod;
     if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
     if (record_outputs_) {
       record(ts, trajectory_.at(ts));
