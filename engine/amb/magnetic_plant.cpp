@@ -175,10 +175,12 @@ MagneticPlant::NetworkSolution MagneticPlant::network_at(const PlantState& s) co
   return network_solution(s(4) + misalignment_x_, s(5) + misalignment_y_, s.head<4>());
 }
 
-Eigen::Vector4d MagneticPlant::magnetizing_current(const NetworkSolution& r) const {
-  if (!hysteresis_) return r.head<kMagnets>() / turns_;
-  return (r.head<kMagnets>() + coercive_mmf_ * hysteresis_state_) / turns_;  // the coil also supplies the coercive MMF
+Eigen::Vector4d MagneticPlant::magnetizing_mmf(const NetworkSolution& r) const {
+  if (!hysteresis_) return r.head<kMagnets>();
+  return r.head<kMagnets>() + coercive_mmf_ * hysteresis_state_;  // the coil also supplies the coercive MMF
 }
+
+Eigen::Vector4d MagneticPlant::magnetizing_current(const NetworkSolution& r) const { return magnetizing_mmf(r) / turns_; }
 
 PlantOutputs MagneticPlant::outputs(const PlantState& s, const Eigen::Vector4d& v) const {
   const NetworkSolution r = network_at(s);
@@ -202,9 +204,7 @@ PlantState MagneticPlant::derivative(const PlantState& s, const Eigen::Vector4d&
   const NetworkSolution r = network_at(s);
   const Eigen::Vector2d force = network_.force(r.tail<kPoles>());
   PlantState d;
-  const Eigen::Vector4d mmf = hysteresis_ ? Eigen::Vector4d(r.head<kMagnets>() + coercive_mmf_ * hysteresis_state_)
-                                          : Eigen::Vector4d(r.head<kMagnets>());
-  d.head<4>() = flux_rate_per_volt() * v - flux_rate_per_mmf_ * mmf;
+  d.head<4>() = flux_rate_per_volt() * v - flux_rate_per_mmf_ * magnetizing_mmf(r);
   d(4) = s(6);
   d(5) = s(7);
   d.tail<2>() = (force + f_ext) * inverse_mass_ - Eigen::Vector2d(0, gravity_);

@@ -109,7 +109,8 @@ class MagneticPlant {
   /// [MMFs; pole fluxes] for magnet fluxes phi at (x, y).
   NetworkSolution network_solution(double x, double y, const Eigen::Vector4d& phi) const;
   NetworkSolution network_at(const PlantState& s) const;  ///< at the state's fluxes and rotor position
-  Eigen::Vector4d magnetizing_current(const NetworkSolution& r) const;  ///< F/N with the coercive MMF
+  Eigen::Vector4d magnetizing_mmf(const NetworkSolution& r) const;      ///< F, with the coercive MMF
+  Eigen::Vector4d magnetizing_current(const NetworkSolution& r) const;  ///< F/N
   /// The saturated network iterated (warm start: the last permeabilities).
   NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi,
                                     ReluctanceNetwork::IronFluxDensity* iron = nullptr) const;

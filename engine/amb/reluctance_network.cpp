@@ -279,7 +279,6 @@ MagneticState ReluctanceNetwork::state_from_pole_flux(const PoleVector& flux) co
   return s;
 }
 
-
 Eigen::Vector4d ReluctanceNetwork::magnet_flux(const MagneticState& s) const {
   return linkage_ * s.pole_flux;
 }
