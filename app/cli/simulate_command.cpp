@@ -22,7 +22,7 @@ struct SimulateArgs {
   std::uint64_t seed = 1;
   int point = 1;
   double duration = 0.1, rate = 10000;
-  bool clamp = false;
+  bool clamp = false, iterate_network = false;
 };
 
 // Streams rows to a CSV or a .mat (v7.3) file; nothing at the destination until the run ends.
@@ -63,6 +63,7 @@ CommandResult run_simulation(const SimulateArgs& a) {
   o.point = static_cast<amb::InjectionPoint>(a.point);
   o.axis = a.axis == "x" ? amb::InjectionAxis::X : a.axis == "y" ? amb::InjectionAxis::Y : amb::InjectionAxis::XY;
   o.on_contact = a.clamp ? amb::ContactBehaviour::Clamp : amb::ContactBehaviour::Stop;
+  if (a.iterate_network) o.plant.network_refresh_distance = 0;
   o.seed = a.seed;
   if (!a.excitation.empty()) {
     const auto e = signals::excitation_from_spec(a.excitation, {a.duration, p.control_frequency}, a.seed);
@@ -122,6 +123,9 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
       ->delimiter(',');
   cmd->add_option("--out", a->out, "Record to FILE.csv (streamed) or FILE.mat");
   cmd->add_flag("--clamp", a->clamp, "Keep simulating on the retainer bearing after delevitation (default: stop)");
+  cmd->add_flag("--iterate-network", a->iterate_network,
+                "Solve the reluctance network exactly at every evaluation instead of expanding it (slower; see "
+                "engine/amb/README.md for when it matters, e.g. DCM with saturating iron)");
   cmd->callback([a, set_action] { set_action([a] { return run_simulation(*a); }); });
 }
 

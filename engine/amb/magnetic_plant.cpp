@@ -139,8 +139,11 @@ void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4
 
 MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double y, const Eigen::Vector4d& phi) const {
   const bool saturates = network_.saturates();
-  if (options_.network_refresh_distance <= 0)
-    return saturates ? iterated_solution(x, y, phi) : NetworkSolution(network_.flux_map(x, y, network_.linear_permeability()) * phi);
+  if (options_.network_refresh_distance <= 0) {
+    if (!saturates) return network_.flux_map(x, y, network_.linear_permeability()) * phi;
+    ++statistics_.iterated;
+    return iterated_solution(x, y, phi);
+  }
   if (saturates && iterate_for_ > 0) {
     --iterate_for_, ++statistics_.iterated;
     return iterated_solution(x, y, phi);

@@ -58,7 +58,7 @@ struct PlantOptions {
 /// How the plant's network evaluations were obtained (for a run's summary).
 struct NetworkStatistics {
   long expansions = 0;             ///< exact (iterated) network solutions taken as expansion points
-  long iterated = 0;               ///< evaluations that iterated the saturated network directly
+  long iterated = 0;               ///< evaluations that iterated the saturated network directly (fall-back, or no expansion)
   double largest_error = 0;        ///< largest relative error of a saturated expansion at its checked radii
   double flux_radius = 0;          ///< the adapted flux radius at the end (saturation)
   double position_radius = 0;      ///< the adapted position radius at the end (saturation) [m]

@@ -101,6 +101,13 @@ TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
   EXPECT_EQ(ts.samples(), 100);
   EXPECT_NEAR(ts.sample_rate_hz, 10000, 1e-6);
   ASSERT_EQ(run_cli_args({"simulate", "--duration", "0.005", "--out", mat}).code, 0);
+  // The network solved exactly instead of expanded (saturating iron: iterated at every evaluation).
+  const CliRun exact = run_cli_args({"--json", "simulate", "--duration", "0.005", "--set", "saturation=true", "--iterate-network"});
+  ASSERT_EQ(exact.code, 0) << exact.err;
+  const auto je = nlohmann::json::parse(exact.out);
+  EXPECT_EQ(je["network"]["expansions"], 0);
+  EXPECT_GT(je["network"]["iterated"].get<long>(), 1000);
+  EXPECT_TRUE(je["levitated"].get<bool>());
   EXPECT_EQ(io::read_mat(mat).samples(), 50);
   // Headless figures of the record.
   const std::string ts_png = (d / "ts.png").string(), orbit_svg = (d / "orbit.svg").string();
