@@ -24,7 +24,6 @@ class DenseTrajectory {
     pieces_.push_back({p.ta, h, h > 0 ? 1 / h : 0.0, p.ya, h * p.fa, 3 * (p.yb - p.ya) - h * (2 * p.fa + p.fb),
                        2 * (p.ya - p.yb) + h * (p.fa + p.fb)});
   }
-  bool empty() const { return pieces_.empty(); }
 
   /// State at t; t outside the pieces is clamped to their span. Queries in increasing t are O(1).
   PlantState at(double t) { return segment_at<0, kPlantStates>(t); }
