@@ -238,10 +238,12 @@ TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
 TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
   // Second method: the expanded saturated network against iterating it at every evaluation, along a path
   // that moves the rotor by 20 µm and the fluxes by ±15 %, with the bias partly in saturation (B_sat
-  // 0.45 T: the iron's permeability is down ≈ 7 % at the 0.29 T bias) and deep in it (B_sat 0.2 T).
-  for (const char* saturation_flux_density : {"0.45", "0.2"}) {
-    const SystemParameters p =
-        load_system("sensed", {{"saturation", "true"}, {"saturation_flux_density", saturation_flux_density}});
+  // 0.45 T: the iron's permeability is down ≈ 7 % at the 0.29 T bias) and deep in it (B_sat 0.2 T); also
+  // with decoupled magnets, whose expansion takes its position derivatives by differences.
+  for (const auto [saturation_flux_density, cross_coupling] :
+       {std::pair<const char*, const char*>{"0.45", "true"}, {"0.2", "true"}, {"0.45", "false"}}) {
+    const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"cross_coupling", cross_coupling},
+                                                      {"saturation_flux_density", saturation_flux_density}});
     const MagneticPlant approx(p, {.min_evaluations_per_expansion = 0}), exact(p, {.network_refresh_distance = 0});
     const PlantState start = exact.state_with_currents(30e-6, -50e-6, Eigen::Vector4d(3.4, 2.9, 2.6, 3.1));
     const Eigen::Vector4d v(50, -50, 50, -50);
@@ -257,7 +259,7 @@ TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
       worst_force = std::max(worst_force, (x.magnetic.force - e.magnetic.force).norm() / e.magnetic.force.norm());
     }
     const NetworkStatistics& stats = approx.network_statistics();
-    std::cout << "B_sat " << saturation_flux_density << " T: " << stats.expansions << " expansion points for " << n
+    std::cout << "B_sat " << saturation_flux_density << " T, cross coupling " << cross_coupling << ": " << stats.expansions << " expansion points for " << n
               << " evaluations; worst relative error: magnetizing current " << worst_current << ", force "
               << worst_force << "; the expansions' own check " << stats.largest_error << "\n";
     // The tolerance (1e-6) is checked along the directions the state last moved in, and again only once
