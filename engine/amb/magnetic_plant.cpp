@@ -28,10 +28,11 @@ MagneticPlant::MagneticPlant(const SystemParameters& p, const PlantOptions& opti
   width_flux_ = p.hysteresis_width * g.pole_area;
 }
 
-void MagneticPlant::update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after) {
-  if (!hysteresis_) return;
+Eigen::Vector4d MagneticPlant::moved_hysteresis(const Eigen::Vector4d& state, const Eigen::Vector4d& flux_before,
+                                                const Eigen::Vector4d& flux_after) const {
+  if (!hysteresis_) return state;
   const Eigen::Vector4d change = (flux_after - flux_before) / width_flux_;
-  hysteresis_state_ = (hysteresis_state_ + change).cwiseMax(-1.0).cwiseMin(1.0);
+  return (state + change).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
 namespace {

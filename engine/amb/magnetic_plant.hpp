@@ -86,8 +86,17 @@ class MagneticPlant {
   const ReluctanceNetwork& network() const { return network_; }
   const NetworkStatistics& network_statistics() const { return statistics_; }
   /// Moves the hysteresis memory for the change of the magnet fluxes (per turn) from `before` to `after`.
-  void update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after);
+  void update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after) {
+    hysteresis_state_ = moved_hysteresis(hysteresis_state_, flux_before, flux_after);
+  }
+  /// The memory `state` moved along that change (the play operator; unchanged without hysteresis).
+  Eigen::Vector4d moved_hysteresis(const Eigen::Vector4d& state, const Eigen::Vector4d& flux_before,
+                                   const Eigen::Vector4d& flux_after) const;
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
+  void set_hysteresis_state(const Eigen::Vector4d& s) { hysteresis_state_ = s; }
+  /// ∂(dφ/dt)/∂s, per unit of hysteresis memory: the coercive MMF enters dφ/dt = a·v − b·(F + H_c·l·s)
+  /// linearly, so the derivative is affine in the memory with this (negative) slope.
+  double flux_rate_per_memory() const { return -flux_rate_per_mmf_ * coercive_mmf_; }
 
  private:
   using FluxMap = ReluctanceNetwork::FluxMap;

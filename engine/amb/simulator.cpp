@@ -75,30 +75,54 @@ class Run {
   // level. ARKODE lands within a few ulp of the edge, hence the fuzz, which is far above that (≈ 1e-16 s)
   // and far below any interval between edges.
   Eigen::Vector4d voltage_at(double t) const { return pwm_.voltage(t + edge_fuzz_); }
-  // The Hermite pieces need f at both ends of every step, with the step's own voltages. ARKODE has just
-  // evaluated f there (its FSAL stage), but at an edge with the new voltages: since dφ/dt is affine in the
-  // coil voltage with a constant slope (MagneticPlant::flux_rate_per_volt), the left limit follows exactly.
+  // The Hermite pieces need f at both ends of every step, with the step's own voltages and hysteresis
+  // memory. ARKODE has just evaluated f there (its FSAL stage), but at an edge with the new voltages, and
+  // at a period's end with the next period's memory (see MemoryCarry): dφ/dt is affine in both, with
+  // constant slopes (MagneticPlant::flux_rate_per_volt, flux_rate_per_memory), so the left limit follows
+  // exactly.
   struct Evaluation {
     PlantState y, f;
-    Eigen::Vector4d v;
+    Eigen::Vector4d v, memory;
   };
   PlantState derivative_on_interval(double t, const PlantState& y, const Eigen::Vector4d& v) {
     for (const Evaluation& e : recent_)
       if (e.y == y) {
         PlantState f = e.f;
-        f.head<4>() += plant_.flux_rate_per_volt() * (v - e.v);
+        f.head<4>() += plant_.flux_rate_per_volt() * (v - e.v) +
+                       plant_.flux_rate_per_memory() * (plant_.hysteresis_state() - e.memory);
         return f;
       }
     ++piece_derivatives_;
     return derivative(t, y, v);
+  }
+  // The hysteresis memory moves over a period (see after_period), so the right-hand side changes at the
+  // next period's start. ARKODE is not restarted there: its FSAL stage at the period's end, the next
+  // period's first stage, takes the memory moved up to that stage's own state, which is what the period
+  // ends in (checked bit for bit; otherwise ARKODE restarts). Not with comparators, whose root functions
+  // depend on the memory and would see it jump.
+  struct MemoryCarry {
+    bool armed = false;
+    double time = 0;                     ///< the period's end
+    Eigen::Vector4d memory, flux;        ///< memory and magnet fluxes at the period's last edge
+    bool evaluated = false;              ///< the right-hand side was evaluated at `time`; last such state:
+    PlantState y = PlantState::Zero();
+    Eigen::Vector4d moved = Eigen::Vector4d::Zero();  ///< and the memory moved to it
+  };
+  Eigen::Vector4d memory_at(double t, const PlantState& y) {
+    if (!carry_.armed || t < carry_.time - edge_fuzz_) return plant_.hysteresis_state();
+    carry_.evaluated = true, carry_.y = y;
+    carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+    return carry_.moved;
   }
   static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
     auto* r = static_cast<Run*>(self);
     try {
       const Eigen::Map<const PlantState> state(NV_DATA_S(y));
       const Eigen::Vector4d v = r->voltage_at(t);
-      const PlantState f = r->derivative(t, state, v);
-      r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v};
+      PlantState f = r->derivative(t, state, v);
+      const Eigen::Vector4d memory = r->memory_at(t, state);
+      f.head<4>() += r->plant_.flux_rate_per_memory() * (memory - r->plant_.hysteresis_state());
+      r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v, memory};
       Eigen::Map<PlantState>(NV_DATA_S(ydot)) = f;
     } catch (const NumericalFailure&) {
       return 1;  // recoverable: the step is retried smaller (the rotor cannot pass the retainer anyway)
@@ -134,6 +158,7 @@ class Run {
   bool integrate_interval(double stop, double& t, PlantState& y);
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
+  Eigen::Vector4d memory_along_edges(double until, Eigen::Vector4d& flux_at_last_edge);
   void measure_ripple(double t_reached);
   void record(double t, const PlantState& s);
   std::vector<std::string> select_columns();
@@ -161,6 +186,8 @@ class Run {
   long piece_derivatives_ = 0;     ///< right-hand sides evaluated for the Hermite pieces' ends
   std::array<Evaluation, 4> recent_;
   std::size_t next_recent_ = 0;
+  MemoryCarry carry_;
+  bool memory_carried_ = false;    ///< ARKODE's stage at the last period's end took the memory it ends in
   Eigen::Vector2d reference_ = Eigen::Vector2d::Zero(), command_ = Eigen::Vector2d::Zero();
   // DCM self-sensing (section 2.1.4): odd switching periods are measurement periods for coils 1 and 3.
   bool measuring_ = false;
@@ -442,18 +469,42 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
 // hysteresis memory moved, or an edge lies on the period start.
 bool Run::integrate_period(double t_end, double& t, PlantState& y) {
   trajectory_.clear();
-  if (p_.hysteresis || voltage_at(t) != Eigen::Vector4d::Constant(-p_.supply_voltage)) restart_ = true;
+  if ((p_.hysteresis && !memory_carried_) || voltage_at(t) != Eigen::Vector4d::Constant(-p_.supply_voltage))
+    restart_ = true;
+  memory_carried_ = false;
   for (const double edge : pwm_.sorted_edges()) {
     if (edge >= t_end) break;
     if (edge > t && integrate_interval(edge, t, y)) return true;
   }
-  return integrate_interval(t_end, t, y);
+  if (p_.hysteresis && !comparators_) {
+    carry_ = {};
+    carry_.armed = true, carry_.time = t_end;
+    carry_.memory = memory_along_edges(t_end, carry_.flux);
+  }
+  const bool stopped = integrate_interval(t_end, t, y);
+  memory_carried_ = carry_.armed && !stopped && carry_.evaluated && carry_.y == y;
+  carry_.armed = false;
+  return stopped;
+}
+
+// The hysteresis memory moved along the magnet fluxes at the period's edges before `until` (where their
+// extremes are), and the fluxes at the last of them.
+Eigen::Vector4d Run::memory_along_edges(double until, Eigen::Vector4d& flux) {
+  Eigen::Vector4d memory = plant_.hysteresis_state();
+  flux = trajectory_.segment_at<0, kMagnets>(pwm_.t0);
+  for (const double edge : pwm_.sorted_edges()) {
+    if (edge >= until) break;
+    const Eigen::Vector4d at_edge = trajectory_.segment_at<0, kMagnets>(edge);
+    memory = plant_.moved_hysteresis(memory, flux, at_edge);
+    flux = at_edge;
+  }
+  return memory;
 }
 
 // What is evaluated on the finished period's trajectory: the 1 MHz samples in [t0, t_reached) (up to
 // and including t_reached when the run stops there), the DCM ripple, and the hysteresis memory, moved
-// along the magnet fluxes at the period's edges (where their extremes are; the right-hand side sees the
-// new memory from the next period on).
+// along the magnet fluxes at the period's edges and its end (the right-hand side sees the new memory from
+// the next period on).
 void Run::after_period(double t_reached, bool stopped, long total_samples, long& next_sample) {
   constexpr double eps = 1e-12;
   while (next_sample < total_samples) {
@@ -470,16 +521,10 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   }
   if (measuring_) measure_ripple(t_reached);
   if (p_.hysteresis) {
-    const auto flux_at = [this](double t) { return trajectory_.segment_at<0, kMagnets>(t); };
-    Eigen::Vector4d previous = flux_at(pwm_.t0);
-    for (const double edge : pwm_.sorted_edges()) {
-      if (edge >= t_reached) break;
-      const Eigen::Vector4d at_edge = flux_at(edge);
-      plant_.update_hysteresis(previous, at_edge), recorder_.update_hysteresis(previous, at_edge);
-      previous = at_edge;
-    }
-    const Eigen::Vector4d end = flux_at(t_reached);
-    plant_.update_hysteresis(previous, end), recorder_.update_hysteresis(previous, end);
+    Eigen::Vector4d flux;
+    const Eigen::Vector4d memory = memory_carried_ ? carry_.moved
+        : plant_.moved_hysteresis(memory_along_edges(t_reached, flux), flux, trajectory_.segment_at<0, kMagnets>(t_reached));
+    plant_.set_hysteresis_state(memory), recorder_.set_hysteresis_state(memory);
   }
 }
 

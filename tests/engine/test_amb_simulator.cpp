@@ -521,6 +521,28 @@ TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
 }
 
 // Centre-aligned PWM (section 2.1.2): the mean voltage over a period is V(2d − 1), the pulse is centred on
+
+// The hysteresis memory moves every period and is carried into the next one by ARKODE's last stage, with
+// no restart at the period starts. Second method: the same run with steps 50 times shorter, whose 1 MHz
+// record of the coil current (Hermite pieces between the steps) must agree to within their interpolation
+// error. (Before the memory was carried, a period's first piece could start from the derivative with the
+// old memory: 1.0e-6 A off.)
+TEST(Hysteresis, MemoryCarriedAcrossPeriodStartsWithoutRestarts) {
+  const SystemParameters p = load_system("sensed", {{"hysteresis", "true"}, {"eddy_currents", "true"}});
+  SimulationOptions o;
+  o.duration = 0.02;
+  o.output_rate_hz = 1e6;
+  o.injection = signals_multisine_20um(o.duration);
+  o.injection_rate_hz = 10000;
+  o.signals = {"y", "i1"};
+  MemorySink coarse, fine;
+  const SimulationSummary s = simulate(p, o, coarse);
+  EXPECT_LE(s.restarts, 1);  // the initial start only, of 400 periods
+  o.fixed_step = 0.5e-6;
+  simulate(p, o, fine);
+  EXPECT_LT((coarse.column("i1") - fine.column("i1")).cwiseAbs().maxCoeff(), 1e-7);  // A (ripple ≈ 0.2 A)
+  EXPECT_LT((coarse.column("y") - fine.column("y")).cwiseAbs().maxCoeff(), 1e-11);   // m
+}
 // T/2, and a turn-on delay shortens it by exactly the delay.
 TEST(PwmPeriod, CentreAlignedPulsesHaveTheDutysMeanVoltage) {
   const double T = 50e-6, V = 50, t0 = 1e-3;
