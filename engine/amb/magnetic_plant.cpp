@@ -70,9 +70,12 @@ MagneticPlant::NetworkSolution MagneticPlant::iterated_solution(double x, double
 MagneticPlant::NetworkSolution MagneticPlant::predict(double x, double y, const Eigen::Vector4d& phi) const {
   const Expansion& e = expansion_;
   const double dx = x - e.x0, dy = y - e.y0;
-  if (!network_.saturates()) return e.m.m0 * phi + dx * (e.m.mx * phi) + dy * (e.m.my * phi);
   const Eigen::Vector4d dphi = phi - e.phi0;
-  return e.s0 + dx * e.sx + dy * e.sy + e.d.m0 * dphi + dx * (e.d.mx * dphi) + dy * (e.d.my * dphi);
+  Eigen::Matrix<double, 3 + 3 * kMagnets, 1> w;
+  w << 1, dx, dy, dphi, dx * dphi, dy * dphi;
+  // (lazyProduct: Eigen's coefficient-based kernel, which for this fixed size beats the general one)
+  if (!network_.saturates()) return e.terms.rightCols<3 * kMagnets>().lazyProduct(w.tail<3 * kMagnets>());
+  return e.terms.lazyProduct(w);
 }
 
 // A radius checked at a probe: grown up to 2× (at most `largest`), then shrunk while the expansion's error
@@ -105,17 +108,15 @@ void MagneticPlant::expand_saturated_at(double x, double y, const Eigen::Vector4
   const double h = kPositionStep;
   e.x0 = x, e.y0 = y, e.phi0 = phi;  // (the rotor's own frame: x, y include the misalignment)
   ReluctanceNetwork::IronFluxDensity b;
-  e.s0 = iterated_solution(x, y, phi, &b);
+  const NetworkSolution s0 = iterated_solution(x, y, phi, &b);
   const IronPermeability mu = saturated_permeability_;  // the permeabilities of this solution
   const IronPermeability mu_d = network_.differential_permeability(b);
   if (network_.has_linearization()) {  // the linearized network and the tangent from one solve
-    const ReluctanceNetwork::Linearization l = network_.linearize(x, y, mu_d, e.s0.tail<kPoles>());
-    e.d = {l.m, l.mx, l.my};
-    e.sx = l.tangent.col(0), e.sy = l.tangent.col(1);
+    const ReluctanceNetwork::Linearization l = network_.linearize(x, y, mu_d, s0.tail<kPoles>());
+    e.set(s0, l.tangent.col(0), l.tangent.col(1), {l.m, l.mx, l.my});
   } else {
-    e.d = expand_map(x, y, mu_d);
-    e.sx = (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h);
-    e.sy = (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h);
+    e.set(s0, (iterated_solution(x + h, y, phi) - iterated_solution(x - h, y, phi)) / (2 * h),
+          (iterated_solution(x, y + h, phi) - iterated_solution(x, y - h, phi)) / (2 * h), expand_map(x, y, mu_d));
   }
   // The radii's errors depend on how deep the iron is in saturation: they are checked again once it is
   // 2 % deeper than at the last check, and at least every 64 points.
@@ -167,7 +168,8 @@ MagneticPlant::NetworkSolution MagneticPlant::network_solution(double x, double 
       expand_saturated_at(x, y, phi);
     } else {
       expansion_.x0 = x, expansion_.y0 = y;
-      expansion_.m = expand_map(x, y, network_.linear_permeability());
+      expansion_.set(NetworkSolution::Zero(), NetworkSolution::Zero(), NetworkSolution::Zero(),
+                     expand_map(x, y, network_.linear_permeability()));
       ++statistics_.expansions;
     }
   }

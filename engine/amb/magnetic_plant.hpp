@@ -105,13 +105,17 @@ class MagneticPlant {
   struct FirstOrderMap {
     FluxMap m0, mx, my;
   };
-  // The expansion point and what is kept around it.
+  // The expansion point and what is kept around it: [S, S_x, S_y, D, D_x, D_y], the solution at φ0 and
+  // its position derivatives, then the map of flux changes and its position derivatives (linear iron: the
+  // network's flux map, with φ0 = 0 and S = 0; saturation: the network linearized at the point), so that
+  // predict() is one product with [1, Δx, Δy, Δφ, Δx·Δφ, Δy·Δφ].
   struct Expansion {
     double x0 = 1e300, y0 = 1e300;
     Eigen::Vector4d phi0 = Eigen::Vector4d::Zero();
-    FirstOrderMap m;                      ///< linear iron: the network's flux map
-    NetworkSolution s0, sx, sy;           ///< saturation: the solution at φ0, to first order in position
-    FirstOrderMap d;                      ///< saturation: the linearized network
+    Eigen::Matrix<double, kMagnets + kPoles, 3 + 3 * kMagnets> terms;
+    void set(const NetworkSolution& s0, const NetworkSolution& sx, const NetworkSolution& sy, const FirstOrderMap& d) {
+      terms << s0, sx, sy, d.m0, d.mx, d.my;
+    }
   };
   FirstOrderMap expand_map(double x, double y, const IronPermeability& mu) const;
   NetworkSolution predict(double x, double y, const Eigen::Vector4d& phi) const;

@@ -102,11 +102,12 @@ class Run {
   // depend on the memory and would see it jump.
   struct MemoryCarry {
     bool armed = false;
-    double time = 0;                     ///< the period's end
-    Eigen::Vector4d memory, flux;        ///< memory and magnet fluxes at the period's last edge
-    bool evaluated = false;              ///< the right-hand side was evaluated at `time`; last such state:
+    double time = 0;                                   ///< the period's end
+    Eigen::Vector4d memory = Eigen::Vector4d::Zero();  ///< memory and magnet fluxes at the last edge so far
+    Eigen::Vector4d flux = Eigen::Vector4d::Zero();
+    bool evaluated = false;  ///< the right-hand side was evaluated at `time`; its last state there
     PlantState y = PlantState::Zero();
-    Eigen::Vector4d moved = Eigen::Vector4d::Zero();  ///< and the memory moved to it
+    Eigen::Vector4d moved = Eigen::Vector4d::Zero();   ///< the memory moved to it (then: the period's end)
   };
   Eigen::Vector4d memory_at(double t, const PlantState& y) {
     if (!carry_.armed || t < carry_.time - edge_fuzz_) return plant_.hysteresis_state();
@@ -158,7 +159,6 @@ class Run {
   bool integrate_interval(double stop, double& t, PlantState& y);
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
-  Eigen::Vector4d memory_along_edges(double until, Eigen::Vector4d& flux_at_last_edge);
   void measure_ripple(double t_reached);
   void record(double t, const PlantState& s);
   std::vector<std::string> select_columns();
@@ -399,6 +399,10 @@ bool Run::handle_roots(double t, PlantState& y) {
   if (comparators_)
     for (int m = 0; m < kMagnets; ++m)
       if (found[m] != 0 && pwm_.on(m) <= t && t < pwm_.off(m)) pwm_.off(m) = t, ++summary_.comparator_events, restart = true;
+  if (restart) {  // the pulse's new end is an edge for the hysteresis memory too
+    carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+    carry_.flux = y.head<kMagnets>();
+  }
   if (watching_retainer_ && found[(comparators_ ? kMagnets : 0)] != 0) {
     if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
     if (o_.on_contact == ContactBehaviour::Stop) return true;
@@ -472,39 +476,26 @@ bool Run::integrate_period(double t_end, double& t, PlantState& y) {
   if ((p_.hysteresis && !memory_carried_) || voltage_at(t) != Eigen::Vector4d::Constant(-p_.supply_voltage))
     restart_ = true;
   memory_carried_ = false;
+  // The hysteresis memory moves along the magnet fluxes at the edges, where their extremes are.
+  carry_.memory = plant_.hysteresis_state(), carry_.flux = y.head<kMagnets>();
   for (const double edge : pwm_.sorted_edges()) {
     if (edge >= t_end) break;
-    if (edge > t && integrate_interval(edge, t, y)) return true;
+    if (edge <= t) continue;
+    if (integrate_interval(edge, t, y)) return true;
+    carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+    carry_.flux = y.head<kMagnets>();
   }
-  if (p_.hysteresis && !comparators_) {
-    carry_ = {};
-    carry_.armed = true, carry_.time = t_end;
-    carry_.memory = memory_along_edges(t_end, carry_.flux);
-  }
+  carry_.armed = p_.hysteresis && !comparators_, carry_.time = t_end, carry_.evaluated = false;
   const bool stopped = integrate_interval(t_end, t, y);
   memory_carried_ = carry_.armed && !stopped && carry_.evaluated && carry_.y == y;
+  if (!memory_carried_) carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
   carry_.armed = false;
   return stopped;
 }
 
-// The hysteresis memory moved along the magnet fluxes at the period's edges before `until` (where their
-// extremes are), and the fluxes at the last of them.
-Eigen::Vector4d Run::memory_along_edges(double until, Eigen::Vector4d& flux) {
-  Eigen::Vector4d memory = plant_.hysteresis_state();
-  flux = trajectory_.segment_at<0, kMagnets>(pwm_.t0);
-  for (const double edge : pwm_.sorted_edges()) {
-    if (edge >= until) break;
-    const Eigen::Vector4d at_edge = trajectory_.segment_at<0, kMagnets>(edge);
-    memory = plant_.moved_hysteresis(memory, flux, at_edge);
-    flux = at_edge;
-  }
-  return memory;
-}
-
 // What is evaluated on the finished period's trajectory: the 1 MHz samples in [t0, t_reached) (up to
-// and including t_reached when the run stops there), the DCM ripple, and the hysteresis memory, moved
-// along the magnet fluxes at the period's edges and its end (the right-hand side sees the new memory from
-// the next period on).
+// and including t_reached when the run stops there) and the DCM ripple; then the hysteresis memory the
+// period ends in (integrate_period) takes over, for the recorder as well.
 void Run::after_period(double t_reached, bool stopped, long total_samples, long& next_sample) {
   constexpr double eps = 1e-12;
   while (next_sample < total_samples) {
@@ -520,12 +511,7 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
     ++next_sample;
   }
   if (measuring_) measure_ripple(t_reached);
-  if (p_.hysteresis) {
-    Eigen::Vector4d flux;
-    const Eigen::Vector4d memory = memory_carried_ ? carry_.moved
-        : plant_.moved_hysteresis(memory_along_edges(t_reached, flux), flux, trajectory_.segment_at<0, kMagnets>(t_reached));
-    plant_.set_hysteresis_state(memory), recorder_.set_hysteresis_state(memory);
-  }
+  if (p_.hysteresis && !stopped) plant_.set_hysteresis_state(carry_.moved), recorder_.set_hysteresis_state(carry_.moved);
 }
 
 SimulationSummary Run::execute() {
