@@ -109,8 +109,8 @@ class Run {
     PlantState y = PlantState::Zero();
     Eigen::Vector4d moved = Eigen::Vector4d::Zero();   ///< the memory moved to it (then: the period's end)
   };
-  Eigen::Vector4d memory_at(double t, const PlantState& y) {
-    if (!carry_.armed || t < carry_.time - edge_fuzz_) return plant_.hysteresis_state();
+  bool carries_memory_at(double t) const { return carry_.armed && t >= carry_.time - edge_fuzz_; }
+  const Eigen::Vector4d& carried_memory(const PlantState& y) {
     carry_.evaluated = true, carry_.y = y;
     carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
     return carry_.moved;
@@ -121,8 +121,11 @@ class Run {
       const Eigen::Map<const PlantState> state(NV_DATA_S(y));
       const Eigen::Vector4d v = r->voltage_at(t);
       PlantState f = r->derivative(t, state, v);
-      const Eigen::Vector4d memory = r->memory_at(t, state);
-      f.head<4>() += r->plant_.flux_rate_per_memory() * (memory - r->plant_.hysteresis_state());
+      Eigen::Vector4d memory = r->plant_.hysteresis_state();
+      if (r->carries_memory_at(t)) {
+        memory = r->carried_memory(state);
+        f.head<4>() += r->plant_.flux_rate_per_memory() * (memory - r->plant_.hysteresis_state());
+      }
       r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v, memory};
       Eigen::Map<PlantState>(NV_DATA_S(ydot)) = f;
     } catch (const NumericalFailure&) {
@@ -160,7 +163,7 @@ class Run {
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
   void measure_ripple(double t_reached);
-  void record(double t, const PlantState& s);
+  void record(double t);
   std::vector<std::string> select_columns();
   void finish_measurement();
   Eigen::Vector2d sensor_reading(const PlantState& s);
@@ -285,8 +288,9 @@ void Run::measure_ripple(double t_reached) {
   }
 }
 
-void Run::record(double t, const PlantState& s) {
-  sample_state_ = s;
+// The sample at t, whose state is in sample_state_.
+void Run::record(double t) {
+  const PlantState& s = sample_state_;
   if (record_voltages_) sample_voltage_ = pwm_.voltage(t);
   if (record_outputs_) {
     const PlantOutputs out = recorder_.outputs(s, sample_voltage_);
@@ -501,13 +505,9 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   while (next_sample < total_samples) {
     const double ts = double(next_sample) * kBasePeriod;
     if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
-    if (record_outputs_) {
-      record(ts, trajectory_.at(ts));
-    } else {  // the fluxes are not recorded: only the mechanical states are interpolated
-      PlantState s = PlantState::Zero();
-      s.tail<4>() = trajectory_.segment_at<4, 4>(ts);
-      record(ts, s);
-    }
+    if (record_outputs_) sample_state_ = trajectory_.at(ts);
+    else sample_state_.tail<4>() = trajectory_.segment_at<4, 4>(ts);  // the fluxes are not recorded (stay 0)
+    record(ts);
     ++next_sample;
   }
   if (measuring_) measure_ripple(t_reached);

@@ -21,19 +21,17 @@ StreamingDecimator::StreamingDecimator(int channels, double fs, int factor, Emit
   }
 }
 
-void StreamingDecimator::push(const double* row) {
-  if (factor_ == 1) {
-    emit_(row);
-    ++written_;
-    return;
-  }
-  if (pushed_ == 0)  // the history before the first sample repeats it
-    history_.rowwise() = Eigen::Map<const Eigen::RowVectorXd>(row, channels_);
-  slot_ = slot_ + 1 == taps_ ? 0 : slot_ + 1;
-  double* column = history_.data() + slot_;
-  for (int c = 0; c < channels_; ++c, column += 2 * taps_) column[0] = column[taps_] = row[c];
-  ++pushed_;
-  if (--until_output_ > 0) return;
+void StreamingDecimator::pass_through(const double* row) {
+  emit_(row);
+  ++written_;
+}
+
+// The history before the first sample repeats it.
+void StreamingDecimator::repeat_first(const double* row) {
+  history_.rowwise() = Eigen::Map<const Eigen::RowVectorXd>(row, channels_);
+}
+
+void StreamingDecimator::emit_output() {
   until_output_ = factor_;
   // The window oldest → newest is rows slot_ + 1 … slot_ + taps.
   out_.noalias() = history_.middleRows(slot_ + 1, taps_).transpose() * reversed_taps_;

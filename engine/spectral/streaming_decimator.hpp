@@ -22,13 +22,26 @@ class StreamingDecimator {
   /// factor 1 passes samples straight through. filter_order 0 = automatic_filter_order(factor).
   StreamingDecimator(int channels, double fs_hz, int factor, Emit emit, int filter_order = 0);
 
-  void push(const double* row);
+  /// Inline: at 1 MHz the call alone would cost as much as storing the sample.
+  void push(const double* row) {
+    if (factor_ == 1) return pass_through(row);
+    if (pushed_ == 0) repeat_first(row);
+    slot_ = slot_ + 1 == taps_ ? 0 : slot_ + 1;
+    double* column = history_.data() + slot_;
+    for (int c = 0; c < channels_; ++c, column += 2 * taps_) column[0] = column[taps_] = row[c];
+    ++pushed_;
+    if (--until_output_ == 0) emit_output();
+  }
   /// Ends the stream: the outputs still waiting for future samples are completed with copies of the
   /// last sample, so every input sample n·factor has its output (ceil(N / factor) in all).
   void finish();
   long written() const { return written_; }
 
  private:
+  void pass_through(const double* row);
+  void repeat_first(const double* row);
+  void emit_output();
+
   int channels_, factor_;
   Emit emit_;
   FirFilter filter_;
