@@ -473,8 +473,8 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
 }
 
 // One switching period (or its part up to t_end): one interval per edge. ARKODE goes on across the edges
-// (see voltage_at); it is restarted only where the right-hand side changes at a period start: the
-// hysteresis memory moved, or an edge lies on the period start.
+// (see voltage_at) and into the next period with the moved hysteresis memory (see MemoryCarry); it is
+// restarted at a period start only where an edge lies on it or the memory could not be carried.
 bool Run::integrate_period(double t_end, double& t, PlantState& y) {
   trajectory_.clear();
   if ((p_.hysteresis && !memory_carried_) || voltage_at(t) != Eigen::Vector4d::Constant(-p_.supply_voltage))
