@@ -27,10 +27,11 @@ constexpr double kBasePeriod = 1.0 / kBaseRate;  // (a multiplication per sample
 // SUNDIALS resources, freed in reverse order.
 struct Integrator {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, abstol = nullptr;
+  N_Vector y = nullptr, abstol = nullptr, step_end = nullptr;
   void* mem = nullptr;
   ~Integrator() {
     if (mem) ERKStepFree(&mem);
+    if (step_end) N_VDestroy(step_end);
     if (abstol) N_VDestroy(abstol);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
@@ -134,14 +135,18 @@ class Run {
     return 0;
   }
   // Root functions (state-dependent events): the overcurrent comparators of the four coils, limit − i_m
-  // (if a current limit is set), then the retainer contact, clearance − |(x, y)| (while watched).
+  // (if a current limit is set), then the retainer contact, clearance − |(x, y)| (while watched). ARKODE
+  // evaluates them at its step's end, which for the comparators must be the current of the step's own
+  // voltages, before an edge's jump (the eddy branch's share of the voltage step): a pulse's turn-off
+  // edge would otherwise pull a current that passed the limit during the step back below it, and the trip
+  // would be missed.
   static int roots(double t, N_Vector y, double* g, void* self) {
     auto* r = static_cast<Run*>(self);
     const Eigen::Map<const PlantState> s(NV_DATA_S(y));
     int k = 0;
     if (r->comparators_) {
       try {
-        const Eigen::Vector4d i = r->plant_.outputs(s, r->voltage_at(t)).current;
+        const Eigen::Vector4d i = r->plant_.outputs(s, r->pwm_.voltage(t - r->edge_fuzz_)).current;
         for (int m = 0; m < kMagnets; ++m) g[k++] = r->p_.amplifier_current_limit - i(m);
       } catch (const NumericalFailure&) {
         return -1;
@@ -158,7 +163,11 @@ class Run {
   void reset(double t, const PlantState& y);
   void watch_retainer(const PlantState& s);
   void set_root_functions();
-  bool handle_roots(double t, PlantState& y);
+  using RootsFound = std::array<int, kMagnets + 1>;
+  bool trips(int magnet, double t) const;
+  void locate_trip(const RootsFound& found, double t0, const PlantState& y0, const PlantState& f0,
+                   const Eigen::Vector4d& v, double& t, PlantState& y);
+  bool handle_roots(const RootsFound& found, double t, PlantState& y);
   bool integrate_interval(double stop, double& t, PlantState& y);
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
@@ -342,6 +351,7 @@ void Run::setup_integrator(const PlantState& s) {
   check(SUNContext_Create(nullptr, &in_.ctx), "SUNContext_Create");
   in_.y = N_VNew_Serial(kPlantStates, in_.ctx);
   in_.abstol = N_VNew_Serial(kPlantStates, in_.ctx);
+  in_.step_end = N_VNew_Serial(kPlantStates, in_.ctx);
   // Fused vector operations (one loop per linear combination instead of one per term), with loops of the
   // plant's fixed length; ARKODE's work vectors are clones of y and inherit them.
   check(N_VEnableFusedOps_Serial(in_.y, SUNTRUE), "N_VEnableFusedOps_Serial");
@@ -392,17 +402,54 @@ void Run::set_root_functions() {
   check(ERKStepSetRootDirection(in_.mem, direction.data()), "ERKStepSetRootDirection");
 }
 
-// At a root: a comparator that trips during its coil's +V pulse ends the pulse there (cycle-by-cycle
-// current limiting; the voltage changes, so ARKODE restarts). Contact is delevitation: the run stops, or
+// A comparator's root trips it during its coil's +V pulse, from the pulse's first instant on (a current
+// that the turn-on edge's jump lifts past the limit trips at the edge; ARKODE's time there may lie an ulp
+// before it).
+bool Run::trips(int m, double t) const { return pwm_.on(m) - edge_fuzz_ <= t && t < pwm_.off(m); }
+
+// ARKODE locates roots on its dense output, which ERKStep caps at the method's order minus one (a quadratic
+// for BS3), so a comparator's event state there is off by O(h³), and a run with many trips converges only
+// as h². The event is located again on the step's cubic Hermite piece, O(h⁴) like the record: regula falsi
+// (Illinois) on limit − i between the step's start and its end, where ARKODE found the sign change.
+void Run::locate_trip(const RootsFound& found, double t0, const PlantState& y0, const PlantState& f0,
+                      const Eigen::Vector4d& v, double& t, PlantState& y) {
+  int m = 0;
+  while (m < kMagnets && !(found[m] != 0 && trips(m, t))) ++m;
+  if (m == kMagnets) return;
+  double t1 = t;
+  check(ERKStepGetCurrentTime(in_.mem, &t1), "ERKStepGetCurrentTime");
+  check(ERKStepGetDky(in_.mem, t1, 0, in_.step_end), "ERKStepGetDky");  // the step's end itself
+  const PlantState y1 = Eigen::Map<const PlantState>(NV_DATA_S(in_.step_end));
+  DenseTrajectory step;
+  step.add({t0, t1, y0, y1, f0, derivative_on_interval(t1, y1, v)});
+  const auto g = [&](double s) { return p_.amplifier_current_limit - plant_.outputs(step.at(s), v).current(m); };
+  double a = t0, b = t1, ga = g(a), gb = g(b);
+  if (!(ga > 0 && gb <= 0)) return;  // the edge's jump (see trips): ARKODE's root stands
+  for (int k = 0, side = 0; k < 60 && b - a > 1e-12 * Tsw_; ++k) {
+    const double c = (a * gb - b * ga) / (gb - ga), gc = g(c);
+    if (gc > 0) {
+      a = c, ga = gc;
+      if (side == 1) gb *= 0.5;  // Illinois: the retained end's value halved
+      side = 1;
+    } else {
+      b = c, gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    }
+    if (gc == 0) break;
+  }
+  t = b, y = step.at(b);  // the first instant at the limit (g ≤ 0)
+}
+
+// At a root: a comparator that trips (see trips) ends its coil's pulse there (cycle-by-cycle current
+// limiting; the voltage changes, so ARKODE restarts). Contact is delevitation: the run stops, or
 // the rotor is put back just inside the retainer, its outward velocity removed. Returns true if the run
 // stops.
-bool Run::handle_roots(double t, PlantState& y) {
-  std::array<int, kMagnets + 1> found{};
-  check(ERKStepGetRootInfo(in_.mem, found.data()), "ERKStepGetRootInfo");
+bool Run::handle_roots(const RootsFound& found, double t, PlantState& y) {
   bool restart = false;
   if (comparators_)
     for (int m = 0; m < kMagnets; ++m)
-      if (found[m] != 0 && pwm_.on(m) <= t && t < pwm_.off(m)) pwm_.off(m) = t, ++summary_.comparator_events, restart = true;
+      if (found[m] != 0 && trips(m, t)) pwm_.off(m) = std::max(t, pwm_.on(m)), ++summary_.comparator_events, restart = true;
   if (restart) {  // the pulse's new end is an edge for the hysteresis memory too
     carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
     carry_.flux = y.head<kMagnets>();
@@ -456,13 +503,18 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
     check(flag, "ERKStepEvolve");
     ++summary_.steps;
-    const PlantState y_new = Eigen::Map<const PlantState>(NV_DATA_S(in_.y));
+    PlantState y_new = Eigen::Map<const PlantState>(NV_DATA_S(in_.y));
+    RootsFound found{};
+    if (flag == ARK_ROOT_RETURN) {
+      check(ERKStepGetRootInfo(in_.mem, found.data()), "ERKStepGetRootInfo");
+      if (comparators_) locate_trip(found, t, y, f, v, tret, y_new);
+    }
     const PlantState f_new = derivative_on_interval(tret, y_new, v);
     trajectory_.add({t, tret, y, y_new, f, f_new});
     t = tret, y = y_new, f = f_new;
     if (flag != ARK_ROOT_RETURN) continue;
     const long restarts = summary_.restarts;
-    if (handle_roots(t, y)) return true;
+    if (handle_roots(found, t, y)) return true;
     if (summary_.restarts == restarts) continue;
     if (!fixed) check(ERKStepSetStopTime(in_.mem, stop), "ERKStepSetStopTime");
     v = voltage_at(0.5 * (t + stop));

@@ -443,6 +443,30 @@ TEST(AmbEffects, OvercurrentComparatorEndsThePulseAtTheLimit) {
   EXPECT_THROW(load_system("sensed", {{"amplifier_current_limit", "-1"}}), InvalidInput);
 }
 
+// With eddy currents the coil current jumps at every edge (the eddy branch's share of the voltage step),
+// which the comparators' root functions must not see at a step's end: a turn-off edge would pull a current
+// that passed the limit back below it. Second method: steps 50 times shorter (0.5 µs, many steps per
+// pulse) find the same events, and the motion agrees; a 1.2 A, 100 Hz sine at the controller output trips
+// the comparator in about half of the periods.
+TEST(AmbEffects, ComparatorEventsWithEddyCurrentsDoNotDependOnTheStep) {
+  const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}, {"amplifier_current_limit", "4.0"}});
+  SimulationOptions o;
+  o.duration = 0.02;
+  o.output_rate_hz = 1e6;
+  o.point = InjectionPoint::ControllerOutput;
+  o.injection_rate_hz = 10000;
+  o.injection = (2 * M_PI * 100 / o.injection_rate_hz * Eigen::VectorXd::LinSpaced(200, 0, 199)).array().sin() * 1.2;
+  o.signals = {"y", "i1"};
+  MemorySink coarse, fine;
+  const SimulationSummary a = simulate(p, o, coarse);
+  o.fixed_step = 0.5e-6;
+  const SimulationSummary b = simulate(p, o, fine);
+  EXPECT_GT(a.comparator_events, 100);
+  EXPECT_EQ(a.comparator_events, b.comparator_events);
+  EXPECT_LT((coarse.column("y") - fine.column("y")).cwiseAbs().maxCoeff(), 1e-9);  // m (range ≈ 180 µm)
+  EXPECT_LT(coarse.column("i1").maxCoeff(), 4.0 + 1e-6);
+}
+
 TEST(AmbEffects, SensorNoiseIsSeeded) {
   const SystemParameters p = load_system("sensed", {{"sensor_noise", "1e-6"}});
   SimulationOptions o = run_for(0.01);
