@@ -96,11 +96,12 @@ class Run {
     ++piece_derivatives_;
     return derivative(t, y, v);
   }
-  // The hysteresis memory moves over a period (see after_period), so the right-hand side changes at the
-  // next period's start. ARKODE is not restarted there: its FSAL stage at the period's end, the next
+  // The hysteresis memory moves over a period (see integrate_period), so the right-hand side changes at
+  // the next period's start. ARKODE is not restarted there: its FSAL stage at the period's end, the next
   // period's first stage, takes the memory moved up to that stage's own state, which is what the period
-  // ends in (checked bit for bit; otherwise ARKODE restarts). Not with comparators, whose root functions
-  // depend on the memory and would see it jump.
+  // ends in (checked bit for bit; otherwise ARKODE restarts). The comparators' root functions see the
+  // memory's step of the current (≪ 1 mA) at the period start, where every coil is at −V: a root found
+  // there does not trip (see trips).
   struct MemoryCarry {
     bool armed = false;
     double time = 0;                                   ///< the period's end
@@ -541,7 +542,7 @@ bool Run::integrate_period(double t_end, double& t, PlantState& y) {
     carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
     carry_.flux = y.head<kMagnets>();
   }
-  carry_.armed = p_.hysteresis && !comparators_, carry_.time = t_end, carry_.evaluated = false;
+  carry_.armed = p_.hysteresis, carry_.time = t_end, carry_.evaluated = false;
   const bool stopped = integrate_interval(t_end, t, y);
   memory_carried_ = carry_.armed && !stopped && carry_.evaluated && carry_.y == y;
   if (!memory_carried_) carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
