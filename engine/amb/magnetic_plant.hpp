@@ -85,11 +85,8 @@ class MagneticPlant {
 
   const ReluctanceNetwork& network() const { return network_; }
   const NetworkStatistics& network_statistics() const { return statistics_; }
-  /// Moves the hysteresis memory for the change of the magnet fluxes (per turn) from `before` to `after`.
-  void update_hysteresis(const Eigen::Vector4d& flux_before, const Eigen::Vector4d& flux_after) {
-    hysteresis_state_ = moved_hysteresis(hysteresis_state_, flux_before, flux_after);
-  }
-  /// The memory `state` moved along that change (the play operator; unchanged without hysteresis).
+  /// The hysteresis memory `state` moved along a change of the magnet fluxes (per turn) from `before` to
+  /// `after` (the play operator; unchanged without hysteresis).
   Eigen::Vector4d moved_hysteresis(const Eigen::Vector4d& state, const Eigen::Vector4d& flux_before,
                                    const Eigen::Vector4d& flux_after) const;
   const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }

@@ -524,9 +524,9 @@ TEST(Hysteresis, PlayOperatorGivesALoopOfHalfWidthCoerciveMmf) {
   PlantState low = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(2.0));
   PlantState high = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(4.0));  // ΔB ≫ width
   const Eigen::Vector4d v = Eigen::Vector4d::Zero();
-  plant.update_hysteresis(low.head<4>(), high.head<4>());
+  plant.set_hysteresis_state(plant.moved_hysteresis(plant.hysteresis_state(), low.head<4>(), high.head<4>()));
   EXPECT_NEAR(plant.outputs(high, v).current(0) - plain.outputs(high, v).current(0), p.coercive_field * l / N, 1e-9);
-  plant.update_hysteresis(high.head<4>(), low.head<4>());
+  plant.set_hysteresis_state(plant.moved_hysteresis(plant.hysteresis_state(), high.head<4>(), low.head<4>()));
   EXPECT_NEAR(plant.outputs(low, v).current(0) - plain.outputs(low, v).current(0), -p.coercive_field * l / N, 1e-9);
   EXPECT_DOUBLE_EQ(plant.hysteresis_state()(0), -1.0);
 }
