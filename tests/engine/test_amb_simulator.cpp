@@ -240,7 +240,7 @@ TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
   // that moves the rotor by 20 µm and the fluxes by ±15 %, with the bias partly in saturation (B_sat
   // 0.45 T: the iron's permeability is down ≈ 7 % at the 0.29 T bias) and deep in it (B_sat 0.2 T); also
   // with decoupled magnets, whose expansion takes its position derivatives by differences.
-  for (const auto [saturation_flux_density, cross_coupling] :
+  for (const auto& [saturation_flux_density, cross_coupling] :
        {std::pair<const char*, const char*>{"0.45", "true"}, {"0.2", "true"}, {"0.45", "false"}}) {
     const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"cross_coupling", cross_coupling},
                                                       {"saturation_flux_density", saturation_flux_density}});
@@ -269,7 +269,9 @@ TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
     EXPECT_LT(worst_force, 3e-5);
     EXPECT_LE(stats.largest_error, PlantOptions{}.saturation_tolerance);
     EXPECT_EQ(stats.iterated, 0);
-    if (std::string(saturation_flux_density) == "0.45") EXPECT_LT(stats.expansions, n / 3);
+    if (std::string(saturation_flux_density) == "0.45") {
+      EXPECT_LT(stats.expansions, n / 3);
+    }
   }
 }
 
