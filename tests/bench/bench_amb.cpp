@@ -5,7 +5,9 @@
 //   benchmark's time adds the DCM calibration). Target ≥ 10.
 //   Arg 0: 0 = every signal recorded, 1 = the y loop's identification signals (reference, controller
 //   output, position, DCM estimate; no plant outputs at 1 MHz). Arg 1: 1 = all nonlinear effects on
-//   (saturating iron and hysteresis as well).
+//   (saturating iron and hysteresis as well); 2 = also every effect the parameter sets do not declare, at
+//   moderate values: sensor delay 2 µs, noise 0.1 µm rms, gain error 1 %, offset 1 µm, a 2 N imbalance at
+//   100 Hz, 0.2 µs dead time, 5 µm misalignment in x and y, 4.5 A overcurrent comparators.
 // - Batch/threads: eight 50 ms runs of the sensed AMB on 1 and 2 threads (scaling).
 #include <benchmark/benchmark.h>
 
@@ -20,7 +22,12 @@ namespace {
 
 void SelfSensingOneSecond(benchmark::State& state) {
   std::map<std::string, std::string> effects = {{"eddy_currents", "true"}};
-  if (state.range(1) == 1) effects.insert({{"saturation", "true"}, {"hysteresis", "true"}});
+  if (state.range(1) >= 1) effects.insert({{"saturation", "true"}, {"hysteresis", "true"}});
+  if (state.range(1) == 2)
+    effects.insert({{"sensor_delay", "2e-6"}, {"sensor_noise", "1e-7"}, {"sensor_gain_error", "0.01"},
+                    {"sensor_offset", "1e-6"}, {"imbalance_force", "2"}, {"rotation_speed", "100"},
+                    {"amplifier_dead_time", "2e-7"}, {"misalignment_x", "5e-6"}, {"misalignment_y", "5e-6"},
+                    {"amplifier_current_limit", "4.5"}});
   const SystemParameters p = load_system("self_sensing", effects);
   SimulationOptions o;
   o.duration = 1.0;
@@ -37,7 +44,7 @@ void SelfSensingOneSecond(benchmark::State& state) {
   state.counters["expansions"] = double(summary.network.expansions);
 }
 BENCHMARK(SelfSensingOneSecond)
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
     ->ArgNames({"signals", "all_effects"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
