@@ -112,9 +112,15 @@ class Run {
     Eigen::Vector4d moved = Eigen::Vector4d::Zero();   ///< the memory moved to it (then: the period's end)
   };
   bool carries_memory_at(double t) const { return carry_.armed && t >= carry_.time - edge_fuzz_; }
+  // The memory at the last edge so far, moved on to state y's fluxes.
+  Eigen::Vector4d memory_moved_to(const PlantState& y) const {
+    return plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+  }
+  // y is at an edge: the memory moves there.
+  void move_memory_to(const PlantState& y) { carry_.memory = memory_moved_to(y), carry_.flux = y.head<kMagnets>(); }
   const Eigen::Vector4d& carried_memory(const PlantState& y) {
     carry_.evaluated = true, carry_.y = y;
-    carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+    carry_.moved = memory_moved_to(y);
     return carry_.moved;
   }
   static int rhs(double t, N_Vector y, N_Vector ydot, void* self) {
@@ -451,10 +457,7 @@ bool Run::handle_roots(const RootsFound& found, double t, PlantState& y) {
   if (comparators_)
     for (int m = 0; m < kMagnets; ++m)
       if (found[m] != 0 && trips(m, t)) pwm_.off(m) = std::max(t, pwm_.on(m)), ++summary_.comparator_events, restart = true;
-  if (restart) {  // the pulse's new end is an edge for the hysteresis memory too
-    carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
-    carry_.flux = y.head<kMagnets>();
-  }
+  if (restart) move_memory_to(y);  // the pulse's new end is an edge for the hysteresis memory too
   if (watching_retainer_ && found[(comparators_ ? kMagnets : 0)] != 0) {
     if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
     if (o_.on_contact == ContactBehaviour::Stop) return true;
@@ -539,13 +542,12 @@ bool Run::integrate_period(double t_end, double& t, PlantState& y) {
     if (edge >= t_end) break;
     if (edge <= t) continue;
     if (integrate_interval(edge, t, y)) return true;
-    carry_.memory = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
-    carry_.flux = y.head<kMagnets>();
+    move_memory_to(y);
   }
   carry_.armed = p_.hysteresis, carry_.time = t_end, carry_.evaluated = false;
   const bool stopped = integrate_interval(t_end, t, y);
   memory_carried_ = carry_.armed && !stopped && carry_.evaluated && carry_.y == y;
-  if (!memory_carried_) carry_.moved = plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+  if (!memory_carried_) carry_.moved = memory_moved_to(y);
   carry_.armed = false;
   return stopped;
 }

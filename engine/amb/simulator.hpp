@@ -83,7 +83,7 @@ struct SimulationSummary {
   double realtime_factor = 0;     ///< simulated / wall-clock seconds
   long samples = 0;               ///< rows written to the sink
   long segments = 0;              ///< integration intervals (between switching edges and sampling instants)
-  long restarts = 0;              ///< integrator restarts: where the right-hand side changes at a period start
+  long restarts = 0;              ///< integrator restarts: the start, events, root functions switched, an edge on a period start
   long steps = 0;                 ///< integrator steps taken
   long rhs_evaluations = 0;
   long comparator_events = 0;     ///< +V pulses ended by the overcurrent comparators (amplifier_current_limit)
