@@ -291,11 +291,6 @@ ReluctanceNetwork::FluxMap ReluctanceNetwork::flux_map(double x, double y, const
   return m;
 }
 
-ReluctanceNetwork::IronFluxDensity ReluctanceNetwork::iron_flux_density(double x, double y, const IronPermeability& mu,
-                                                                       const Eigen::Vector4d& mmf) const {
-  return flux_density(response(x, y, mu).iron * mmf);
-}
-
 IronPermeability ReluctanceNetwork::differential_permeability(const IronFluxDensity& b) const {
   IronPermeability d;
   for (int j = 0; j < kIronBranches; ++j) d(j) = differential_permeability_at(b(j));

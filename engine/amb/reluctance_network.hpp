@@ -63,9 +63,6 @@ class ReluctanceNetwork {
   using FluxMap = Eigen::Matrix<double, kMagnets + kPoles, kMagnets>;
   FluxMap flux_map(double x, double y, const IronPermeability& mu) const;
 
-  /// Flux density of every iron branch that the magnet MMFs drive through the network with permeabilities
-  /// mu.
-  IronFluxDensity iron_flux_density(double x, double y, const IronPermeability& mu, const Eigen::Vector4d& magnet_mmf) const;
   /// Differential relative permeability of every iron branch, μ_d = (1/μ0)·dB/dH, at these flux
   /// densities: at the flux densities of a saturated solution (solve_for_flux), the network with μ_d is
   /// the saturated network linearized there. Equal to μr without saturation.

@@ -196,8 +196,9 @@ TEST(Saturation, LinearizedNetworkIsTheJacobianOfTheIteratedNetwork) {
   const Eigen::Vector4d phi = net.magnet_flux(net.solve(x, y, big));
   IronPermeability mu = net.linear_permeability();
   Eigen::Vector4d mmf;
-  net.solve_for_flux(x, y, phi, mu, mmf);
-  const ReluctanceNetwork::FluxMap jacobian = net.flux_map(x, y, net.differential_permeability(net.iron_flux_density(x, y, mu, mmf)));
+  ReluctanceNetwork::IronFluxDensity b;
+  net.solve_for_flux(x, y, phi, mu, mmf, &b);
+  const ReluctanceNetwork::FluxMap jacobian = net.flux_map(x, y, net.differential_permeability(b));
   for (int m = 0; m < kMagnets; ++m) {
     const double h = 1e-5 * phi.cwiseAbs().maxCoeff();
     Eigen::Vector4d up = phi, down = phi, mmf_up, mmf_down;
@@ -224,13 +225,14 @@ TEST(Saturation, PositionTangentIsTheDerivativeOfTheIteratedNetwork) {
   const auto solution = [&](double px, double py) {
     IronPermeability mu = net.linear_permeability();
     Eigen::Vector4d mmf;
-    const PoleVector pole = net.solve_for_flux(px, py, phi, mu, mmf).pole_flux;
+    ReluctanceNetwork::IronFluxDensity b;
+    const PoleVector pole = net.solve_for_flux(px, py, phi, mu, mmf, &b).pole_flux;
     Eigen::Matrix<double, kMagnets + kPoles, 1> r;
     r << mmf, pole;
-    return std::make_pair(r, mu);
+    return std::make_pair(r, b);
   };
-  const auto [centre, mu] = solution(x, y);
-  const auto mu_d = net.differential_permeability(net.iron_flux_density(x, y, mu, centre.head<kMagnets>()));
+  const auto [centre, b] = solution(x, y);
+  const auto mu_d = net.differential_permeability(b);
   ASSERT_TRUE(net.has_linearization());
   const auto tangent = net.linearize(x, y, mu_d, centre.tail<kPoles>()).tangent;
   const auto dx = ((solution(x + h, y).first - solution(x - h, y).first) / (2 * h)).eval();
@@ -249,9 +251,10 @@ TEST(ReluctanceNetwork, FluxMapDerivativesMatchDifferences) {
   const double x = 20e-6, y = 50e-6, h = 1e-8;
   IronPermeability mu = net.linear_permeability();
   Eigen::Vector4d mmf;
+  ReluctanceNetwork::IronFluxDensity b;
   const Eigen::Vector4d phi = net.magnet_flux(net.solve(x, y, p.turns_per_magnet() * Eigen::Vector4d(6, 3, 1.5, 3)));
-  net.solve_for_flux(x, y, phi, mu, mmf);
-  for (const IronPermeability& m : {net.linear_permeability(), net.differential_permeability(net.iron_flux_density(x, y, mu, mmf))}) {
+  net.solve_for_flux(x, y, phi, mu, mmf, &b);
+  for (const IronPermeability& m : {net.linear_permeability(), net.differential_permeability(b)}) {
     const auto l = net.linearize(x, y, m, PoleVector::Zero());
     const ReluctanceNetwork::FluxMap dx = (net.flux_map(x + h, y, m) - net.flux_map(x - h, y, m)) / (2 * h);
     const ReluctanceNetwork::FluxMap dy = (net.flux_map(x, y + h, m) - net.flux_map(x, y - h, m)) / (2 * h);
