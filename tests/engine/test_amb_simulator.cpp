@@ -546,8 +546,6 @@ TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
   EXPECT_LT(diff, 0.1 * range);   // … but small (a tenth of the motion, H_c = 40 A/m of electrical steel)
 }
 
-// Centre-aligned PWM (section 2.1.2): the mean voltage over a period is V(2d − 1), the pulse is centred on
-
 // The hysteresis memory moves every period and is carried into the next one by ARKODE's last stage, with
 // no restart at the period starts. Second method: the same run with steps 50 times shorter, whose 1 MHz
 // record of the coil current (Hermite pieces between the steps) must agree to within their interpolation
@@ -569,6 +567,8 @@ TEST(Hysteresis, MemoryCarriedAcrossPeriodStartsWithoutRestarts) {
   EXPECT_LT((coarse.column("i1") - fine.column("i1")).cwiseAbs().maxCoeff(), 1e-7);  // A (ripple ≈ 0.2 A)
   EXPECT_LT((coarse.column("y") - fine.column("y")).cwiseAbs().maxCoeff(), 1e-11);   // m
 }
+
+// Centre-aligned PWM (section 2.1.2): the mean voltage over a period is V(2d − 1), the pulse is centred on
 // T/2, and a turn-on delay shortens it by exactly the delay.
 TEST(PwmPeriod, CentreAlignedPulsesHaveTheDutysMeanVoltage) {
   const double T = 50e-6, V = 50, t0 = 1e-3;
