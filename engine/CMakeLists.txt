@@ -18,7 +18,9 @@ add_library(ambengine
   amb/bearing_geometry.cpp
   amb/reluctance_network.cpp
   amb/magnetic_plant.cpp
+  amb/position_controller.cpp
   amb/simulator.cpp
+  amb/simulation_request.cpp
   amb/batch_runner.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
   core/errors.cpp
@@ -56,7 +58,7 @@ add_library(ambengine
 )
 target_include_directories(ambengine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ambengine
-  PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb Matio::Matio FFTW3::fftw3
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb Matio::Matio FFTW3::fftw3
           SUNDIALS::arkode SUNDIALS::nvecserial)
 target_compile_definitions(ambengine PUBLIC AMBSTUDIO_VERSION="${PROJECT_VERSION}")

@@ -8,6 +8,7 @@ add_library(ambwidgets
   time_series_plot.cpp
   figure_export.cpp
   offscreen_gl.cpp
+  headless_application.cpp
   plot_style.cpp
 )
 target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

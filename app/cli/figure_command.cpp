@@ -7,6 +7,7 @@
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/figure_export.hpp"
+#include "widgets/headless_application.hpp"
 #include "widgets/time_series_plot.hpp"
 #include "io/time_series.hpp"
 
@@ -94,7 +95,10 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label");
   cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str();
   cmd->callback([args, set_action] {
-    set_action([args] { return args->kind == "bode" ? bode_figure(*args) : record_figure(*args); });
+    set_action([args] {
+      widgets::ensure_gui_application();
+      return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
+    });
   });
 }
 

@@ -7,6 +7,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QProgressBar>
+#include <QStandardItem>
 #include <QStatusBar>
 #include <QTreeView>
 
@@ -14,8 +15,7 @@
 #include "app/gui/project_model.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
-#include "amb/simulator.hpp"
-#include "signals/excitation_spec.hpp"
+#include "amb/simulation_request.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/time_series_plot.hpp"
 
@@ -114,48 +114,52 @@ void MainWindow::simulation_dialog() {
   if (dialog.exec() == QDialog::Accepted) run_simulation(dialog.request());
 }
 
-void MainWindow::run_simulation(const SimulationRequest& request) {
-  const QString label = QString("simulation %1 (%2)").arg(++simulations_).arg(request.system);
-  auto record = std::make_shared<amb::MemorySink>();
-  auto retainer = std::make_shared<double>(0.0);
-  connect(jobs_, &JobRunner::finished, this, [this, label, record, retainer](const QString& done, const QString&) {
+// The job's outcome, handed from the engine's thread to the GUI's finished handler, which takes it.
+struct SimulationOutcome {
+  io::TimeSeries record;
+  double retainer_clearance_m = 0;
+  nlohmann::json summary;
+};
+
+void MainWindow::run_simulation(const amb::SimulationRequest& request) {
+  const QString label = QString("simulation %1 (%2)").arg(++simulations_).arg(QString::fromStdString(request.system));
+  auto outcome = std::make_shared<SimulationOutcome>();
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = connect(jobs_, &JobRunner::finished, this, [this, label, outcome, connection](const QString& done, const QString&) {
     if (done != label) return;
+    disconnect(*connection);
+    const io::TimeSeries& record = outcome->record;
     auto column = [&](const char* name) {
-      const Eigen::VectorXd c = record->column(name);
+      const Eigen::VectorXd c = record.signal(name);
       return std::vector<double>(c.data(), c.data() + c.size());
     };
     auto* position = new widgets::TimeSeriesPlot("Rotor position", "Position [\u00b5m]");
-    position->add_series("x", column("x"), record->rate_hz, 0, 1e6);
-    position->add_series("y", column("y"), record->rate_hz, 0, 1e6);
-    position->add_series("reference y", column("ref_y"), record->rate_hz, 0, 1e6);
+    position->add_series("x", column("x"), record.sample_rate_hz, 0, 1e6);
+    position->add_series("y", column("y"), record.sample_rate_hz, 0, 1e6);
+    position->add_series("reference y", column("ref_y"), record.sample_rate_hz, 0, 1e6);
     auto* currents = new widgets::TimeSeriesPlot("Coil currents", "Current [A]");
-    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record->rate_hz);
-    auto* orbit = new widgets::OrbitPlot(column("x"), column("y"), *retainer);
+    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record.sample_rate_hz);
+    auto* orbit = new widgets::OrbitPlot(column("x"), column("y"), outcome->retainer_clearance_m);
     for (auto [title, widget] : {std::pair<QString, QWidget*>{"Position", position}, {"Currents", currents}, {"Orbit", orbit}}) {
       auto* dock = new QDockWidget(label + ": " + title, this);
       dock->setObjectName(label + title);
       dock->setWidget(widget);
       addDockWidget(Qt::RightDockWidgetArea, dock);
     }
-    project_->add_entry(ProjectModel::Category::Results, label, "");
+    QStandardItem* entry = project_->add_entry(ProjectModel::Category::Results, label, "");
+    entry->setToolTip(QString::fromStdString(outcome->summary.dump(2)));
+    outcome->record = io::TimeSeries();  // the plots hold their copies
     tree_->expandAll();
   });
-  jobs_->start(label, [request, record, retainer](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
-    const amb::SystemParameters p = amb::load_system(request.system.toStdString(), request.overrides());
-    *retainer = p.retainer_clearance;
-    amb::SimulationOptions o;
-    o.duration = request.duration;
-    o.output_rate_hz = request.rate_hz;
-    o.point = static_cast<amb::InjectionPoint>(request.point);
-    o.axis = request.axis == "x" ? amb::InjectionAxis::X : request.axis == "y" ? amb::InjectionAxis::Y : amb::InjectionAxis::XY;
-    if (!request.excitation.isEmpty()) {
-      const auto e = signals::excitation_from_spec(request.excitation.toStdString(), {request.duration, p.control_frequency});
-      o.injection = e.values;
-      o.injection_rate_hz = e.sample_rate_hz;
-    }
-    o.progress = progress;
-    o.cancel = cancel;
-    const amb::SimulationSummary s = amb::simulate(p, o, *record);
+  jobs_->start(label, [request, outcome](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+    amb::PreparedSimulation run = amb::prepare(request);
+    run.options.progress = progress;
+    run.options.cancel = cancel;
+    amb::TimeSeriesSink sink;
+    const amb::SimulationSummary s = amb::simulate(run.system, run.options, sink);
+    outcome->record = sink.take_record();
+    outcome->retainer_clearance_m = run.system.retainer_clearance;
+    outcome->summary = amb::summary_to_json(s, run.system);
     return s.levitated ? QString("levitated, %1x real time").arg(s.realtime_factor, 0, 'f', 2)
                        : QString("delevitated at %1 s").arg(s.delevitation_time);
   });

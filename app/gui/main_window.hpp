@@ -24,8 +24,9 @@ class MainWindow : public QMainWindow {
   bool open_model(const QString& path);
   int dock_count() const;
   /// Runs a simulation in the background (engine thread pool); when it is done, docks with the position
-  /// signals, the coil currents and the orbit open. Progress shows in the status bar.
-  void run_simulation(const SimulationRequest& request);
+  /// signals, the coil currents and the orbit open, and the run's summary (amb::summary_to_json, as the
+  /// CLI prints it) is the tool tip of its entry under Results. Progress shows in the status bar.
+  void run_simulation(const amb::SimulationRequest& request);
 
  private:
   void build_menus();

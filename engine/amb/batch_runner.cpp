@@ -11,7 +11,9 @@ std::vector<SimulationJobResult> run_simulations(const std::vector<SimulationJob
         o.cancel = options.batch.cancel;
         SimulationJobResult r;
         if (options.keep_records) {
-          r.summary = simulate(jobs[i].system, o, r.record);
+          TimeSeriesSink sink;
+          r.summary = simulate(jobs[i].system, o, sink);
+          r.record = sink.take_record();
         } else {
           NullSink sink;
           r.summary = simulate(jobs[i].system, o, sink);

@@ -16,7 +16,7 @@ struct SimulationJob {
 
 struct SimulationJobResult {
   SimulationSummary summary;
-  MemorySink record;  ///< empty unless keep_records
+  io::TimeSeries record;  ///< empty unless keep_records
 };
 
 struct BatchRunOptions {

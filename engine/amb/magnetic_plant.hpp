@@ -11,6 +11,9 @@
 // on the magnet's flux density (s moves by ΔB/width and saturates at ±1), so the MMF needed for a flux is
 // larger while it rises than while it falls: a B–H loop of half-width H_c. s is a discrete memory state,
 // updated by the simulator after every switching period.
+// The plant's methods are const and pure in their arguments: what they remember between evaluations (the
+// hysteresis memory and the network's expansion point) lives in a PlantContext that the caller owns, as
+// Drake separates a System from its Context.
 #include <Eigen/Dense>
 
 #include "amb/reluctance_network.hpp"
@@ -18,7 +21,17 @@
 namespace ambstudio::amb {
 
 constexpr int kPlantStates = 8;
+/// The plant state: φ1…φ4 magnet flux per turn [Wb], rotor position x, y [m], rotor velocity [m/s]. Use
+/// fluxes(), position() and velocity() rather than raw indices.
 using PlantState = Eigen::Matrix<double, kPlantStates, 1>;
+template <class State>
+auto fluxes(State&& s) { return s.template segment<kMagnets>(0); }
+template <class State>
+auto position(State&& s) { return s.template segment<2>(kMagnets); }
+template <class State>
+auto velocity(State&& s) { return s.template segment<2>(kMagnets + 2); }
+/// |(x, y)|² of the rotor [m²].
+inline double radial_squared(const PlantState& s) { return s(kMagnets) * s(kMagnets) + s(kMagnets + 1) * s(kMagnets + 1); }
 
 /// Everything the plant computes at one instant (for the right-hand side and for recording).
 struct PlantOutputs {
@@ -64,17 +77,54 @@ struct NetworkStatistics {
   double position_radius = 0;      ///< the adapted position radius at the end (saturation) [m]
 };
 
+/// [magnet MMFs; pole fluxes] of the network for given magnet fluxes.
+using NetworkSolution = Eigen::Matrix<double, kMagnets + kPoles, 1>;
+
+/// An expansion point of the network and what is kept around it: [S, S_x, S_y, D, D_x, D_y], the solution
+/// at φ0 and its position derivatives, then the map of flux changes and its position derivatives (linear
+/// iron: the network's flux map, with φ0 = 0 and S = 0; saturation: the network linearized at the point),
+/// so that a prediction is one product with [1, Δx, Δy, Δφ, Δx·Δφ, Δy·Δφ].
+struct NetworkExpansion {
+  double x0 = 1e300, y0 = 1e300;  ///< m
+  Eigen::Vector4d phi0 = Eigen::Vector4d::Zero();  ///< Wb per turn
+  Eigen::Matrix<double, kMagnets + kPoles, 3 + 3 * kMagnets> terms;
+};
+
+/// What a plant's evaluations remember: the hysteresis memory (a discrete state) and the network cache
+/// (the expansion point with its adaptive radii, see PlantOptions). MagneticPlant::make_context() gives
+/// the initial one; each evaluator keeps its own (the simulator: one for the dynamics, one for the record,
+/// so that what is recorded cannot change the dynamics).
+struct PlantContext {
+  Eigen::Vector4d hysteresis = Eigen::Vector4d::Zero();  ///< play-operator memory s ∈ [−1, 1] per magnet
+  NetworkExpansion expansion;
+  NetworkStatistics statistics;
+  double flux_radius = 0;      ///< saturation: the adapted radius (relative flux change)
+  double position_radius = 0;  ///< m, saturation: the adapted radius in position (≤ network_refresh_distance)
+  long served = 0;             ///< saturation: evaluations served by the current expansion point
+  double mean_served = 16;     ///< saturation: moving average of `served` over the last points
+  double probed_level = 0;     ///< saturation: ReluctanceNetwork::saturation_level at the last radius check
+  long probed_at = 0;          ///< saturation: expansion point of the last radius check
+  long iterate_for = 0;        ///< saturation: evaluations still to iterate directly
+  long iterate_next = 64;      ///< saturation: length of the next stretch of direct iteration
+  IronPermeability saturated_permeability;  ///< warm start of the saturation iteration
+};
+
 class MagneticPlant {
  public:
   explicit MagneticPlant(const SystemParameters& p, const PlantOptions& options = {});
 
+  /// The initial context: no hysteresis memory, no expansion point yet.
+  PlantContext make_context() const;
   /// Outputs for state s and coil voltages v.
-  PlantOutputs outputs(const PlantState& s, const Eigen::Vector4d& v) const;
+  PlantOutputs outputs(PlantContext& c, const PlantState& s, const Eigen::Vector4d& v) const;
   /// ds/dt for state s, coil voltages v and an external force on the rotor.
-  PlantState derivative(const PlantState& s, const Eigen::Vector4d& v, const Eigen::Vector2d& external_force) const;
+  PlantState derivative(PlantContext& c, const PlantState& s, const Eigen::Vector4d& v,
+                        const Eigen::Vector2d& external_force) const;
   /// The magnetizing currents F/N of state s alone (what outputs() computes first; for the amplifiers'
   /// current samples and the DCM ripple, which need nothing else).
-  Eigen::Vector4d magnetizing_current(const PlantState& s) const { return magnetizing_current(network_at(s)); }
+  Eigen::Vector4d magnetizing_current(PlantContext& c, const PlantState& s) const {
+    return magnetizing_current_of(c, network_at(c, s));
+  }
   /// Coil currents for given magnetizing currents and voltages (they differ by the eddy branch's e/R_e).
   Eigen::Vector4d coil_current(const Eigen::Vector4d& magnetizing, const Eigen::Vector4d& v) const;
   /// dφ/dt per volt of coil voltage at fixed magnetizing current: 1/N, or 1/(N(1 + R/R_e)) with eddy
@@ -84,66 +134,43 @@ class MagneticPlant {
   PlantState state_with_currents(double x, double y, const Eigen::Vector4d& currents) const;
 
   const ReluctanceNetwork& network() const { return network_; }
-  const NetworkStatistics& network_statistics() const { return statistics_; }
   /// The hysteresis memory `state` moved along a change of the magnet fluxes (per turn) from `before` to
   /// `after` (the play operator; unchanged without hysteresis).
   Eigen::Vector4d moved_hysteresis(const Eigen::Vector4d& state, const Eigen::Vector4d& flux_before,
                                    const Eigen::Vector4d& flux_after) const;
-  const Eigen::Vector4d& hysteresis_state() const { return hysteresis_state_; }
-  void set_hysteresis_state(const Eigen::Vector4d& s) { hysteresis_state_ = s; }
   /// ∂(dφ/dt)/∂s, per unit of hysteresis memory: the coercive MMF enters dφ/dt = a·v − b·(F + H_c·l·s)
   /// linearly, so the derivative is affine in the memory with this (negative) slope.
   double flux_rate_per_memory() const { return -flux_rate_per_mmf_ * coercive_mmf_; }
 
  private:
   using FluxMap = ReluctanceNetwork::FluxMap;
-  using NetworkSolution = Eigen::Matrix<double, kMagnets + kPoles, 1>;  ///< [magnet MMFs; pole fluxes]
   /// A flux map to first order in position: m0 + Δx·mx + Δy·my.
   struct FirstOrderMap {
     FluxMap m0, mx, my;
   };
-  // The expansion point and what is kept around it: [S, S_x, S_y, D, D_x, D_y], the solution at φ0 and
-  // its position derivatives, then the map of flux changes and its position derivatives (linear iron: the
-  // network's flux map, with φ0 = 0 and S = 0; saturation: the network linearized at the point), so that
-  // predict() is one product with [1, Δx, Δy, Δφ, Δx·Δφ, Δy·Δφ].
-  struct Expansion {
-    double x0 = 1e300, y0 = 1e300;
-    Eigen::Vector4d phi0 = Eigen::Vector4d::Zero();
-    Eigen::Matrix<double, kMagnets + kPoles, 3 + 3 * kMagnets> terms;
-    void set(const NetworkSolution& s0, const NetworkSolution& sx, const NetworkSolution& sy, const FirstOrderMap& d) {
-      terms << s0, sx, sy, d.m0, d.mx, d.my;
-    }
-  };
+  static void set_expansion(NetworkExpansion& e, const NetworkSolution& s0, const NetworkSolution& sx,
+                            const NetworkSolution& sy, const FirstOrderMap& d) {
+    e.terms << s0, sx, sy, d.m0, d.mx, d.my;
+  }
   FirstOrderMap expand_map(double x, double y, const IronPermeability& mu) const;
-  NetworkSolution predict(double x, double y, const Eigen::Vector4d& phi) const;
+  NetworkSolution predict(const PlantContext& c, double x, double y, const Eigen::Vector4d& phi) const;
   /// [MMFs; pole fluxes] for magnet fluxes phi at (x, y).
-  NetworkSolution network_solution(double x, double y, const Eigen::Vector4d& phi) const;
-  NetworkSolution network_at(const PlantState& s) const;  ///< at the state's fluxes and rotor position
-  Eigen::Vector4d magnetizing_mmf(const NetworkSolution& r) const;      ///< F, with the coercive MMF
-  Eigen::Vector4d magnetizing_current(const NetworkSolution& r) const;  ///< F/N
-  /// The saturated network iterated (warm start: the last permeabilities).
-  NetworkSolution iterated_solution(double x, double y, const Eigen::Vector4d& phi,
+  NetworkSolution network_solution(PlantContext& c, double x, double y, const Eigen::Vector4d& phi) const;
+  NetworkSolution network_at(PlantContext& c, const PlantState& s) const;  ///< at the state's fluxes and position
+  Eigen::Vector4d magnetizing_mmf(const PlantContext& c, const NetworkSolution& r) const;      ///< F, with the coercive MMF
+  Eigen::Vector4d magnetizing_current_of(const PlantContext& c, const NetworkSolution& r) const;  ///< F/N
+  /// The saturated network iterated (warm start: the context's last permeabilities).
+  NetworkSolution iterated_solution(PlantContext& c, double x, double y, const Eigen::Vector4d& phi,
                                     ReluctanceNetwork::IronFluxDensity* iron = nullptr) const;
-  void expand_saturated_at(double x, double y, const Eigen::Vector4d& phi) const;
+  void expand_saturated_at(PlantContext& c, double x, double y, const Eigen::Vector4d& phi) const;
   template <class ErrorAt>
-  double probed_radius(double radius, double largest, ErrorAt error_at) const;
+  double probed_radius(PlantContext& c, double radius, double largest, ErrorAt error_at) const;
 
   ReluctanceNetwork network_;
   PlantOptions options_;
-  mutable Expansion expansion_;
-  mutable NetworkStatistics statistics_;
   double turns_, resistance_, eddy_resistance_, mass_, gravity_;
-  double misalignment_x_, misalignment_y_;  ///< magnetic centre offset: the network sees x + mx, y + my
+  double misalignment_x_, misalignment_y_;  ///< m, magnetic centre offset: the network sees x + mx, y + my
   bool eddy_;
-  mutable double flux_radius_;      ///< saturation: the adapted radius (relative flux change)
-  mutable double position_radius_;  ///< saturation: the adapted radius in position (≤ network_refresh_distance)
-  mutable long served_ = 0;         ///< saturation: evaluations served by the current expansion point
-  mutable double mean_served_ = 16; ///< saturation: moving average of served_ over the last points
-  mutable double probed_level_ = 0; ///< saturation: ReluctanceNetwork::saturation_level at the last radius check
-  mutable long probed_at_ = 0;      ///< saturation: expansion point of the last radius check
-  mutable long iterate_for_ = 0;    ///< saturation: evaluations still to iterate directly
-  mutable long iterate_next_ = 64;  ///< saturation: length of the next stretch of direct iteration
-  mutable IronPermeability saturated_permeability_;  ///< warm start of the saturation iteration
   bool hysteresis_;
   double coercive_mmf_ = 0;   ///< H_c · (iron path length of a magnet)
   double flux_rate_per_volt_ = 0;  ///< 1/(N(1 + R/R_e)), see flux_rate_per_volt()

@@ -12,6 +12,7 @@
 #include "amb/dense_trajectory.hpp"
 #include "amb/fixed_length_vector_ops.hpp"
 #include "amb/position_controller.hpp"
+#include "amb/system_parameters.hpp"
 #include "amb/power_amplifier.hpp"
 #include "amb/pwm_period.hpp"
 #include "core/errors.hpp"
@@ -46,10 +47,10 @@ void check(int flag, const char* call) {
 class Run {
  public:
   Run(const SystemParameters& p, const SimulationOptions& o, SignalSink& sink)
-      : p_(p), o_(o), sink_(sink), plant_(p, o.plant), recorder_(plant_), Tsw_(1.0 / p.switching_frequency),
+      : p_(p), o_(o), sink_(sink), plant_(p, o.plant), dynamics_(plant_.make_context()),
+        record_context_(plant_.make_context()), Tsw_(1.0 / p.switching_frequency),
         ratio_(static_cast<int>(std::lround(p.switching_frequency / p.control_frequency))),
-        controller_x_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency),
-        controller_y_(p.kp, p.ki, p.kd, 1.0 / p.control_frequency) {
+        controller_(make_position_controller(p, o.controller.get())) {
     for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
     current_reference_.setConstant(p.bias_current);
     edge_fuzz_ = 1e-9 * Tsw_;
@@ -66,9 +67,9 @@ class Run {
     const double a = 2 * M_PI * p_.rotation_speed * t;
     return p_.imbalance_force * Eigen::Vector2d(std::cos(a), std::sin(a));
   }
-  PlantState derivative(double t, const PlantState& y, const Eigen::Vector4d& v) const {
-    PlantState d = plant_.derivative(y, v, imbalance(t));
-    if (o_.hold_rotor) d.tail<4>().setZero();
+  PlantState derivative(double t, const PlantState& y, const Eigen::Vector4d& v) {
+    PlantState d = plant_.derivative(dynamics_, y, v, imbalance(t));
+    if (o_.hold_rotor) position(d).setZero(), velocity(d).setZero();
     return d;
   }
   // The coil voltages the right-hand side sees at t. ARKODE is not restarted at an edge: its step ends on
@@ -89,8 +90,8 @@ class Run {
     for (const Evaluation& e : recent_)
       if (e.y == y) {
         PlantState f = e.f;
-        f.head<4>() += plant_.flux_rate_per_volt() * (v - e.v) +
-                       plant_.flux_rate_per_memory() * (plant_.hysteresis_state() - e.memory);
+        fluxes(f) += plant_.flux_rate_per_volt() * (v - e.v) +
+                       plant_.flux_rate_per_memory() * (dynamics_.hysteresis - e.memory);
         return f;
       }
     ++piece_derivatives_;
@@ -114,10 +115,10 @@ class Run {
   bool carries_memory_at(double t) const { return carry_.armed && t >= carry_.time - edge_fuzz_; }
   // The memory at the last edge so far, moved on to state y's fluxes.
   Eigen::Vector4d memory_moved_to(const PlantState& y) const {
-    return plant_.moved_hysteresis(carry_.memory, carry_.flux, y.head<kMagnets>());
+    return plant_.moved_hysteresis(carry_.memory, carry_.flux, fluxes(y));
   }
   // y is at an edge: the memory moves there.
-  void move_memory_to(const PlantState& y) { carry_.memory = memory_moved_to(y), carry_.flux = y.head<kMagnets>(); }
+  void move_memory_to(const PlantState& y) { carry_.memory = memory_moved_to(y), carry_.flux = fluxes(y); }
   const Eigen::Vector4d& carried_memory(const PlantState& y) {
     carry_.evaluated = true, carry_.y = y;
     carry_.moved = memory_moved_to(y);
@@ -129,10 +130,10 @@ class Run {
       const Eigen::Map<const PlantState> state(NV_DATA_S(y));
       const Eigen::Vector4d v = r->voltage_at(t);
       PlantState f = r->derivative(t, state, v);
-      Eigen::Vector4d memory = r->plant_.hysteresis_state();
+      Eigen::Vector4d memory = r->dynamics_.hysteresis;
       if (r->carries_memory_at(t)) {
         memory = r->carried_memory(state);
-        f.head<4>() += r->plant_.flux_rate_per_memory() * (memory - r->plant_.hysteresis_state());
+        fluxes(f) += r->plant_.flux_rate_per_memory() * (memory - r->dynamics_.hysteresis);
       }
       r->recent_[r->next_recent_++ % r->recent_.size()] = {state, f, v, memory};
       Eigen::Map<PlantState>(NV_DATA_S(ydot)) = f;
@@ -153,13 +154,13 @@ class Run {
     int k = 0;
     if (r->comparators_) {
       try {
-        const Eigen::Vector4d i = r->plant_.outputs(s, r->pwm_.voltage(t - r->edge_fuzz_)).current;
+        const Eigen::Vector4d i = r->plant_.outputs(r->dynamics_, s, r->pwm_.voltage(t - r->edge_fuzz_)).current;
         for (int m = 0; m < kMagnets; ++m) g[k++] = r->p_.amplifier_current_limit - i(m);
       } catch (const NumericalFailure&) {
         return -1;
       }
     }
-    if (r->watching_retainer_) g[k++] = r->p_.retainer_clearance - std::sqrt(s(4) * s(4) + s(5) * s(5));
+    if (r->watching_retainer_) g[k++] = r->p_.retainer_clearance - std::sqrt(radial_squared(s));
     return 0;
   }
 
@@ -180,20 +181,22 @@ class Run {
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
   void measure_ripple(double t_reached);
   void record(double t);
-  std::vector<std::string> select_columns();
+  const double* source_of(const RecordedSignal& signal) const;
+  io::TimeSeries select_columns();
   void finish_measurement();
   Eigen::Vector2d sensor_reading(const PlantState& s);
 
   const SystemParameters& p_;
   const SimulationOptions& o_;
   SignalSink& sink_;
-  // The plant of the dynamics (right-hand side, amplifier samples, DCM ripple), and a copy for the record:
-  // the network's expansion points follow the evaluations, so the record has its own and what is recorded
-  // cannot change the dynamics (both keep the same hysteresis memory).
-  MagneticPlant plant_, recorder_;
+  // The plant, with a context for the dynamics (right-hand side, amplifier samples, DCM ripple) and one for
+  // the record: the network's expansion points follow the evaluations, so the record has its own and what
+  // is recorded cannot change the dynamics (both keep the same hysteresis memory).
+  MagneticPlant plant_;
+  PlantContext dynamics_, record_context_;
   double Tsw_;
   int ratio_;
-  PositionController controller_x_, controller_y_;
+  std::unique_ptr<PositionController> controller_;
   std::vector<PowerAmplifier> amplifiers_;
   Eigen::Vector4d current_reference_, duty_ = Eigen::Vector4d::Constant(0.5);
   PwmPeriod pwm_;                 ///< the current switching period
@@ -251,7 +254,7 @@ void Run::control_step(double t, const PlantState& s) {
   Eigen::Vector2d measured = sensor_reading(s);
   if (p_.dcm_self_sensing) measured.y() = y_dcm_;  // the y sensor is replaced by the DCM estimate
   if (o_.point == InjectionPoint::Output) measured += inj;
-  command_ = {controller_x_.update(reference_.x(), measured.x()), controller_y_.update(reference_.y(), measured.y())};
+  command_ = controller_->update(reference_, measured);
   if (o_.point == InjectionPoint::ControllerOutput) command_ += inj;
   const double i0 = p_.bias_current;
   current_reference_ = Eigen::Vector4d(i0 + command_.y(), i0 + command_.x(), i0 - command_.y(), i0 - command_.x())
@@ -261,7 +264,7 @@ void Run::control_step(double t, const PlantState& s) {
 // Sensors: (1 + gain error)·position(t − delay) + offset + noise.
 Eigen::Vector2d Run::sensor_reading(const PlantState& s) {
   // The delay line holds at most delay + 1 samples, so its front is the sample `delay` ago (or the oldest).
-  const Eigen::Vector2d pos = delay_samples_ > 0 && !history_.empty() ? history_.front() : Eigen::Vector2d(s(4), s(5));
+  const Eigen::Vector2d pos = delay_samples_ > 0 && !history_.empty() ? history_.front() : Eigen::Vector2d(position(s));
   Eigen::Vector2d reading = (1 + p_.sensor_gain_error) * pos + Eigen::Vector2d::Constant(p_.sensor_offset);
   if (p_.sensor_noise > 0) reading += p_.sensor_noise * Eigen::Vector2d(normal_(rng_), normal_(rng_));
   return reading;
@@ -293,7 +296,7 @@ void Run::measure_ripple(double t_reached) {
   std::array<double, 4> points = {pwm_.t0, pwm_.on(0), pwm_.off(0), t_reached};
   for (int k = 1; k < 4; ++k) points[k] = std::clamp(points[k], pwm_.t0, t_reached);
   std::array<Eigen::Vector4d, 4> magnetizing;
-  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.magnetizing_current(trajectory_.at(points[k]));
+  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.magnetizing_current(dynamics_, trajectory_.at(points[k]));
   for (int k = 0; k < 3; ++k) {
     if (points[k + 1] <= points[k]) continue;
     const Eigen::Vector4d v = pwm_.voltage(0.5 * (points[k] + points[k + 1]));
@@ -309,49 +312,60 @@ void Run::record(double t) {
   const PlantState& s = sample_state_;
   if (record_voltages_) sample_voltage_ = pwm_.voltage(t);
   if (record_outputs_) {
-    const PlantOutputs out = recorder_.outputs(s, sample_voltage_);
+    const PlantOutputs out = plant_.outputs(record_context_, s, sample_voltage_);
     sample_outputs_ << out.current, out.magnetic.force, out.magnetic.flux_density;
   }
   for (std::size_t k = 0; k < sources_.size(); ++k) selected_[k] = *sources_[k];
-  max_radial_squared_ = std::max(max_radial_squared_, s(4) * s(4) + s(5) * s(5));
+  max_radial_squared_ = std::max(max_radial_squared_, radial_squared(s));
   if (delay_samples_ > 0) {
-    history_.emplace_back(s(4), s(5));
+    history_.emplace_back(position(s));
     if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
   }
   decimator_->push(selected_.data());
 }
 
-// The recorded columns: all signals, or the selection in its order; the plant's outputs (the last
-// columns of the full row) are evaluated only if one of them is selected.
-std::vector<std::string> Run::select_columns() {
-  const std::vector<std::string> all = recorded_signal_names(p_);
-  const std::vector<std::string> names = o_.signals.empty() ? all : o_.signals;
-  const int first_output = static_cast<int>(all.size()) - (kMagnets + 2 + kPoles);  // i1…i4, force_x/y, B1…B8
-  // Where each signal of recorded_signal_names() is read from, in its order.
-  std::vector<const double*> source;
-  for (int k = 4; k < kPlantStates; ++k) source.push_back(sample_state_.data() + k);
-  for (const Eigen::Vector2d* v : {&reference_, &command_})
-    for (int a = 0; a < 2; ++a) source.push_back(v->data() + a);
-  for (const Eigen::Vector4d* v : {&current_reference_, &sample_voltage_, &duty_})
-    for (int m = 0; m < kMagnets; ++m) source.push_back(v->data() + m);
-  if (p_.dcm_self_sensing) source.insert(source.end(), {&i_max_, &b_hat_, &y_dcm_});
-  for (int k = 0; k < sample_outputs_.size(); ++k) source.push_back(sample_outputs_.data() + k);
-  for (const std::string& n : names) {
-    const auto it = std::find(all.begin(), all.end(), n);
+// Where a recorded signal's value is held during a run.
+const double* Run::source_of(const RecordedSignal& signal) const {
+  switch (signal.source) {
+    case SignalSource::RotorState: return sample_state_.data() + kMagnets + signal.index;  // after the fluxes
+    case SignalSource::Reference: return reference_.data() + signal.index;
+    case SignalSource::CurrentCommand: return command_.data() + signal.index;
+    case SignalSource::CurrentReference: return current_reference_.data() + signal.index;
+    case SignalSource::CoilVoltage: return sample_voltage_.data() + signal.index;
+    case SignalSource::Duty: return duty_.data() + signal.index;
+    case SignalSource::DcmEstimate: return signal.index == 0 ? &i_max_ : signal.index == 1 ? &b_hat_ : &y_dcm_;
+    case SignalSource::PlantOutput: return sample_outputs_.data() + signal.index;
+  }
+  return nullptr;
+}
+
+// The recorded columns: all signals, or the selection in its order. The plant's outputs are evaluated
+// only if one of them is selected, the coil voltages only if they or the outputs are.
+io::TimeSeries Run::select_columns() {
+  const std::vector<RecordedSignal>& all = recorded_signals(p_);
+  std::vector<const RecordedSignal*> selected;
+  if (o_.signals.empty())
+    for (const RecordedSignal& s : all) selected.push_back(&s);
+  for (const std::string& n : o_.signals) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const RecordedSignal& s) { return s.name == n; });
     if (it == all.end()) {
       std::string known;
-      for (const auto& a : all) known += (known.empty() ? "" : ", ") + a;
+      for (const auto& a : all) known += (known.empty() ? "" : ", ") + a.name;
       require(false, "simulation signals", "no signal named '" + n + "' (expected one of " + known + ")");
     }
-    require(std::count(names.begin(), names.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
-    const int column = static_cast<int>(it - all.begin());
-    sources_.push_back(source[column]);
-    record_outputs_ = record_outputs_ || column >= first_output;
-    record_voltages_ = record_voltages_ || (n.size() == 2 && n[0] == 'v' && n[1] >= '1' && n[1] <= '4');
+    require(std::count(o_.signals.begin(), o_.signals.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
+    selected.push_back(&*it);
+  }
+  io::TimeSeries layout = io::layout_of({}, {}, o_.output_rate_hz);
+  for (const RecordedSignal* s : selected) {
+    layout.names.push_back(s->name), layout.units.push_back(s->unit);
+    sources_.push_back(source_of(*s));
+    record_outputs_ = record_outputs_ || s->source == SignalSource::PlantOutput;
+    record_voltages_ = record_voltages_ || s->source == SignalSource::CoilVoltage;
   }
   record_voltages_ = record_voltages_ || record_outputs_;  // the outputs depend on the voltages (eddy branch)
   selected_.resize(sources_.size());
-  return names;
+  return layout;
 }
 
 void Run::setup_integrator(const PlantState& s) {
@@ -388,7 +402,7 @@ void Run::setup_integrator(const PlantState& s) {
 // or closer than four periods at the present speed. Far from it ARKODE's root checks (≈ 4 % of a run) are
 // switched off; the rotor cannot cover the remaining distance within one switching period.
 void Run::watch_retainer(const PlantState& s) {
-  const double r = std::sqrt(s(4) * s(4) + s(5) * s(5)), speed = std::sqrt(s(6) * s(6) + s(7) * s(7));
+  const double r = std::sqrt(radial_squared(s)), speed = velocity(s).norm();
   const bool near = r > 0.5 * p_.retainer_clearance || 4 * speed * Tsw_ > p_.retainer_clearance - r;
   if (near == watching_retainer_) return;
   watching_retainer_ = near;
@@ -429,7 +443,7 @@ void Run::locate_trip(const RootsFound& found, double t0, const PlantState& y0, 
   const PlantState y1 = Eigen::Map<const PlantState>(NV_DATA_S(in_.step_end));
   DenseTrajectory step;
   step.add({t0, t1, y0, y1, f0, derivative_on_interval(t1, y1, v)});
-  const auto g = [&](double s) { return p_.amplifier_current_limit - plant_.outputs(step.at(s), v).current(m); };
+  const auto g = [&](double s) { return p_.amplifier_current_limit - plant_.outputs(dynamics_, step.at(s), v).current(m); };
   double a = t0, b = t1, ga = g(a), gb = g(b);
   if (!(ga > 0 && gb <= 0)) return;  // the edge's jump (see trips): ARKODE's root stands
   for (int k = 0, side = 0; k < 60 && b - a > 1e-12 * Tsw_; ++k) {
@@ -461,10 +475,11 @@ bool Run::handle_roots(const RootsFound& found, double t, PlantState& y) {
   if (watching_retainer_ && found[(comparators_ ? kMagnets : 0)] != 0) {
     if (summary_.levitated) summary_.levitated = false, summary_.delevitation_time = t;
     if (o_.on_contact == ContactBehaviour::Stop) return true;
-    const double r = std::sqrt(y(4) * y(4) + y(5) * y(5)), nx = y(4) / r, ny = y(5) / r;
-    y(4) = nx * p_.retainer_clearance * (1 - 1e-9), y(5) = ny * p_.retainer_clearance * (1 - 1e-9);
-    const double vr = y(6) * nx + y(7) * ny;
-    if (vr > 0) y(6) -= vr * nx, y(7) -= vr * ny;
+    // On the circle just inside the retainer, the outward velocity removed.
+    const Eigen::Vector2d normal = position(y) / std::sqrt(radial_squared(y));
+    position(y) = normal * p_.retainer_clearance * (1 - 1e-9);
+    const double outward = velocity(y).dot(normal);
+    if (outward > 0) velocity(y) -= outward * normal;
     restart = true;
   }
   if (restart) reset(t, y);
@@ -537,7 +552,7 @@ bool Run::integrate_period(double t_end, double& t, PlantState& y) {
     restart_ = true;
   memory_carried_ = false;
   // The hysteresis memory moves along the magnet fluxes at the edges, where their extremes are.
-  carry_.memory = plant_.hysteresis_state(), carry_.flux = y.head<kMagnets>();
+  carry_.memory = dynamics_.hysteresis, carry_.flux = fluxes(y);
   for (const double edge : pwm_.sorted_edges()) {
     if (edge >= t_end) break;
     if (edge <= t) continue;
@@ -561,12 +576,12 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
     const double ts = double(next_sample) * kBasePeriod;
     if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
     if (record_outputs_) sample_state_ = trajectory_.at(ts);
-    else sample_state_.tail<4>() = trajectory_.segment_at<4, 4>(ts);  // the fluxes are not recorded (stay 0)
+    else sample_state_.tail<4>() = trajectory_.segment_at<kMagnets, 4>(ts);  // position and velocity only
     record(ts);
     ++next_sample;
   }
   if (measuring_) measure_ripple(t_reached);
-  if (p_.hysteresis && !stopped) plant_.set_hysteresis_state(carry_.moved), recorder_.set_hysteresis_state(carry_.moved);
+  if (p_.hysteresis && !stopped) dynamics_.hysteresis = record_context_.hysteresis = carry_.moved;
 }
 
 SimulationSummary Run::execute() {
@@ -584,10 +599,10 @@ SimulationSummary Run::execute() {
           "axis xy needs a two-channel excitation");
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const auto names = select_columns();
-  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(names.size()), kBaseRate, factor,
-                                                              [this](const double* row) { sink_.write(row); });
-  sink_.begin(names, o_.output_rate_hz);
+  const io::TimeSeries layout = select_columns();
+  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(layout.names.size()), kBaseRate,
+                                                              factor, [this](const double* row) { sink_.write(row); });
+  sink_.begin(layout);
 
   PlantState y = plant_.state_with_currents(o_.rotor_position.x(), o_.rotor_position.y(),
                                             Eigen::Vector4d::Constant(p_.bias_current));
@@ -603,7 +618,7 @@ SimulationSummary Run::execute() {
     if (measuring_) finish_measurement();
     measuring_ = p_.dcm_self_sensing && k % 2 == 1;
     if (k % ratio_ == 0) control_step(t0, y);
-    const Eigen::Vector4d i_start = plant_.coil_current(plant_.magnetizing_current(y), low);  // sampled by the amplifiers
+    const Eigen::Vector4d i_start = plant_.coil_current(plant_.magnetizing_current(dynamics_, y), low);  // sampled by the amplifiers
     amplifier_step(i_start);
     // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
     const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
@@ -619,7 +634,8 @@ SimulationSummary Run::execute() {
   long nfe = 0;
   ERKStepGetNumRhsEvals(in_.mem, &nfe);
   summary_.rhs_evaluations = nfe + piece_derivatives_;
-  summary_.network = plant_.network_statistics();
+  summary_.network = dynamics_.statistics;
+  summary_.controller = controller_->description();
   summary_.samples = decimator_->written();
   summary_.max_radial_m = std::sqrt(max_radial_squared_);
   summary_.dcm = dcm_;
@@ -631,21 +647,45 @@ SimulationSummary Run::execute() {
 
 }  // namespace
 
+namespace {
+
+std::vector<RecordedSignal> signal_table(bool dcm) {
+  using S = SignalSource;
+  std::vector<RecordedSignal> t = {{"x", "m", S::RotorState, 0},       {"y", "m", S::RotorState, 1},
+                                   {"vx", "m/s", S::RotorState, 2},    {"vy", "m/s", S::RotorState, 3},
+                                   {"ref_x", "m", S::Reference, 0},    {"ref_y", "m", S::Reference, 1},
+                                   {"u_x", "A", S::CurrentCommand, 0}, {"u_y", "A", S::CurrentCommand, 1}};
+  const auto per_magnet = [&](const std::string& base, const char* unit, SignalSource source) {
+    for (int m = 0; m < kMagnets; ++m) t.push_back({base + std::to_string(m + 1), unit, source, m});
+  };
+  per_magnet("i_ref", "A", S::CurrentReference);
+  per_magnet("v", "V", S::CoilVoltage);
+  per_magnet("duty", "1", S::Duty);
+  if (dcm) t.insert(t.end(), {{"dcm_i_max", "A", S::DcmEstimate, 0}, {"dcm_b_hat", "T", S::DcmEstimate, 1},
+                              {"y_dcm", "m", S::DcmEstimate, 2}});
+  per_magnet("i", "A", S::PlantOutput);  // the plant's outputs: currents, force, pole flux densities
+  t.push_back({"force_x", "N", S::PlantOutput, kMagnets});
+  t.push_back({"force_y", "N", S::PlantOutput, kMagnets + 1});
+  for (int k = 0; k < kPoles; ++k) t.push_back({"B" + std::to_string(k + 1), "T", S::PlantOutput, kMagnets + 2 + k});
+  return t;
+}
+
+}  // namespace
+
+const std::vector<RecordedSignal>& recorded_signals(const SystemParameters& system) {
+  static const std::vector<RecordedSignal> sensed = signal_table(false), dcm = signal_table(true);
+  return system.dcm_self_sensing ? dcm : sensed;
+}
+
 std::vector<std::string> recorded_signal_names(const SystemParameters& system) {
-  std::vector<std::string> n = {"x", "y", "vx", "vy", "ref_x", "ref_y", "u_x", "u_y"};
-  for (const char* base : {"i_ref", "v", "duty"})
-    for (int m = 1; m <= kMagnets; ++m) n.push_back(std::string(base) + std::to_string(m));
-  if (system.dcm_self_sensing) n.insert(n.end(), {"dcm_i_max", "dcm_b_hat", "y_dcm"});
-  for (int m = 1; m <= kMagnets; ++m) n.push_back("i" + std::to_string(m));
-  n.push_back("force_x");
-  n.push_back("force_y");
-  for (int k = 1; k <= kPoles; ++k) n.push_back("B" + std::to_string(k));
+  std::vector<std::string> n;
+  for (const RecordedSignal& s : recorded_signals(system)) n.push_back(s.name);
   return n;
 }
 
 DcmCalibration calibrate_dcm(const SystemParameters& system) {
   SystemParameters p = system;
-  p.kp = p.ki = p.kd = 0;  // controllers off: the current commands are set directly
+  p.controller = "pid", p.kp = p.ki = p.kd = 0;  // controllers off: the current commands are set directly
   p.gravity = false;
   std::vector<std::array<double, 3>> rows;  // y, B̂, i_max
   for (double y = -150e-6; y <= 150e-6 + 1e-12; y += 50e-6)
@@ -660,12 +700,13 @@ DcmCalibration calibrate_dcm(const SystemParameters& system) {
       o.injection_rate_hz = 1.0 / o.duration;
       o.dcm = DcmCalibration{1.0, 0, 0, 0, 0, 0, "raw ripple"};
       o.signals = {"dcm_b_hat", "dcm_i_max"};
-      MemorySink sink;
+      TimeSeriesSink sink;
       Run run(p, o, sink);
       run.execute();
       // Settled: the second half of the run.
-      const Eigen::Index n = sink.rows();
-      rows.push_back({y, sink.column("dcm_b_hat").tail(n / 2).mean(), sink.column("dcm_i_max").tail(n / 2).mean()});
+      const io::TimeSeries& r = sink.record();
+      const Eigen::Index n = r.samples();
+      rows.push_back({y, r.signal("dcm_b_hat").tail(n / 2).mean(), r.signal("dcm_i_max").tail(n / 2).mean()});
     }
   Eigen::MatrixXd U(rows.size(), 3);  // columns y, B̂², B̂ (intercept added by the fit)
   Eigen::MatrixXd Y(rows.size(), 1);
@@ -691,20 +732,19 @@ SimulationSummary simulate(const SystemParameters& system, const SimulationOptio
   return run.execute();
 }
 
-void MemorySink::begin(const std::vector<std::string>& n, double rate) {
-  names = n, rate_hz = rate;
-  data.clear();
+void TimeSeriesSink::begin(const io::TimeSeries& layout) {
+  record_ = layout;
+  rows_.clear();
 }
 
-void MemorySink::write(const double* row) { data.insert(data.end(), row, row + names.size()); }
+void TimeSeriesSink::write(const double* row) { rows_.insert(rows_.end(), row, row + record_.names.size()); }
 
-Eigen::VectorXd MemorySink::column(const std::string& name) const {
-  const auto it = std::find(names.begin(), names.end(), name);
-  require(it != names.end(), "simulation record", "no signal named '" + name + "'");
-  const auto c = it - names.begin();
-  Eigen::VectorXd v(rows());
-  for (Eigen::Index r = 0; r < rows(); ++r) v(r) = data[r * names.size() + c];
-  return v;
+void TimeSeriesSink::end() {
+  const auto columns = static_cast<Eigen::Index>(record_.names.size());
+  const Eigen::Index rows = columns == 0 ? 0 : Eigen::Index(rows_.size()) / columns;
+  record_.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      rows_.data(), rows, columns);
+  std::vector<double>().swap(rows_);
 }
 
 }  // namespace ambstudio::amb

@@ -5,8 +5,8 @@
 // (explicit Runge–Kutta) between the switching and sampling instants, which are known in advance and end
 // integration intervals exactly; the retainer-bearing contact and the overcurrent comparators are found
 // by root finding.
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <deque>
 #include <optional>
 #include <memory>
@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "amb/magnetic_plant.hpp"
+#include "io/time_series.hpp"
 #include "jobs/cancellation.hpp"
+#include "lti/state_space.hpp"
 
 namespace ambstudio::amb {
 
@@ -31,7 +33,10 @@ enum class ContactBehaviour {
 /// coil 1 (top) over a fixed-50 %-duty switching period and B̂ = μ0 N ī / (2 g0) the pole flux density
 /// estimated from the period's mean current.
 struct DcmCalibration {
-  double k_dcm = 0, k0 = 0, k1 = 0, k2 = 0;
+  double k_dcm = 0;  ///< A/m: ripple per metre of position
+  double k0 = 0;     ///< A
+  double k1 = 0;     ///< A/T
+  double k2 = 0;     ///< A/T²
   double r_squared = 0;  ///< of the calibration fit
   int points = 0;        ///< static operating points used
   std::string method;
@@ -40,7 +45,7 @@ struct DcmCalibration {
 struct SimulationOptions {
   double duration = 0.1;              ///< simulated seconds
   double output_rate_hz = 1e6;        ///< recorded rate; below 1 MHz the record is decimated (anti-aliased)
-  /// Signals to record, in this order (names of recorded_signal_names()); empty = all. Fewer signals cost
+  /// Signals to record, in this order (names of recorded_signals()); empty = all. Fewer signals cost
   /// less: each recorded signal is filtered at 1 MHz, and the plant's outputs (currents, forces, flux
   /// densities) are evaluated at 1 MHz only if one of them is recorded.
   std::vector<std::string> signals;
@@ -55,6 +60,9 @@ struct SimulationOptions {
   double fixed_step = 25e-6;
   double relative_tolerance = 1e-7;   ///< ARKODE tolerance (adaptive steps); absolute tolerances scale with each state
   PlantOptions plant;                 ///< how the plant evaluates its network (expansion, saturation tolerance)
+  /// The position controller: a discrete state-space model (see position_controller.hpp); null = the
+  /// system's own (SystemParameters::controller).
+  std::shared_ptr<const lti::StateSpace> controller;
   std::uint64_t seed = 1;             ///< random effects (sensor noise): same seed, same bits
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
@@ -69,7 +77,8 @@ struct SimulationOptions {
 class SignalSink {
  public:
   virtual ~SignalSink() = default;
-  virtual void begin(const std::vector<std::string>& names, double rate_hz) = 0;
+  /// The record's columns (names, units) and rate, before the first row.
+  virtual void begin(const io::TimeSeries& layout) = 0;
   virtual void write(const double* row) = 0;
   virtual void end() = 0;
 };
@@ -78,8 +87,8 @@ struct SimulationSummary {
   bool levitated = true;
   double delevitation_time = -1;  ///< s, −1 if the rotor stayed within the retainer clearance
   double max_radial_m = 0;        ///< largest |(x, y)| seen at the recorded samples
-  double simulated_time = 0;
-  double wall_time = 0;
+  double simulated_time = 0;      ///< s
+  double wall_time = 0;           ///< s, wall-clock time of the run (without a DCM calibration before it)
   double realtime_factor = 0;     ///< simulated / wall-clock seconds
   long samples = 0;               ///< rows written to the sink
   long segments = 0;              ///< integration intervals (between switching edges and sampling instants)
@@ -88,11 +97,35 @@ struct SimulationSummary {
   long rhs_evaluations = 0;
   long comparator_events = 0;     ///< +V pulses ended by the overcurrent comparators (amplifier_current_limit)
   std::string method;             ///< integrator and table used
+  std::string controller;         ///< the position controller used (PositionController::description)
   NetworkStatistics network;      ///< the plant's network evaluations (expansion points, saturation error)
   std::optional<DcmCalibration> dcm;  ///< the DCM conversion used (self-sensing systems)
 };
 
-/// Names of the recorded signals of a system, in column order (DCM systems add dcm_i_max, dcm_b_hat, y_dcm).
+/// Where a recorded signal is read from.
+enum class SignalSource {
+  RotorState,        ///< position x, y and velocity of the rotor
+  Reference,         ///< position references (injection point 1)
+  CurrentCommand,    ///< position controllers' outputs (with injection point 2)
+  CurrentReference,  ///< amplifiers' current references i0 ± u
+  CoilVoltage,       ///< the amplifiers' output voltages
+  Duty,              ///< the amplifiers' duty cycles
+  DcmEstimate,       ///< DCM self-sensing: ripple, flux density estimate, position estimate (section 2.1.4)
+  PlantOutput,       ///< coil currents, forces and pole flux densities (evaluated at 1 MHz only if recorded)
+};
+
+/// One recorded column: its name, SI unit (ASCII) and source; `index` is its element within the source.
+struct RecordedSignal {
+  std::string name;
+  std::string unit;
+  SignalSource source;
+  int index;
+};
+
+/// The recorded signals of a system, in column order (DCM systems add dcm_i_max, dcm_b_hat, y_dcm): the one
+/// table the record's names and units come from.
+const std::vector<RecordedSignal>& recorded_signals(const SystemParameters& system);
+/// Their names, in column order.
 std::vector<std::string> recorded_signal_names(const SystemParameters& system);
 
 /// Calibrates DCM self-sensing automatically from static runs of the simulator: the rotor is held at
@@ -109,22 +142,24 @@ SimulationSummary simulate(const SystemParameters& system, const SimulationOptio
 /// A sink that discards the rows (runs that need only the summary).
 class NullSink : public SignalSink {
  public:
-  void begin(const std::vector<std::string>&, double) override {}
+  void begin(const io::TimeSeries&) override {}
   void write(const double*) override {}
   void end() override {}
 };
 
-/// A sink that keeps everything (for tests, the GUI and .mat output).
-class MemorySink : public SignalSink {
+/// A sink that keeps the whole record as an io::TimeSeries (tests, the GUI, batch runs).
+class TimeSeriesSink : public SignalSink {
  public:
-  void begin(const std::vector<std::string>& names, double rate_hz) override;
+  void begin(const io::TimeSeries& layout) override;
   void write(const double* row) override;
-  void end() override {}
-  std::vector<std::string> names;
-  double rate_hz = 0;
-  std::vector<double> data;  ///< row-major
-  Eigen::Index rows() const { return names.empty() ? 0 : Eigen::Index(data.size() / names.size()); }
-  Eigen::VectorXd column(const std::string& name) const;
+  void end() override;  ///< moves the rows into record()
+  /// The record (complete after end()).
+  const io::TimeSeries& record() const { return record_; }
+  io::TimeSeries take_record() { return std::move(record_); }
+
+ private:
+  io::TimeSeries record_;
+  std::vector<double> rows_;  ///< row-major, until end()
 };
 
 }  // namespace ambstudio::amb

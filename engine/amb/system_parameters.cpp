@@ -87,7 +87,7 @@ const std::vector<SwitchKey>& switch_keys() {
   return k;
 }
 
-const std::set<std::string> kHeaderKeys = {"format", "name", "description", "base"};
+const std::set<std::string> kHeaderKeys = {"format", "name", "description", "base", "controller"};
 
 double parse_number(const std::string& text, const std::string& where) {
   double v = 0;
@@ -113,7 +113,7 @@ bool assign(P& p, const std::string& key, const std::string& text, const std::st
 }
 
 std::string unknown_key_message(const std::string& key) {
-  std::string all;
+  std::string all = "controller";
   for (const auto& i : parameter_catalogue()) all += (all.empty() ? "" : ", ") + i.key;
   return "unknown key '" + key + "' (known keys: " + all + ")";
 }
@@ -152,6 +152,14 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
     p = load_recursive(j["base"].get<std::string>(), seen, depth + 1);
   }
   apply_json(p, seen, j, where);
+  if (j.contains("controller")) {
+    const std::string at = where + ": key 'controller'";
+    require(j["controller"].is_string(), at, "expected \"pid\" or the path of a discrete state-space model file");
+    p.controller = j["controller"].get<std::string>();
+    require(p.controller == "pid" || !is_bundled, at, "a bundled system uses the PID");
+    if (p.controller != "pid" && std::filesystem::path(p.controller).is_relative())
+      p.controller = (std::filesystem::path(name_or_path).parent_path() / p.controller).string();
+  }
   p.name = j.value("name", is_bundled ? name_or_path : std::filesystem::path(name_or_path).stem().string());
   p.description = j.value("description", "");
   return p;
@@ -191,6 +199,10 @@ SystemParameters load_system(const std::string& name_or_path, const std::map<std
   std::set<std::string> seen;
   SystemParameters p = load_recursive(name_or_path, seen, 0);
   for (const auto& [key, value] : overrides) {
+    if (key == "controller") {  // "pid" or a model file, relative to the working directory
+      p.controller = value;
+      continue;
+    }
     require(assign(p, key, value, "--set " + key), "--set", unknown_key_message(key));
     seen.insert(key);
   }

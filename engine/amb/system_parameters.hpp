@@ -11,28 +11,33 @@ struct SystemParameters {
   std::string name;
   std::string description;
 
-  // Position controller (decoupled per axis): i_ref = kp e + ki ∫e + kd ė, e = reference − position [A/m …].
-  double kp = 0, ki = 0, kd = 0;
+  /// The position controller: "pid" (the decoupled PID below) or the path of a discrete state-space model
+  /// file (key "controller" of the system file, relative to that file; see position_controller.hpp).
+  std::string controller = "pid";
+  // PID position controller (decoupled per axis): i_ref = kp e + ki ∫e + kd ė, e = reference − position.
+  double kp = 0;                  ///< A/m
+  double ki = 0;                  ///< A/(m s)
+  double kd = 0;                  ///< A s/m
   double control_frequency = 0;  ///< Hz, digital controller sample rate
   // Two-state switching power amplifiers with a PI current loop, one per magnet.
   double amplifier_kp = 0;        ///< duty per ampere of current error
   double amplifier_ki = 0;        ///< duty per ampere of error accumulated once per switching period
   double switching_frequency = 0; ///< Hz
-  double duty_min = 0, duty_max = 0;
+  double duty_min = 0, duty_max = 0;  ///< 1 (fractions of a switching period)
   double supply_voltage = 0;      ///< V: the coil sees +V or −V
   double bias_current = 0;        ///< A, differential driving mode (figure 2.3)
   double coil_resistance = 0;     ///< Ω per magnet coil
   double coil_turns = 0;          ///< turns per pole; a magnet (two poles in series) has 2·coil_turns
-  double relative_permeability = 0;
+  double relative_permeability = 0;  ///< 1, of stator and rotor iron
   double mass = 0;                ///< kg, point mass
-  // Geometry (table 2.1, figure 2.4).
-  double axial_length = 0;
-  double journal_inner_radius = 0;        ///< r_r
-  double journal_outer_radius = 0;        ///< r_j
-  double stator_pole_radius = 0;          ///< r_p (nominal air gap r_p − r_j)
-  double stator_backiron_inner_radius = 0;///< r_c
-  double stator_outer_radius = 0;         ///< r_s
-  double pole_width = 0;                  ///< r_w
+  // Geometry (table 2.1, figure 2.4), all in metres.
+  double axial_length = 0;                ///< m
+  double journal_inner_radius = 0;        ///< m, r_r
+  double journal_outer_radius = 0;        ///< m, r_j
+  double stator_pole_radius = 0;          ///< m, r_p (nominal air gap r_p − r_j)
+  double stator_backiron_inner_radius = 0;///< m, r_c
+  double stator_outer_radius = 0;         ///< m, r_s
+  double pole_width = 0;                  ///< m, r_w
   double retainer_clearance = 0;          ///< m, radial excursion that counts as delevitation (section 2.1.1)
   double gravitational_acceleration = 0;  ///< m/s², acts along −y
   double eddy_resistance = 0;             ///< Ω, eddy-current loss resistance per magnet referred to the coil

@@ -1,14 +1,18 @@
 #include "io/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ambstudio::io {
 namespace {
+
+constexpr std::string_view kUnitsComment = "# units: ";
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -60,12 +64,17 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
   std::istringstream in(text);
   std::string line;
   size_t lineno = 0;
-  std::vector<std::string> header;
+  std::vector<std::string> header, units;
+  size_t units_line = 0;
   std::vector<std::vector<double>> rows;
   auto at = [&](size_t col) { return where + ":" + std::to_string(lineno) + ":" + std::to_string(col); };
   while (std::getline(in, line)) {
     ++lineno;
     const std::string t = trim(line);
+    if (t.rfind(kUnitsComment, 0) == 0 && header.empty()) {
+      for (const auto& f : split_fields(t.substr(kUnitsComment.size()))) units.push_back(unquote(f.text));
+      units_line = lineno;
+    }
     if (t.empty() || t[0] == '#') continue;
     auto fields = split_fields(line);
     // Some exporters end every line with a comma (e.g. the Silverbox benchmark files): drop that empty field.
@@ -94,6 +103,9 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
     rows.push_back(std::move(row));
   }
   require(!header.empty(), where, "empty file (expected a header row and data rows)");
+  require(units.empty() || units.size() == header.size(), where + ":" + std::to_string(units_line),
+          "the units comment has " + std::to_string(units.size()) + " entries, the header " +
+              std::to_string(header.size()) + " columns");
   require(!rows.empty(), where, "no data rows after the header");
 
   TimeSeries ts;
@@ -101,7 +113,10 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
   for (size_t j = 0; j < header.size(); ++j)
     if (header[j] == options.time_column) tcol = static_cast<int>(j);
   for (size_t j = 0; j < header.size(); ++j)
-    if (int(j) != tcol) ts.names.push_back(header[j]);
+    if (int(j) != tcol) {
+      ts.names.push_back(header[j]);
+      if (!units.empty()) ts.units.push_back(units[j]);
+    }
   require(!ts.names.empty(), where, "no signal columns besides the time column '" + options.time_column + "'");
   ts.values.resize(rows.size(), ts.names.size());
   std::vector<double> time;
@@ -129,13 +144,23 @@ TimeSeries read_csv(const std::string& path, const ReadOptions& options) {
   return parse_csv(read_text_file(path), path, options);
 }
 
+std::string csv_header(const TimeSeries& layout) {
+  std::string out;
+  if (std::any_of(layout.units.begin(), layout.units.end(), [](const std::string& u) { return !u.empty(); })) {
+    out = std::string(kUnitsComment) + "s";
+    for (const auto& u : layout.units) out += "," + u;
+    out += "\n";
+  }
+  out += "t";
+  for (const auto& n : layout.names) out += "," + n;
+  return out + "\n";
+}
+
 void write_csv(const std::string& path, const TimeSeries& ts) {
-  require(ts.sample_rate_hz > 0, path, "time series has no sampling rate");
-  require(ts.values.allFinite(), path, "refusing to write NaN or Inf values");
+  ts.check_layout(path);
   require(static_cast<Eigen::Index>(ts.names.size()) == ts.values.cols(), path, "names and columns differ in number");
-  std::string out = "t";
-  for (const auto& n : ts.names) out += "," + n;
-  out += "\n";
+  require(ts.values.allFinite(), path, "refusing to write NaN or Inf values");
+  std::string out = csv_header(ts);
   for (Eigen::Index i = 0; i < ts.samples(); ++i) {
     out += format_lossless(ts.start_time + double(i) / ts.sample_rate_hz);
     for (Eigen::Index j = 0; j < ts.values.cols(); ++j) out += "," + format_lossless(ts.values(i, j));

@@ -8,14 +8,15 @@
 
 namespace ambstudio::io {
 
-CsvStreamWriter::CsvStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz)
-    : path_(path), tmp_(temporary_path_beside(path)), columns_(names.size()), rate_(rate_hz) {
+CsvStreamWriter::CsvStreamWriter(const std::string& path, const TimeSeries& layout)
+    : path_(path), tmp_(temporary_path_beside(path)), columns_(layout.names.size()), rate_(layout.sample_rate_hz) {
+  layout.check_layout(path);
   file_ = std::fopen(tmp_.c_str(), "w");
   require(file_ != nullptr, path, "cannot create file");
-  std::string header = "t";
-  for (const auto& n : names) header += "," + n;
-  header += "\n";
-  std::fputs(header.c_str(), file_);
+  if (std::fputs(csv_header(layout).c_str(), file_) < 0) {
+    std::fclose(file_), std::remove(tmp_.c_str());
+    throw InvalidInput(path_ + ": write failed (disk full?)");
+  }
 }
 
 CsvStreamWriter::~CsvStreamWriter() {
@@ -37,8 +38,8 @@ void CsvStreamWriter::write(const double* row) {
 }
 
 void CsvStreamWriter::finish() {
-  const bool ok = std::fflush(file_) == 0;
-  std::fclose(file_);
+  const bool flushed = std::fflush(file_) == 0;
+  const bool ok = std::fclose(file_) == 0 && flushed;
   file_ = nullptr;
   if (!ok) {
     std::remove(tmp_.c_str());

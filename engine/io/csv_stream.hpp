@@ -6,12 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "io/time_series.hpp"
+
 namespace ambstudio::io {
 
 class CsvStreamWriter {
  public:
-  /// Opens the temporary file and writes the header "t,name1,…". Throws InvalidInput if it cannot.
-  CsvStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz);
+  /// Opens the temporary file and writes the header of `layout` (names, units, rate; see csv_header).
+  /// Throws InvalidInput if it cannot.
+  CsvStreamWriter(const std::string& path, const TimeSeries& layout);
   ~CsvStreamWriter();  ///< without finish(): removes the temporary file
   CsvStreamWriter(const CsvStreamWriter&) = delete;
   CsvStreamWriter& operator=(const CsvStreamWriter&) = delete;

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include "core/errors.hpp"
@@ -57,10 +58,60 @@ bool is_identifier(const std::string& s) {
   return s.size() <= 63;
 }
 
-// Signals become variables beside "t": each name must be a MATLAB identifier other than "t".
+constexpr const char* kUnitsVariable = "units";
+
+// Signals become variables beside "t" and "units": each name must be a MATLAB identifier other than those.
 void require_variable_names(const std::string& path, const std::vector<std::string>& names) {
   for (const auto& n : names)
-    require(is_identifier(n) && n != "t", path, "signal name '" + n + "' is not a valid MATLAB variable name");
+    require(is_identifier(n) && n != "t" && n != kUnitsVariable, path,
+            "signal name '" + n + "' is not a valid MATLAB variable name (or is 't' or 'units')");
+}
+
+// The text of a char variable (ASCII, stored as 8- or 16-bit characters), or an error naming it.
+std::string char_text(const matvar_t* v, const std::string& where) {
+  require(v->class_type == MAT_C_CHAR && v->rank == 2, where, "expected a char row (a unit such as 'm')");
+  const size_t n = v->dims[0] * v->dims[1];
+  std::string text(n, ' ');
+  for (size_t i = 0; i < n; ++i) {
+    const bool wide = v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_UTF16;
+    const unsigned c = wide ? static_cast<const uint16_t*>(v->data)[i] : static_cast<const uint8_t*>(v->data)[i];
+    require(c < 128, where, "units must be ASCII (e.g. 'um' is written 'm' with a scale, not 'µm')");
+    text[i] = static_cast<char>(c);
+  }
+  return text;
+}
+
+// units.<signal> = '<unit>' for every signal whose unit is known, and units.t = 's'.
+std::map<std::string, std::string> units_of(const matvar_t* v, const std::string& path) {
+  std::map<std::string, std::string> units;
+  const std::string where = path + ": variable 'units'";
+  require(v->class_type == MAT_C_STRUCT, where, "expected a struct of char fields (units.y = 'm')");
+  char* const* fields = Mat_VarGetStructFieldnames(v);
+  for (unsigned k = 0; k < Mat_VarGetNumberOfFields(const_cast<matvar_t*>(v)); ++k) {
+    const matvar_t* f = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(v), k, 0);
+    if (f) units[fields[k]] = char_text(f, where + " field '" + fields[k] + "'");
+  }
+  return units;
+}
+
+// Writes the units struct (nothing if no unit is known).
+void write_units(mat_t* mat, const std::vector<std::string>& names, const std::vector<std::string>& units,
+                 const std::string& path) {
+  std::vector<const char*> fields = {"t"};
+  std::vector<std::string> values = {"s"};
+  for (size_t j = 0; j < units.size(); ++j)
+    if (!units[j].empty()) fields.push_back(names[j].c_str()), values.push_back(units[j]);
+  if (fields.size() == 1) return;
+  size_t one[2] = {1, 1};
+  VarPtr s(Mat_VarCreateStruct(kUnitsVariable, 2, one, fields.data(), static_cast<unsigned>(fields.size())));
+  if (!s) throw InvalidInput(path + ": creating the units struct failed");
+  for (size_t k = 0; k < fields.size(); ++k) {
+    size_t dims[2] = {1, values[k].size()};
+    matvar_t* c = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, values[k].data(), 0);  // copies
+    if (!c) throw InvalidInput(path + ": creating the unit of '" + fields[k] + "' failed");
+    Mat_VarSetStructFieldByName(s.get(), fields[k], 0, c);  // the struct owns c now
+  }
+  if (Mat_VarWrite(mat, s.get(), MAT_COMPRESSION_NONE) != 0) throw InvalidInput(path + ": writing the units struct failed");
 }
 
 }  // namespace
@@ -71,9 +122,14 @@ TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
   std::vector<std::pair<std::string, std::vector<double>>> signals;
   std::vector<double> time;
   double fs = 0.0;
+  std::map<std::string, std::string> units;
   while (VarPtr v{Mat_VarReadNext(mat.get())}) {
     const std::string name = v->name ? v->name : "";
     const std::string where = path + ": variable '" + name + "'";
+    if (name == kUnitsVariable) {
+      units = units_of(v.get(), path);
+      continue;
+    }
     const bool numeric = v->class_type >= MAT_C_DOUBLE && v->class_type <= MAT_C_UINT64;
     require(numeric && v->rank == 2, where, "expected a real numeric vector or matrix");
     const size_t rows = v->dims[0], cols = v->dims[1];
@@ -111,6 +167,7 @@ TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
   ts.values.resize(n, signals.size());
   for (size_t j = 0; j < signals.size(); ++j) {
     ts.names.push_back(signals[j].first);
+    if (!units.empty()) ts.units.push_back(units.count(signals[j].first) ? units.at(signals[j].first) : "");
     ts.values.col(j) = Eigen::Map<const Eigen::VectorXd>(signals[j].second.data(), n);
   }
   if (!time.empty()) {
@@ -129,7 +186,8 @@ TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
 }
 
 void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version) {
-  require(ts.sample_rate_hz > 0, path, "time series has no sampling rate");
+  ts.check_layout(path);
+  require(static_cast<Eigen::Index>(ts.names.size()) == ts.values.cols(), path, "names and columns differ in number");
   require(ts.values.allFinite(), path, "refusing to write NaN or Inf values");
   require_variable_names(path, ts.names);
   write_atomically(path, [&](const std::string& tmp) {
@@ -148,6 +206,7 @@ void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version
       const Eigen::VectorXd c = ts.values.col(j);
       put(ts.names[j], std::vector<double>(c.data(), c.data() + c.size()));
     }
+    write_units(mat.get(), ts.names, ts.units, path);
   });
 }
 
@@ -155,12 +214,12 @@ struct MatStreamWriter::File {
   MatPtr mat;
 };
 
-MatStreamWriter::MatStreamWriter(const std::string& path, const std::vector<std::string>& names, double rate_hz,
-                                 std::size_t chunk_rows)
-    : path_(path), names_(names), rate_(rate_hz), chunk_rows_(std::max<std::size_t>(1, chunk_rows)),
-      columns_(names.size() + 1), file_(std::make_unique<File>()) {
-  require(rate_hz > 0 && std::isfinite(rate_hz), path, "time series has no sampling rate");
-  require_variable_names(path, names);
+MatStreamWriter::MatStreamWriter(const std::string& path, const TimeSeries& layout, std::size_t chunk_rows)
+    : path_(path), names_(layout.names), units_(layout.units), rate_(layout.sample_rate_hz),
+      chunk_rows_(std::max<std::size_t>(1, chunk_rows)), columns_(layout.names.size() + 1),
+      file_(std::make_unique<File>()) {
+  layout.check_layout(path);
+  require_variable_names(path, names_);
   tmp_ = temporary_path_beside(path);
   file_->mat.reset(Mat_CreateVer(tmp_.c_str(), nullptr, MAT_FT_MAT73));
   if (!file_->mat) throw InvalidInput(path + ": cannot create .mat file (v7.3)");
@@ -195,6 +254,7 @@ void MatStreamWriter::flush() {
 
 void MatStreamWriter::finish() {
   if (!columns_[0].empty() || rows_ == 0) flush();
+  write_units(file_->mat.get(), names_, units_, path_);
   file_->mat.reset();  // closes the file
   move_into_place(tmp_, path_);
 }

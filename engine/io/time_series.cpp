@@ -18,6 +18,29 @@ int TimeSeries::column(const std::string& name) const {
   throw InvalidInput("no signal named '" + name + "' (available: " + all + ")");
 }
 
+std::string TimeSeries::unit(const std::string& name) const {
+  const int c = column(name);
+  return units.empty() ? std::string() : units[c];
+}
+
+void TimeSeries::check_layout(const std::string& where) const {
+  require(sample_rate_hz > 0 && std::isfinite(sample_rate_hz), where, "time series has no sampling rate");
+  require(units.empty() || units.size() == names.size(), where,
+          std::to_string(units.size()) + " units for " + std::to_string(names.size()) + " signals");
+  require(values.size() == 0 || values.cols() == static_cast<Eigen::Index>(names.size()), where,
+          "names and columns differ in number");
+  for (size_t i = 0; i < names.size(); ++i) {
+    require(!names[i].empty(), where, "signal " + std::to_string(i + 1) + " has no name");
+    for (size_t j = 0; j < i; ++j) require(names[j] != names[i], where, "duplicate signal name '" + names[i] + "'");
+  }
+}
+
+TimeSeries layout_of(std::vector<std::string> names, std::vector<std::string> units, double sample_rate_hz) {
+  TimeSeries ts;
+  ts.names = std::move(names), ts.units = std::move(units), ts.sample_rate_hz = sample_rate_hz;
+  return ts;
+}
+
 Eigen::MatrixXd TimeSeries::columns(const std::vector<std::string>& wanted) const {
   Eigen::MatrixXd m(samples(), wanted.size());
   for (size_t j = 0; j < wanted.size(); ++j) m.col(j) = values.col(column(wanted[j]));

@@ -30,6 +30,7 @@ enum class Method { Explicit = 0, Implicit = 1, Reference = 2 };
 
 struct Problem {
   const MagneticPlant* plant;
+  PlantContext context;
   Eigen::Vector4d voltage;
   long rhs = 0;
 };
@@ -38,7 +39,7 @@ int electrical_rhs(double, N_Vector y, N_Vector ydot, void* user) {
   auto* problem = static_cast<Problem*>(user);
   ++problem->rhs;
   const Eigen::Map<const PlantState> state(NV_DATA_S(y));
-  PlantState d = problem->plant->derivative(state, problem->voltage, Eigen::Vector2d::Zero());
+  PlantState d = problem->plant->derivative(problem->context, state, problem->voltage, Eigen::Vector2d::Zero());
   d.tail<4>().setZero();  // rotor held
   Eigen::Map<PlantState>(NV_DATA_S(ydot)) = d;
   return 0;
@@ -53,7 +54,7 @@ PlantState integrate(Method method, long& rhs) {
   SUNContext_Create(nullptr, &ctx);
   N_Vector y = N_VNew_Serial(kPlantStates, ctx);
   std::copy(start.data(), start.data() + kPlantStates, NV_DATA_S(y));
-  Problem problem{&plant, Eigen::Vector4d::Constant(-p.supply_voltage)};
+  Problem problem{&plant, plant.make_context(), Eigen::Vector4d::Constant(-p.supply_voltage)};
   const bool implicit = method == Method::Implicit;
   void* mem = nullptr;
   SUNMatrix jacobian = nullptr;

@@ -22,10 +22,10 @@ using namespace ambstudio::amb;
 
 namespace {
 
-MemorySink run(const SystemParameters& p, SimulationOptions o) {
-  MemorySink sink;
+TimeSeriesSink run(const SystemParameters& p, SimulationOptions o) {
+  TimeSeriesSink sink;
   const SimulationSummary s = simulate(p, o, sink);
-  EXPECT_EQ(s.samples, sink.rows());
+  EXPECT_EQ(s.samples, sink.record().samples());
   return sink;
 }
 
@@ -47,8 +47,8 @@ TEST(AmbSimulator, SensedRotorSagsToTheStaticEquilibriumUnderGravity) {
   SimulationOptions o;
   o.duration = 0.25;
   o.output_rate_hz = 10000;
-  const MemorySink rec = run(p, o);
-  const double y_sim = tail_mean(rec.column("y"), 500);
+  const TimeSeriesSink rec = run(p, o);
+  const double y_sim = tail_mean(rec.record().signal("y"), 500);
 
   const double N = p.turns_per_magnet(), A = p.pole_width * p.axial_length, g0 = p.nominal_air_gap();
   const double c = std::cos(M_PI / 8), k = kMu0 * N * N * A * c / 4, i0 = p.bias_current;
@@ -64,7 +64,7 @@ TEST(AmbSimulator, SensedRotorSagsToTheStaticEquilibriumUnderGravity) {
   // Footnote 13 of section 3.2.1: the gravity offset is visible, tens of micrometres (linearized: m g / (ki kp − ks)).
   const double ki = 4 * k * i0 / (g0 * g0), ks = 4 * k * i0 * i0 * c / std::pow(g0, 3);
   EXPECT_NEAR(y_sim, -p.mass * p.gravitational_acceleration / (ki * p.kp - ks), 0.05 * std::abs(y_sim));
-  EXPECT_NEAR(tail_mean(rec.column("x"), 500), 0.0, 1e-9);
+  EXPECT_NEAR(tail_mean(rec.record().signal("x"), 500), 0.0, 1e-9);
 }
 
 TEST(AmbSimulator, SelfSensingParameterSetWithPidRemovesTheGravityOffset) {
@@ -74,13 +74,13 @@ TEST(AmbSimulator, SelfSensingParameterSetWithPidRemovesTheGravityOffset) {
   SimulationOptions o;
   o.duration = 0.3;
   o.output_rate_hz = 10000;
-  MemorySink rec;
+  TimeSeriesSink rec;
   const SimulationSummary s = simulate(p, o, rec);
   EXPECT_TRUE(s.levitated);
   EXPECT_LT(s.max_radial_m, 100e-6);
-  EXPECT_NEAR(tail_mean(rec.column("y"), 200), 0.0, 0.2e-6);
+  EXPECT_NEAR(tail_mean(rec.record().signal("y"), 200), 0.0, 0.2e-6);
   // The top coil carries the gravity load: i1 − i3 = 2 i_y = 2 m g / k_i at y = 0 (k_i ≈ 56 N/A).
-  const double di = tail_mean(rec.column("i1"), 200) - tail_mean(rec.column("i3"), 200);
+  const double di = tail_mean(rec.record().signal("i1"), 200) - tail_mean(rec.record().signal("i3"), 200);
   EXPECT_NEAR(di, 2 * p.mass * p.gravitational_acceleration / 56.0, 0.05 * di);
 }
 
@@ -91,8 +91,8 @@ TEST(AmbSimulator, CurrentRippleMatchesVTOverTwoL) {
   SimulationOptions o;
   o.duration = 0.03;
   o.output_rate_hz = 1e6;
-  const MemorySink rec = run(p, o);
-  const Eigen::VectorXd i1 = rec.column("i1"), d1 = rec.column("duty1"), y = rec.column("y");
+  const TimeSeriesSink rec = run(p, o);
+  const Eigen::VectorXd i1 = rec.record().signal("i1"), d1 = rec.record().signal("duty1"), y = rec.record().signal("y");
   const int per = static_cast<int>(std::lround(1e6 / p.switching_frequency));
   double pp = 0;
   const int periods = 50;
@@ -115,12 +115,12 @@ TEST(AmbSimulator, DeterministicAndEddyCurrentsMakeTheCurrentJump) {
   const SystemParameters p = load_system("sensed");
   SimulationOptions o;
   o.duration = 0.004;
-  const MemorySink a = run(p, o), b = run(p, o);
-  EXPECT_EQ(a.data, b.data);  // bit-identical
+  const TimeSeriesSink a = run(p, o), b = run(p, o);
+  EXPECT_EQ(a.record().values, b.record().values);  // bit-identical
   // Eddy currents: at each voltage edge the current steps by 2V/(R_e + R) (section 2.1.2, figure 2.6).
   const SystemParameters pe = load_system("sensed", {{"eddy_currents", "true"}});
-  const MemorySink e = run(pe, o);
-  const Eigen::VectorXd i = e.column("i1"), v = e.column("v1");
+  const TimeSeriesSink e = run(pe, o);
+  const Eigen::VectorXd i = e.record().signal("i1"), v = e.record().signal("v1");
   double jump = 0;
   for (Eigen::Index k = 1; k < i.size(); ++k)
     if (v(k) != v(k - 1)) jump = std::max(jump, std::abs(i(k) - i(k - 1)));
@@ -138,7 +138,7 @@ TEST(AmbSimulator, LargeControllerOutputInjectionDelevitates) {
   o.axis = InjectionAxis::Y;
   o.injection = Eigen::MatrixXd::Constant(1000, 1, 6.0);  // 6 A extra on the top coil, held 0.05 s
   o.injection_rate_hz = 20000;
-  MemorySink rec;
+  TimeSeriesSink rec;
   const SimulationSummary s = simulate(p, o, rec);
   EXPECT_FALSE(s.levitated);
   EXPECT_GT(s.delevitation_time, 0.0);
@@ -148,7 +148,7 @@ TEST(AmbSimulator, LargeControllerOutputInjectionDelevitates) {
 }
 
 TEST(AmbSimulator, BadOptionsAreRejected) {
-  MemorySink sink;
+  TimeSeriesSink sink;
   SimulationOptions o;
   o.duration = 0.001;
   EXPECT_THROW(simulate(load_system("sensed", {{"control_frequency", "7000"}}), o, sink), InvalidInput);
@@ -163,7 +163,7 @@ TEST(AmbSimulator, BadOptionsAreRejected) {
 }
 
 TEST(AmbSimulator, BadSignalSelectionAndStepOptionsAreRejected) {
-  MemorySink sink;
+  TimeSeriesSink sink;
   SimulationOptions o;
   o.duration = 0.001;
   o.signals = {"y", "z"};
@@ -192,15 +192,15 @@ TEST(AmbSimulator, FixedStepsBetweenEdgesAgreeWithTightErrorControl) {
   o.injection_rate_hz = 10000;
   o.signals = {"y", "i1", "force_y", "y_dcm"};
   o.dcm = calibrate_dcm(p);
-  const MemorySink fixed = run(p, o);
+  const TimeSeriesSink fixed = run(p, o);
   o.fixed_step = 0;
   o.relative_tolerance = 1e-10;
-  const MemorySink adaptive = run(p, o);
-  ASSERT_EQ(fixed.rows(), adaptive.rows());
-  EXPECT_LT((fixed.column("y") - adaptive.column("y")).cwiseAbs().maxCoeff(), 1e-10);         // m (range ≈ 40 µm)
-  EXPECT_LT((fixed.column("y_dcm") - adaptive.column("y_dcm")).cwiseAbs().maxCoeff(), 1e-10);  // m
-  EXPECT_LT((fixed.column("i1") - adaptive.column("i1")).cwiseAbs().maxCoeff(), 1e-5);         // A
-  EXPECT_LT((fixed.column("force_y") - adaptive.column("force_y")).cwiseAbs().maxCoeff(), 1e-3);  // N
+  const TimeSeriesSink adaptive = run(p, o);
+  ASSERT_EQ(fixed.record().samples(), adaptive.record().samples());
+  EXPECT_LT((fixed.record().signal("y") - adaptive.record().signal("y")).cwiseAbs().maxCoeff(), 1e-10);         // m (range ≈ 40 µm)
+  EXPECT_LT((fixed.record().signal("y_dcm") - adaptive.record().signal("y_dcm")).cwiseAbs().maxCoeff(), 1e-10);  // m
+  EXPECT_LT((fixed.record().signal("i1") - adaptive.record().signal("i1")).cwiseAbs().maxCoeff(), 1e-5);         // A
+  EXPECT_LT((fixed.record().signal("force_y") - adaptive.record().signal("force_y")).cwiseAbs().maxCoeff(), 1e-3);  // N
 }
 
 // A selection records the same bits as the full record: it changes what is kept, not the dynamics (also
@@ -212,12 +212,12 @@ TEST(AmbSimulator, SignalSelectionKeepsTheFullRecordsColumns) {
     SimulationOptions o;
     o.duration = 0.005;
     o.output_rate_hz = 100000;
-    const MemorySink all = run(p, o);
+    const TimeSeriesSink all = run(p, o);
     for (const std::vector<std::string>& selection : {std::vector<std::string>{"B3", "y", "u_y"}, {"y", "u_y"}}) {
       o.signals = selection;
-      const MemorySink some = run(p, o);
-      EXPECT_EQ(some.names, o.signals);
-      for (const auto& n : o.signals) EXPECT_EQ(some.column(n), all.column(n)) << n << ", saturation " << saturation;
+      const TimeSeriesSink some = run(p, o);
+      EXPECT_EQ(some.record().names, o.signals);
+      for (const auto& n : o.signals) EXPECT_EQ(some.record().signal(n), all.record().signal(n)) << n << ", saturation " << saturation;
     }
   }
 }
@@ -226,11 +226,12 @@ TEST(MagneticPlant, FirstOrderNetworkExpansionMatchesTheExactSolve) {
   // Second method: the plant with the expansion (default) against the plant solving the network exactly.
   const SystemParameters p = load_system("sensed", {{"eddy_currents", "true"}});
   const MagneticPlant approx(p), exact(p, {.network_refresh_distance = 0});
+  PlantContext ca = approx.make_context(), ce = exact.make_context();
   PlantState s = approx.state_with_currents(30e-6, -50e-6, Eigen::Vector4d(3.4, 2.9, 2.6, 3.1));
-  approx.outputs(s, Eigen::Vector4d::Constant(50));  // expansion point here
-  s(4) += 0.3e-6, s(5) -= 0.35e-6;                    // within the 0.5 µm refresh distance
-  const PlantOutputs a = approx.outputs(s, Eigen::Vector4d(50, -50, 50, -50));
-  const PlantOutputs b = exact.outputs(s, Eigen::Vector4d(50, -50, 50, -50));
+  approx.outputs(ca, s, Eigen::Vector4d::Constant(50));  // expansion point here
+  position(s) += Eigen::Vector2d(0.3e-6, -0.35e-6);       // within the 0.5 µm refresh distance
+  const PlantOutputs a = approx.outputs(ca, s, Eigen::Vector4d(50, -50, 50, -50));
+  const PlantOutputs b = exact.outputs(ce, s, Eigen::Vector4d(50, -50, 50, -50));
   EXPECT_LT((a.current - b.current).norm(), 1e-6 * b.current.norm());
   EXPECT_LT((a.magnetic.force - b.magnetic.force).norm(), 1e-5 * b.magnetic.force.norm() + 1e-6);
 }
@@ -245,6 +246,7 @@ TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
     const SystemParameters p = load_system("sensed", {{"saturation", "true"}, {"cross_coupling", cross_coupling},
                                                       {"saturation_flux_density", saturation_flux_density}});
     const MagneticPlant approx(p, {.min_evaluations_per_expansion = 0}), exact(p, {.network_refresh_distance = 0});
+    PlantContext ca = approx.make_context(), ce = exact.make_context();
     const PlantState start = exact.state_with_currents(30e-6, -50e-6, Eigen::Vector4d(3.4, 2.9, 2.6, 3.1));
     const Eigen::Vector4d v(50, -50, 50, -50);
     double worst_current = 0, worst_force = 0;
@@ -252,13 +254,13 @@ TEST(MagneticPlant, SaturatedExpansionFollowsTheIteratedNetwork) {
     for (int k = 0; k < n; ++k) {
       const double a = 2 * M_PI * k / n;
       PlantState s = start;
-      s.head<4>().array() *= 1 + 0.15 * Eigen::Array4d(std::sin(3 * a), std::cos(5 * a), std::sin(7 * a + 1), std::cos(2 * a));
-      s(4) += 20e-6 * std::sin(a), s(5) += 20e-6 * (1 - std::cos(a));
-      const PlantOutputs e = exact.outputs(s, v), x = approx.outputs(s, v);
+      fluxes(s).array() *= 1 + 0.15 * Eigen::Array4d(std::sin(3 * a), std::cos(5 * a), std::sin(7 * a + 1), std::cos(2 * a));
+      position(s) += 20e-6 * Eigen::Vector2d(std::sin(a), 1 - std::cos(a));
+      const PlantOutputs e = exact.outputs(ce, s, v), x = approx.outputs(ca, s, v);
       worst_current = std::max(worst_current, (x.magnetizing - e.magnetizing).cwiseAbs().maxCoeff() / e.magnetizing.cwiseAbs().maxCoeff());
       worst_force = std::max(worst_force, (x.magnetic.force - e.magnetic.force).norm() / e.magnetic.force.norm());
     }
-    const NetworkStatistics& stats = approx.network_statistics();
+    const NetworkStatistics& stats = ca.statistics;
     std::cout << "B_sat " << saturation_flux_density << " T, cross coupling " << cross_coupling << ": " << stats.expansions << " expansion points for " << n
               << " evaluations; worst relative error: magnetizing current " << worst_current << ", force "
               << worst_force << "; the expansions' own check " << stats.largest_error << "\n";
@@ -287,7 +289,7 @@ TEST(BatchRunner, ResultsIndependentOfThreadCount) {
   const auto a = run_simulations(jobs, one, {.keep_records = true});
   const auto b = run_simulations(jobs, two, {.keep_records = true});
   for (size_t i = 0; i < jobs.size(); ++i) {
-    EXPECT_EQ(a[i].record.data, b[i].record.data);
+    EXPECT_EQ(a[i].record.values, b[i].record.values);
     EXPECT_EQ(a[i].summary.max_radial_m, b[i].summary.max_radial_m);
   }
   EXPECT_GT(a[2].summary.max_radial_m, a[0].summary.max_radial_m);  // heavier rotor sags further
@@ -321,12 +323,12 @@ TEST(DcmSelfSensing, EstimateTracksTheRotorInRegionA) {
   o.output_rate_hz = 10000;
   o.injection = signals_multisine_20um(o.duration);
   o.injection_rate_hz = 10000;
-  MemorySink rec;
+  TimeSeriesSink rec;
   const SimulationSummary s = simulate(p, o, rec);
   ASSERT_TRUE(s.levitated);
   ASSERT_TRUE(s.dcm.has_value());
   const Eigen::Index skip = 600;  // settling
-  const Eigen::VectorXd y = rec.column("y").tail(rec.rows() - skip), e = rec.column("y_dcm").tail(rec.rows() - skip);
+  const Eigen::VectorXd y = rec.record().signal("y").tail(rec.record().samples() - skip), e = rec.record().signal("y_dcm").tail(rec.record().samples() - skip);
   const double corr = ((y.array() - y.mean()) * (e.array() - e.mean())).sum() /
                       std::sqrt((y.array() - y.mean()).square().sum() * (e.array() - e.mean()).square().sum());
   EXPECT_GE(corr, 0.9);
@@ -345,12 +347,12 @@ TEST(AmbSimulator, HighFrequencySweepDriftsTheBiasAndDelevitates) {
                                         .max_step_hz = (600 - 5) / 200.0})
                     .values;
   o.injection_rate_hz = 10000;
-  MemorySink rec;
+  TimeSeriesSink rec;
   const SimulationSummary s = simulate(p, o, rec);
   ASSERT_FALSE(s.levitated);
   const double f_at_delevitation = 5 + (600 - 5) * s.delevitation_time / 2.0;
   EXPECT_GT(f_at_delevitation, 250.0) << "delevitated at " << s.delevitation_time << " s";
-  const Eigen::VectorXd y = rec.column("y");
+  const Eigen::VectorXd y = rec.record().signal("y");
   const double early_mean = y.segment(1000, 1000).mean();  // 0.1–0.2 s, ≈ 50 Hz
   double lowest_mean = 0;
   for (Eigen::Index k = 0; k + 1000 < y.size() - 500; k += 1000) lowest_mean = std::min(lowest_mean, y.segment(k, 1000).mean());
@@ -376,27 +378,27 @@ SimulationOptions run_for(double duration) {
 TEST(AmbEffects, SensorOffsetAndGainErrorShiftThePidEquilibrium) {
   // Integral action nulls the reading: (1 + g)·y + offset = 0 ⇒ y = −offset/(1 + g).
   const SystemParameters p = pid_with_sensors({{"sensor_offset", "20e-6"}, {"sensor_gain_error", "0.05"}});
-  const MemorySink rec = run(p, run_for(0.3));
-  EXPECT_NEAR(tail_mean(rec.column("y"), 300), -20e-6 / 1.05, 0.5e-6);
-  EXPECT_NEAR(tail_mean(rec.column("x"), 300), -20e-6 / 1.05, 0.5e-6);
+  const TimeSeriesSink rec = run(p, run_for(0.3));
+  EXPECT_NEAR(tail_mean(rec.record().signal("y"), 300), -20e-6 / 1.05, 0.5e-6);
+  EXPECT_NEAR(tail_mean(rec.record().signal("x"), 300), -20e-6 / 1.05, 0.5e-6);
 }
 
 TEST(AmbEffects, MisalignmentNeedsTheCurrentThatBalancesTheOffsetGaps) {
   // Rotor held at the sensor origin, stator's magnetic centre 30 µm off in x: the force law balances
   // when (i0 + u)/(g0 − c·m) = (i0 − u)/(g0 + c·m), i.e. u_x = −i0 c m / g0 exactly.
   const SystemParameters p = pid_with_sensors({{"misalignment_x", "30e-6"}});
-  const MemorySink rec = run(p, run_for(0.3));
+  const TimeSeriesSink rec = run(p, run_for(0.3));
   const double expected = -p.bias_current * std::cos(M_PI / 8) * 30e-6 / p.nominal_air_gap();
-  EXPECT_NEAR(tail_mean(rec.column("u_x"), 300), expected, 0.01 * std::abs(expected));
-  EXPECT_NEAR(tail_mean(rec.column("x"), 300), 0.0, 0.2e-6);
+  EXPECT_NEAR(tail_mean(rec.record().signal("u_x"), 300), expected, 0.01 * std::abs(expected));
+  EXPECT_NEAR(tail_mean(rec.record().signal("x"), 300), 0.0, 0.2e-6);
 }
 
 TEST(AmbEffects, ImbalanceOrbitFollowsTheClosedLoopCompliance) {
   // |x| = F / |k_i k_p − k_s − m ω² + j k_i k_d ω| for the PD loop (digital delays neglected).
   const SystemParameters p = load_system("sensed", {{"cross_coupling", "false"}, {"iron_reluctance", "false"},
                                                     {"imbalance_force", "5"}, {"rotation_speed", "50"}});
-  const MemorySink rec = run(p, run_for(0.4));
-  const Eigen::VectorXd x = rec.column("x").tail(1000);
+  const TimeSeriesSink rec = run(p, run_for(0.4));
+  const Eigen::VectorXd x = rec.record().signal("x").tail(1000);
   const double radius = 0.5 * (x.maxCoeff() - x.minCoeff());
   const double N = p.turns_per_magnet(), A = p.pole_width * p.axial_length, g0 = p.nominal_air_gap(), c = std::cos(M_PI / 8);
   const double k = kMu0 * N * N * A * c / 4, ki = 4 * k * p.bias_current / (g0 * g0),
@@ -408,7 +410,7 @@ TEST(AmbEffects, ImbalanceOrbitFollowsTheClosedLoopCompliance) {
 TEST(AmbEffects, SensorDelayBeyondThePhaseMarginDelevitates) {
   // The PD loop crosses over near 110 Hz with ≈ 50° of phase margin, which a delay of ≈ 1.2 ms consumes.
   SimulationOptions o = run_for(0.3);
-  MemorySink a, b;
+  TimeSeriesSink a, b;
   EXPECT_TRUE(simulate(load_system("sensed", {{"sensor_delay", "0.3e-3"}}), o, a).levitated);
   EXPECT_FALSE(simulate(load_system("sensed", {{"sensor_delay", "2e-3"}}), o, b).levitated);
 }
@@ -417,9 +419,9 @@ TEST(AmbEffects, DeadTimeIsCompensatedByALongerDuty) {
   // Centre-aligned PWM loses t_d of +V per period for positive current; the PI loop restores the mean
   // voltage with Δd = t_d / T.
   const SimulationOptions o = run_for(0.15);
-  const MemorySink a = run(load_system("sensed"), o);
-  const MemorySink b = run(load_system("sensed", {{"amplifier_dead_time", "1e-6"}}), o);
-  const double dd = tail_mean(b.column("duty1"), 500) - tail_mean(a.column("duty1"), 500);
+  const TimeSeriesSink a = run(load_system("sensed"), o);
+  const TimeSeriesSink b = run(load_system("sensed", {{"amplifier_dead_time", "1e-6"}}), o);
+  const double dd = tail_mean(b.record().signal("duty1"), 500) - tail_mean(a.record().signal("duty1"), 500);
   EXPECT_NEAR(dd, 1e-6 * 20000, 0.1 * 0.02);
 }
 
@@ -434,12 +436,12 @@ TEST(AmbEffects, OvercurrentComparatorEndsThePulseAtTheLimit) {
   o.injection = Eigen::MatrixXd::Constant(1, 1, 1.5);
   o.injection_rate_hz = 1.0 / o.duration;
   o.signals = {"i1", "duty1"};
-  const MemorySink free = run(load_system("sensed"), o);
-  MemorySink limited;
+  const TimeSeriesSink free = run(load_system("sensed"), o);
+  TimeSeriesSink limited;
   const SimulationSummary s = simulate(load_system("sensed", {{"amplifier_current_limit", "4.0"}}), o, limited);
-  EXPECT_GT(free.column("i1").maxCoeff(), 4.3);
-  EXPECT_LT(limited.column("i1").maxCoeff(), 4.0 + 1e-6);
-  EXPECT_GT(limited.column("i1").maxCoeff(), 4.0 - 1e-3);  // it does reach the limit
+  EXPECT_GT(free.record().signal("i1").maxCoeff(), 4.3);
+  EXPECT_LT(limited.record().signal("i1").maxCoeff(), 4.0 + 1e-6);
+  EXPECT_GT(limited.record().signal("i1").maxCoeff(), 4.0 - 1e-3);  // it does reach the limit
   EXPECT_GT(s.comparator_events, 10);  // during the transient; then the position loop takes the step back
   EXPECT_THROW(load_system("sensed", {{"amplifier_current_limit", "2.0"}}), InvalidInput);  // below the bias
   EXPECT_THROW(load_system("sensed", {{"amplifier_current_limit", "-1"}}), InvalidInput);
@@ -459,35 +461,35 @@ TEST(AmbEffects, ComparatorEventsWithEddyCurrentsDoNotDependOnTheStep) {
   o.injection_rate_hz = 10000;
   o.injection = (2 * M_PI * 100 / o.injection_rate_hz * Eigen::VectorXd::LinSpaced(200, 0, 199)).array().sin() * 1.2;
   o.signals = {"y", "i1"};
-  MemorySink coarse, fine;
+  TimeSeriesSink coarse, fine;
   const SimulationSummary a = simulate(p, o, coarse);
   o.fixed_step = 0.5e-6;
   const SimulationSummary b = simulate(p, o, fine);
   EXPECT_GT(a.comparator_events, 100);
   EXPECT_EQ(a.comparator_events, b.comparator_events);
-  EXPECT_LT((coarse.column("y") - fine.column("y")).cwiseAbs().maxCoeff(), 1e-9);  // m (range ≈ 180 µm)
-  EXPECT_LT(coarse.column("i1").maxCoeff(), 4.0 + 1e-6);
+  EXPECT_LT((coarse.record().signal("y") - fine.record().signal("y")).cwiseAbs().maxCoeff(), 1e-9);  // m (range ≈ 180 µm)
+  EXPECT_LT(coarse.record().signal("i1").maxCoeff(), 4.0 + 1e-6);
 }
 
 TEST(AmbEffects, SensorNoiseIsSeeded) {
   const SystemParameters p = load_system("sensed", {{"sensor_noise", "1e-6"}});
   SimulationOptions o = run_for(0.01);
-  const MemorySink a = run(p, o), b = run(p, o);
+  const TimeSeriesSink a = run(p, o), b = run(p, o);
   o.seed = 2;
-  const MemorySink c = run(p, o);
-  EXPECT_EQ(a.data, b.data);
-  EXPECT_NE(a.data, c.data);
+  const TimeSeriesSink c = run(p, o);
+  EXPECT_EQ(a.record().values, b.record().values);
+  EXPECT_NE(a.record().values, c.record().values);
 }
 
 TEST(AmbSimulator, SaturatingIronLevitatesAndBarelyChangesTheSensedResponse) {
   // Section 3.2.1: saturation hardly matters for a sensed AMB in typical operation (bias ≈ 0.29 T ≪ 1.2 T).
   SimulationOptions o = run_for(0.02);
-  const MemorySink lin = run(load_system("sensed"), o);
-  MemorySink sat;
+  const TimeSeriesSink lin = run(load_system("sensed"), o);
+  TimeSeriesSink sat;
   const SimulationSummary s = simulate(load_system("sensed", {{"saturation", "true"}}), o, sat);
   EXPECT_TRUE(s.levitated);
-  const double diff = (lin.column("y") - sat.column("y")).cwiseAbs().maxCoeff();
-  EXPECT_LT(diff, 0.01 * lin.column("y").cwiseAbs().maxCoeff());
+  const double diff = (lin.record().signal("y") - sat.record().signal("y")).cwiseAbs().maxCoeff();
+  EXPECT_LT(diff, 0.01 * lin.record().signal("y").cwiseAbs().maxCoeff());
 }
 
 TEST(AmbSimulator, SaturatedExpansionAgreesWithIteratingTheNetwork) {
@@ -501,13 +503,13 @@ TEST(AmbSimulator, SaturatedExpansionAgreesWithIteratingTheNetwork) {
   o.injection = signals_multisine_20um(o.duration);
   o.injection_rate_hz = 10000;
   o.signals = {"y", "i1", "force_y"};
-  MemorySink expanded, iterated;
+  TimeSeriesSink expanded, iterated;
   const SimulationSummary s = simulate(p, o, expanded);
   o.plant.network_refresh_distance = 0;
   simulate(p, o, iterated);
-  const double dy = (expanded.column("y") - iterated.column("y")).cwiseAbs().maxCoeff();
-  const double di = (expanded.column("i1") - iterated.column("i1")).cwiseAbs().maxCoeff();
-  const double df = (expanded.column("force_y") - iterated.column("force_y")).cwiseAbs().maxCoeff();
+  const double dy = (expanded.record().signal("y") - iterated.record().signal("y")).cwiseAbs().maxCoeff();
+  const double di = (expanded.record().signal("i1") - iterated.record().signal("i1")).cwiseAbs().maxCoeff();
+  const double df = (expanded.record().signal("force_y") - iterated.record().signal("force_y")).cwiseAbs().maxCoeff();
   std::cout << "expanded vs iterated: |dy| " << dy << " m, |di1| " << di << " A, |dF_y| " << df << " N; "
             << s.network.expansions << " expansion points\n";
   EXPECT_LT(dy, 1e-9);   // m (the rotor moves ≈ 40 µm)
@@ -519,18 +521,18 @@ TEST(Hysteresis, PlayOperatorGivesALoopOfHalfWidthCoerciveMmf) {
   // Rising flux needs H_c·l more MMF than the hysteresis-free circuit, falling flux H_c·l less (l = the
   // magnet's iron path: two poles, a back-iron and a rotor segment).
   const SystemParameters p = load_system("sensed", {{"hysteresis", "true"}});
-  MagneticPlant plant(p);
-  const MagneticPlant plain(load_system("sensed"));
+  const MagneticPlant plant(p), plain(load_system("sensed"));
+  PlantContext c = plant.make_context(), c_plain = plain.make_context();
   const auto& g = plant.network().geometry();
   const double l = 2 * g.pole_length + g.backiron_length + g.rotor_length, N = p.turns_per_magnet();
   PlantState low = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(2.0));
   PlantState high = plain.state_with_currents(0, 0, Eigen::Vector4d::Constant(4.0));  // ΔB ≫ width
   const Eigen::Vector4d v = Eigen::Vector4d::Zero();
-  plant.set_hysteresis_state(plant.moved_hysteresis(plant.hysteresis_state(), low.head<4>(), high.head<4>()));
-  EXPECT_NEAR(plant.outputs(high, v).current(0) - plain.outputs(high, v).current(0), p.coercive_field * l / N, 1e-9);
-  plant.set_hysteresis_state(plant.moved_hysteresis(plant.hysteresis_state(), high.head<4>(), low.head<4>()));
-  EXPECT_NEAR(plant.outputs(low, v).current(0) - plain.outputs(low, v).current(0), -p.coercive_field * l / N, 1e-9);
-  EXPECT_DOUBLE_EQ(plant.hysteresis_state()(0), -1.0);
+  c.hysteresis = plant.moved_hysteresis(c.hysteresis, fluxes(low), fluxes(high));
+  EXPECT_NEAR(plant.outputs(c, high, v).current(0) - plain.outputs(c_plain, high, v).current(0), p.coercive_field * l / N, 1e-9);
+  c.hysteresis = plant.moved_hysteresis(c.hysteresis, fluxes(high), fluxes(low));
+  EXPECT_NEAR(plant.outputs(c, low, v).current(0) - plain.outputs(c_plain, low, v).current(0), -p.coercive_field * l / N, 1e-9);
+  EXPECT_DOUBLE_EQ(c.hysteresis(0), -1.0);
 }
 
 TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
@@ -538,9 +540,9 @@ TEST(Hysteresis, ChangesTheSensedResponseOnlySlightly) {
   SimulationOptions o = run_for(0.1);
   o.injection = signals_multisine_20um(o.duration);
   o.injection_rate_hz = 10000;
-  const MemorySink a = run(load_system("sensed"), o);
-  const MemorySink b = run(load_system("sensed", {{"hysteresis", "true"}}), o);
-  const Eigen::VectorXd ya = a.column("y"), yb = b.column("y");
+  const TimeSeriesSink a = run(load_system("sensed"), o);
+  const TimeSeriesSink b = run(load_system("sensed", {{"hysteresis", "true"}}), o);
+  const Eigen::VectorXd ya = a.record().signal("y"), yb = b.record().signal("y");
   const double diff = (ya - yb).cwiseAbs().maxCoeff(), range = ya.maxCoeff() - ya.minCoeff();
   EXPECT_GT(diff, 1e-9);          // it is there …
   EXPECT_LT(diff, 0.1 * range);   // … but small (a tenth of the motion, H_c = 40 A/m of electrical steel)
@@ -559,13 +561,13 @@ TEST(Hysteresis, MemoryCarriedAcrossPeriodStartsWithoutRestarts) {
   o.injection = signals_multisine_20um(o.duration);
   o.injection_rate_hz = 10000;
   o.signals = {"y", "i1"};
-  MemorySink coarse, fine;
+  TimeSeriesSink coarse, fine;
   const SimulationSummary s = simulate(p, o, coarse);
   EXPECT_LE(s.restarts, 1);  // the initial start only, of 400 periods
   o.fixed_step = 0.5e-6;
   simulate(p, o, fine);
-  EXPECT_LT((coarse.column("i1") - fine.column("i1")).cwiseAbs().maxCoeff(), 1e-7);  // A (ripple ≈ 0.2 A)
-  EXPECT_LT((coarse.column("y") - fine.column("y")).cwiseAbs().maxCoeff(), 1e-11);   // m
+  EXPECT_LT((coarse.record().signal("i1") - fine.record().signal("i1")).cwiseAbs().maxCoeff(), 1e-7);  // A (ripple ≈ 0.2 A)
+  EXPECT_LT((coarse.record().signal("y") - fine.record().signal("y")).cwiseAbs().maxCoeff(), 1e-11);   // m
 }
 
 // Centre-aligned PWM (section 2.1.2): the mean voltage over a period is V(2d − 1), the pulse is centred on
@@ -618,13 +620,13 @@ TEST(AmbSimulator, SpiralTestForceIsNearlyAHyperplaneOfPositionAndOfCurrents) {
   o.injection = signals::spiral({.amplitude = 150e-6, .frequency_hz = 1.0, .timing = {o.duration, 10000.0}}).values;
   o.injection_rate_hz = 10000;
   o.signals = {"x", "y", "force_x", "force_y", "i1", "i2"};
-  const MemorySink r = run(p, o);
-  const Eigen::Index skip = r.rows() / 10, n = r.rows() - skip;  // the first 0.2 s: start-up
+  const TimeSeriesSink r = run(p, o);
+  const Eigen::Index skip = r.record().samples() / 10, n = r.record().samples() - skip;  // the first 0.2 s: start-up
   Eigen::MatrixXd force(n, 1), position(n, 2), currents(n, 2);
-  force.col(0) = r.column("force_x").tail(n).cwiseAbs2() + r.column("force_y").tail(n).cwiseAbs2();
+  force.col(0) = r.record().signal("force_x").tail(n).cwiseAbs2() + r.record().signal("force_y").tail(n).cwiseAbs2();
   force = force.cwiseSqrt();
-  position << r.column("x").tail(n), r.column("y").tail(n);
-  currents << r.column("i1").tail(n), r.column("i2").tail(n);
+  position << r.record().signal("x").tail(n), r.record().signal("y").tail(n);
+  currents << r.record().signal("i1").tail(n), r.record().signal("i2").tail(n);
   EXPECT_GT(position.rowwise().norm().maxCoeff(), 180e-6);  // a large part of the operating range
   const double by_position = stats::fit_hyperplane(position, force).r_squared;
   const double by_currents = stats::fit_hyperplane(currents, force).r_squared;

@@ -36,6 +36,7 @@ TimeSeries random_series(int n, unsigned seed) {
   std::normal_distribution<double> g;
   TimeSeries ts;
   ts.names = {"u1", "y_1", "current3"};
+  ts.units = {"V", "m", "A"};
   ts.values = Eigen::MatrixXd::NullaryExpr(n, 3, [&] { return g(rng) * 1e-4; });
   ts.sample_rate_hz = 71428.0;
   return ts;
@@ -53,6 +54,7 @@ TEST(Csv, RoundTripIsBitExact) {
   write_csv(d.file("a.csv"), ts);
   const TimeSeries back = read_csv(d.file("a.csv"));
   EXPECT_EQ(back.names, ts.names);
+  EXPECT_EQ(back.units, ts.units);
   EXPECT_TRUE(back.values == ts.values);  // bitwise
   EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
 }
@@ -109,9 +111,34 @@ TEST(Mat, RoundTripV5AndV73) {
     write_mat(f, ts, v);
     const TimeSeries back = read_mat(f);
     ASSERT_EQ(back.names.size(), ts.names.size());  // v7.3 (HDF5) lists variables alphabetically
-    for (const auto& n : ts.names) EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+    for (const auto& n : ts.names) {
+      EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+      EXPECT_EQ(back.unit(n), ts.unit(n)) << n;
+    }
     EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
   }
+}
+
+TEST(Units, PartlyKnownUnitsRoundTripAndMismatchedCountsAreRefused) {
+  TempDir d;
+  TimeSeries ts = random_series(20, 7);
+  ts.units = {"V", "", "A"};  // y_1's unit not known
+  for (const char* name : {"u.csv", "u.mat"}) {
+    write_time_series(d.file(name), ts);
+    const TimeSeries back = read_time_series(d.file(name));
+    EXPECT_EQ(back.unit("u1"), "V") << name;
+    EXPECT_EQ(back.unit("y_1"), "") << name;
+    EXPECT_EQ(back.unit("current3"), "A") << name;
+  }
+  ts.units = {"V"};
+  EXPECT_NE(error_of([&] { write_csv(d.file("bad.csv"), ts); }).find("1 units for 3 signals"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d.file("bad.csv")));
+  // A units comment that does not match the header is refused with its line.
+  write_raw(d.file("c.csv"), "# units: s,m\nt,a,b\n0,1,2\n1,3,4\n");
+  EXPECT_NE(error_of([&] { read_csv(d.file("c.csv")); }).find("c.csv:1"), std::string::npos);
+  // Without units, files read as before: no unit known.
+  write_raw(d.file("plain.csv"), "t,a\n0,1\n1,3\n");
+  EXPECT_TRUE(read_csv(d.file("plain.csv")).units.empty());
 }
 
 TEST(Mat, BadInputs) {
@@ -130,7 +157,7 @@ TEST(Mat, StreamedRecordReadsBackWhole) {
   const TimeSeries ts = random_series(1000, 5);
   const std::string f = d.file("stream.mat");
   {
-    MatStreamWriter w(f, ts.names, ts.sample_rate_hz, 300);  // chunks of 300, 300, 300, 100
+    MatStreamWriter w(f, ts, 300);  // chunks of 300, 300, 300, 100 (ts's rows are not written: only its layout)
     for (Eigen::Index r = 0; r < ts.samples(); ++r) {
       const Eigen::RowVectorXd row = ts.values.row(r);
       w.write(row.data());
@@ -142,19 +169,22 @@ TEST(Mat, StreamedRecordReadsBackWhole) {
   }
   const TimeSeries back = read_mat(f);
   ASSERT_EQ(back.samples(), ts.samples());
-  for (const auto& n : ts.names) EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+  for (const auto& n : ts.names) {
+    EXPECT_TRUE(back.signal(n) == ts.signal(n)) << n;
+    EXPECT_EQ(back.unit(n), ts.unit(n)) << n;
+  }
   EXPECT_NEAR(back.sample_rate_hz, ts.sample_rate_hz, 1e-6 * ts.sample_rate_hz);
 }
 
 TEST(Mat, StreamedBadInputsLeaveNoFile) {
   TempDir d;
   const std::string f = d.file("bad.mat");
-  EXPECT_NE(error_of([&] { MatStreamWriter(f, {"ok", "not ok"}, 1000); }).find("not a valid MATLAB variable name"),
+  EXPECT_NE(error_of([&] { MatStreamWriter(f, layout_of({"ok", "not ok"}, {}, 1000)); }).find("not a valid MATLAB variable name"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { MatStreamWriter(d.file("missing/dir.mat"), {"a"}, 1000); }).find("does not exist"),
+  EXPECT_NE(error_of([&] { MatStreamWriter(d.file("missing/dir.mat"), layout_of({"a"}, {}, 1000)); }).find("does not exist"),
             std::string::npos);
   {
-    MatStreamWriter w(f, {"a", "b"}, 1000);
+    MatStreamWriter w(f, layout_of({"a", "b"}, {"m", "A"}, 1000));
     const double good[2] = {1, 2}, bad[2] = {1, std::nan("")};
     w.write(good);
     EXPECT_NE(error_of([&] { w.write(bad); }).find("row 2, 'b'"), std::string::npos);

@@ -4,17 +4,24 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QCoreApplication>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
+#include <QSpinBox>
 #include <QElapsedTimer>
 #include <QStatusBar>
 #include <QTimer>
 #include <filesystem>
+#include <sstream>
 #include <thread>
+#include <unistd.h>
 
+#include "app/cli/cli_app.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/project_model.hpp"
 #include "app/gui/simulation_dialog.hpp"
 #include "core/errors.hpp"
+#include "io/csv.hpp"
 #include "io/model_file.hpp"
 #include "lti/transfer_function.hpp"
 
@@ -85,8 +92,8 @@ TEST(JobRunner, CancellationAndFailureAreReported) {
 TEST(MainWindow, RunsASimulationInTheBackgroundAndOpensItsPlots) {
   gui::MainWindow w;
   const int docks = w.dock_count();
-  gui::SimulationRequest r;
-  r.duration = 0.02;
+  amb::SimulationRequest r;
+  r.duration_s = 0.02;
   r.excitation = "multisine:amplitude=10e-6,f0=5,f1=100";
   w.run_simulation(r);
   EXPECT_EQ(w.dock_count(), docks);  // returned at once; the job runs on the engine's pool
@@ -106,26 +113,71 @@ TEST(SimulationDialog, ShowsTheSystemsEffectSwitchesAndPassesOverrides) {
   EXPECT_TRUE(dialog.switch_box("eddy_currents")->isChecked());
   EXPECT_TRUE(dialog.switch_box("dcm_self_sensing")->isChecked());
   dialog.switch_box("saturation")->setChecked(true);
-  gui::SimulationRequest r = dialog.request();
-  r.other_keys = "amplifier_current_limit=4.5, sensor_noise=1e-7";
-  const auto o = r.overrides();
+  dialog.other_keys_edit()->setText("amplifier_current_limit=4.5, sensor_noise=1e-7");
+  const auto o = dialog.request().overrides;
   EXPECT_EQ(o.at("saturation"), "true");
   EXPECT_EQ(o.at("gravity"), "true");
   EXPECT_EQ(o.at("amplifier_current_limit"), "4.5");
   EXPECT_EQ(o.at("sensor_noise"), "1e-7");
-  r.other_keys = "amplifier_current_limit";
-  EXPECT_THROW(r.overrides(), InvalidInput);
+  dialog.other_keys_edit()->setText("amplifier_current_limit");
+  EXPECT_THROW(dialog.request(), InvalidInput);
+}
+
+TEST(SimulationDialog, OkWithAProblemKeepsTheDialogOpenAndSaysWhatIsWrong) {
+  gui::SimulationDialog dialog;
+  dialog.other_keys_edit()->setText("mass=-2");
+  dialog.excitation_edit()->setText("sweep:amplitude=1e-6,f0=5,f1=50");
+  dialog.accept();
+  EXPECT_EQ(dialog.result(), QDialog::Rejected);  // not accepted
+  EXPECT_TRUE(dialog.problems_text().contains("mass")) << dialog.problems_text().toStdString();
+  dialog.other_keys_edit()->setText("");
+  dialog.accept();
+  EXPECT_EQ(dialog.result(), QDialog::Accepted);
+  EXPECT_TRUE(dialog.problems_text().isEmpty());
 }
 
 TEST(MainWindow, ASimulationWithABadKeyReportsTheErrorAndOpensNoPlots) {
   gui::MainWindow w;
   const int docks = w.dock_count();
-  gui::SimulationRequest r;
-  r.duration = 0.01;
-  r.other_keys = "no_such_key=1";
+  amb::SimulationRequest r;
+  r.duration_s = 0.01;
+  r.overrides["no_such_key"] = "1";
   w.run_simulation(r);
   process_events_until([&] { return w.statusBar()->currentMessage().contains("failed"); }, 10000);
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("unknown key 'no_such_key'")) << w.statusBar()->currentMessage().toStdString();
   EXPECT_EQ(w.dock_count(), docks);
   EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 0);
+}
+
+// The dialog and the CLI fill the same engine request: the same settings and seed give the same record,
+// bit for bit (second path: the CLI's streamed CSV, whose numbers read back exactly).
+TEST(SimulationDialog, GivesTheSameRecordAsTheCliForTheSameRequestAndSeed) {
+  gui::SimulationDialog dialog;
+  dialog.system_box()->setCurrentText("sensed");
+  dialog.duration_box()->setValue(0.02);
+  dialog.rate_box()->setValue(20000);
+  dialog.point_box()->setCurrentIndex(1);  // 2: controller output
+  dialog.axis_box()->setCurrentText("x");
+  dialog.seed_box()->setValue(11);
+  dialog.excitation_edit()->setText("white:amplitude=0.05,f0=1,f1=500");  // random: takes the seed
+  dialog.other_keys_edit()->setText("sensor_noise=2e-7");                  // seeded noise
+  amb::PreparedSimulation run = amb::prepare(dialog.request());
+  amb::TimeSeriesSink sink;
+  amb::simulate(run.system, run.options, sink);
+
+  const std::filesystem::path csv = std::filesystem::temp_directory_path() / ("ambstudio_gui_cli_" + std::to_string(::getpid()) + ".csv");
+  std::vector<std::string> args = {"ambstudio-cli", "simulate", "--system", "sensed", "--duration", "0.02", "--rate", "20000",
+                                   "--point", "2", "--axis", "x", "--seed", "11", "--excitation",
+                                   "white:amplitude=0.05,f0=1,f1=500", "--set", "sensor_noise=2e-7", "--out", csv.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  std::ostringstream out, err;
+  ASSERT_EQ(cli::run_cli(static_cast<int>(argv.size()), argv.data(), out, err), 0) << err.str();
+  const io::TimeSeries from_cli = io::read_csv(csv.string());
+  std::filesystem::remove(csv);
+  EXPECT_EQ(from_cli.names, sink.record().names);
+  EXPECT_EQ(from_cli.units, sink.record().units);
+  ASSERT_EQ(from_cli.values.rows(), sink.record().values.rows());
+  EXPECT_TRUE(from_cli.values == sink.record().values);  // bit-identical
+  EXPECT_GT(sink.record().signal("x").cwiseAbs().maxCoeff(), 1e-7);  // the excitation did something
 }
