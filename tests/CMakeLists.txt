@@ -14,6 +14,7 @@ add_executable(engine_tests
   engine/test_jobs.cpp
   engine/test_amb_magnetics.cpp
   engine/test_amb_simulator.cpp
+  engine/test_amb_controller.cpp
 )
 find_package(Matio REQUIRED)
 target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)

@@ -10,6 +10,7 @@ add_library(ambwidgets
   offscreen_gl.cpp
   headless_application.cpp
   plot_style.cpp
+  display_units.cpp
 )
 target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Qt's signals/slots/emit macros would clash with engine names (ambstudio::signals): use Q_SIGNALS etc.

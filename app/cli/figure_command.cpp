@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
+#include "widgets/display_units.hpp"
 #include "widgets/figure_export.hpp"
 #include "widgets/headless_application.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -20,7 +21,7 @@ struct FigureArgs {
   double fmin = 0, fmax = 0;
   int points = 1000;
   std::vector<std::string> signals = {"x", "y"};
-  double scale = 0;  // 0: micrometres for position signals, else 1
+  double scale = 0;  // 0: from the signals' unit (widgets/display_units.hpp)
   std::string ylabel;
   double retainer = 250e-6;
 };
@@ -30,7 +31,21 @@ std::vector<double> column_of(const io::TimeSeries& ts, const std::string& name)
   return {c.data(), c.data() + c.size()};
 }
 
-bool is_position(const std::string& n) { return n == "x" || n == "y" || n == "ref_x" || n == "ref_y"; }
+// The display of the signals to draw: from their common unit, unless --scale and --ylabel say otherwise.
+widgets::DisplayScale display_of(const io::TimeSeries& ts, const FigureArgs& a) {
+  std::string unit = ts.unit(a.signals.front()), listing;
+  bool common = true;
+  for (const auto& n : a.signals) {
+    common = common && ts.unit(n) == unit;
+    listing += (listing.empty() ? "" : ", ") + n + ": " + (ts.unit(n).empty() ? "unknown" : ts.unit(n));
+  }
+  require(common || (a.scale > 0 && !a.ylabel.empty()), "--signals",
+          "the signals have different units (" + listing + "); draw them in separate figures or give --scale and --ylabel");
+  widgets::DisplayScale d = widgets::display_scale_of(unit);
+  if (a.scale > 0) d.factor = a.scale, d.unit.clear();
+  if (!a.ylabel.empty()) d.quantity = QString::fromStdString(a.ylabel), d.unit.clear();
+  return d;
+}
 
 CommandResult record_figure(const FigureArgs& a) {
   const io::TimeSeries ts = io::read_time_series(a.from);
@@ -39,16 +54,11 @@ CommandResult record_figure(const FigureArgs& a) {
     plot.resize(a.size.width, a.size.height);
     widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
   } else {
-    bool positions = true;
-    for (const auto& n : a.signals) positions &= is_position(n);
-    const double scale = a.scale > 0 ? a.scale : positions ? 1e6 : 1.0;
-    const QString label = !a.ylabel.empty() ? QString::fromStdString(a.ylabel)
-                          : positions       ? QString("Position [%1m]").arg(QChar(0x00b5))
-                                            : QString("Value");
-    widgets::TimeSeriesPlot plot(QString::fromStdString(a.from.substr(a.from.find_last_of('/') + 1)), label);
+    const widgets::DisplayScale display = display_of(ts, a);
+    widgets::TimeSeriesPlot plot(QString::fromStdString(a.from.substr(a.from.find_last_of('/') + 1)), display.axis_label());
     plot.resize(a.size.width, a.size.height);
     for (const auto& n : a.signals)
-      plot.add_series(QString::fromStdString(n), column_of(ts, n), ts.sample_rate_hz, ts.start_time, scale);
+      plot.add_series(QString::fromStdString(n), column_of(ts, n), ts.sample_rate_hz, ts.start_time, display.factor);
     widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
   }
   CommandResult r;
@@ -91,8 +101,8 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)");
   cmd->add_option("--points", args->points, "Frequencies on the log grid")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--signals", args->signals, "timeseries: signals to draw (default x,y)")->delimiter(',');
-  cmd->add_option("--scale", args->scale, "timeseries: display factor (default 1e6 for positions, else 1)");
-  cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label");
+  cmd->add_option("--scale", args->scale, "timeseries: display factor (default: from the signals' unit, e.g. m shown in um)");
+  cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label (default: from the signals' unit)");
   cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str();
   cmd->callback([args, set_action] {
     set_action([args] {

@@ -1,0 +1,181 @@
+// The pluggable position controller and the shared simulation request.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "amb/position_controller.hpp"
+#include "amb/simulation_request.hpp"
+#include "amb/simulator.hpp"
+#include "core/errors.hpp"
+#include "invalid_input.hpp"
+#include "io/model_file.hpp"
+
+using namespace ambstudio;
+using namespace ambstudio::amb;
+
+namespace {
+
+// The bundled PID of one axis as a state space (second method, a realization written out by hand): with
+// x = [Σ_{j<k} e_j T, e_{k−1}], u = ki x1 − (kd/T) x2 + (kp + ki T + kd/T) e, x⁺ = [x1 + T e, e].
+lti::StateSpace pid_as_state_space(double kp, double ki, double kd, double T) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4), B = Eigen::MatrixXd::Zero(4, 2), C = Eigen::MatrixXd::Zero(2, 4),
+                  D = Eigen::MatrixXd::Zero(2, 2);
+  for (int a = 0; a < 2; ++a) {
+    A(2 * a, 2 * a) = 1;
+    B(2 * a, a) = T, B(2 * a + 1, a) = 1;
+    C(a, 2 * a) = ki, C(a, 2 * a + 1) = -kd / T;
+    D(a, a) = kp + ki * T + kd / T;
+  }
+  lti::StateSpace s(A, B, C, D, T);
+  s.set_input_names({"e_x", "e_y"});
+  s.set_output_names({"u_x", "u_y"});
+  return s;
+}
+
+io::TimeSeries record_of(const SystemParameters& p, const SimulationOptions& o, SimulationSummary* summary = nullptr) {
+  TimeSeriesSink sink;
+  const SimulationSummary s = simulate(p, o, sink);
+  if (summary) *summary = s;
+  return sink.take_record();
+}
+
+}  // namespace
+
+// The bundled PID's step responses against its difference equation evaluated by hand (closed form).
+TEST(PositionController, PidFollowsItsDifferenceEquation) {
+  PidController pid(2.0, 30.0, 0.01, 1e-3);
+  const double e[3] = {1.0, 0.5, -0.25};
+  double integral = 0, previous = 0;
+  for (int k = 0; k < 3; ++k) {
+    integral += e[k] * 1e-3;
+    const double expected = 2.0 * e[k] + 30.0 * integral + (k == 0 ? 0.0 : 0.01 * (e[k] - previous) / 1e-3);
+    previous = e[k];
+    const Eigen::Vector2d u = pid.update({e[k], 0.0}, {0.0, -e[k]});  // x: r = e, y = 0; y: r = 0, y = −e
+    EXPECT_DOUBLE_EQ(u.x(), expected);
+    EXPECT_DOUBLE_EQ(u.y(), expected);
+  }
+}
+
+// A state-space realization of the system's own PID in the nonlinear loop gives the same run to
+// round-off (the sums are ordered differently): the controller is a part that can be swapped.
+TEST(PositionController, StateSpacePidGivesThePidRun) {
+  const SystemParameters p = load_system("sensed", {{"ki", "700000"}});  // table 2.2's PID on the sensed AMB
+  SimulationOptions o;
+  o.duration = 0.3;
+  o.output_rate_hz = 10000;
+  o.injection = Eigen::Vector2d(0, 20e-6);  // a 20 µm reference step on y at 0.15 s (e = 0 at the first
+  o.injection_rate_hz = 2.0 / o.duration;   // sample, where the bundled PID's derivative starts at 0)
+  SimulationSummary bundled, swapped;
+  const io::TimeSeries a = record_of(p, o, &bundled);
+  o.controller = std::make_shared<lti::StateSpace>(pid_as_state_space(p.kp, p.ki, p.kd, 1.0 / p.control_frequency));
+  const io::TimeSeries b = record_of(p, o, &swapped);
+  ASSERT_EQ(a.samples(), b.samples());
+  EXPECT_LT((a.signal("y") - b.signal("y")).cwiseAbs().maxCoeff(), 1e-12);    // m, of a 20 µm step
+  EXPECT_LT((a.signal("u_y") - b.signal("u_y")).cwiseAbs().maxCoeff(), 1e-8);  // A
+  EXPECT_NEAR(a.signal("y").tail(300).mean(), 20e-6, 0.2e-6);                  // integral action: no sag
+  EXPECT_NE(bundled.controller.find("PID"), std::string::npos);
+  EXPECT_NE(swapped.controller.find("state space: 4 states"), std::string::npos);
+}
+
+// A controller that reads r and y (not e) and weights the reference differently — a
+// two-degree-of-freedom law — is wired by its port names: static u = kp (0.5 r − y) leaves a
+// steady-state error against a reference, which the record shows as the closed form predicts its sign.
+TEST(PositionController, PortsAreWiredByName) {
+  lti::StateSpace gain = lti::StateSpace::gain((Eigen::MatrixXd(2, 4) << 0, -20000, 0, 0, 0, 0, 10000, -20000).finished(), 1e-4);
+  gain.set_input_names({"r_x", "y_x", "r_y", "y_y"});
+  gain.set_output_names({"u_x", "u_y"});
+  StateSpaceController c(gain, 1e-4, "test");
+  const Eigen::Vector2d u = c.update({1e-6, 2e-6}, {3e-6, 4e-6});
+  EXPECT_DOUBLE_EQ(u.x(), -20000 * 3e-6);
+  EXPECT_DOUBLE_EQ(u.y(), 10000 * 2e-6 - 20000 * 4e-6);
+}
+
+TEST(PositionController, BadModelsAreRefusedWithTheReason) {
+  const auto message = ambstudio::testing::invalid_input_message;
+  lti::StateSpace continuous = pid_as_state_space(1, 0, 0, 1e-4);
+  continuous = lti::StateSpace(continuous.A(), continuous.B(), continuous.C(), continuous.D(), 0.0);
+  EXPECT_NE(message([&] { StateSpaceController(continuous, 1e-4, "c.json"); }).find("must be discrete"), std::string::npos);
+  EXPECT_NE(message([&] { StateSpaceController(pid_as_state_space(1, 0, 0, 2e-4), 1e-4, "c.json"); }).find("Ts = 1/control_frequency"),
+            std::string::npos);
+  lti::StateSpace wrong_port = pid_as_state_space(1, 0, 0, 1e-4);
+  wrong_port.set_input_names({"e_x", "current"});
+  EXPECT_NE(message([&] { StateSpaceController(wrong_port, 1e-4, "c.json"); }).find("'current' is not a port"), std::string::npos);
+  lti::StateSpace wrong_output = pid_as_state_space(1, 0, 0, 1e-4);
+  wrong_output.set_output_names({"u_x", "force"});
+  EXPECT_THROW(StateSpaceController(wrong_output, 1e-4, "c.json"), InvalidInput);
+}
+
+// The system file chooses the default controller; a model file next to it is found relative to it.
+TEST(PositionController, SystemFileChoosesTheController) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ambstudio_ctrl_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const SystemParameters base = load_system("sensed");
+  io::write_model((dir / "pd.json").string(), pid_as_state_space(base.kp, 0, base.kd, 1.0 / base.control_frequency));
+  std::ofstream(dir / "system.json") << R"({"format": 1, "base": "sensed", "controller": "pd.json"})";
+  const SystemParameters p = load_system((dir / "system.json").string());
+  EXPECT_EQ(std::filesystem::path(p.controller), dir / "pd.json");
+  EXPECT_NE(make_position_controller(p, nullptr)->description().find("state space"), std::string::npos);
+  std::ofstream(dir / "missing.json") << R"({"format": 1, "base": "sensed", "controller": "nowhere.json"})";
+  SimulationRequest r;
+  r.system = (dir / "missing.json").string();
+  const std::vector<std::string> problems = r.problems();
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("nowhere.json"), std::string::npos) << problems[0];
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimulationRequest, JsonAndKeyValueFormsRoundTrip) {
+  SimulationRequest r;
+  r.system = "self_sensing";
+  r.overrides = {{"mass", "2.5"}, {"saturation", "true"}};
+  r.excitation = "sweep:amplitude=50e-6,f0=5,f1=300";
+  r.seed = 42, r.point = 2, r.axis = "xy", r.duration_s = 0.25, r.rate_hz = 20000;
+  r.signals = {"y", "y_dcm"};
+  r.clamp = true;
+  const SimulationRequest back = simulation_request_from_json(to_json(r), "test");
+  EXPECT_EQ(to_json(back), to_json(r));
+  const SimulationRequest kv = simulation_request_from_key_values(
+      {"system=self_sensing", "set.mass=2.5", "set.saturation=true", "excitation=sweep:amplitude=50e-6,f0=5,f1=300",
+       "seed=42", "point=2", "axis=xy", "duration_s=0.25", "rate_hz=20000", "signals=y,y_dcm", "clamp=true"},
+      "test");
+  EXPECT_EQ(to_json(kv), to_json(r));
+}
+
+TEST(SimulationRequest, ProblemsAreListedBeforeAnythingRuns) {
+  SimulationRequest r;
+  r.point = 4, r.axis = "z", r.duration_s = -1, r.rate_hz = 300000;
+  r.signals = {"y", "y", "nonsense"};
+  r.overrides = {{"mass", "-1"}};
+  const std::vector<std::string> p = r.problems();
+  std::string all;
+  for (const auto& line : p) all += line + "\n";
+  for (const char* expected : {"point: 4", "axis: 'z'", "duration_s", "rate_hz: 300000", "'y' is listed twice", "mass"})
+    EXPECT_NE(all.find(expected), std::string::npos) << expected << " not in:\n" << all;
+  EXPECT_THROW(prepare(r), InvalidInput);
+  std::string error;
+  EXPECT_FALSE(r.is_valid(&error));
+  EXPECT_EQ(error.back(), all[all.size() - 2]);  // the same lines
+  const auto message = ambstudio::testing::invalid_input_message;
+  EXPECT_NE(message([] { simulation_request_from_json({{"duration", 1}}, "req.json"); }).find("req.json: field 'duration': unknown"),
+            std::string::npos);
+  EXPECT_NE(message([] { simulation_request_from_json({{"point", 2.5}}, "req.json"); }).find("whole number"), std::string::npos);
+  EXPECT_NE(message([] { simulation_request_from_key_values({"seed"}, "box"); }).find("expected key=value"), std::string::npos);
+  EXPECT_NE(message([] { simulation_request_from_key_values({"rate_hz=fast"}, "box"); }).find("not a number"), std::string::npos);
+  SimulationRequest ok;
+  ok.signals = {"nonsense"};
+  EXPECT_NE(ok.problems().at(0).find("no signal named 'nonsense'"), std::string::npos);
+}
+
+// The record carries the units of the signal table.
+TEST(SimulationRequest, RecordsCarryTheirUnits) {
+  SimulationRequest r;
+  r.duration_s = 0.002;
+  r.signals = {"y", "vy", "u_y", "v1", "duty1", "i1", "force_y", "B1"};
+  PreparedSimulation run = prepare(r);
+  TimeSeriesSink sink;
+  simulate(run.system, run.options, sink);
+  EXPECT_EQ(sink.record().units, (std::vector<std::string>{"m", "m/s", "A", "V", "1", "A", "N", "T"}));
+  EXPECT_EQ(sink.record().samples(), 20);
+}
