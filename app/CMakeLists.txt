@@ -3,6 +3,9 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# `--version` and the window title.
+add_compile_definitions(AMBSTUDIO_VERSION="${PROJECT_VERSION}")
+
 # GUI pieces shared by the executable and the GUI tests.
 add_library(ambstudio_gui
   gui/main_window.cpp
@@ -11,7 +14,9 @@ add_library(ambstudio_gui
   gui/simulation_dialog.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ambstudio_gui PUBLIC ambwidgets Qt5::Widgets)
+target_link_libraries(ambstudio_gui
+  PUBLIC ambwidgets ambstudio::jobs Qt5::Widgets
+  PRIVATE ambstudio::amb ambstudio::core ambstudio::io ambstudio::signals)
 
 add_executable(ambstudio gui/gui_main.cpp)
 target_link_libraries(ambstudio PRIVATE ambstudio_gui)
@@ -24,10 +29,12 @@ add_library(ambstudio_cli_commands
   cli/simulate_command.cpp
 )
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ambstudio_cli_commands PUBLIC ambwidgets nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(ambstudio_cli_commands
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE ambwidgets ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals CLI11::CLI11)
 
 add_executable(ambstudio-cli cli/cli_main.cpp)
-target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)
+target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands Qt5::Widgets)
 
 # C++17 like widgets/ (Qwt 6.1 headers).
 set_target_properties(ambstudio_gui ambstudio ambstudio_cli_commands ambstudio-cli PROPERTIES CXX_STANDARD 17)

@@ -3,20 +3,6 @@ find_package(GTest REQUIRED)
 add_compile_options(-Wno-missing-field-initializers)
 include(GoogleTest)
 
-# Engine suites: no Qt. Each file mirrors an engine module.
-add_executable(engine_tests
-  engine/test_main.cpp
-  engine/test_lti.cpp
-  engine/test_io.cpp
-  engine/test_signals.cpp
-  engine/test_stats.cpp
-  engine/test_spectral.cpp
-  engine/test_jobs.cpp
-  engine/test_amb_magnetics.cpp
-  engine/test_amb_simulator.cpp
-)
-find_package(Matio REQUIRED)
-target_link_libraries(engine_tests PRIVATE ambengine Matio::Matio GTest::gtest)
 # Third-party measured data (../shared/data beside the checkout; AMBSTUDIO_SHARED_DATA overrides). Tests that
 # need it skip, saying so, when it is absent.
 set(AMBSTUDIO_SHARED_DATA "$ENV{AMBSTUDIO_SHARED_DATA}")
@@ -25,8 +11,26 @@ foreach(candidate "${CMAKE_SOURCE_DIR}/../shared/data" "/work/shared/data")
     set(AMBSTUDIO_SHARED_DATA "${candidate}")
   endif()
 endforeach()
-target_compile_definitions(engine_tests PRIVATE AMBSTUDIO_SHARED_DATA="${AMBSTUDIO_SHARED_DATA}")
-gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+
+# Engine suites, no Qt: test_<module> from SOURCES, linking that module and the LIBRARIES the tests use
+# besides (e.g. another module to generate their input).
+function(ambstudio_engine_test module)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES")
+  add_executable(test_${module} engine/test_main.cpp ${ARG_SOURCES})
+  target_link_libraries(test_${module} PRIVATE ambstudio::${module} ${ARG_LIBRARIES} GTest::gtest)
+  target_compile_definitions(test_${module} PRIVATE AMBSTUDIO_SHARED_DATA="${AMBSTUDIO_SHARED_DATA}")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+find_package(Matio REQUIRED)
+ambstudio_engine_test(io SOURCES engine/test_io.cpp LIBRARIES Matio::Matio)
+ambstudio_engine_test(lti SOURCES engine/test_lti.cpp)
+ambstudio_engine_test(signals SOURCES engine/test_signals.cpp)
+ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstudio::lti ambstudio::signals)
+ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
+ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
+ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_simulator.cpp
+                      LIBRARIES ambstudio::signals)
 
 # Qt suites (widgets, command line, GUI), on the offscreen platform.
 if(NOT AMBSTUDIO_ENGINE_ONLY)
@@ -38,7 +42,8 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   )
   set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
   find_package(OSMesa REQUIRED)
-  target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands OSMesa::OSMesa GTest::gtest)
+  target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands ambwidgets ambstudio::core
+                        ambstudio::io ambstudio::lti OSMesa::OSMesa GTest::gtest)
   gtest_discover_tests(qt_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 

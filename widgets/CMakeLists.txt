@@ -13,7 +13,11 @@ add_library(ambwidgets
 target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Qt's signals/slots/emit macros would clash with engine names (ambstudio::signals): use Q_SIGNALS etc.
 target_compile_definitions(ambwidgets PUBLIC QT_NO_KEYWORDS)
-target_link_libraries(ambwidgets PUBLIC ambengine Qt5::Widgets Qt5::Svg Qwt::Qwt PRIVATE OSMesa::OSMesa)
+target_link_libraries(ambwidgets
+  PUBLIC ambstudio::lti Qt5::Widgets Qt5::Svg Qwt::Qwt
+  PRIVATE ambstudio::core ambstudio::io OSMesa::OSMesa)
+# The widgets include only the engine modules linked above, never app/ (module_dependencies test).
+ambstudio_check_includes(ambwidgets NAME widgets DIR widgets)
 # Qwt 6.1's headers do not compile as C++20 (template-id destructors), so the Qt side is C++17;
 # the engine's public headers stay C++17-clean for this reason.
 set_target_properties(ambwidgets PROPERTIES CXX_STANDARD 17)

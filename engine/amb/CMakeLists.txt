@@ -1,0 +1,21 @@
+# Bundled system files, embedded into the library (bundled_systems.cpp.in).
+set(AMB_SYSTEMS_DIR ${PROJECT_SOURCE_DIR}/resources/systems)
+file(READ ${AMB_SYSTEMS_DIR}/sensed.json AMB_SENSED_JSON)
+file(READ ${AMB_SYSTEMS_DIR}/self_sensing.json AMB_SELF_SENSING_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${AMB_SYSTEMS_DIR}/sensed.json ${AMB_SYSTEMS_DIR}/self_sensing.json)
+configure_file(bundled_systems.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp @ONLY)
+
+# io: system files; jobs: the thread pool and cancellation; spectral: the recording's decimator;
+# stats: the DCM calibration fit.
+ambstudio_module(NAME amb
+  SOURCES
+    system_parameters.cpp
+    bearing_geometry.cpp
+    reluctance_network.cpp
+    magnetic_plant.cpp
+    simulator.cpp
+    batch_runner.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
+  DEPENDS core io jobs spectral stats
+  LIBRARIES PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial)

@@ -1,0 +1,1 @@
+ambstudio_module(NAME core SOURCES errors.cpp)
