@@ -47,6 +47,24 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   gtest_discover_tests(qt_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 
+# Includes against the link graph (cmake/AmbstudioModule.cmake); the fixture's wrong includes show that the
+# check fails on them, naming file and line, and passes the allowed one.
+set(module_graph ${CMAKE_CURRENT_BINARY_DIR}/module_graph.cmake)
+ambstudio_write_module_graph(${module_graph})
+set(checker ${PROJECT_SOURCE_DIR}/cmake/check_module_includes.cmake)
+add_test(NAME module_dependencies
+         COMMAND ${CMAKE_COMMAND} -DGRAPH=${module_graph} -DROOT=${PROJECT_SOURCE_DIR} -P ${checker})
+add_test(NAME module_dependencies_detects_violation
+         COMMAND ${CMAKE_COMMAND} -DGRAPH=${module_graph} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/module_violation
+                 -P ${checker})
+set(expected "engine/lti/closed_loop.cpp:5: includes \"amb/simulator.hpp\".*")
+string(APPEND expected "engine/lti/closed_loop.cpp:6: includes <QString>")
+if(TARGET ambwidgets)
+  string(APPEND expected ".*widgets/main_window_plot.cpp:3: includes \"app/gui/main_window.hpp\"")
+endif()
+set_tests_properties(module_dependencies_detects_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "${expected}" FAIL_REGULAR_EXPRESSION "core/errors.hpp")
+
 if(AMBSTUDIO_BENCHMARKS)
   add_subdirectory(bench)
 endif()
