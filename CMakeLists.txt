@@ -15,6 +15,7 @@ endif()
 option(AMBSTUDIO_ENGINE_ONLY "Build only the engine and its tests (no Qt), e.g. for the sanitizer job" OFF)
 option(AMBSTUDIO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AMBSTUDIO_BENCHMARKS "Build the Google Benchmark targets in tests/bench" ON)
+option(AMBSTUDIO_WERROR "Treat compiler warnings as errors" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -26,6 +27,9 @@ if(AMBSTUDIO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)
+if(AMBSTUDIO_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 enable_testing()
 
