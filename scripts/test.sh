@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 export QT_QPA_PLATFORM=offscreen
 
+# Not -DAMBSTUDIO_WERROR=ON yet: GCC 12 warns (-Wrestrict, a false positive) in engine/io.
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release
 cmake --build build/release -j2
 ctest --test-dir build/release --output-on-failure -j2
