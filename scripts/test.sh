@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 export QT_QPA_PLATFORM=offscreen
 
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release
+# Warnings are errors here (engine modules also build with -Wshadow).
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DAMBSTUDIO_WERROR=ON
 cmake --build build/release -j2
 ctest --test-dir build/release --output-on-failure -j2
 

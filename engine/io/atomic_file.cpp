@@ -19,8 +19,10 @@ std::string temporary_path_beside(const std::string& path) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir)) throw InvalidInput(path + ": directory '" + dir.string() + "' does not exist");
-  return (dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                 std::to_string(counter++)))
+  std::string name = ".";  // (appends: GCC 12's -Wrestrict misfires on "literal" + std::string&&)
+  name.append(target.filename().string()).append(".tmp-").append(std::to_string(::getpid())).append("-");
+  name.append(std::to_string(counter++));
+  return (dir / name)
       .string();
 }
 

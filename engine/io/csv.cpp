@@ -148,11 +148,11 @@ std::string csv_header(const TimeSeries& layout) {
   std::string out;
   if (std::any_of(layout.units.begin(), layout.units.end(), [](const std::string& u) { return !u.empty(); })) {
     out = std::string(kUnitsComment) + "s";
-    for (const auto& u : layout.units) out += "," + u;
+    for (const auto& u : layout.units) out.append(",").append(u);
     out += "\n";
   }
   out += "t";
-  for (const auto& n : layout.names) out += "," + n;
+  for (const auto& n : layout.names) out.append(",").append(n);
   return out + "\n";
 }
 
@@ -163,7 +163,7 @@ void write_csv(const std::string& path, const TimeSeries& ts) {
   std::string out = csv_header(ts);
   for (Eigen::Index i = 0; i < ts.samples(); ++i) {
     out += format_lossless(ts.start_time + double(i) / ts.sample_rate_hz);
-    for (Eigen::Index j = 0; j < ts.values.cols(); ++j) out += "," + format_lossless(ts.values(i, j));
+    for (Eigen::Index j = 0; j < ts.values.cols(); ++j) out.append(",").append(format_lossless(ts.values(i, j)));
     out += "\n";
   }
   write_text_atomically(path, out);

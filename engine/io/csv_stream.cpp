@@ -30,7 +30,7 @@ void CsvStreamWriter::write(const double* row) {
   std::string line = format_lossless(double(rows_) / rate_);
   for (size_t c = 0; c < columns_; ++c) {
     require(std::isfinite(row[c]), path_, "refusing to write NaN or Inf (row " + std::to_string(rows_ + 1) + ")");
-    line += "," + format_lossless(row[c]);
+    line.append(",").append(format_lossless(row[c]));
   }
   line += "\n";
   if (std::fputs(line.c_str(), file_) < 0) throw InvalidInput(path_ + ": write failed (disk full?)");
