@@ -17,17 +17,77 @@ namespace {
 using Eigen::MatrixXd;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double sigma_max(const Eigen::MatrixXcd& G) {
-  if (G.size() == 0) return 0.0;
-  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(G);
-  return svd.singularValues()(0);
+// An eigenvalue λ of H(γ) is a crossing candidate if |Re λ| ≤ kAxisTolerance·|λ|. Scaled by |λ| (not by
+// max(1, ‖H‖)) so that the test means the same for a resonance at 1e-3 rad/s as at 1e3 rad/s. Loose on
+// purpose: rounding can push a genuine, nearly double crossing off the axis by about √ε relative, and a
+// spurious candidate costs only one evaluation of G before kLevelTolerance rejects it.
+constexpr double kAxisTolerance = 1e-6;
+// A candidate jω is confirmed if some singular value of G(jω) lies within kLevelTolerance·γ of γ
+// (the definition of a crossing; it absorbs the error in ω of a crossing on a steep resonance flank).
+constexpr double kLevelTolerance = 1e-5;
+
+Eigen::VectorXd singular_values(const Eigen::MatrixXcd& G) {
+  if (G.size() == 0) return Eigen::VectorXd::Zero(1);
+  if (G.size() == 1) return Eigen::VectorXd::Constant(1, std::abs(G(0, 0)));
+  return Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues();
 }
 
-double sigma_max(const MatrixXd& G) {
-  if (G.size() == 0) return 0.0;
-  Eigen::JacobiSVD<MatrixXd> svd(G);
-  return svd.singularValues()(0);
+// The same system with B·β and C/β, β² = ‖C‖/‖B‖: G is unchanged, and the two off-diagonal blocks of the
+// Hamiltonian (∝ B Bᵀ and Cᵀ C) get comparable norms, which the unbalanced eigenvalue solver needs.
+StateSpace equalize_io_scaling(const StateSpace& s) {
+  const double nb = s.B().norm(), nc = s.C().norm();
+  if (nb == 0 || nc == 0) return s;
+  const double beta = std::sqrt(nc / nb);
+  return StateSpace(s.A(), s.B() * beta, s.C() / beta, s.D());
 }
+
+// σ_max(G(jω)) at the frequencies it is asked for, remembering the largest value seen: the lower bound of
+// the level-set iteration and where it is attained.
+class PeakProbe {
+ public:
+  explicit PeakProbe(const StateSpace& s) : G_(s), best_(singular_values(s.D())(0)), best_w_(kInf) {}
+
+  double operator()(double w) {
+    const double v = singular_values(G_.at({0.0, w}))(0);
+    if (v > best_) best_ = v, best_w_ = w;
+    return v;
+  }
+  // True if some singular value of G(jω) equals `level` to kLevelTolerance: jω is a genuine crossing.
+  bool is_crossing(double w, double level) const {
+    const Eigen::VectorXd sv = singular_values(G_.at({0.0, w}));
+    return (sv.array() - level).abs().minCoeff() <= kLevelTolerance * level;
+  }
+  // Local maximization of σ_max(G(jω)) from w, in log ω: a stencil w·e^{±h} either points uphill (step,
+  // widen) or brackets the maximum (go to the vertex of the interpolating parabola, narrow). A lightly
+  // damped peak of relative width ζ is found in a few dozen evaluations, far cheaper than a level-set
+  // iteration; the resolution h ≥ 1e-11 leaves σ_max within ~(1e-11/ζ)² of the local peak.
+  void climb(double w) {
+    if (!(w > 0) || !std::isfinite(w)) return;
+    double fw = (*this)(w), h = 1e-2;
+    for (int k = 0; k < 60 && h > 1e-11; ++k) {
+      const double fl = (*this)(w * std::exp(-h)), fr = (*this)(w * std::exp(h));
+      if (fl > fw || fr > fw) {
+        w *= std::exp(fr >= fl ? h : -h);
+        fw = std::max(fl, fr);
+        h = std::min(2 * h, 1.0);
+        continue;
+      }
+      const double curvature = fl - 2 * fw + fr;
+      const double t = curvature < 0 ? 0.5 * h * (fl - fr) / curvature : 0.0;  // |t| ≤ h/2
+      if (t != 0) {
+        const double ft = (*this)(w * std::exp(t));
+        if (ft > fw) w *= std::exp(t), fw = ft;
+      }
+      h = std::clamp(2 * std::abs(t), 1e-3 * h, 0.5 * h);
+    }
+  }
+  double best() const { return best_; }
+  double best_frequency() const { return best_w_; }
+
+ private:
+  TransferMatrixEvaluator G_;
+  double best_, best_w_;
+};
 
 // Hamiltonian whose imaginary eigenvalues jω are exactly the frequencies where σ(G(jω)) = γ
 // (Boyd, Balakrishnan & Kabamba 1989; Bruinsma & Steinbuch 1990). Needs γ > σ_max(D).
@@ -47,68 +107,95 @@ MatrixXd hamiltonian(const StateSpace& s, double g) {
   return H;
 }
 
-// Positive frequencies (rad/s) of the purely imaginary eigenvalues of H, sorted.
-std::vector<double> imaginary_crossings(const MatrixXd& H) {
+// Eigenvalues only (no eigenvectors: the level-set method needs none).
+Eigen::VectorXcd hamiltonian_eigenvalues(const MatrixXd& H) {
   Eigen::EigenSolver<MatrixXd> es(H, false);
   if (es.info() != Eigen::Success) throw NumericalFailure("peak_gain: Hamiltonian eigenvalues did not converge");
+  return es.eigenvalues();
+}
+
+// Sorted frequencies ω ≥ 0 where σ_i(G(jω)) = level for some i: candidates from the eigenvalues of
+// H(level), each confirmed by evaluating G.
+std::vector<double> confirmed_crossings(const StateSpace& s, const PeakProbe& probe, double level) {
   std::vector<double> w;
-  const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
-  for (auto l : es.eigenvalues())
-    if (std::abs(l.real()) <= 1e-8 * std::max(scale, std::abs(l)) && l.imag() >= 0) w.push_back(l.imag());
+  for (auto l : hamiltonian_eigenvalues(hamiltonian(s, level)))
+    if (l.imag() >= 0 && std::abs(l.real()) <= kAxisTolerance * std::abs(l) && probe.is_crossing(l.imag(), level))
+      w.push_back(l.imag());
   std::sort(w.begin(), w.end());
   return w;
 }
 
-PeakGain continuous_peak_gain(const StateSpace& s, const PeakGainOptions& o) {
-  PeakGain r;
-  r.method = "Hamiltonian level-set iteration (Bruinsma-Steinbuch)";
-  const TransferMatrixEvaluator G(s);
-  const auto p = poles(s);
+bool has_pole_on_imaginary_axis(const std::vector<std::complex<double>>& p, double* w) {
   for (auto z : p)
-    if (std::abs(z.real()) <= 1e-12 * std::max(1.0, std::abs(z))) {
-      r.value = r.upper_bound = kInf;
-      r.peak_frequency_hz = std::abs(z.imag()) / (2 * std::numbers::pi);
-      r.method = "pole on the imaginary axis";
-      return r;
+    if (std::abs(z.real()) <= 1e-12 * std::abs(z) || z == 0.0) {
+      *w = std::abs(z.imag());
+      return true;
     }
-  // Lower bound from the candidate frequencies: infinity (D), zero and the pole frequencies.
-  double lb = sigma_max(s.D()), w_peak = kInf;
-  auto probe = [&](double w) {
-    const double v = sigma_max(G.at({0.0, w}));
-    if (v > lb) lb = v, w_peak = w;
-  };
-  probe(0.0);
-  for (auto z : p) {
-    probe(std::abs(z.imag()));
-    probe(std::abs(z));
+  return false;
+}
+
+PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions& o) {
+  PeakGain r;
+  const auto p = poles(original);
+  double w_axis = 0;
+  if (has_pole_on_imaginary_axis(p, &w_axis)) {
+    r.value = r.upper_bound = kInf;
+    r.peak_frequency_hz = w_axis / (2 * std::numbers::pi);
+    r.method = "pole on the imaginary axis";
+    return r;
   }
-  if (s.num_states() == 0) {
-    r.value = r.upper_bound = lb;
+  if (original.num_states() == 0) {
+    r.value = r.upper_bound = singular_values(original.D())(0);
+    r.peak_frequency_hz = kInf;
     r.method = "static gain";
     return r;
   }
-  for (r.iterations = 0; r.iterations < o.max_iterations;) {
-    const double level = (1.0 + 2.0 * o.relative_tolerance) * lb;
-    if (level == 0.0) break;
-    ++r.iterations;
-    const auto w = imaginary_crossings(hamiltonian(s, level));
-    if (w.empty()) {
-      r.upper_bound = level;
-      break;
-    }
-    // Between consecutive crossings σ_max exceeds the level somewhere; the midpoints raise the bound.
-    std::vector<double> mids;
-    for (size_t i = 0; i + 1 < w.size(); ++i) mids.push_back(0.5 * (w[i] + w[i + 1]));
-    if (w.size() == 1) mids.push_back(w[0]);
-    for (double m : mids) probe(m);
+  const StateSpace s = equalize_io_scaling(original);
+  // Lower bound from the candidate frequencies of Bruinsma & Steinbuch: ∞ (D, in the constructor), 0 and
+  // the poles' natural frequencies, then a local climb from the best of them.
+  PeakProbe probe(s);
+  probe(0.0);
+  for (auto z : p)
+    if (z.imag() >= 0) probe(std::abs(z));
+  probe.climb(probe.best_frequency());
+  if (probe.best() == 0.0) {
+    r.method = "G vanishes at 0, at infinity and at every pole's natural frequency: taken as identically zero";
+    return r;
   }
-  if (r.upper_bound == 0) throw NumericalFailure("peak_gain: level-set iteration did not converge");
-  r.value = lb;
-  r.peak_frequency_hz = w_peak / (2 * std::numbers::pi);
+  std::string stop;
+  for (r.iterations = 0; r.iterations < o.max_iterations && stop.empty();) {
+    const double level = (1.0 + 2.0 * o.relative_tolerance) * probe.best();
+    ++r.iterations;
+    const auto w = confirmed_crossings(s, probe, level);
+    // σ_max < level at 0 and ∞ (both probed), so the sign of σ_max − level is constant between
+    // consecutive crossings and one probe per interval decides it.
+    for (size_t i = 0; i + 1 < w.size(); ++i) probe(0.5 * (w[i] + w[i + 1]));
+    if (w.empty())
+      stop = "no crossing at the level";
+    else if (probe.best() < level)
+      stop = "no probe between crossings reached the level";
+    else
+      probe.climb(probe.best_frequency());
+    if (!stop.empty()) r.upper_bound = level;
+  }
+  if (stop.empty()) throw NumericalFailure("peak_gain: level-set iteration did not converge");
+  r.value = probe.best();
+  r.peak_frequency_hz = probe.best_frequency() / (2 * std::numbers::pi);
+  r.method = "Hamiltonian level-set iteration (Bruinsma-Steinbuch), stopped: " + stop;
   return r;
 }
 
 }  // namespace
+
+std::vector<double> level_crossings(const StateSpace& continuous_sys, double level) {
+  require(!continuous_sys.is_discrete(), "level_crossings", "needs a continuous system");
+  require(level > 0, "level_crossings", "level must be positive");
+  const Eigen::VectorXd d = singular_values(continuous_sys.D());
+  require((d.array() - level).abs().minCoeff() > 1e-12 * level, "level_crossings", "level is a singular value of D");
+  if (continuous_sys.num_states() == 0) return {};
+  const StateSpace s = equalize_io_scaling(continuous_sys);
+  return confirmed_crossings(s, PeakProbe(s), level);
+}
 
 PeakGain peak_gain(const StateSpace& sys, const PeakGainOptions& options) {
   require(options.relative_tolerance > 0 && options.max_iterations > 0, "PeakGainOptions", "must be positive");
