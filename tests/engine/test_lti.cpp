@@ -1,6 +1,7 @@
 // LTI core against closed forms: appendix A (A.7), appendix B (B.7), appendix C (C.1)/(C.2), textbook norms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -212,12 +213,96 @@ TEST(Analysis, MimoTransmissionZerosSquareAndTall) {
   EXPECT_NEAR(z2[0].real(), -2, 1e-8);
 }
 
-// Textbook resonance: |1/(s² + 2ζωs + ω²)| peaks at 1/(2ζ√(1−ζ²) ω²).
-TEST(Norms, HinfOfSecondOrderMatchesClosedForm) {
-  const double w = 50, z = 0.05;
-  const auto r = hinf_norm(siso({1}, {1, 2 * z * w, w * w}));
-  EXPECT_NEAR(r.value, 1.0 / (2 * z * std::sqrt(1 - z * z) * w * w), 1e-8 * r.value);
-  EXPECT_NEAR(r.peak_frequency_hz * 2 * std::numbers::pi, w * std::sqrt(1 - 2 * z * z), 1e-3 * w);
+// Textbook resonance: |ω²/(s² + 2ζωs + ω²)| peaks at 1/(2ζ√(1−ζ²)) at ω√(1−2ζ²), down to ζ = 1e-4 and
+// at resonances from 1e-3 to 1e4 rad/s (the level-set test must not depend on the frequency scale).
+TEST(Norms, HinfOfSecondOrderMatchesClosedFormForLightDamping) {
+  PeakGainOptions o;
+  o.relative_tolerance = 1e-10;
+  for (double w : {1e-3, 50.0, 1e4})
+    for (double z : {0.05, 0.01, 1e-3, 1e-4}) {
+      const auto r = hinf_norm(siso({w * w}, {1, 2 * z * w, w * w}), o);
+      const double peak = 1.0 / (2 * z * std::sqrt(1 - z * z));
+      EXPECT_LE(r.value, peak * (1 + 1e-12)) << "w " << w << " zeta " << z;
+      EXPECT_GE(r.value, peak * (1 - 3e-10)) << "w " << w << " zeta " << z << ": " << r.method;
+      EXPECT_GE(r.upper_bound, peak * (1 - 1e-12));
+      EXPECT_NEAR(r.peak_frequency_hz * 2 * std::numbers::pi, w * std::sqrt(1 - 2 * z * z), 1e-3 * z * w);
+    }
+}
+
+// Repeated poles: the square of the resonance above peaks at the square of its peak, same frequency.
+TEST(Norms, HinfOfRepeatedResonanceIsSquareOfClosedForm) {
+  const double w = 7, z = 0.01;
+  const StateSpace g = siso({w * w}, {1, 2 * z * w, w * w});
+  const auto r = hinf_norm(series(g, g));
+  EXPECT_NEAR(r.value, std::pow(1.0 / (2 * z * std::sqrt(1 - z * z)), 2), 2e-9 * r.value);
+}
+
+// D ≠ 0: G = d + ω²/(s² + 2ζωs + ω²) with d = −0.5; |G(jν)|² is a rational function of ν, so its maximum
+// is checked against a dense sweep of the closed-form value around the resonance (independent of the
+// state-space evaluator).
+TEST(Norms, HinfWithFeedthroughMatchesClosedFormSweep) {
+  const double w = 3, z = 0.002, d = -0.5;
+  const auto r = hinf_norm(siso({d, 2 * z * w * d, w * w * (1 + d)}, {1, 2 * z * w, w * w}));
+  double sweep = 0;
+  for (int k = 0; k <= 400000; ++k) {
+    const double nu = w * (0.98 + 0.04 * k / 400000.0);
+    sweep = std::max(sweep, std::abs(d + w * w / cd(w * w - nu * nu, 2 * z * w * nu)));
+  }
+  EXPECT_GE(r.value * (1 + 1e-9), sweep);
+  EXPECT_LE(r.value, sweep * (1 + 1e-8));
+}
+
+// The reported failure: lightly damped modes (ζ 0.001–0.05) in a MIMO system, the level above the peak
+// after one iteration. Reference: a sweep with a relative step of ζ/2000 around every mode.
+TEST(Norms, HinfOfLightlyDampedMimoMatchesSweepAroundEveryMode) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> g;
+  const std::vector<std::pair<double, double>> modes = {{2.22, 0.001}, {5.0, 0.003}, {13.0, 0.01}, {40.0, 0.05}};
+  MatrixXd A = MatrixXd::Zero(8, 8);
+  for (int i = 0; i < 4; ++i) {
+    const auto [w, z] = modes[i];
+    A.block(2 * i, 2 * i, 2, 2) << 0, 1, -w * w, -2 * z * w;
+  }
+  const MatrixXd T = MatrixXd::Identity(8, 8) + 0.3 * MatrixXd::NullaryExpr(8, 8, [&] { return g(rng); });
+  const StateSpace s(T * A * T.inverse(), T * MatrixXd::NullaryExpr(8, 2, [&] { return g(rng); }),
+                     MatrixXd::NullaryExpr(3, 8, [&] { return g(rng); }) * T.inverse(), MatrixXd::Zero(3, 2));
+  PeakGainOptions o;
+  o.relative_tolerance = 1e-10;
+  const auto r = hinf_norm(s, o);
+  double sweep = 0;
+  for (const auto& [w, z] : modes) {
+    const double f0 = w / (2 * std::numbers::pi);
+    sweep = std::max(sweep, dense_peak(s, f0 * (1 - 5 * z), f0 * (1 + 5 * z), 20000));
+  }
+  EXPECT_GE(r.value * (1 + 2e-10), sweep) << r.method;
+  EXPECT_LE(r.value, sweep * (1 + 1e-7));
+}
+
+// Discrete resonances near DC and near Nyquist, peak values from 1e-3 to 1e3 (the former absolute floor in
+// the axis test failed for a peak near 1e-3): G(z) = g/((z − p)(z − p̄)), p = r·e^{jθ}. Reference: a sweep
+// of the closed form |g/((e^{jφ} − p)(e^{jφ} − p̄))| around θ with a step of (1 − r)/2000.
+TEST(Norms, DiscreteResonancesNearDcAndNyquistMatchClosedFormSweep) {
+  for (double theta : {1e-3, 0.5, 3.1}) {
+    for (double g : {1e-9, 1.0}) {
+      const double r = 1 - 1e-3 * std::min(theta, 1.0), Ts = 1e-4;
+      const cd p = std::polar(r, theta);
+      const StateSpace d = siso({g}, {1, -2 * p.real(), std::norm(p)}, Ts);
+      PeakGainOptions o;
+      o.relative_tolerance = 1e-10;
+      const auto res = hinf_norm(d, o);
+      double sweep = 0, at = 0;
+      const double span = 20 * (1 - r);
+      for (int k = 0; k <= 40000; ++k) {
+        const double phi = std::max(0.0, theta - span) + 2 * span * k / 40000.0;
+        const cd e = std::polar(1.0, phi);
+        const double v = std::abs(g / ((e - p) * (e - std::conj(p))));
+        if (v > sweep) sweep = v, at = phi;
+      }
+      EXPECT_GE(res.value * (1 + 2e-10), sweep) << "theta " << theta << " g " << g << ": " << res.method;
+      EXPECT_LE(res.value, sweep * (1 + 1e-6)) << "theta " << theta;
+      EXPECT_NEAR(res.peak_frequency_hz * 2 * std::numbers::pi * Ts, at, 2 * span / 40000.0 + 1e-9);
+    }
+  }
 }
 
 TEST(Norms, HinfMatchesDenseSweep) {
@@ -381,4 +466,89 @@ TEST(AppendixC, GainMarginEqualsTheJuryLimit) {
   const cd L = TransferMatrixEvaluator(appendix_c_plant()).at_frequency(m.gain_crossover_hz)(0, 0);
   EXPECT_NEAR(std::abs(L), 1.0, 1e-9);
   EXPECT_NEAR(m.phase_margin_deg, 180 + std::arg(L) * 180 / std::numbers::pi, 1e-9);
+}
+
+// MATLAB's allmargin documentation example: L = 25/(s³ + 10s² + 10s + 10) has GainMargin 3.6000 at
+// 3.1623 rad/s and PhaseMargin 29.1104° at 1.7844 rad/s, closed loop stable. Closed form: the phase
+// crossover is ω² = 10 (Im of the denominator vanishes) where the denominator is 10 − 10ω² = −90.
+TEST(Margins, MatlabAllmarginExample) {
+  const auto all = all_margins(siso({25}, {1, 10, 10, 10}));
+  ASSERT_EQ(all.gain_margins.size(), 1u);
+  EXPECT_NEAR(all.gain_margins[0].gain_margin, 90.0 / 25.0, 1e-10);
+  EXPECT_NEAR(all.gain_margins[0].frequency_hz * 2 * std::numbers::pi, std::sqrt(10.0), 1e-10);
+  ASSERT_EQ(all.phase_margins.size(), 1u);
+  EXPECT_NEAR(all.phase_margins[0].phase_margin_deg, 29.1104, 5e-5);
+  EXPECT_NEAR(all.phase_margins[0].frequency_hz * 2 * std::numbers::pi, 1.7844, 5e-5);
+  EXPECT_TRUE(all.closed_loop_stable);
+}
+
+// A conditionally stable loop L = 20 (s + 1)²/(s³ (s/20 + 1)²) has two phase crossovers, where
+// atan ω − atan(ω/20) = 45°, i.e. ω² − 19ω + 20 = 0: ω = (19 ∓ √281)/2, with k = 1/|L(jω)| ≈ 0.0312 and
+// ≈ 1.604. MATLAB's margin reports the one closest to 0 dB (1.604), not the smallest k.
+TEST(Margins, GainMarginIsTheOneClosestToZeroDbAsInMatlab) {
+  const StateSpace L = series(siso({20, 40, 20}, {1, 0, 0, 0}), siso({400}, {1, 40, 400}));
+  auto mag = [](double w) { return 20 * (1 + w * w) / (w * w * w * (1 + w * w / 400)); };
+  const double w1 = (19 - std::sqrt(281.0)) / 2, w2 = (19 + std::sqrt(281.0)) / 2;
+  const auto all = all_margins(L);
+  ASSERT_EQ(all.gain_margins.size(), 2u);
+  EXPECT_NEAR(all.gain_margins[0].frequency_hz * 2 * std::numbers::pi, w1, 1e-9 * w1);
+  EXPECT_NEAR(all.gain_margins[0].gain_margin, 1 / mag(w1), 1e-9 / mag(w1));
+  EXPECT_NEAR(all.gain_margins[1].frequency_hz * 2 * std::numbers::pi, w2, 1e-9 * w2);
+  EXPECT_NEAR(all.gain_margins[1].gain_margin, 1 / mag(w2), 1e-9 / mag(w2));
+  const auto m = margins(L);
+  EXPECT_NEAR(m.gain_margin, 1 / mag(w2), 1e-9 / mag(w2));
+  EXPECT_NEAR(m.phase_crossover_hz, all.gain_margins[1].frequency_hz, 0.0);
+  // Gains between the two crossovers keep the loop stable, so k = 1 does.
+  EXPECT_TRUE(m.closed_loop_stable);
+}
+
+// Narrow crossover band: L = (18.8 + 0.33·M(s))/s with M a ζ = 0.0015 mode at 98 rad/s has |L| > 1 only
+// below ≈ 18.8 rad/s and between ≈ 97.878 and 98.055 rad/s, strictly between two points (97.606, 98.057)
+// of the former 4000-point grid, which therefore reported only the ≈ 90° margin at 18.8 rad/s. Reference:
+// the closed-form L(jω), a sweep with step 1e-4 rad/s to bracket |L| = 1, and bisection.
+TEST(Margins, NarrowCrossoverBandIsFound) {
+  const double z = 0.0015, w = 98, k2 = 0.33;
+  const StateSpace L = series(parallel(StateSpace::gain(M({{18.8}})), siso({k2 * w * w}, {1, 2 * z * w, w * w})), siso({1}, {1, 0}));
+  auto Ljw = [&](double x) { return (18.8 + k2 * w * w / cd(w * w - x * x, 2 * z * w * x)) / cd(0, x); };
+  auto f = [&](double x) { return std::abs(Ljw(x)) - 1; };
+  std::vector<double> cross;
+  for (double x = 97.0; x < 99.0; x += 1e-4)
+    if ((f(x) < 0) != (f(x + 1e-4) < 0)) {
+      double a = x, b = x + 1e-4;
+      for (int i = 0; i < 60; ++i) ((f(0.5 * (a + b)) < 0) == (f(a) < 0) ? a : b) = 0.5 * (a + b);
+      cross.push_back(0.5 * (a + b));
+    }
+  ASSERT_EQ(cross.size(), 2u);
+  // The band lies between two consecutive points of the old grid logspace(1e-4 Hz, 1e4 Hz, 4000).
+  const auto grid = logspace_hz(1e-4, 1e4, 4000);
+  const auto above = std::upper_bound(grid.begin(), grid.end(), cross[0] / (2 * std::numbers::pi));
+  EXPECT_GT(*above * 2 * std::numbers::pi, cross[1]);
+  const auto all = all_margins(L);
+  ASSERT_EQ(all.phase_margins.size(), 3u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(all.phase_margins[1 + i].frequency_hz * 2 * std::numbers::pi, cross[i], 1e-9 * w);
+    EXPECT_NEAR(all.phase_margins[1 + i].phase_margin_deg, 180 + std::arg(Ljw(cross[i])) * 180 / std::numbers::pi - (i ? 360 : 0), 1e-6);
+  }
+  const auto m = margins(L);
+  EXPECT_NEAR(m.phase_margin_deg, 180 + std::arg(Ljw(cross[1])) * 180 / std::numbers::pi - 360, 1e-6);
+  EXPECT_LT(m.phase_margin_deg, -9.0);  // ≈ −10.08°: the loop is nearly unstable at the resonance
+  EXPECT_NEAR(m.gain_crossover_hz * 2 * std::numbers::pi, cross[1], 1e-9 * w);
+}
+
+// Discrete loops, crossings on the unit circle. L = 0.4/(z² − 0.5 z): Im L = 0 where sin θ (2 cos θ − 0.5) = 0;
+// at cos θ = 1/4 the denominator is −1, so k = 2.5; at θ = π, L(−1) = +0.4/1.5 is not a phase crossover and
+// must not be reported; |L| = 0.4/|e^{jθ} − 0.5| ≤ 0.8, so there is no gain crossover. L = 0.25/(z + 0.5): L(−1) = −0.5, so the Nyquist frequency is a genuine crossover with
+// k = 2 (the closed-loop pole −0.5 − 0.25 k reaches z = −1 at k = 2).
+TEST(Margins, DiscreteCrossingsOnTheUnitCircleAndAtNyquist) {
+  const double Ts = 0.01;
+  const auto a = all_margins(siso({0.4}, {1, -0.5, 0}, Ts));
+  ASSERT_EQ(a.gain_margins.size(), 1u);
+  EXPECT_NEAR(a.gain_margins[0].gain_margin, 2.5, 1e-10);
+  EXPECT_NEAR(a.gain_margins[0].frequency_hz * 2 * std::numbers::pi * Ts, std::acos(0.25), 1e-10);
+  EXPECT_TRUE(a.phase_margins.empty());
+  const auto b = all_margins(siso({0.25}, {1, 0.5}, Ts));
+  ASSERT_EQ(b.gain_margins.size(), 1u);
+  EXPECT_NEAR(b.gain_margins[0].gain_margin, 2.0, 1e-12);
+  EXPECT_NEAR(b.gain_margins[0].frequency_hz, 0.5 / Ts, 1e-9);
+  EXPECT_TRUE(b.closed_loop_stable);
 }
