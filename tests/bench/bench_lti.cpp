@@ -1,5 +1,7 @@
 // LTI core speed figures (issue: foundation): frequency response of a 50-state 4×4 system on 1,000
-// frequencies; lsim of a 9-state discrete system over 10⁶ samples. Run: ./build/tests/bench/bench_lti
+// frequencies; lsim of a 9-state discrete system over 10⁶ samples; H∞ of a seeded random stable 50-state
+// 4×4 system (issue 15: compare with Octave's norm(sys, inf, 1e-10) on the same system, exported and timed
+// by scripts/oracles/lti_vs_octave.m). Run: ./build/tests/bench/bench_lti
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -45,6 +47,21 @@ void HinfNorm50States(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(hinf_norm(s));
 }
 BENCHMARK(HinfNorm50States)->Unit(benchmark::kMillisecond);
+
+// The same system at relative accuracy 1e-10 (Octave's norm(sys, inf, 1e-10); its default is 1e-2).
+void HinfNorm50States4x4RelTol1e10(benchmark::State& state) {
+  const StateSpace s = random_system(50, 4, 4, 4);
+  PeakGainOptions o;
+  o.relative_tolerance = 1e-10;
+  int iterations = 0;
+  for (auto _ : state) {
+    const PeakGain r = hinf_norm(s, o);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.value);
+  }
+  state.counters["hamiltonian_eigenproblems"] = iterations;
+}
+BENCHMARK(HinfNorm50States4x4RelTol1e10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
