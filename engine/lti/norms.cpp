@@ -26,11 +26,18 @@ constexpr double kAxisTolerance = 1e-6;
 // (the definition of a crossing; it absorbs the error in ω of a crossing on a steep resonance flank).
 constexpr double kLevelTolerance = 1e-5;
 
+// Singular values (any order) as square roots of the eigenvalues of the smaller Gram matrix: several times
+// cheaper than a complex SVD, and the level-set method only needs singular values comparable to σ_max
+// (the lower bound), whose absolute error ε·σ_max²/σ this keeps at rounding level.
 Eigen::VectorXd singular_values(const Eigen::MatrixXcd& G) {
   if (G.size() == 0) return Eigen::VectorXd::Zero(1);
   if (G.size() == 1) return Eigen::VectorXd::Constant(1, std::abs(G(0, 0)));
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues();
+  const Eigen::MatrixXcd gram = G.rows() < G.cols() ? Eigen::MatrixXcd(G * G.adjoint()) : Eigen::MatrixXcd(G.adjoint() * G);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(gram, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
 }
+
+double sigma_max(const Eigen::MatrixXcd& G) { return singular_values(G).maxCoeff(); }
 
 // The same system with B·β and C/β, β² = ‖C‖/‖B‖: G is unchanged, and the two off-diagonal blocks of the
 // Hamiltonian (∝ B Bᵀ and Cᵀ C) get comparable norms, which the unbalanced eigenvalue solver needs.
@@ -45,10 +52,10 @@ StateSpace equalize_io_scaling(const StateSpace& s) {
 // the level-set iteration and where it is attained.
 class PeakProbe {
  public:
-  explicit PeakProbe(const StateSpace& s) : G_(s), best_(singular_values(s.D())(0)), best_w_(kInf) {}
+  explicit PeakProbe(const StateSpace& s) : G_(s), best_(sigma_max(s.D().cast<std::complex<double>>())), best_w_(kInf) {}
 
   double operator()(double w) {
-    const double v = singular_values(G_.at({0.0, w}))(0);
+    const double v = sigma_max(G_.at({0.0, w}));
     if (v > best_) best_ = v, best_w_ = w;
     return v;
   }
@@ -145,7 +152,7 @@ PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions&
     return r;
   }
   if (original.num_states() == 0) {
-    r.value = r.upper_bound = singular_values(original.D())(0);
+    r.value = r.upper_bound = sigma_max(original.D().cast<std::complex<double>>());
     r.peak_frequency_hz = kInf;
     r.method = "static gain";
     return r;
@@ -190,7 +197,7 @@ PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions&
 std::vector<double> level_crossings(const StateSpace& continuous_sys, double level) {
   require(!continuous_sys.is_discrete(), "level_crossings", "needs a continuous system");
   require(level > 0, "level_crossings", "level must be positive");
-  const Eigen::VectorXd d = singular_values(continuous_sys.D());
+  const Eigen::VectorXd d = singular_values(continuous_sys.D().cast<std::complex<double>>());
   require((d.array() - level).abs().minCoeff() > 1e-12 * level, "level_crossings", "level is a singular value of D");
   if (continuous_sys.num_states() == 0) return {};
   const StateSpace s = equalize_io_scaling(continuous_sys);
