@@ -12,7 +12,7 @@ JobRunner::JobRunner(int threads, QObject* parent)
 
 JobRunner::~JobRunner() {
   token_.cancel();
-  pool_.reset();  // the arena waits for enqueued work only through futures; jobs see the token
+  pool_.reset();  // waits for the jobs still running; they see the cancelled token and stop at their next check
 }
 
 void JobRunner::start(const QString& label, Work work) {

@@ -17,6 +17,7 @@
 #include "io/model_file.hpp"
 #include "amb/simulation_request.hpp"
 #include "widgets/bode_plot.hpp"
+#include "widgets/display_units.hpp"
 #include "widgets/time_series_plot.hpp"
 
 namespace ambstudio::gui {
@@ -133,12 +134,15 @@ void MainWindow::run_simulation(const amb::SimulationRequest& request) {
       const Eigen::VectorXd c = record.signal(name);
       return std::vector<double>(c.data(), c.data() + c.size());
     };
-    auto* position = new widgets::TimeSeriesPlot("Rotor position", "Position [\u00b5m]");
-    position->add_series("x", column("x"), record.sample_rate_hz, 0, 1e6);
-    position->add_series("y", column("y"), record.sample_rate_hz, 0, 1e6);
-    position->add_series("reference y", column("ref_y"), record.sample_rate_hz, 0, 1e6);
-    auto* currents = new widgets::TimeSeriesPlot("Coil currents", "Current [A]");
-    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record.sample_rate_hz);
+    // Axis labels and scales from the record's units (widgets/display_units.hpp), as the figures have them.
+    const widgets::DisplayScale length = widgets::display_scale_of(record.unit("y"));
+    const widgets::DisplayScale current = widgets::display_scale_of(record.unit("i1"));
+    auto* position = new widgets::TimeSeriesPlot("Rotor position", length.axis_label());
+    position->add_series("x", column("x"), record.sample_rate_hz, 0, length.factor);
+    position->add_series("y", column("y"), record.sample_rate_hz, 0, length.factor);
+    position->add_series("reference y", column("ref_y"), record.sample_rate_hz, 0, length.factor);
+    auto* currents = new widgets::TimeSeriesPlot("Coil currents", current.axis_label());
+    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record.sample_rate_hz, 0, current.factor);
     auto* orbit = new widgets::OrbitPlot(column("x"), column("y"), outcome->retainer_clearance_m);
     for (auto [title, widget] : {std::pair<QString, QWidget*>{"Position", position}, {"Currents", currents}, {"Orbit", orbit}}) {
       auto* dock = new QDockWidget(label + ": " + title, this);

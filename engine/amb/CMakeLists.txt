@@ -16,6 +16,8 @@ ambstudio_module(NAME amb
     reluctance_network.cpp
     magnetic_plant.cpp
     position_controller.cpp
+    dcm_estimator.cpp
+    signal_recorder.cpp
     simulator.cpp
     simulation_request.cpp
     batch_runner.cpp

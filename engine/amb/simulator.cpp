@@ -7,16 +7,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 
+#include "amb/dcm_estimator.hpp"
 #include "amb/dense_trajectory.hpp"
 #include "amb/fixed_length_vector_ops.hpp"
 #include "amb/position_controller.hpp"
-#include "amb/system_parameters.hpp"
+#include "amb/position_sensors.hpp"
 #include "amb/power_amplifier.hpp"
 #include "amb/pwm_period.hpp"
+#include "amb/signal_recorder.hpp"
+#include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
-#include "spectral/streaming_decimator.hpp"
 #include "stats/fit_measures.hpp"
 
 namespace ambstudio::amb {
@@ -43,19 +44,20 @@ void check(int flag, const char* call) {
   if (flag < 0) throw NumericalFailure(std::string("ARKODE ") + call + " failed with flag " + std::to_string(flag));
 }
 
-// The hybrid system: continuous plant plus the discrete controller and amplifiers' held outputs.
+// The hybrid system, wired from its parts like a diagram: position sensors (and the DCM estimator) →
+// position controller → amplifiers with their PWM period → the magnetic plant, integrated by ARKODE; the
+// recorder samples all of it. Run itself owns the integration between the switching edges.
 class Run {
  public:
   Run(const SystemParameters& p, const SimulationOptions& o, SignalSink& sink)
       : p_(p), o_(o), sink_(sink), plant_(p, o.plant), dynamics_(plant_.make_context()),
         record_context_(plant_.make_context()), Tsw_(1.0 / p.switching_frequency),
         ratio_(static_cast<int>(std::lround(p.switching_frequency / p.control_frequency))),
-        controller_(make_position_controller(p, o.controller.get())) {
-    for (int m = 0; m < kMagnets; ++m) amplifiers_.emplace_back(p.amplifier_kp, p.amplifier_ki, p.duty_min, p.duty_max);
-    current_reference_.setConstant(p.bias_current);
+        controller_(make_position_controller(p, o.controller.get())), amplifiers_(p), sensors_(p, kBaseRate, o.seed),
+        dcm_(p, o.dcm),
+        recorder_(p, o.signals, o.output_rate_hz,
+                  {&reference_, &command_, &amplifiers_.current_reference(), &amplifiers_.duty(), &dcm_}) {
     edge_fuzz_ = 1e-9 * Tsw_;
-    if (o.dcm) dcm_ = *o.dcm;
-    delay_samples_ = std::lround(p.sensor_delay * kBaseRate);
   }
 
   SimulationSummary execute();
@@ -167,7 +169,6 @@ class Run {
   void setup_integrator(const PlantState& s);
   double injection_at(double t, int channel) const;
   void control_step(double t, const PlantState& s);
-  void amplifier_step(const Eigen::Vector4d& coil_currents);
   void reset(double t, const PlantState& y);
   void watch_retainer(const PlantState& s);
   void set_root_functions();
@@ -179,12 +180,7 @@ class Run {
   bool integrate_interval(double stop, double& t, PlantState& y);
   bool integrate_period(double t_end, double& t, PlantState& y);
   void after_period(double t_reached, bool stopped, long total_samples, long& next_sample);
-  void measure_ripple(double t_reached);
   void record(double t);
-  const double* source_of(const RecordedSignal& signal) const;
-  io::TimeSeries select_columns();
-  void finish_measurement();
-  Eigen::Vector2d sensor_reading(const PlantState& s);
 
   const SystemParameters& p_;
   const SimulationOptions& o_;
@@ -197,8 +193,7 @@ class Run {
   double Tsw_;
   int ratio_;
   std::unique_ptr<PositionController> controller_;
-  std::vector<PowerAmplifier> amplifiers_;
-  Eigen::Vector4d current_reference_, duty_ = Eigen::Vector4d::Constant(0.5);
+  AmplifierBank amplifiers_;
   PwmPeriod pwm_;                 ///< the current switching period
   double edge_fuzz_ = 0;           ///< see voltage_at()
   bool restart_ = true;            ///< the right-hand side or the root functions changed: restart ARKODE
@@ -210,29 +205,12 @@ class Run {
   std::size_t next_recent_ = 0;
   MemoryCarry carry_;
   bool memory_carried_ = false;    ///< ARKODE's stage at the last period's end took the memory it ends in
-  Eigen::Vector2d reference_ = Eigen::Vector2d::Zero(), command_ = Eigen::Vector2d::Zero();
-  // DCM self-sensing (section 2.1.4): odd switching periods are measurement periods for coils 1 and 3.
-  bool measuring_ = false;
-  double ripple_integral_ = 0, ripple_duration_ = 0, ripple_max_ = -1e300;
-  double i_max_ = 0, b_hat_ = 0, y_dcm_ = 0;
-  std::optional<DcmCalibration> dcm_;
-  // Position sensors: delay line of 1 MHz samples, seeded noise.
-  long delay_samples_ = 0;
-  std::deque<Eigen::Vector2d> history_;
-  std::mt19937_64 rng_{o_.seed};
-  std::normal_distribution<double> normal_;
+  Eigen::Vector2d reference_ = Eigen::Vector2d::Zero();  ///< position references [m] (held)
+  Eigen::Vector2d command_ = Eigen::Vector2d::Zero();    ///< current commands [A] (held)
+  PositionSensors sensors_;
+  DcmEstimator dcm_;
+  SignalRecorder recorder_;
   Integrator in_;
-  // The recorded row: each column reads one value of the sample (state, voltages, plant outputs) or of the
-  // held discrete signals.
-  std::vector<const double*> sources_;
-  PlantState sample_state_ = PlantState::Zero();
-  Eigen::Vector4d sample_voltage_ = Eigen::Vector4d::Zero();
-  Eigen::Matrix<double, kMagnets + 2 + kPoles, 1> sample_outputs_ = Eigen::Matrix<double, kMagnets + 2 + kPoles, 1>::Zero();
-  std::vector<double> selected_;   ///< the recorded row
-  bool record_outputs_ = false;    ///< a recorded signal needs the plant's outputs
-  bool record_voltages_ = false;   ///< a recorded signal needs the coil voltages
-  double max_radial_squared_ = 0;  ///< of the recorded samples
-  std::unique_ptr<spectral::StreamingDecimator> decimator_;
   SimulationSummary summary_;
 };
 
@@ -243,129 +221,28 @@ double Run::injection_at(double t, int channel) const {
   return o_.injection(k, std::min<Eigen::Index>(channel, o_.injection.cols() - 1));
 }
 
-// Position controller sample: reference and measurement (with injections), then differential driving
-// (figure 2.3): coil 1/3 (top/bottom) get i0 ± i_y, coil 2/4 (right/left) i0 ± i_x.
+// Position controller sample: reference and measurement (with injections), then differential driving.
 void Run::control_step(double t, const PlantState& s) {
   Eigen::Vector2d inj(0, 0);
   const bool on_x = o_.axis != InjectionAxis::Y, on_y = o_.axis != InjectionAxis::X;
   if (on_x) inj.x() = injection_at(t, 0);
   if (on_y) inj.y() = injection_at(t, o_.axis == InjectionAxis::XY ? 1 : 0);
   reference_ = o_.point == InjectionPoint::Reference ? inj : Eigen::Vector2d::Zero();
-  Eigen::Vector2d measured = sensor_reading(s);
-  if (p_.dcm_self_sensing) measured.y() = y_dcm_;  // the y sensor is replaced by the DCM estimate
+  Eigen::Vector2d measured = sensors_.reading(s);
+  if (p_.dcm_self_sensing) measured.y() = dcm_.position_estimate();  // the y sensor is replaced by the DCM
   if (o_.point == InjectionPoint::Output) measured += inj;
   command_ = controller_->update(reference_, measured);
   if (o_.point == InjectionPoint::ControllerOutput) command_ += inj;
-  const double i0 = p_.bias_current;
-  current_reference_ = Eigen::Vector4d(i0 + command_.y(), i0 + command_.x(), i0 - command_.y(), i0 - command_.x())
-                           .cwiseMax(0.0);  // a coil's current command cannot be negative
+  amplifiers_.command(command_);
 }
 
-// Sensors: (1 + gain error)·position(t − delay) + offset + noise.
-Eigen::Vector2d Run::sensor_reading(const PlantState& s) {
-  // The delay line holds at most delay + 1 samples, so its front is the sample `delay` ago (or the oldest).
-  const Eigen::Vector2d pos = delay_samples_ > 0 && !history_.empty() ? history_.front() : Eigen::Vector2d(position(s));
-  Eigen::Vector2d reading = (1 + p_.sensor_gain_error) * pos + Eigen::Vector2d::Constant(p_.sensor_offset);
-  if (p_.sensor_noise > 0) reading += p_.sensor_noise * Eigen::Vector2d(normal_(rng_), normal_(rng_));
-  return reading;
-}
-
-void Run::amplifier_step(const Eigen::Vector4d& i) {
-  for (int m = 0; m < kMagnets; ++m) {
-    const bool y_coil = m == 0 || m == 2;
-    duty_(m) = measuring_ && y_coil ? PowerAmplifier::kMeasurementDuty : amplifiers_[m].duty(current_reference_(m), i(m));
-  }
-}
-
-// (2.8): i_max = max over the period of (i − mean i) for coil 1, then (2.7).
-void Run::finish_measurement() {
-  if (ripple_duration_ <= 0) return;
-  const double mean = ripple_integral_ / ripple_duration_;
-  i_max_ = ripple_max_ - mean;
-  b_hat_ = kMu0 * p_.turns_per_magnet() * mean / (2 * p_.nominal_air_gap());
-  if (dcm_) y_dcm_ = (i_max_ - (dcm_->k2 * b_hat_ * b_hat_ + dcm_->k1 * b_hat_ + dcm_->k0)) / dcm_->k_dcm;
-  ripple_integral_ = ripple_duration_ = 0, ripple_max_ = -1e300;
-}
-
-// Coil 1's current over a measurement period. Between its two edges (at T/4 and 3T/4, 50 % duty) the
-// current is a straight line to within (T/τ)² ≈ 10⁻⁶ (τ = L/R), so its extremes are at the edges and at the
-// period ends, and the trapezoids of the three pieces give the mean: both exact where a 1 MHz grid would
-// miss the peak by up to 1 µs of slope (≈ 8 mA ≈ 90 µm of position). At an edge the current jumps by the
-// eddy branch's share of the voltage step, so each piece takes its own voltage at its ends.
-void Run::measure_ripple(double t_reached) {
-  std::array<double, 4> points = {pwm_.t0, pwm_.on(0), pwm_.off(0), t_reached};
-  for (int k = 1; k < 4; ++k) points[k] = std::clamp(points[k], pwm_.t0, t_reached);
-  std::array<Eigen::Vector4d, 4> magnetizing;
-  for (int k = 0; k < 4; ++k) magnetizing[k] = plant_.magnetizing_current(dynamics_, trajectory_.at(points[k]));
-  for (int k = 0; k < 3; ++k) {
-    if (points[k + 1] <= points[k]) continue;
-    const Eigen::Vector4d v = pwm_.voltage(0.5 * (points[k] + points[k + 1]));
-    const double a = plant_.coil_current(magnetizing[k], v)(0), b = plant_.coil_current(magnetizing[k + 1], v)(0);
-    ripple_integral_ += 0.5 * (a + b) * (points[k + 1] - points[k]);
-    ripple_duration_ += points[k + 1] - points[k];
-    ripple_max_ = std::max({ripple_max_, a, b});
-  }
-}
-
-// The sample at t, whose state is in sample_state_.
+// The sample at t, whose state is in the recorder's state().
 void Run::record(double t) {
-  const PlantState& s = sample_state_;
-  if (record_voltages_) sample_voltage_ = pwm_.voltage(t);
-  if (record_outputs_) {
-    const PlantOutputs out = plant_.outputs(record_context_, s, sample_voltage_);
-    sample_outputs_ << out.current, out.magnetic.force, out.magnetic.flux_density;
-  }
-  for (std::size_t k = 0; k < sources_.size(); ++k) selected_[k] = *sources_[k];
-  max_radial_squared_ = std::max(max_radial_squared_, radial_squared(s));
-  if (delay_samples_ > 0) {
-    history_.emplace_back(position(s));
-    if (history_.size() > std::size_t(delay_samples_) + 1) history_.pop_front();
-  }
-  decimator_->push(selected_.data());
-}
-
-// Where a recorded signal's value is held during a run.
-const double* Run::source_of(const RecordedSignal& signal) const {
-  switch (signal.source) {
-    case SignalSource::RotorState: return sample_state_.data() + kMagnets + signal.index;  // after the fluxes
-    case SignalSource::Reference: return reference_.data() + signal.index;
-    case SignalSource::CurrentCommand: return command_.data() + signal.index;
-    case SignalSource::CurrentReference: return current_reference_.data() + signal.index;
-    case SignalSource::CoilVoltage: return sample_voltage_.data() + signal.index;
-    case SignalSource::Duty: return duty_.data() + signal.index;
-    case SignalSource::DcmEstimate: return signal.index == 0 ? &i_max_ : signal.index == 1 ? &b_hat_ : &y_dcm_;
-    case SignalSource::PlantOutput: return sample_outputs_.data() + signal.index;
-  }
-  return nullptr;
-}
-
-// The recorded columns: all signals, or the selection in its order. The plant's outputs are evaluated
-// only if one of them is selected, the coil voltages only if they or the outputs are.
-io::TimeSeries Run::select_columns() {
-  const std::vector<RecordedSignal>& all = recorded_signals(p_);
-  std::vector<const RecordedSignal*> selected;
-  if (o_.signals.empty())
-    for (const RecordedSignal& s : all) selected.push_back(&s);
-  for (const std::string& n : o_.signals) {
-    const auto it = std::find_if(all.begin(), all.end(), [&](const RecordedSignal& s) { return s.name == n; });
-    if (it == all.end()) {
-      std::string known;
-      for (const auto& a : all) known += (known.empty() ? "" : ", ") + a.name;
-      require(false, "simulation signals", "no signal named '" + n + "' (expected one of " + known + ")");
-    }
-    require(std::count(o_.signals.begin(), o_.signals.end(), n) == 1, "simulation signals", "'" + n + "' is selected twice");
-    selected.push_back(&*it);
-  }
-  io::TimeSeries layout = io::layout_of({}, {}, o_.output_rate_hz);
-  for (const RecordedSignal* s : selected) {
-    layout.names.push_back(s->name), layout.units.push_back(s->unit);
-    sources_.push_back(source_of(*s));
-    record_outputs_ = record_outputs_ || s->source == SignalSource::PlantOutput;
-    record_voltages_ = record_voltages_ || s->source == SignalSource::CoilVoltage;
-  }
-  record_voltages_ = record_voltages_ || record_outputs_;  // the outputs depend on the voltages (eddy branch)
-  selected_.resize(sources_.size());
-  return layout;
+  const PlantState& s = recorder_.state();
+  if (recorder_.needs_voltages()) recorder_.set_voltage(pwm_.voltage(t));
+  if (recorder_.needs_outputs()) recorder_.set_outputs(plant_.outputs(record_context_, s, recorder_.voltage()));
+  sensors_.sample(s);
+  recorder_.push();
 }
 
 void Run::setup_integrator(const PlantState& s) {
@@ -575,12 +452,12 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   while (next_sample < total_samples) {
     const double ts = double(next_sample) * kBasePeriod;
     if (stopped ? ts > t_reached + eps : ts >= t_reached - eps) break;
-    if (record_outputs_) sample_state_ = trajectory_.at(ts);
-    else sample_state_.tail<4>() = trajectory_.segment_at<kMagnets, 4>(ts);  // position and velocity only
+    if (recorder_.needs_outputs()) recorder_.state() = trajectory_.at(ts);
+    else recorder_.state().tail<4>() = trajectory_.segment_at<kMagnets, 4>(ts);  // position and velocity only
     record(ts);
     ++next_sample;
   }
-  if (measuring_) measure_ripple(t_reached);
+  if (dcm_.measuring()) dcm_.measure(plant_, dynamics_, trajectory_, pwm_, t_reached);
   if (p_.hysteresis && !stopped) dynamics_.hysteresis = record_context_.hysteresis = carry_.moved;
 }
 
@@ -599,10 +476,7 @@ SimulationSummary Run::execute() {
           "axis xy needs a two-channel excitation");
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const io::TimeSeries layout = select_columns();
-  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(layout.names.size()), kBaseRate,
-                                                              factor, [this](const double* row) { sink_.write(row); });
-  sink_.begin(layout);
+  recorder_.start(kBaseRate, factor, sink_);
 
   PlantState y = plant_.state_with_currents(o_.rotor_position.x(), o_.rotor_position.y(),
                                             Eigen::Vector4d::Constant(p_.bias_current));
@@ -615,30 +489,29 @@ SimulationSummary Run::execute() {
   const Eigen::Vector4d low = Eigen::Vector4d::Constant(-p_.supply_voltage);
   for (long k = 0; k < periods && !stopped; ++k) {
     const double t0 = k * Tsw_;
-    if (measuring_) finish_measurement();
-    measuring_ = p_.dcm_self_sensing && k % 2 == 1;
+    dcm_.begin_period(k);
     if (k % ratio_ == 0) control_step(t0, y);
     const Eigen::Vector4d i_start = plant_.coil_current(plant_.magnetizing_current(dynamics_, y), low);  // sampled by the amplifiers
-    amplifier_step(i_start);
+    const Eigen::Vector4d& duty = amplifiers_.update_duties(i_start, dcm_.measuring());
     // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
     const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
-    pwm_ = PwmPeriod::centre_aligned(t0, Tsw_, p_.supply_voltage, duty_, dead);
+    pwm_ = PwmPeriod::centre_aligned(t0, Tsw_, p_.supply_voltage, duty, dead);
     watch_retainer(y);
     stopped = integrate_period(std::min((k + 1) * Tsw_, o_.duration), t, y);
     after_period(t, stopped, total_samples, next_sample);
     if (o_.progress && k % 2000 == 0) o_.progress(double(k) / periods, "simulating");
     if (k % 256 == 0) o_.cancel.throw_if_cancelled();
   }
-  decimator_->finish();
+  recorder_.finish();
   sink_.end();
   long nfe = 0;
   ERKStepGetNumRhsEvals(in_.mem, &nfe);
   summary_.rhs_evaluations = nfe + piece_derivatives_;
   summary_.network = dynamics_.statistics;
   summary_.controller = controller_->description();
-  summary_.samples = decimator_->written();
-  summary_.max_radial_m = std::sqrt(max_radial_squared_);
-  summary_.dcm = dcm_;
+  summary_.samples = recorder_.written();
+  summary_.max_radial_m = recorder_.max_radial_m();
+  summary_.dcm = dcm_.calibration();
   summary_.simulated_time = t;
   summary_.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   summary_.realtime_factor = summary_.wall_time > 0 ? t / summary_.wall_time : 0;

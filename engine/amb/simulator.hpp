@@ -7,7 +7,6 @@
 // by root finding.
 #include <cstdint>
 #include <functional>
-#include <deque>
 #include <optional>
 #include <memory>
 #include <string>
