@@ -116,6 +116,24 @@ TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
   EXPECT_EQ(QImage(QString::fromStdString(ts_png)).size(), QSize(1000, 700));
   EXPECT_GT(fs::file_size(orbit_svg), 1000u);
   EXPECT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "nope", "--out", ts_png}).code, 3);
+  // Axis labels and scales come from the record's units (the CSV's units line): SVG keeps the label as text.
+  const std::string pos_svg = (d / "pos.svg").string(), cur_svg = (d / "cur.svg").string();
+  ASSERT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "y,ref_y", "--out", pos_svg}).code, 0);
+  ASSERT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "i1,i3", "--out", cur_svg}).code, 0);
+  const auto text_of = [](const std::string& f) { return (std::stringstream() << std::ifstream(f).rdbuf()).str(); };
+  EXPECT_NE(text_of(pos_svg).find("Position [\u00b5m]"), std::string::npos);
+  EXPECT_NE(text_of(cur_svg).find("Current [A]"), std::string::npos);
+  EXPECT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "y,i1", "--out", ts_png}).code, 3);  // m and A
+  EXPECT_EQ(run_cli_args({"figure", "timeseries", "--from", csv, "--signals", "y,i1", "--scale", "1", "--ylabel", "raw",
+                          "--out", ts_png}).code, 0);
+  // A request file, with an option on the command line over it.
+  const std::string request = (d / "request.json").string();
+  std::ofstream(request) << R"({"system": "sensed", "duration_s": 1.0, "rate_hz": 20000, "signals": ["y"]})";
+  const CliRun from_file = run_cli_args({"--json", "simulate", "--request", request, "--duration", "0.005"});
+  ASSERT_EQ(from_file.code, 0) << from_file.err;
+  EXPECT_EQ(nlohmann::json::parse(from_file.out)["samples"], 100);  // 0.005 s at 20 kHz
+  std::ofstream(request) << R"({"duration": 1.0})";
+  EXPECT_EQ(run_cli_args({"simulate", "--request", request}).code, 3);  // unknown field
   // Bad input: unknown key, impossible value, bad excitation, bad output type → exit 3, nothing written.
   EXPECT_EQ(run_cli_args({"simulate", "--set", "masss=3", "--out", (d / "a.csv").string()}).code, 3);
   EXPECT_EQ(run_cli_args({"simulate", "--set", "mass=-1"}).code, 3);
