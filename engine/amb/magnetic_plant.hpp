@@ -48,7 +48,7 @@ struct PlantOptions {
   /// ∂M/∂y Δy; a new point is taken once the rotor has moved this far. The neglected second-order term
   /// is ≈ (Δ/g0)² ≈ 6·10⁻⁷ of the flux at the default 0.5 µm. 0 = solve the network exactly (with
   /// saturation: iterate it) at every evaluation.
-  double network_refresh_distance = 0.5e-6;
+  double network_refresh_distance = 0.5e-6;  ///< m
   /// Saturating iron: at an expansion point (x0, y0, φ0) the network is iterated, also at x0 ± h and
   /// y0 ± h; around it the MMFs and pole fluxes are S(x, y) + D(x, y)·(φ − φ0), with S the iterated
   /// solution at φ0 to first order in position and D the network linearized there (iron at its

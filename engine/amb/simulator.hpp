@@ -50,13 +50,13 @@ struct SimulationOptions {
   std::vector<std::string> signals;
   InjectionPoint point = InjectionPoint::Reference;
   InjectionAxis axis = InjectionAxis::Y;
-  Eigen::MatrixXd injection;          ///< samples × (1 or 2 channels); empty = no excitation
+  Eigen::MatrixXd injection;          ///< samples × (1 or 2 channels), SI units of the point (m or A); empty = none
   double injection_rate_hz = 0;       ///< rate of `injection` (held between its samples)
   ContactBehaviour on_contact = ContactBehaviour::Stop;
   /// Steps between switching edges: > 0 = fixed steps, an interval between edges taking the fewest equal
   /// steps no longer than this (one step each at the bundled 20–30 kHz PWM; tests check it against the
   /// adaptive run); 0 = adaptive steps with error control at relative_tolerance.
-  double fixed_step = 25e-6;
+  double fixed_step = 25e-6;          ///< s
   double relative_tolerance = 1e-7;   ///< ARKODE tolerance (adaptive steps); absolute tolerances scale with each state
   PlantOptions plant;                 ///< how the plant evaluates its network (expansion, saturation tolerance)
   /// The position controller: a discrete state-space model (see position_controller.hpp); null = the
@@ -69,7 +69,7 @@ struct SimulationOptions {
   std::optional<DcmCalibration> dcm;
   /// Static runs (calibration): the rotor is held at rotor_position and does not move.
   bool hold_rotor = false;
-  Eigen::Vector2d rotor_position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d rotor_position = Eigen::Vector2d::Zero();  ///< m
 };
 
 /// Receives the recorded signals row by row, so that long runs need not be held in memory.
