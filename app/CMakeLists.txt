@@ -6,6 +6,11 @@ find_package(CLI11 REQUIRED)
 # `--version` and the window title.
 add_compile_definitions(AMBSTUDIO_VERSION="${PROJECT_VERSION}")
 
+# The LTI read-out shared by `ambstudio-cli lti` and the GUI's model properties (no Qt).
+add_library(ambstudio_reports common/lti_report.cpp)
+target_include_directories(ambstudio_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti nlohmann_json::nlohmann_json PRIVATE ambstudio::core)
+
 # GUI pieces shared by the executable and the GUI tests.
 add_library(ambstudio_gui
   gui/main_window.cpp
@@ -37,6 +42,7 @@ add_executable(ambstudio-cli cli/cli_main.cpp)
 target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands Qt5::Widgets)
 
 # C++17 like widgets/ (Qwt 6.1 headers).
-set_target_properties(ambstudio_gui ambstudio ambstudio_cli_commands ambstudio-cli PROPERTIES CXX_STANDARD 17)
+set_target_properties(ambstudio_reports ambstudio_gui ambstudio ambstudio_cli_commands ambstudio-cli PROPERTIES
+                      CXX_STANDARD 17)
 
 install(TARGETS ambstudio ambstudio-cli RUNTIME DESTINATION bin)
