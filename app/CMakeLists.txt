@@ -32,11 +32,13 @@ add_library(ambstudio_cli_commands
   cli/figure_command.cpp
   cli/benchmark_command.cpp
   cli/simulate_command.cpp
+  cli/lti_command.cpp
 )
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_cli_commands
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ambwidgets ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals CLI11::CLI11)
+  PRIVATE ambstudio_reports ambwidgets ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals
+          CLI11::CLI11)
 
 add_executable(ambstudio-cli cli/cli_main.cpp)
 target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands Qt5::Widgets)

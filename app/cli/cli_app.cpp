@@ -31,6 +31,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add_figure_command(app, set_action);
   add_benchmark_command(app, set_action);
   add_simulate_command(app, set_action);
+  add_lti_command(app, set_action);
   for (auto* sub : app.get_subcommands({})) sub->add_flag("--json", json, "Print one JSON object on stdout");
 
   try {

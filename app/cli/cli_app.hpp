@@ -26,5 +26,6 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err);
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_benchmark_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_simulate_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
+void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 
 }  // namespace ambstudio::cli

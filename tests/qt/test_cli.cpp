@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <QImage>
+#include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +12,7 @@
 #include "io/csv.hpp"
 #include "io/mat_file.hpp"
 #include "io/model_file.hpp"
+#include "lti/state_space.hpp"
 #include "lti/transfer_function.hpp"
 
 using namespace ambstudio;
@@ -123,5 +126,189 @@ TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
   EXPECT_EQ(run_cli_args({"simulate", "--out", (d / "a.txt").string()}).code, 3);
   EXPECT_EQ(run_cli_args({"simulate", "--point", "4"}).code, 2);
   EXPECT_FALSE(fs::exists(d / "a.csv"));
+  fs::remove_all(d);
+}
+
+// --- lti ---------------------------------------------------------------------------------------------------
+
+namespace {
+
+// `lti --json --model FILE` on a model written to the temp folder; one JSON object on stdout.
+nlohmann::json lti_json(const lti::StateSpace& model, const std::string& file_name) {
+  const fs::path path = temp_dir() / file_name;
+  io::write_model(path.string(), model);
+  const CliRun r = run_cli_args({"--json", "lti", "--model", path.string()});
+  fs::remove_all(path.parent_path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+double hz(double rad_s) { return rad_s / (2 * M_PI); }
+
+}  // namespace
+
+// Reference: the textbook second-order lowpass ω²/(s² + 2ζωs + ω²): poles −ζω ± jω√(1−ζ²), DC gain 1,
+// resonance peak 1/(2ζ√(1−ζ²)) at ω√(1−2ζ²) (ζ < 1/√2), H2² = ω/(4ζ) (e.g. Åström & Murray, table of
+// second-order systems; H2 from the Lyapunov equation in closed form).
+TEST(CliLti, SecondOrderLowpassHasTheClosedFormPolesPeakAndNorms) {
+  const double w = 10, z = 0.2;
+  const auto j = lti_json(lti::to_state_space(lti::TransferFunction{{w * w}, {1.0, 2 * z * w, w * w}, 0.0}), "lp2.json");
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_TRUE(j["stable"].get<bool>());
+  EXPECT_FALSE(j["discrete"].get<bool>());
+  EXPECT_EQ(j["states"].size(), 2u);
+  ASSERT_EQ(j["poles"].size(), 2u);
+  for (const auto& p : j["poles"]) {
+    EXPECT_NEAR(p[0].get<double>(), -z * w, 1e-10);
+    EXPECT_NEAR(std::abs(p[1].get<double>()), w * std::sqrt(1 - z * z), 1e-10);
+  }
+  EXPECT_TRUE(j["zeros"].empty());
+  EXPECT_NEAR(j["dc_gain"][0][0].get<double>(), 1.0, 1e-12);
+  const double peak = 1 / (2 * z * std::sqrt(1 - z * z));
+  EXPECT_NEAR(j["hinf"]["value"].get<double>(), peak, 1e-8 * peak);
+  EXPECT_NEAR(j["hinf"]["frequency_hz"].get<double>(), hz(w * std::sqrt(1 - 2 * z * z)), 1e-4);
+  EXPECT_FALSE(j["hinf"].contains("reason"));
+  EXPECT_EQ(j["linf"], j["hinf"]);  // stable: the L∞ norm is the H∞ norm
+  EXPECT_NEAR(j["h2"].get<double>(), std::sqrt(w / (4 * z)), 1e-10);
+  EXPECT_TRUE(j["margins"].is_object());  // SISO
+  EXPECT_FALSE(j.contains("margins_error"));
+}
+
+// Reference: G = c·b/(s + a) (x' = −a x + b u, y = c x): the impulse response c·b·e^{−at} has
+// H2² = ∫ (c b e^{−at})² dt = (b²/(2a))·c², so H2 = √(b²/(2a))·|c|; DC gain c·b/a.
+TEST(CliLti, FirstOrderH2AndDcGainAreClosedForm) {
+  const double a = 3, b = 2, c = 0.5;
+  const auto j = lti_json(lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -a), Eigen::MatrixXd::Constant(1, 1, b),
+                                          Eigen::MatrixXd::Constant(1, 1, c), Eigen::MatrixXd::Zero(1, 1)),
+                          "lp1.json");
+  EXPECT_NEAR(j["h2"].get<double>(), std::sqrt(b * b / (2 * a)) * c, 1e-12);
+  EXPECT_NEAR(j["dc_gain"][0][0].get<double>(), c * b / a, 1e-12);
+  EXPECT_NEAR(j["hinf"]["value"].get<double>(), c * b / a, 1e-9);  // a first-order lowpass peaks at f = 0
+}
+
+// Reference: L = k/(s(s+1)(s+2)). ∠L = −90° − atan ω − atan(ω/2) = −180° where ω·ω/2 = 1, i.e. ω = √2, and
+// |L(j√2)| = k/(√2·√3·√6) = k/6, so the gain margin is 6/k (Ogata, Modern Control Engineering, the classic
+// Routh/Bode example: stable for 0 < k < 6). The phase margin is 90° − atan ωc − atan(ωc/2) at the ωc with
+// |L(jωc)| = 1. The pole at s = 0 makes the DC gain, H∞, L∞ and H2 infinite.
+TEST(CliLti, MarginsOfAThirdOrderLoopWithIntegratorAreClosedForm) {
+  const double k = 2;
+  const auto j = lti_json(lti::to_state_space(lti::TransferFunction{{k}, {1.0, 3.0, 2.0, 0.0}, 0.0}), "loop.json");
+  const auto& m = j["margins"];
+  ASSERT_TRUE(m.is_object()) << j.dump();
+  EXPECT_NEAR(m["gain_margin"].get<double>(), 6 / k, 1e-9);
+  EXPECT_NEAR(m["phase_crossover_hz"].get<double>(), hz(std::sqrt(2.0)), 1e-9);
+  const double wc = 2 * M_PI * m["gain_crossover_hz"].get<double>();
+  EXPECT_NEAR(k / (wc * std::sqrt(wc * wc + 1) * std::sqrt(wc * wc + 4)), 1.0, 1e-9);  // |L(jωc)| = 1
+  EXPECT_NEAR(m["phase_margin_deg"].get<double>(), 90 - (std::atan(wc) + std::atan(wc / 2)) * 180 / M_PI, 1e-7);
+  EXPECT_TRUE(m["closed_loop_stable"].get<bool>());  // k < 6
+  ASSERT_EQ(m["all_gain_margins"].size(), 1u);
+  EXPECT_NEAR(m["all_gain_margins"][0]["value"].get<double>(), 6 / k, 1e-9);
+  ASSERT_EQ(m["all_phase_margins"].size(), 1u);
+  EXPECT_EQ(m["all_phase_margins"][0]["value_deg"], m["phase_margin_deg"]);
+  EXPECT_FALSE(j["stable"].get<bool>());  // the integrator is on the stability boundary
+  EXPECT_TRUE(j["dc_gain"][0][0].is_null());
+  EXPECT_TRUE(j["hinf"]["value"].is_null());
+  EXPECT_EQ(j["hinf"]["reason"], "unstable");
+  EXPECT_TRUE(j["linf"]["value"].is_null());
+  EXPECT_TRUE(j["linf"]["reason"].is_string());
+  EXPECT_TRUE(j["h2"].is_null());
+}
+
+// Reference: G = 2/(s − 1), a pole at s = +1. |G(jω)| = 2/√(ω² + 1) peaks at ω = 0 with 2 (L∞), H∞ and H2 are
+// infinite; DC gain −2. As a loop: L(0) = −2 is a phase crossover at ω = 0 with gain margin −1/L(0) = 0.5,
+// |L| = 1 at ω = √3 where ∠L = −120°, phase margin 60°; 1 + L = (s + 1)/(s − 1): closed loop stable.
+TEST(CliLti, UnstableModelHasNoHinfButAFiniteLinf) {
+  const auto j = lti_json(lti::to_state_space(lti::TransferFunction{{2.0}, {1.0, -1.0}, 0.0}), "unstable.json");
+  EXPECT_FALSE(j["stable"].get<bool>());
+  EXPECT_TRUE(j["hinf"]["value"].is_null());
+  EXPECT_TRUE(j["hinf"]["frequency_hz"].is_null());
+  EXPECT_EQ(j["hinf"]["reason"], "unstable");
+  EXPECT_NEAR(j["linf"]["value"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["linf"]["frequency_hz"].get<double>(), 0.0, 1e-9);
+  EXPECT_TRUE(j["h2"].is_null());
+  EXPECT_NEAR(j["dc_gain"][0][0].get<double>(), -2.0, 1e-12);
+  EXPECT_NEAR(j["poles"][0][0].get<double>(), 1.0, 1e-12);
+  const auto& m = j["margins"];
+  EXPECT_NEAR(m["gain_margin"].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(m["phase_crossover_hz"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(m["phase_margin_deg"].get<double>(), 60.0, 1e-7);
+  EXPECT_NEAR(m["gain_crossover_hz"].get<double>(), hz(std::sqrt(3.0)), 1e-9);
+  EXPECT_TRUE(m["closed_loop_stable"].get<bool>());
+}
+
+// Reference: G(z) = 1/(z² − 2r cos θ z + r²), Ts = 0.01 s: poles r·e^{±jθ} in the z-plane (not mapped to
+// s), DC gain G(1) = 1/(1 − 2r cos θ + r²).
+TEST(CliLti, DiscreteModelReportsZPlanePoles) {
+  const double r = 0.9, theta = 0.3;
+  const auto j = lti_json(
+      lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, -2 * r * std::cos(theta), r * r}, 0.01}), "disc.json");
+  EXPECT_TRUE(j["discrete"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["Ts"].get<double>(), 0.01);
+  EXPECT_TRUE(j["stable"].get<bool>());
+  ASSERT_EQ(j["poles"].size(), 2u);
+  for (const auto& p : j["poles"]) {
+    const std::complex<double> z(p[0].get<double>(), p[1].get<double>());
+    EXPECT_NEAR(std::abs(z), r, 1e-12);
+    EXPECT_NEAR(std::abs(std::arg(z)), theta, 1e-12);
+  }
+  EXPECT_NEAR(j["dc_gain"][0][0].get<double>(), 1 / (1 - 2 * r * std::cos(theta) + r * r), 1e-10);
+  EXPECT_TRUE(j["hinf"]["value"].is_number());
+}
+
+// Reference: G = diag(1/s, 1/(s + 1)): only the first channel sees the integrator, so the DC gain is
+// [[inf, 0], [0, 1]] (inf as null); a MIMO model has no classical margins.
+TEST(CliLti, MimoModelHasPerChannelDcGainAndNoMargins) {
+  Eigen::MatrixXd A(2, 2);
+  A << 0, 0, 0, -1;
+  const auto I = Eigen::MatrixXd::Identity(2, 2);
+  const auto j = lti_json(lti::StateSpace(A, I, I, Eigen::MatrixXd::Zero(2, 2)), "mimo.json");
+  EXPECT_EQ(j["dc_gain"], nlohmann::json::parse("[[null, 0.0], [0.0, 1.0]]"));
+  EXPECT_TRUE(j["margins"].is_null());
+  EXPECT_FALSE(j.contains("margins_error"));
+  EXPECT_EQ(j["inputs"], nlohmann::json::parse(R"(["u1", "u2"])"));
+}
+
+// Reference: L = (s + 2)/(s + 1) has |L(∞)| = 1, where lti::margins throws NumericalFailure (|L| = 1 not at
+// isolated frequencies); the command still reports everything else (app/README.md, margins_error).
+TEST(CliLti, MarginFailureIsReportedNotFatal) {
+  const auto j = lti_json(lti::to_state_space(lti::TransferFunction{{1.0, 2.0}, {1.0, 1.0}, 0.0}), "unit_dc.json");
+  EXPECT_TRUE(j["margins"].is_null());
+  EXPECT_TRUE(j["margins_error"].is_string());
+  EXPECT_NEAR(j["dc_gain"][0][0].get<double>(), 2.0, 1e-12);
+}
+
+TEST(CliLti, TextReportWithoutJson) {
+  const fs::path path = temp_dir() / "text.json";
+  io::write_model(path.string(), lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, 1.0}, 0.0}));
+  const CliRun r = run_cli_args({"lti", "--model", path.string()});
+  fs::remove_all(path.parent_path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("stable: yes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("H-infinity norm: 1 at 0 Hz"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+}
+
+// Reference: DESIGN.md command-line contract — invalid input exits 3 with one JSON object on stdout naming
+// the file (and the field where there is one).
+TEST(CliLti, BadModelFilesExitWithThree) {
+  const fs::path d = temp_dir();
+  const auto expect_invalid = [](const std::string& path, const std::string& mentions) {
+    const CliRun r = run_cli_args({"--json", "lti", "--model", path});
+    EXPECT_EQ(r.code, 3) << path;
+    const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object
+    EXPECT_EQ(j["error"], "invalid_input");
+    EXPECT_EQ(j["exit_code"], 3);
+    const std::string message = j["message"].get<std::string>();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find(mentions), std::string::npos) << message;
+  };
+  expect_invalid((d / "missing.json").string(), "cannot open");
+  std::ofstream(d / "empty.json").close();
+  expect_invalid((d / "empty.json").string(), "not valid JSON");
+  std::ofstream(d / "malformed.json") << R"({"kind": "state_space", "A": [[1, 2]],)";
+  expect_invalid((d / "malformed.json").string(), "not valid JSON");
+  std::ofstream(d / "sizes.json") << R"({"kind":"state_space","Ts":0,"A":[[-1]],"B":[[1]],"C":[[1, 2]],"D":[[0]]})";
+  expect_invalid((d / "sizes.json").string(), "'C'");
+  EXPECT_EQ(run_cli_args({"lti"}).code, 2);  // --model is required
   fs::remove_all(d);
 }
