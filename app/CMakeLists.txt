@@ -17,11 +17,12 @@ add_library(ambstudio_gui
   gui/project_model.cpp
   gui/job_runner.cpp
   gui/simulation_dialog.cpp
+  gui/model_properties.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
   PUBLIC ambwidgets ambstudio::amb ambstudio::jobs Qt5::Widgets
-  PRIVATE ambstudio::core ambstudio::io)
+  PRIVATE ambstudio_reports ambstudio::core ambstudio::io)
 
 add_executable(ambstudio gui/gui_main.cpp)
 target_link_libraries(ambstudio PRIVATE ambstudio_gui)

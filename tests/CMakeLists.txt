@@ -42,7 +42,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   )
   set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
   find_package(OSMesa REQUIRED)
-  target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands ambwidgets ambstudio::core
+  target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands ambstudio_reports ambwidgets ambstudio::core
                         ambstudio::io ambstudio::lti OSMesa::OSMesa GTest::gtest)
   gtest_discover_tests(qt_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
   add_test(NAME cli_headless

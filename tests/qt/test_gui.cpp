@@ -10,14 +10,18 @@
 #include <QElapsedTimer>
 #include <QStatusBar>
 #include <QTimer>
+#include <QTreeWidget>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
 
 #include "app/cli/cli_app.hpp"
+#include "app/common/lti_report.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/main_window.hpp"
+#include "app/gui/model_properties.hpp"
 #include "app/gui/project_model.hpp"
 #include "app/gui/simulation_dialog.hpp"
 #include "core/errors.hpp"
@@ -50,6 +54,41 @@ TEST(MainWindow, OpensAModelIntoABodeDockAndRefusesABadOne) {
   EXPECT_FALSE(w.open_model("/nonexistent/model.json"));
   EXPECT_EQ(w.dock_count(), docks + 1);
   std::filesystem::remove(path);
+}
+
+namespace {
+// The value column of the row at `path` (keys from the root, e.g. {"hinf", "value"}); empty if absent.
+QString property_text(const QTreeWidget* tree, const QStringList& path) {
+  const QTreeWidgetItem* item = tree->invisibleRootItem();
+  for (const QString& key : path) {
+    const QTreeWidgetItem* next = nullptr;
+    for (int i = 0; i < item->childCount() && !next; ++i)
+      if (item->child(i)->text(0) == key) next = item->child(i);
+    if (!next) return {};
+    item = next;
+  }
+  return item->text(1);
+}
+}  // namespace
+
+// Reference: the lowpass 100/(s² + 4s + 100) (ω = 10, ζ = 0.2) peaks at 1/(2ζ√(1−ζ²)) = 2.5516 (textbook
+// resonance), and the panel shows the numbers of reports::lti_report, the JSON of `ambstudio-cli lti`.
+TEST(ModelPropertiesView, ShowsTheLtiReportOfTheModel) {
+  const lti::StateSpace model = lti::to_state_space(lti::TransferFunction{{100.0}, {1.0, 4.0, 100.0}, 0.0});
+  gui::ModelPropertiesView view(model);
+  view.show();
+  const QTreeWidget* tree = view.tree();
+  EXPECT_EQ(property_text(tree, {"stable"}), "yes");
+  const QString hinf = property_text(tree, {"hinf", "value"});
+  EXPECT_NEAR(hinf.toDouble(), 1 / (2 * 0.2 * std::sqrt(1 - 0.04)), 1e-5) << hinf.toStdString();
+  const nlohmann::json report = reports::lti_report(model);
+  EXPECT_EQ(hinf, QString::number(report["hinf"]["value"].get<double>(), 'g', 6));
+  EXPECT_EQ(property_text(tree, {"margins", "gain_margin"}), "—");  // never −180°: infinite gain margin
+  EXPECT_EQ(property_text(tree, {"poles", "1"}).count('j'), 1);
+
+  gui::ModelPropertiesView unstable(lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, -1.0}, 0.0}));
+  EXPECT_EQ(property_text(unstable.tree(), {"stable"}), "no");
+  EXPECT_EQ(property_text(unstable.tree(), {"hinf", "reason"}), "unstable");
 }
 
 TEST(JobRunner, EventLoopKeepsTurningWhileAJobRuns) {
