@@ -24,7 +24,8 @@ CommandResult lti_properties(const std::string& model_path) {
 
 void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto model = std::make_shared<std::string>();  // owned by the callback, as long as the command lives
-  auto* cmd = app.add_subcommand("lti", "Stability, poles, zeros, DC gain, H-infinity/H2 norms and SISO margins of a model");
+  auto* cmd =
+      app.add_subcommand("lti", "Stability, poles, zeros, DC gain, H-infinity/H2 norms and SISO margins of a model");
   cmd->add_option("--model", *model, "State-space model file (JSON, DESIGN.md \"File formats\")")->required();
   cmd->callback([model, set_action] { set_action([model] { return lti_properties(*model); }); });
 }

@@ -91,13 +91,15 @@ json peak_json(const lti::PeakGain& p) {
   return {{"value", number_or_null(p.value)}, {"frequency_hz", finite ? number_or_null(p.peak_frequency_hz) : json()}};
 }
 
-// hinf: H∞ norm (for a stable system lti::hinf_norm is the peak gain), null with reason "unstable" otherwise. linf: peak gain over frequency for any system,
-// null (reason as lti::peak_gain says, e.g. "pole on the imaginary axis") with a pole on the boundary.
+// hinf: the H∞ norm (for a stable system lti::hinf_norm is the peak gain), null with reason "unstable"
+// otherwise. linf: the peak gain over frequency of any system, null with a pole on the stability boundary
+// (reason as lti::peak_gain says, e.g. "pole on the imaginary axis").
 void add_norms(const lti::StateSpace& sys, bool stable, json& report) {
   const lti::PeakGain linf = lti::peak_gain(sys);
   report["linf"] = peak_json(linf);
   if (!std::isfinite(linf.value)) report["linf"]["reason"] = linf.method;
-  report["hinf"] = stable ? peak_json(linf) : json{{"value", nullptr}, {"frequency_hz", nullptr}, {"reason", "unstable"}};
+  report["hinf"] =
+      stable ? peak_json(linf) : json{{"value", nullptr}, {"frequency_hz", nullptr}, {"reason", "unstable"}};
   report["h2"] = number_or_null(lti::h2_norm(sys));
 }
 
@@ -110,7 +112,8 @@ json margins_json(const lti::StateSpace& L) {
   for (const auto& g : all.gain_margins)
     gms.push_back({{"value", number_or_null(g.gain_margin)}, {"frequency_hz", number_or_null(g.frequency_hz)}});
   for (const auto& p : all.phase_margins)
-    pms.push_back({{"value_deg", number_or_null(p.phase_margin_deg)}, {"frequency_hz", number_or_null(p.frequency_hz)}});
+    pms.push_back(
+        {{"value_deg", number_or_null(p.phase_margin_deg)}, {"frequency_hz", number_or_null(p.frequency_hz)}});
   return {{"gain_margin", number_or_null(m.gain_margin)},
           {"phase_crossover_hz", number_or_null(m.phase_crossover_hz)},
           {"phase_margin_deg", number_or_null(m.phase_margin_deg)},
@@ -172,8 +175,8 @@ std::string margins_text(const json& r) {
   std::string out = "margins: gain margin " + number_text(m["gain_margin"], "inf") + " at " +
                     number_text(m["phase_crossover_hz"], "-") + " Hz (phase crossover), phase margin " +
                     number_text(m["phase_margin_deg"], "inf") + " deg at " + number_text(m["gain_crossover_hz"], "-") +
-                    " Hz (gain crossover), closed loop " + (m["closed_loop_stable"].get<bool>() ? "stable" : "unstable") +
-                    "\n";
+                    " Hz (gain crossover), closed loop " +
+                    (m["closed_loop_stable"].get<bool>() ? "stable" : "unstable") + "\n";
   out += "  all gain margins:";
   for (const auto& g : m["all_gain_margins"])
     out += " " + number_text(g["value"], "inf") + " at " + number_text(g["frequency_hz"], "-") + " Hz;";

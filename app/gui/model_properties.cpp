@@ -48,7 +48,8 @@ void add_value(QTreeWidgetItem* parent, const QString& key, const json& value);
 
 void add_children(QTreeWidgetItem* item, const QString& key, const json& value) {
   if (value.is_object()) {
-    for (auto it = value.begin(); it != value.end(); ++it) add_value(item, QString::fromStdString(it.key()), it.value());
+    for (auto it = value.begin(); it != value.end(); ++it)
+      add_value(item, QString::fromStdString(it.key()), it.value());
     return;
   }
   const bool complex_list = key == "poles" || key == "zeros";  // [re, im] pairs
