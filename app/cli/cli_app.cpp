@@ -34,6 +34,8 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add_lti_command(app, set_action);
   for (auto* sub : app.get_subcommands({})) sub->add_flag("--json", json, "Print one JSON object on stdout");
 
+  // A usage error can stop the parser before it stores --json, which must still hold for the error report.
+  for (int k = 1; k < argc; ++k) json = json || std::string(argv[k]) == "--json";
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -101,7 +101,8 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)");
   cmd->add_option("--points", args->points, "Frequencies on the log grid")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--signals", args->signals, "timeseries: signals to draw (default x,y)")->delimiter(',');
-  cmd->add_option("--scale", args->scale, "timeseries: display factor (default: from the signals' unit, e.g. m shown in um)");
+  cmd->add_option("--scale", args->scale, "timeseries: display factor (default: from the signals' unit, e.g. m shown in um)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label (default: from the signals' unit)");
   cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str();
   cmd->callback([args, set_action] {

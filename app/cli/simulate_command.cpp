@@ -108,7 +108,8 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
                   "Position controller: pid, or a discrete state-space model file with inputs among r_x,r_y,y_x,y_y,"
                   "e_x,e_y and outputs u_x,u_y (default: the system's)");
   cmd->add_option("--excitation", r.excitation, "Excitation: JSON file or TYPE:key=value,… (see DESIGN.md)");
-  cmd->add_option("--seed", r.seed, "Seed of random effects (sensor noise) and of random excitations without their own seed")->capture_default_str();
+  cmd->add_option("--seed", r.seed, "Seed of random effects (sensor noise) and of random excitations without their own seed")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--point", r.point, "Injection point: 1 reference, 2 controller output, 3 output")
       ->check(CLI::Range(1, 3))->capture_default_str();
   cmd->add_option("--axis", r.axis, "Injection axis")->check(CLI::IsMember({"x", "y", "xy"}))->capture_default_str();

@@ -7,11 +7,13 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QProgressBar>
+#include <QSplitter>
 #include <QStandardItem>
 #include <QStatusBar>
 #include <QTreeView>
 
 #include "app/gui/job_runner.hpp"
+#include "app/gui/model_properties.hpp"
 #include "app/gui/project_model.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
@@ -96,7 +98,13 @@ bool MainWindow::open_model(const QString& path) {
     plot->add_model(name, model, fmin, fmax);
     auto* dock = new QDockWidget("Bode: " + name, this);
     dock->setObjectName("bode_" + name);
-    dock->setWidget(plot);
+    // The model's LTI properties (the `ambstudio-cli lti` numbers) beside its Bode plot, in the same dock.
+    auto* split = new QSplitter(Qt::Horizontal);
+    split->addWidget(plot);
+    split->addWidget(new ModelPropertiesView(model));
+    split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 1);
+    dock->setWidget(split);
     addDockWidget(Qt::RightDockWidgetArea, dock);
     project_->add_entry(ProjectModel::Category::Models, name, path);
     tree_->expandAll();

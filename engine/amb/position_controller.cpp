@@ -33,7 +33,9 @@ StateSpaceController::StateSpaceController(const lti::StateSpace& model, double 
   require(model.is_discrete() && std::abs(model.Ts() - T) <= 1e-9 * T, where,
           "the controller must be discrete with Ts = 1/control_frequency = " + std::to_string(T) + " s, got Ts = " +
               std::to_string(model.Ts()) + " s (discretize it with c2d first)");
-  require(model.num_outputs() == 2, where, "the controller needs exactly two outputs, u_x and u_y");
+  const auto& out = model.outputs();
+  require(model.num_outputs() == 2 && ((out[0].name == "u_x" && out[1].name == "u_y") || (out[0].name == "u_y" && out[1].name == "u_x")),
+          where, "the controller needs exactly two outputs, named u_x and u_y");
   u_x_ = model.output_index("u_x"), u_y_ = model.output_index("u_y");
   const std::vector<std::pair<std::string, Port>> ports = {{"r_x", Port::RefX},      {"r_y", Port::RefY},
                                                            {"y_x", Port::MeasuredX}, {"y_y", Port::MeasuredY},

@@ -15,6 +15,7 @@ namespace {
 using nlohmann::json;
 
 constexpr double kBaseRate = 1e6;  // the simulator's internal rate (simulator.cpp)
+constexpr double kMaxDuration = 1e5;  // s: 10^9 switching periods at 10 kHz, days of computing
 
 std::map<std::string, std::string> overrides_with_controller(const SimulationRequest& r) {
   std::map<std::string, std::string> o = r.overrides;
@@ -29,11 +30,12 @@ void check_fields(const SimulationRequest& r, std::vector<std::string>& problems
   };
   need(r.point >= 1 && r.point <= 3, "point: " + std::to_string(r.point) + " is not an injection point (expected 1, 2 or 3)");
   need(r.axis == "x" || r.axis == "y" || r.axis == "xy", "axis: '" + r.axis + "' (expected x, y or xy)");
-  need(std::isfinite(r.duration_s) && r.duration_s > 0, "duration_s: must be a positive number of seconds");
+  need(std::isfinite(r.duration_s) && r.duration_s > 0 && r.duration_s <= kMaxDuration,
+       "duration_s: must be a positive number of seconds, at most " + json(kMaxDuration).dump());
   const double factor = kBaseRate / r.rate_hz;
-  need(std::isfinite(r.rate_hz) && r.rate_hz > 0 && r.rate_hz <= kBaseRate &&
+  need(std::isfinite(r.rate_hz) && r.rate_hz >= 1 && r.rate_hz <= kBaseRate &&
            std::abs(factor - std::round(factor)) < 1e-9 * factor,
-       "rate_hz: " + std::to_string(r.rate_hz) + " Hz (expected 1 MHz divided by an integer, e.g. 10000)");
+       "rate_hz: " + json(r.rate_hz).dump() + " Hz (expected 1 MHz divided by an integer from 1 to 10^6, e.g. 10000)");
   for (auto it = r.signals.begin(); it != r.signals.end(); ++it)
     need(std::count(r.signals.begin(), it, *it) != 1, "signals: '" + *it + "' is listed twice");  // at its 2nd time
 }
@@ -132,7 +134,10 @@ SimulationRequest simulation_request_from_json(const json& j, const std::string&
     else if (key == "controller") r.controller = text();
     else if (key == "excitation") r.excitation = text();
     else if (key == "axis") r.axis = text();
-    else if (key == "seed") whole(0, 1.8e19), r.seed = v.get<std::uint64_t>();
+    else if (key == "seed") {
+      require(v.is_number_unsigned(), at, "expected a whole number in [0, 2^64 - 1]");
+      r.seed = v.get<std::uint64_t>();
+    }
     else if (key == "point") whole(1, 3), r.point = v.get<int>();
     else if (key == "duration_s") r.duration_s = number();
     else if (key == "rate_hz") r.rate_hz = number();

@@ -232,6 +232,10 @@ void Run::control_step(double t, const PlantState& s) {
   if (p_.dcm_self_sensing) measured.y() = dcm_.position_estimate();  // the y sensor is replaced by the DCM
   if (o_.point == InjectionPoint::Output) measured += inj;
   command_ = controller_->update(reference_, measured);
+  if (!command_.allFinite())
+    throw NumericalFailure("position controller: its output (u_x, u_y) = (" + std::to_string(command_.x()) + ", " +
+                           std::to_string(command_.y()) + ") A is not finite at t = " + std::to_string(t) + " s (" +
+                           controller_->description() + ")");
   if (o_.point == InjectionPoint::ControllerOutput) command_ += inj;
   amplifiers_.command(command_);
 }
@@ -464,8 +468,9 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
 SimulationSummary Run::execute() {
   require(std::abs(ratio_ * p_.control_frequency - p_.switching_frequency) < 1e-6 * p_.switching_frequency,
           "system: control_frequency", "the switching frequency must be an integer multiple of it");
-  require(o_.duration > 0 && std::isfinite(o_.duration), "simulation duration", "must be a positive number of seconds");
-  require(o_.output_rate_hz > 0 && o_.output_rate_hz <= kBaseRate, "output rate", "must lie in (0, 1 MHz]");
+  require(o_.duration > 0 && std::isfinite(o_.duration) && o_.duration * p_.switching_frequency < 1e12,
+          "simulation duration", "must be a positive number of seconds, fewer than 10^12 switching periods");
+  require(o_.output_rate_hz >= 1 && o_.output_rate_hz <= kBaseRate, "output rate", "must lie in [1 Hz, 1 MHz]");
   const double factor_d = kBaseRate / o_.output_rate_hz;
   const int factor = static_cast<int>(std::lround(factor_d));
   require(std::abs(factor - factor_d) < 1e-9 * factor_d, "output rate", "must divide 1 MHz by an integer");

@@ -71,8 +71,12 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
   while (std::getline(in, line)) {
     ++lineno;
     const std::string t = trim(line);
-    if (t.rfind(kUnitsComment, 0) == 0 && header.empty()) {
+    if (t.rfind(kUnitsComment, 0) == 0) {
+      require(header.empty(), at(1), "the units line must come before the header row");
       for (const auto& f : split_fields(t.substr(kUnitsComment.size()))) units.push_back(unquote(f.text));
+      for (const auto& u : units)
+        require(std::all_of(u.begin(), u.end(), [](char c) { return c > 0 && c < 127; }), at(1),
+                "units must be ASCII SI symbols (m, A, V, …), got '" + u + "'");
       units_line = lineno;
     }
     if (t.empty() || t[0] == '#') continue;

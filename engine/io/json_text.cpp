@@ -9,6 +9,8 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& where
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InvalidInput(where + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {  // e.g. a number beyond double's range (1e999)
+    throw InvalidInput(where + ": a number out of range (" + e.what() + ")");
   }
 }
 

@@ -107,6 +107,28 @@ TEST(PositionController, BadModelsAreRefusedWithTheReason) {
   EXPECT_THROW(StateSpaceController(wrong_output, 1e-4, "c.json"), InvalidInput);
 }
 
+// A controller whose output grows without bound (an eigenvalue 1e10 of A) stops the run as a numerical
+// failure naming the time, not as a record with Inf in it.
+TEST(PositionController, NonFiniteOutputIsANumericalFailure) {
+  lti::StateSpace runaway(Eigen::Matrix2d::Identity() * 1e10, Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity(),
+                          Eigen::Matrix2d::Identity() * 20000, 1e-4);
+  runaway.set_input_names({"e_x", "e_y"});
+  runaway.set_output_names({"u_x", "u_y"});
+  SimulationOptions o;
+  o.duration = 0.02;
+  o.on_contact = ContactBehaviour::Clamp;
+  o.injection = Eigen::MatrixXd::Constant(1, 1, 1e-6);
+  o.injection_rate_hz = 1.0 / o.duration;
+  o.controller = std::make_shared<lti::StateSpace>(runaway);
+  TimeSeriesSink sink;
+  try {
+    simulate(load_system("sensed"), o, sink);
+    ADD_FAILURE() << "no NumericalFailure";
+  } catch (const NumericalFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("is not finite at t = "), std::string::npos) << e.what();
+  }
+}
+
 // The system file chooses the default controller; a model file next to it is found relative to it.
 TEST(PositionController, SystemFileChoosesTheController) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ambstudio_ctrl_" + std::to_string(::getpid()));
@@ -163,6 +185,15 @@ TEST(SimulationRequest, ProblemsAreListedBeforeAnythingRuns) {
   EXPECT_NE(message([] { simulation_request_from_json({{"point", 2.5}}, "req.json"); }).find("whole number"), std::string::npos);
   EXPECT_NE(message([] { simulation_request_from_key_values({"seed"}, "box"); }).find("expected key=value"), std::string::npos);
   EXPECT_NE(message([] { simulation_request_from_key_values({"rate_hz=fast"}, "box"); }).find("not a number"), std::string::npos);
+  SimulationRequest longest;
+  longest.duration_s = 1e308;  // would overflow the period count
+  EXPECT_NE(longest.problems().at(0).find("duration_s"), std::string::npos);
+  longest.duration_s = 0.1, longest.rate_hz = 1e-300;
+  EXPECT_NE(longest.problems().at(0).find("rate_hz"), std::string::npos);
+  SimulationRequest largest_seed;
+  largest_seed.seed = 18446744073709551615ull;  // 2^64 − 1 round-trips through the JSON form
+  EXPECT_EQ(simulation_request_from_json(to_json(largest_seed), "test").seed, largest_seed.seed);
+  EXPECT_NE(message([] { simulation_request_from_json({{"seed", -1}}, "req.json"); }).find("whole number"), std::string::npos);
   SimulationRequest ok;
   ok.signals = {"nonsense"};
   EXPECT_NE(ok.problems().at(0).find("no signal named 'nonsense'"), std::string::npos);

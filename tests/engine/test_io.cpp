@@ -136,6 +136,10 @@ TEST(Units, PartlyKnownUnitsRoundTripAndMismatchedCountsAreRefused) {
   // A units comment that does not match the header is refused with its line.
   write_raw(d.file("c.csv"), "# units: s,m\nt,a,b\n0,1,2\n1,3,4\n");
   EXPECT_NE(error_of([&] { read_csv(d.file("c.csv")); }).find("c.csv:1"), std::string::npos);
+  write_raw(d.file("after.csv"), "t,a\n# units: s,m\n0,1\n1,3\n");
+  EXPECT_NE(error_of([&] { read_csv(d.file("after.csv")); }).find("before the header"), std::string::npos);
+  write_raw(d.file("micro.csv"), "# units: s,\u00b5m\nt,a\n0,1\n1,3\n");
+  EXPECT_NE(error_of([&] { read_csv(d.file("micro.csv")); }).find("ASCII"), std::string::npos);
   // Without units, files read as before: no unit known.
   write_raw(d.file("plain.csv"), "t,a\n0,1\n1,3\n");
   EXPECT_TRUE(read_csv(d.file("plain.csv")).units.empty());

@@ -137,6 +137,16 @@ TEST(Cli, SimulateWritesCsvAndMatAndReportsTheContractFields) {
   EXPECT_EQ(nlohmann::json::parse(from_file.out)["samples"], 100);  // 0.005 s at 20 kHz
   std::ofstream(request) << R"({"duration": 1.0})";
   EXPECT_EQ(run_cli_args({"simulate", "--request", request}).code, 3);  // unknown field
+  std::ofstream(request) << R"({"duration_s": 1e999})";                // beyond double's range
+  const CliRun overflow = run_cli_args({"--json", "simulate", "--request", request});
+  EXPECT_EQ(overflow.code, 3);
+  EXPECT_NE(nlohmann::json::parse(overflow.out)["message"].get<std::string>().find("request.json"), std::string::npos);
+  // A usage error that stops the parser early still answers --json with one JSON object.
+  const CliRun missing_value = run_cli_args({"--json", "simulate", "--request"});
+  EXPECT_EQ(missing_value.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(missing_value.out)["error"], "usage");
+  EXPECT_EQ(run_cli_args({"simulate", "--seed", "-1"}).code, 2);
+  EXPECT_EQ(run_cli_args({"simulate", "--duration", "1e308"}).code, 3);
   // Bad input: unknown key, impossible value, bad excitation, bad output type → exit 3, nothing written.
   EXPECT_EQ(run_cli_args({"simulate", "--set", "masss=3", "--out", (d / "a.csv").string()}).code, 3);
   EXPECT_EQ(run_cli_args({"simulate", "--set", "mass=-1"}).code, 3);
