@@ -6,6 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 export QT_QPA_PLATFORM=offscreen
+# ccache: paths relative to the checkout, so that clones in other folders share the cache (CI clones anew).
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 # Warnings are errors here (engine modules also build with -Wshadow).
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DAMBSTUDIO_WERROR=ON
