@@ -15,7 +15,7 @@ namespace {
 using nlohmann::json;
 
 constexpr double kBaseRate = 1e6;  // the simulator's internal rate (simulator.cpp)
-constexpr double kMaxDuration = 1e5;  // s: 10^9 switching periods at 10 kHz, days of computing
+constexpr double kMaxDuration = 1e5;  // s: 2–3·10^9 periods of the bundled 20–30 kHz PWM, days of computing
 
 std::map<std::string, std::string> overrides_with_controller(const SimulationRequest& r) {
   std::map<std::string, std::string> o = r.overrides;
@@ -122,9 +122,9 @@ SimulationRequest simulation_request_from_json(const json& j, const std::string&
       require(v.is_number(), at, "expected a number");
       return v.get<double>();
     };
-    const auto whole = [&](double lo, double hi) {
+    const auto whole = [&](int lo, int hi) {
       require(v.is_number_integer() && v.get<double>() >= lo && v.get<double>() <= hi, at,
-              "expected a whole number in [" + json(lo).dump() + ", " + json(hi).dump() + "]");
+              "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     };
     const auto flag = [&] {
       require(v.is_boolean(), at, "expected true or false");
@@ -137,8 +137,7 @@ SimulationRequest simulation_request_from_json(const json& j, const std::string&
     else if (key == "seed") {
       require(v.is_number_unsigned(), at, "expected a whole number in [0, 2^64 - 1]");
       r.seed = v.get<std::uint64_t>();
-    }
-    else if (key == "point") whole(1, 3), r.point = v.get<int>();
+    } else if (key == "point") whole(1, 3), r.point = v.get<int>();
     else if (key == "duration_s") r.duration_s = number();
     else if (key == "rate_hz") r.rate_hz = number();
     else if (key == "clamp") r.clamp = flag();
