@@ -114,11 +114,65 @@ MatrixXd hamiltonian(const StateSpace& s, double g) {
   return H;
 }
 
-// Eigenvalues only (no eigenvectors: the level-set method needs none).
+// The eigenvalues λ of the Hamiltonian H with Im λ ≥ 0 (one of each pair ±λ), by Van Loan's square-reduced
+// method (Van Loan 1984): H² is skew-Hamiltonian, [N, G; Q, Nᵀ] with G, Q skew-symmetric, and a symplectic
+// orthogonal similarity (Householder reflections diag(P, P) and Givens rotations in the planes (k, n + k);
+// the Paige–Van Loan reduction) brings it to [W, X; 0, Wᵀ] with W n×n upper Hessenberg, whose eigenvalues
+// are the squares λ² (each pair ±λ once). One n×n Schur form (no U) instead of a 2n×2n eigenvalue problem: several
+// times cheaper. The price (Benner, Byers & Barth 2000): a small eigenvalue has an absolute error of about
+// ε·‖H‖²/|λ| instead of ε·‖H‖, i.e. √ε·‖H‖ at worst; harmless here, since every candidate is confirmed by
+// evaluating G (with the loose kLevelTolerance) and the bound is raised by probing and local maximization.
 Eigen::VectorXcd hamiltonian_eigenvalues(const MatrixXd& H) {
-  Eigen::EigenSolver<MatrixXd> es(H, false);
-  if (es.info() != Eigen::Success) throw NumericalFailure("peak_gain: Hamiltonian eigenvalues did not converge");
-  return es.eigenvalues();
+  const Eigen::Index n = H.rows() / 2;
+  MatrixXd M = H * H;
+  // Exact skew-Hamiltonian structure (rounding in H and in the product breaks it slightly).
+  const MatrixXd N = 0.5 * (M.topLeftCorner(n, n) + M.bottomRightCorner(n, n).transpose());
+  const MatrixXd G = 0.5 * (M.topRightCorner(n, n) - M.topRightCorner(n, n).transpose());
+  const MatrixXd Q = 0.5 * (M.bottomLeftCorner(n, n) - M.bottomLeftCorner(n, n).transpose());
+  M << N, G, Q, N.transpose();
+  Eigen::VectorXd work(2 * n);
+  const auto reflect = [&](Eigen::Index k, Eigen::Index row) {  // diag(P, P), P zeroing M(row+2.., k) in its block
+    const Eigen::Index m = n - k - 1;
+    Eigen::VectorXd essential(m > 1 ? m - 1 : 0);
+    double tau = 0, beta = 0;
+    M.col(k).segment(row + k + 1, m).makeHouseholder(essential, tau, beta);
+    for (Eigen::Index off : {Eigen::Index{0}, n}) {
+      M.middleRows(off + k + 1, m).applyHouseholderOnTheLeft(essential, tau, work.data());
+      M.middleCols(off + k + 1, m).applyHouseholderOnTheRight(essential, tau, work.data());
+    }
+  };
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    reflect(k, n);  // Q(k+2.., k) = 0
+    const Eigen::Index i = k + 1, j = n + k + 1;
+    Eigen::JacobiRotation<double> rot;
+    rot.makeGivens(M(i, k), M(j, k));  // Q(k+1, k) = 0
+    M.applyOnTheLeft(i, j, rot.adjoint());
+    M.applyOnTheRight(i, j, rot);
+    reflect(k, 0);  // N(k+2.., k) = 0
+  }
+  MatrixXd W = M.topLeftCorner(n, n);
+  for (Eigen::Index k = 0; k + 2 < n; ++k) W.col(k).tail(n - k - 2).setZero();  // rounding residue
+  // W is already Hessenberg: its real Schur form T directly, without U, and the eigenvalues off T's blocks.
+  Eigen::RealSchur<MatrixXd> schur(n);
+  schur.computeFromHessenberg(W, W, false);
+  if (schur.info() != Eigen::Success) throw NumericalFailure("peak_gain: Hamiltonian eigenvalues did not converge");
+  const MatrixXd& T = schur.matrixT();
+  Eigen::VectorXcd l(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (i + 1 == n || T(i + 1, i) == 0.0) {
+      l(i) = T(i, i);
+      continue;
+    }
+    // A 2×2 block [a b; c d] holds a complex pair: (a + d)/2 ± j√|((a − d)/2)² + b·c| (as EigenSolver).
+    const double re = 0.5 * (T(i, i) + T(i + 1, i + 1)), p = 0.5 * (T(i, i) - T(i + 1, i + 1));
+    const double im = std::sqrt(std::abs(p * p + T(i + 1, i) * T(i, i + 1)));
+    l(i) = {re, im}, l(i + 1) = {re, -im};
+    ++i;
+  }
+  l = l.cwiseSqrt();
+  for (auto& x : l)
+    if (x.imag() < 0) x = -x;
+  return l;
 }
 
 // Sorted frequencies ω ≥ 0 where σ_i(G(jω)) = level for some i: candidates from the eigenvalues of
@@ -141,9 +195,9 @@ bool has_pole_on_imaginary_axis(const std::vector<std::complex<double>>& p, doub
   return false;
 }
 
-PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions& o) {
+// `p`: the poles of `original` (computed once by the caller, which also needs them).
+PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions& o, const std::vector<std::complex<double>>& p) {
   PeakGain r;
-  const auto p = poles(original);
   double w_axis = 0;
   if (has_pole_on_imaginary_axis(p, &w_axis)) {
     r.value = r.upper_bound = kInf;
@@ -192,6 +246,31 @@ PeakGain continuous_peak_gain(const StateSpace& original, const PeakGainOptions&
   return r;
 }
 
+// peak_gain with the poles `p` of `sys` already computed.
+PeakGain peak_gain_with_poles(const StateSpace& sys, const PeakGainOptions& options, const std::vector<std::complex<double>>& p) {
+  require(options.relative_tolerance > 0 && options.max_iterations > 0, "PeakGainOptions", "must be positive");
+  if (!sys.is_discrete()) return continuous_peak_gain(sys, options, p);
+  for (auto z : p)
+    if (std::abs(std::abs(z) - 1.0) <= 1e-12) {
+      PeakGain r;
+      r.value = r.upper_bound = kInf;
+      r.peak_frequency_hz = std::abs(std::arg(z)) / (2 * std::numbers::pi * sys.Ts());
+      r.method = "pole on the unit circle";
+      return r;
+    }
+  // z = (1 + s)/(1 − s) maps the unit circle onto the imaginary axis: e^{jθ} ↔ s = j tan(θ/2).
+  ConversionOptions o;
+  o.method = Discretization::Tustin;
+  StateSpace unit(sys.A(), sys.B(), sys.C(), sys.D(), 2.0);
+  const StateSpace image = d2c(unit, o);
+  PeakGain r = continuous_peak_gain(image, options, poles(image));
+  const double w = 2 * std::numbers::pi * r.peak_frequency_hz;
+  const double theta = std::isinf(w) ? std::numbers::pi : 2.0 * std::atan(w);
+  r.peak_frequency_hz = theta / (2 * std::numbers::pi * sys.Ts());
+  r.method += " on the bilinear image of the unit circle";
+  return r;
+}
+
 }  // namespace
 
 std::vector<double> level_crossings(const StateSpace& continuous_sys, double level) {
@@ -204,37 +283,18 @@ std::vector<double> level_crossings(const StateSpace& continuous_sys, double lev
   return confirmed_crossings(s, PeakProbe(s), level);
 }
 
-PeakGain peak_gain(const StateSpace& sys, const PeakGainOptions& options) {
-  require(options.relative_tolerance > 0 && options.max_iterations > 0, "PeakGainOptions", "must be positive");
-  if (!sys.is_discrete()) return continuous_peak_gain(sys, options);
-  for (auto z : poles(sys))
-    if (std::abs(std::abs(z) - 1.0) <= 1e-12) {
-      PeakGain r;
-      r.value = r.upper_bound = kInf;
-      r.peak_frequency_hz = std::abs(std::arg(z)) / (2 * std::numbers::pi * sys.Ts());
-      r.method = "pole on the unit circle";
-      return r;
-    }
-  // z = (1 + s)/(1 − s) maps the unit circle onto the imaginary axis: e^{jθ} ↔ s = j tan(θ/2).
-  ConversionOptions o;
-  o.method = Discretization::Tustin;
-  StateSpace unit(sys.A(), sys.B(), sys.C(), sys.D(), 2.0);
-  PeakGain r = continuous_peak_gain(d2c(unit, o), options);
-  const double w = 2 * std::numbers::pi * r.peak_frequency_hz;
-  const double theta = std::isinf(w) ? std::numbers::pi : 2.0 * std::atan(w);
-  r.peak_frequency_hz = theta / (2 * std::numbers::pi * sys.Ts());
-  r.method += " on the bilinear image of the unit circle";
-  return r;
-}
+PeakGain peak_gain(const StateSpace& sys, const PeakGainOptions& options) { return peak_gain_with_poles(sys, options, poles(sys)); }
 
 PeakGain hinf_norm(const StateSpace& sys, const PeakGainOptions& options) {
-  if (!is_stable(sys)) {
+  const auto p = poles(sys);  // is_stable(sys), without a second eigenvalue problem
+  const bool stable = std::all_of(p.begin(), p.end(), [&](std::complex<double> z) { return sys.is_discrete() ? std::abs(z) < 1.0 : z.real() < 0.0; });
+  if (!stable) {
     PeakGain r;
     r.value = r.upper_bound = kInf;
     r.method = "unstable system: the H-infinity norm is infinite (use peak_gain for the L-infinity norm)";
     return r;
   }
-  return peak_gain(sys, options);
+  return peak_gain_with_poles(sys, options, p);
 }
 
 double h2_norm(const StateSpace& sys) {

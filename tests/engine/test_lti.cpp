@@ -305,6 +305,42 @@ TEST(Norms, DiscreteResonancesNearDcAndNyquistMatchClosedFormSweep) {
   }
 }
 
+// The Hamiltonian eigenvalues come from the square-reduced (Van Loan) route, whose small eigenvalues lose
+// accuracy: the crossings |G(jν)| = L of ω²/(s² + 2ζωs + ω²) at half the peak, for ω from 1e-3 to 1e4, against
+// the closed form ν² = ω²·(1 − 2ζ² ± √((1 − 2ζ²)² − 1 + 1/L²)).
+TEST(Norms, LevelCrossingsOfLightlyDampedResonanceMatchClosedForm) {
+  for (double w : {1e-3, 50.0, 1e4})
+    for (double z : {1e-2, 1e-4}) {
+      const double L = 0.5 / (2 * z * std::sqrt(1 - z * z)), a = 1 - 2 * z * z;
+      const double root = std::sqrt(a * a - 1 + 1 / (L * L));
+      const auto x = level_crossings(siso({w * w}, {1, 2 * z * w, w * w}), L);
+      ASSERT_EQ(x.size(), 2u) << "w " << w << " zeta " << z;
+      EXPECT_NEAR(x[0], w * std::sqrt(a - root), 1e-3 * z * w) << "w " << w << " zeta " << z;
+      EXPECT_NEAR(x[1], w * std::sqrt(a + root), 1e-3 * z * w) << "w " << w << " zeta " << z;
+    }
+}
+
+// The system of bench_lti (50 states, 4×4, seeded as there) at 1e-10: Octave's norm(sys, inf, 1e-10) gives
+// 10.6558419471299 (engine/lti/README.md); a level just below the peak has crossings around it.
+TEST(Norms, HinfOfSeeded50StateSystemMatchesOctave) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  MatrixXd A = MatrixXd::NullaryExpr(50, 50, [&] { return g(rng); });
+  A -= (Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5) * MatrixXd::Identity(50, 50);
+  const StateSpace s(A, MatrixXd::NullaryExpr(50, 4, [&] { return g(rng); }), MatrixXd::NullaryExpr(4, 50, [&] { return g(rng); }),
+                     MatrixXd::Zero(4, 4));
+  PeakGainOptions o;
+  o.relative_tolerance = 1e-10;
+  const auto r = hinf_norm(s, o);
+  EXPECT_NEAR(r.value, 10.6558419471299, 2e-10 * 10.6558419471299) << r.method;
+  EXPECT_GE(r.upper_bound, r.value);
+  const auto x = level_crossings(s, 0.99 * r.value);
+  const double w_peak = 2 * std::numbers::pi * r.peak_frequency_hz;
+  ASSERT_GE(x.size(), 2u);
+  EXPECT_TRUE(std::any_of(x.begin(), x.end(), [&](double w) { return w < w_peak; }));
+  EXPECT_TRUE(std::any_of(x.begin(), x.end(), [&](double w) { return w > w_peak; }));
+}
+
 TEST(Norms, HinfMatchesDenseSweep) {
   for (unsigned seed : {1u, 2u, 3u}) {
     const StateSpace s = random_stable(8, 3, 2, seed);
