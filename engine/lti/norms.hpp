@@ -10,7 +10,8 @@ namespace ambstudio::lti {
 
 struct PeakGainOptions {
   /// Relative accuracy of the returned value: the true peak lies in [value, value·(1 + 2·tolerance)]
-  /// (up to rounding in the Hamiltonian eigenvalues). 1e-10 costs about the same as 1e-9: the level-set
+  /// (up to rounding in the Hamiltonian eigenvalues and in evaluating G: for a sharp peak of non-normal data the
+  /// double-precision σ_max(G(jω)) itself can be off by ~1e-9 relative; engine/lti/README.md, hinf17). 1e-10 costs about the same as 1e-9: the level-set
   /// iteration converges quadratically and usually stops after one or two eigenvalue problems.
   double relative_tolerance = 1e-9;
   /// Bound on level-set iterations (each is one 2n×2n Hamiltonian eigenvalue problem). The iteration
