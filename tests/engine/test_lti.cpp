@@ -327,8 +327,10 @@ TEST(Norms, HinfOfSeeded50StateSystemMatchesOctave) {
   std::normal_distribution<double> g;
   MatrixXd A = MatrixXd::NullaryExpr(50, 50, [&] { return g(rng); });
   A -= (Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5) * MatrixXd::Identity(50, 50);
-  const StateSpace s(A, MatrixXd::NullaryExpr(50, 4, [&] { return g(rng); }), MatrixXd::NullaryExpr(4, 50, [&] { return g(rng); }),
-                     MatrixXd::Zero(4, 4));
+  // bench_lti draws B and C inside one call's arguments, evaluated right to left by GCC: C first.
+  const MatrixXd C = MatrixXd::NullaryExpr(4, 50, [&] { return g(rng); });
+  const MatrixXd B = MatrixXd::NullaryExpr(50, 4, [&] { return g(rng); });
+  const StateSpace s(A, B, C, MatrixXd::Zero(4, 4));
   PeakGainOptions o;
   o.relative_tolerance = 1e-10;
   const auto r = hinf_norm(s, o);
