@@ -3,10 +3,20 @@ find_package(GTest REQUIRED)
 add_compile_options(-Wno-missing-field-initializers)
 include(GoogleTest)
 
-# Third-party measured data (../shared/data beside the checkout; AMBSTUDIO_SHARED_DATA overrides). Tests that
-# need it skip, saying so, when it is absent.
+# Third-party measured data: ../shared/data beside the checkout, or beside the repository it was cloned from
+# (a local clone, as CI makes); AMBSTUDIO_SHARED_DATA overrides. Tests that need it skip, saying so, when it
+# is absent.
 set(AMBSTUDIO_SHARED_DATA "$ENV{AMBSTUDIO_SHARED_DATA}")
-foreach(candidate "${CMAKE_SOURCE_DIR}/../shared/data" "/work/shared/data")
+set(candidates "${CMAKE_SOURCE_DIR}/../shared/data")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${CMAKE_SOURCE_DIR} config --get remote.origin.url
+                  OUTPUT_VARIABLE origin OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(origin AND IS_DIRECTORY "${origin}")
+    list(APPEND candidates "${origin}/../shared/data")
+  endif()
+endif()
+foreach(candidate ${candidates})
   if(NOT AMBSTUDIO_SHARED_DATA AND EXISTS "${candidate}/README.md")
     set(AMBSTUDIO_SHARED_DATA "${candidate}")
   endif()
