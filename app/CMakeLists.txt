@@ -37,7 +37,7 @@ add_library(ambstudio_cli_commands
 )
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_cli_commands
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
   PRIVATE ambstudio_reports ambwidgets ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals
           CLI11::CLI11)
 

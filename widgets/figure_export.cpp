@@ -3,6 +3,7 @@
 #include <qwt_plot.h>
 #include <qwt_plot_renderer.h>
 
+#include <QBuffer>
 #include <QImage>
 #include <QPainter>
 #include <QPageSize>
@@ -32,7 +33,7 @@ void draw_stack(QPainter& painter, const std::vector<QwtPlot*>& plots, const QRe
 
 }  // namespace
 
-void export_figure(const std::vector<QwtPlot*>& plots, const QString& path, const FigureSize& size,
+void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, const FigureSize& size,
                    const std::vector<int>& weights_in) {
   require(!plots.empty(), "export_figure", "nothing to draw");
   require(size.width >= 50 && size.height >= 50 && size.width <= 20000 && size.height <= 20000, "figure size",
@@ -40,40 +41,46 @@ void export_figure(const std::vector<QwtPlot*>& plots, const QString& path, cons
   require(size.dpi >= 10 && size.dpi <= 2400, "figure dpi", "must lie in 10 … 2400");
   std::vector<int> weights = weights_in.empty() ? std::vector<int>(plots.size(), 1) : weights_in;
   require(weights.size() == plots.size(), "export_figure", "one weight per plot");
-  const std::string target = path.toStdString();
+  const std::string& target = path;
   const std::string ext = io::extension_of(target);
-  require(ext == "png" || ext == "svg" || ext == "pdf", target, "unknown figure format '." + ext + "' (expected .png, .svg or .pdf)");
-  io::write_atomically(target, [&](const std::string& tmp) {
-    const QString tmp_path = QString::fromStdString(tmp);
-    const QRectF area(0, 0, size.width, size.height);
-    if (ext == "png") {
-      QImage image(size.width, size.height, QImage::Format_ARGB32);
-      image.fill(Qt::white);
-      image.setDotsPerMeterX(qRound(size.dpi / 0.0254));
-      image.setDotsPerMeterY(qRound(size.dpi / 0.0254));
-      {
-        QPainter painter(&image);
-        draw_stack(painter, plots, area, weights);
-      }
-      if (!image.save(tmp_path, "PNG")) throw InvalidInput(target + ": writing the PNG failed");
-    } else if (ext == "svg") {
-      QSvgGenerator gen;
-      gen.setFileName(tmp_path);
-      gen.setSize(QSize(size.width, size.height));
-      gen.setViewBox(area);
-      gen.setResolution(size.dpi);
-      gen.setTitle("AMB Studio figure");
-      QPainter painter(&gen);
+  require(ext == "png" || ext == "svg" || ext == "pdf", target,
+          (ext.empty() ? std::string("no file extension") : "unknown figure format '." + ext + "'") +
+              " (expected .png, .svg or .pdf)");
+  // Rendered into memory first: Qt's painters drop write errors silently, so the bytes are written (and every
+  // write checked) by the atomic writer.
+  QBuffer bytes;
+  bytes.open(QIODevice::WriteOnly);
+  const QRectF area(0, 0, size.width, size.height);
+  if (ext == "png") {
+    QImage image(size.width, size.height, QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    image.setDotsPerMeterX(qRound(size.dpi / 0.0254));
+    image.setDotsPerMeterY(qRound(size.dpi / 0.0254));
+    {
+      QPainter painter(&image);
       draw_stack(painter, plots, area, weights);
-    } else {
-      QPdfWriter pdf(tmp_path);
-      pdf.setResolution(size.dpi);
-      pdf.setPageSize(QPageSize(QSizeF(size.width * 25.4 / size.dpi, size.height * 25.4 / size.dpi), QPageSize::Millimeter));
-      pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
-      QPainter painter(&pdf);
-      draw_stack(painter, plots, QRectF(0, 0, pdf.width(), pdf.height()), weights);
     }
-  });
+    if (!image.save(&bytes, "PNG")) throw InvalidInput(target + ": encoding the PNG failed");
+  } else if (ext == "svg") {
+    QSvgGenerator gen;
+    gen.setOutputDevice(&bytes);
+    gen.setSize(QSize(size.width, size.height));
+    gen.setViewBox(area);
+    gen.setResolution(size.dpi);
+    gen.setTitle("AMB Studio figure");
+    QPainter painter(&gen);
+    draw_stack(painter, plots, area, weights);
+  } else {
+    QPdfWriter pdf(&bytes);
+    pdf.setResolution(size.dpi);
+    pdf.setPageSize(QPageSize(QSizeF(size.width * 25.4 / size.dpi, size.height * 25.4 / size.dpi), QPageSize::Millimeter));
+    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
+    QPainter painter(&pdf);
+    draw_stack(painter, plots, QRectF(0, 0, pdf.width(), pdf.height()), weights);
+  }
+  bytes.close();
+  const QByteArray& data = bytes.data();
+  io::write_text_atomically(target, std::string_view(data.constData(), std::size_t(data.size())));
 }
 
 }  // namespace ambstudio::widgets

@@ -2,6 +2,7 @@
 // Headless figure export of one or several stacked Qwt plots to PNG, SVG or PDF (QwtPlotRenderer),
 // written atomically. Works under QT_QPA_PLATFORM=offscreen.
 #include <QString>
+#include <string>
 #include <vector>
 
 class QwtPlot;
@@ -16,8 +17,8 @@ struct FigureSize {
 
 /// Renders `plots` top to bottom, with heights in proportion to `weights` (equal if empty), into `path`;
 /// the format follows the extension (.png, .svg, .pdf). Throws ambstudio::InvalidInput for another
-/// extension or an unwritable path.
-void export_figure(const std::vector<QwtPlot*>& plots, const QString& path, const FigureSize& size,
+/// extension or an unwritable path. `path` is the file system's name, byte for byte (not necessarily UTF-8).
+void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, const FigureSize& size,
                    const std::vector<int>& weights = {});
 
 }  // namespace ambstudio::widgets

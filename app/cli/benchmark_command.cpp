@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
 #include "io/atomic_file.hpp"
 #include "lti/analysis.hpp"
 #include "lti/conversions.hpp"
@@ -97,7 +98,7 @@ void add_benchmark_command(CLI::App& app, std::function<void(std::function<Comma
   auto out = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("benchmark", "Run a reference benchmark problem");
   cmd->add_option("name", *name, "Benchmark name")->required()->check(CLI::IsMember({"appendix-c"}));
-  cmd->add_option("--out", *out, "Also write the JSON summary to this file");
+  cmd->add_option("--out", *out, "Also write the JSON summary to this file")->check(non_empty());
   cmd->callback([name, out, set_action] {
     if (*name == "appendix-c") set_action([out] { return appendix_c(*out); });
   });

@@ -4,4 +4,7 @@
 
 #include "app/cli/cli_app.hpp"
 
-int main(int argc, char** argv) { return ambstudio::cli::run_cli(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  ambstudio::cli::install_interrupt_handlers();
+  return ambstudio::cli::run_cli(argc, argv, std::cout, std::cerr);
+}

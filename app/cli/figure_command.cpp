@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
@@ -52,14 +53,14 @@ CommandResult record_figure(const FigureArgs& a) {
   if (a.kind == "orbit") {
     widgets::OrbitPlot plot(column_of(ts, "x"), column_of(ts, "y"), a.retainer);
     plot.resize(a.size.width, a.size.height);
-    widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
+    widgets::export_figure({plot.plot()}, a.out, a.size);
   } else {
     const widgets::DisplayScale display = display_of(ts, a);
     widgets::TimeSeriesPlot plot(QString::fromStdString(a.from.substr(a.from.find_last_of('/') + 1)), display.axis_label());
     plot.resize(a.size.width, a.size.height);
     for (const auto& n : a.signals)
       plot.add_series(QString::fromStdString(n), column_of(ts, n), ts.sample_rate_hz, ts.start_time, display.factor);
-    widgets::export_figure({plot.plot()}, QString::fromStdString(a.out), a.size);
+    widgets::export_figure({plot.plot()}, a.out, a.size);
   }
   CommandResult r;
   r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", a.kind}, {"samples", ts.samples()}};
@@ -77,7 +78,7 @@ CommandResult bode_figure(const FigureArgs& a) {
   plot.resize(a.size.width, a.size.height);
   const std::string name = model.meta.count("name") ? model.meta.at("name") : a.from.substr(a.from.find_last_of('/') + 1);
   plot.add_model(QString::fromStdString(name), model, fmin, fmax, a.points);
-  widgets::export_figure({plot.magnitude_plot(), plot.phase_plot()}, QString::fromStdString(a.out), a.size, {3, 2});
+  widgets::export_figure({plot.magnitude_plot(), plot.phase_plot()}, a.out, a.size, {3, 2});
   CommandResult r;
   r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", "bode"},
                {"curves", plot.curve_count()}, {"fmin_hz", fmin}, {"fmax_hz", fmax}};
@@ -92,19 +93,20 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
   cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit"}));
   cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat")
-      ->required();
-  cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf")->required();
+      ->required()
+      ->check(non_empty());
+  cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str();
   cmd->add_option("--height", args->size.height, "Height in pixels")->capture_default_str();
   cmd->add_option("--dpi", args->size.dpi, "Resolution")->capture_default_str();
-  cmd->add_option("--fmin", args->fmin, "Lowest frequency [Hz] (default: from the poles)");
-  cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)");
+  cmd->add_option("--fmin", args->fmin, "Lowest frequency [Hz] (default: from the poles)")->check(finite_positive());
+  cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)")->check(finite_positive());
   cmd->add_option("--points", args->points, "Frequencies on the log grid")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--signals", args->signals, "timeseries: signals to draw (default x,y)")->delimiter(',');
   cmd->add_option("--scale", args->scale, "timeseries: display factor (default: from the signals' unit, e.g. m shown in um)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label (default: from the signals' unit)");
-  cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str();
+  cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str()->check(finite_positive());
   cmd->callback([args, set_action] {
     set_action([args] {
       widgets::ensure_gui_application();

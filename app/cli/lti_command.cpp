@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
 #include "app/common/lti_report.hpp"
 #include "io/model_file.hpp"
 
@@ -26,7 +27,7 @@ void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResu
   auto model = std::make_shared<std::string>();  // owned by the callback, as long as the command lives
   auto* cmd =
       app.add_subcommand("lti", "Stability, poles, zeros, DC gain, H-infinity/H2 norms and SISO margins of a model");
-  cmd->add_option("--model", *model, "State-space model file (JSON, DESIGN.md \"File formats\")")->required();
+  cmd->add_option("--model", *model, "State-space model file (JSON, DESIGN.md \"File formats\")")->required()->check(non_empty());
   cmd->callback([model, set_action] { set_action([model] { return lti_properties(*model); }); });
 }
 

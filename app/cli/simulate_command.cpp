@@ -5,6 +5,7 @@
 
 #include "amb/simulation_request.hpp"
 #include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_stream.hpp"
@@ -79,12 +80,10 @@ amb::SimulationRequest request_of(const SimulateArgs& a, const CLI::App& cmd) {
 CommandResult run_simulation(const SimulateArgs& a, const CLI::App& cmd) {
   const amb::SimulationRequest request = request_of(a, cmd);
   amb::PreparedSimulation run = amb::prepare(request);
-  run.options.progress = [](double f, const std::string& m) {
-    std::cerr << "\r" << m << " " << int(f * 100) << " %" << std::flush;
-  };
+  run.options.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
+  run.options.cancel = polled_interrupt_token();
   FileSink sink(a.out);
   const amb::SimulationSummary s = amb::simulate(run.system, run.options, sink);
-  std::cerr << "\r" << std::string(30, ' ') << "\r";
   CommandResult r;
   r.summary = amb::summary_to_json(s, run.system);
   if (!a.out.empty()) r.summary["out"] = a.out;
@@ -101,23 +100,25 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
   amb::SimulationRequest& r = a->request;
   auto* cmd = app.add_subcommand("simulate", "Simulate the nonlinear AMB (sensed or self-sensing parameter set)");
   cmd->add_option("--request", a->request_file,
-                  "Simulation request JSON (fields as engine/amb/simulation_request.hpp; options given here override it)");
-  cmd->add_option("--system", r.system, "Bundled system (sensed, self_sensing) or system file")->capture_default_str();
+                  "Simulation request JSON (fields as engine/amb/simulation_request.hpp; options given here override it)")
+      ->check(non_empty());
+  cmd->add_option("--system", r.system, "Bundled system (sensed, self_sensing) or system file")->capture_default_str()->check(non_empty());
   cmd->add_option("--set", a->sets, "Override a system key: key=value (repeatable)");
   cmd->add_option("--controller", r.controller,
                   "Position controller: pid, or a discrete state-space model file with inputs among r_x,r_y,y_x,y_y,"
-                  "e_x,e_y and outputs u_x,u_y (default: the system's)");
-  cmd->add_option("--excitation", r.excitation, "Excitation: JSON file or TYPE:key=value,… (see DESIGN.md)");
+                  "e_x,e_y and outputs u_x,u_y (default: the system's)")->check(non_empty());
+  cmd->add_option("--excitation", r.excitation, "Excitation: JSON file or TYPE:key=value,… (see DESIGN.md)")
+      ->check(non_empty());
   cmd->add_option("--seed", r.seed, "Seed of random effects (sensor noise) and of random excitations without their own seed")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(unsigned_integer())->capture_default_str();
   cmd->add_option("--point", r.point, "Injection point: 1 reference, 2 controller output, 3 output")
       ->check(CLI::Range(1, 3))->capture_default_str();
   cmd->add_option("--axis", r.axis, "Injection axis")->check(CLI::IsMember({"x", "y", "xy"}))->capture_default_str();
-  cmd->add_option("--duration", r.duration_s, "Simulated time [s]")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--rate", r.rate_hz, "Recorded rate [Hz] (1 MHz / integer)")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--duration", r.duration_s, "Simulated time [s]")->check(finite_positive())->capture_default_str();
+  cmd->add_option("--rate", r.rate_hz, "Recorded rate [Hz] (1 MHz / integer)")->check(finite_positive())->capture_default_str();
   cmd->add_option("--signals", r.signals, "Record only these signals (comma-separated names; default all)")
       ->delimiter(',');
-  cmd->add_option("--out", a->out, "Record to FILE.csv (streamed) or FILE.mat");
+  cmd->add_option("--out", a->out, "Record to FILE.csv (streamed) or FILE.mat")->check(non_empty());
   cmd->add_flag("--clamp", r.clamp, "Keep simulating on the retainer bearing after delevitation (default: stop)");
   cmd->add_flag("--iterate-network", r.iterate_network,
                 "Solve the reluctance network exactly at every evaluation instead of expanding it (slower; see "

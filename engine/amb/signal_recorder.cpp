@@ -1,8 +1,10 @@
 #include "amb/signal_recorder.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 
 namespace ambstudio::amb {
 
@@ -50,9 +52,23 @@ SignalRecorder::SignalRecorder(const SystemParameters& p, const std::vector<std:
 }
 
 void SignalRecorder::start(double base_rate_hz, int factor, SignalSink& sink) {
-  decimator_ = std::make_unique<spectral::StreamingDecimator>(static_cast<int>(layout_.names.size()), base_rate_hz,
-                                                              factor, [&sink](const double* row) { sink.write(row); });
+  decimator_ = std::make_unique<spectral::StreamingDecimator>(
+      static_cast<int>(layout_.names.size()), base_rate_hz, factor, [this, &sink](const double* row) {
+        require_finite(row);
+        sink.write(row);
+      });
   sink.begin(layout_);
+}
+
+// The record's non-finite guard: a NaN or Inf in any signal (a force, a flux density) ends the run as a
+// numerical failure naming the signal and the time, before a sink sees it.
+void SignalRecorder::require_finite(const double* row) const {
+  for (std::size_t k = 0; k < layout_.names.size(); ++k) {
+    if (std::isfinite(row[k])) continue;
+    const double t = double(decimator_->written()) / layout_.sample_rate_hz;
+    throw NumericalFailure("the simulation diverged: signal '" + layout_.names[k] + "' is " + format_number(row[k]) +
+                           " at t = " + format_number(t) + " s; the parameters are outside what the model resolves");
+  }
 }
 
 void SignalRecorder::push() {

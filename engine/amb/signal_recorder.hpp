@@ -46,6 +46,7 @@ class SignalRecorder {
   double max_radial_m() const { return std::sqrt(max_radial_squared_); }  ///< of the 1 MHz samples
 
  private:
+  void require_finite(const double* row) const;
   const double* source_of(const RecordedSignal& signal, const HeldSignals& held) const;
 
   io::TimeSeries layout_;

@@ -18,6 +18,7 @@
 #include "amb/signal_recorder.hpp"
 #include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "stats/fit_measures.hpp"
 
 namespace ambstudio::amb {
@@ -44,6 +45,21 @@ void check(int flag, const char* call) {
   if (flag < 0) throw NumericalFailure(std::string("ARKODE ") + call + " failed with flag " + std::to_string(flag));
 }
 
+std::string vector_text(const Eigen::VectorXd& v) {
+  std::string s;
+  for (Eigen::Index k = 0; k < v.size(); ++k) s += (k ? ", " : "") + format_number(v(k));
+  return "(" + s + ")";
+}
+
+// The message of the non-finite guard (DESIGN.md: a non-finite state is a numerical failure), naming the
+// time and the state, part by part.
+std::string diverged_at(double t, const PlantState& y, const char* what) {
+  return "the simulation diverged at t = " + format_number(t) + " s: the " + what +
+         " is not finite (state: magnet fluxes " + vector_text(fluxes(y)) + " Wb, position " +
+         vector_text(position(y)) + " m, velocity " + vector_text(velocity(y)) +
+         " m/s); the parameters are outside what the model resolves";
+}
+
 // The hybrid system, wired from its parts like a diagram: position sensors (and the DCM estimator) →
 // position controller → amplifiers with their PWM period → the magnetic plant, integrated by ARKODE; the
 // recorder samples all of it. Run itself owns the integration between the switching edges.
@@ -61,6 +77,7 @@ class Run {
   }
 
   SimulationSummary execute();
+  void require_resolved_time_constant() const;
 
  private:
   // Rotating imbalance force F (cos 2πft, sin 2πft).
@@ -130,8 +147,16 @@ class Run {
     auto* r = static_cast<Run*>(self);
     try {
       const Eigen::Map<const PlantState> state(NV_DATA_S(y));
+      if (!state.allFinite()) {  // the non-finite guard: stop at once, never evaluate the plant on it
+        r->divergence_ = diverged_at(t, state, "state");
+        return -1;
+      }
       const Eigen::Vector4d v = r->voltage_at(t);
       PlantState f = r->derivative(t, state, v);
+      if (!f.allFinite()) {  // recoverable: a smaller trial step may stay finite
+        r->divergence_ = diverged_at(t, state, "derivative");
+        return 1;
+      }
       Eigen::Vector4d memory = r->dynamics_.hysteresis;
       if (r->carries_memory_at(t)) {
         memory = r->carried_memory(state);
@@ -201,6 +226,7 @@ class Run {
   bool comparators_ = false;       ///< the overcurrent comparators' root functions are active
   DenseTrajectory trajectory_;     ///< the current period's steps
   long piece_derivatives_ = 0;     ///< right-hand sides evaluated for the Hermite pieces' ends
+  std::string divergence_;  ///< why the right-hand side last refused a state (see diverged_at)
   std::array<Evaluation, 4> recent_;
   std::size_t next_recent_ = 0;
   MemoryCarry carry_;
@@ -401,6 +427,7 @@ bool Run::integrate_interval(double stop, double& t, PlantState& y) {
     }
     double tret = t;
     const int flag = ERKStepEvolve(in_.mem, stop, in_.y, &tret, ARK_ONE_STEP);
+    if (flag < 0 && !divergence_.empty()) throw NumericalFailure(divergence_);
     check(flag, "ERKStepEvolve");
     ++summary_.steps;
     PlantState y_new = Eigen::Map<const PlantState>(NV_DATA_S(in_.y));
@@ -465,6 +492,17 @@ void Run::after_period(double t_reached, bool stopped, long total_samples, long&
   if (p_.hysteresis && !stopped) dynamics_.hysteresis = record_context_.hysteresis = carry_.moved;
 }
 
+// An explicit method with fixed steps is stable only for steps below about twice the fastest time constant;
+// the coils' L/R (L = N² · P(0, 0), the centred network's smallest self-inductance) must stay above the step.
+void Run::require_resolved_time_constant() const {
+  if (o_.fixed_step <= 0 || p_.coil_resistance <= 0) return;
+  const double n = p_.turns_per_magnet();
+  const double tau = n * n * plant_.network().permeance(0, 0).diagonal().minCoeff() / p_.coil_resistance;
+  require(tau >= o_.fixed_step, "system: keys 'coil_resistance'/'coil_turns'",
+          "the coils' electrical time constant L/R = " + format_number(tau) + " s is shorter than the integrator's " +
+              format_number(o_.fixed_step) + " s step: the model cannot resolve it (fewer ohms or more turns)");
+}
+
 SimulationSummary Run::execute() {
   require(std::abs(ratio_ * p_.control_frequency - p_.switching_frequency) < 1e-6 * p_.switching_frequency,
           "system: control_frequency", "the switching frequency must be an integer multiple of it");
@@ -476,6 +514,8 @@ SimulationSummary Run::execute() {
   require(std::abs(factor - factor_d) < 1e-9 * factor_d, "output rate", "must divide 1 MHz by an integer");
   require(o_.fixed_step >= 0 && std::isfinite(o_.fixed_step), "fixed step", "must be >= 0 s (0 = adaptive steps)");
   require(o_.relative_tolerance > 0 && o_.relative_tolerance < 1, "relative tolerance", "must lie in (0, 1)");
+  require(o_.rotor_position.allFinite(), "rotor position", "must be finite");
+  require_resolved_time_constant();
   require(o_.injection.size() == 0 || o_.injection_rate_hz > 0, "injection", "needs its sampling rate");
   require(o_.injection.size() == 0 || o_.axis != InjectionAxis::XY || o_.injection.cols() == 2, "injection",
           "axis xy needs a two-channel excitation");
@@ -497,12 +537,14 @@ SimulationSummary Run::execute() {
     dcm_.begin_period(k);
     if (k % ratio_ == 0) control_step(t0, y);
     const Eigen::Vector4d i_start = plant_.coil_current(plant_.magnetizing_current(dynamics_, y), low);  // sampled by the amplifiers
+    if (!i_start.allFinite()) throw NumericalFailure(diverged_at(t0, y, "coil current"));  // NaN duties break the edge order
     const Eigen::Vector4d& duty = amplifiers_.update_duties(i_start, dcm_.measuring());
     // Dead time: with positive current the bridge's turn-on edge comes late (the diodes keep −V).
     const Eigen::Vector4d dead = (i_start.array() > 0).select(Eigen::Vector4d::Constant(p_.amplifier_dead_time), 0.0);
     pwm_ = PwmPeriod::centre_aligned(t0, Tsw_, p_.supply_voltage, duty, dead);
     watch_retainer(y);
     stopped = integrate_period(std::min((k + 1) * Tsw_, o_.duration), t, y);
+    if (!y.allFinite()) throw NumericalFailure(diverged_at(t, y, "state"));
     after_period(t, stopped, total_samples, next_sample);
     if (o_.progress && k % 2000 == 0) o_.progress(double(k) / periods, "simulating");
     if (k % 256 == 0) o_.cancel.throw_if_cancelled();

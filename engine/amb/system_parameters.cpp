@@ -8,6 +8,7 @@
 
 #include "amb/bundled_systems.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
 
@@ -17,9 +18,14 @@ namespace {
 using nlohmann::json;
 using P = SystemParameters;
 
+// A number key with the range of values the model is meant for (about two decades around the reference's
+// values, wider where a switch or effect starts at 0): outside it the simulation is physically meaningless
+// or beyond what the integrator resolves (a resistance of 1e308 ohm, a 1e-300 m bearing), so it is refused
+// before it runs.
 struct NumberKey {
   const char* key;
   double P::*member;
+  double min, max;
   const char* unit;
   const char* description;
 };
@@ -31,45 +37,45 @@ struct SwitchKey {
 
 const std::vector<NumberKey>& number_keys() {
   static const std::vector<NumberKey> k = {
-      {"kp", &P::kp, "A/m", "position controller proportional gain"},
-      {"ki", &P::ki, "A/(m s)", "position controller integral gain (0 for PD)"},
-      {"kd", &P::kd, "A s/m", "position controller derivative gain"},
-      {"control_frequency", &P::control_frequency, "Hz", "digital position controller sample rate"},
-      {"amplifier_kp", &P::amplifier_kp, "1/A", "amplifier PI current loop: duty per ampere of error"},
-      {"amplifier_ki", &P::amplifier_ki, "1/A", "amplifier PI current loop: duty per ampere of error summed each switching period"},
-      {"switching_frequency", &P::switching_frequency, "Hz", "PWM switching frequency"},
-      {"duty_min", &P::duty_min, "1", "lower duty-cycle limit"},
-      {"duty_max", &P::duty_max, "1", "upper duty-cycle limit"},
-      {"supply_voltage", &P::supply_voltage, "V", "amplifier supply: the coil sees +V or -V"},
-      {"bias_current", &P::bias_current, "A", "bias current of differential driving"},
-      {"coil_resistance", &P::coil_resistance, "ohm", "resistance of one magnet coil"},
-      {"coil_turns", &P::coil_turns, "1", "turns per pole (two poles per magnet in series)"},
-      {"relative_permeability", &P::relative_permeability, "1", "relative permeability of stator and rotor iron"},
-      {"mass", &P::mass, "kg", "mass of the point mass"},
-      {"axial_length", &P::axial_length, "m", "axial bearing length"},
-      {"journal_inner_radius", &P::journal_inner_radius, "m", "journal inner radius r_r"},
-      {"journal_outer_radius", &P::journal_outer_radius, "m", "journal outer radius r_j"},
-      {"stator_pole_radius", &P::stator_pole_radius, "m", "stator pole radius r_p"},
-      {"stator_backiron_inner_radius", &P::stator_backiron_inner_radius, "m", "stator back-iron inner radius r_c"},
-      {"stator_outer_radius", &P::stator_outer_radius, "m", "stator outer radius r_s"},
-      {"pole_width", &P::pole_width, "m", "pole width r_w"},
-      {"retainer_clearance", &P::retainer_clearance, "m", "radial clearance of the retainer bearing"},
-      {"gravitational_acceleration", &P::gravitational_acceleration, "m/s^2", "gravity, along -y"},
-      {"eddy_resistance", &P::eddy_resistance, "ohm", "eddy-current resistance per magnet, referred to the coil"},
-      {"saturation_flux_density", &P::saturation_flux_density, "T", "flux density at which the iron's permeability has halved"},
-      {"saturation_sharpness", &P::saturation_sharpness, "1", "exponent n of the saturation curve mu_r(B) = 1 + (mu_r - 1)/(1 + (|B|/B_sat)^n)"},
-      {"coercive_field", &P::coercive_field, "A/m", "hysteresis: coercive field of the iron"},
-      {"hysteresis_width", &P::hysteresis_width, "T", "hysteresis: change of B over which the loop switches branch"},
-      {"sensor_delay", &P::sensor_delay, "s", "delay of both position sensors (0 = none)"},
-      {"sensor_noise", &P::sensor_noise, "m", "rms white noise per position-sensor sample (seeded)"},
-      {"sensor_gain_error", &P::sensor_gain_error, "1", "relative gain error of the position sensors"},
-      {"sensor_offset", &P::sensor_offset, "m", "offset of the position sensors"},
-      {"imbalance_force", &P::imbalance_force, "N", "rotating imbalance force amplitude"},
-      {"rotation_speed", &P::rotation_speed, "Hz", "rotor speed of the imbalance force"},
-      {"amplifier_dead_time", &P::amplifier_dead_time, "s", "bridge dead time (turn-on delay for positive current)"},
-      {"amplifier_current_limit", &P::amplifier_current_limit, "A", "overcurrent comparator: a coil reaching it ends its +V pulse for the period (0 = none)"},
-      {"misalignment_x", &P::misalignment_x, "m", "stator magnetic centre offset from the sensor origin, x"},
-      {"misalignment_y", &P::misalignment_y, "m", "stator magnetic centre offset from the sensor origin, y"},
+      {"kp", &P::kp, 0, 1e8, "A/m", "position controller proportional gain"},
+      {"ki", &P::ki, 0, 1e11, "A/(m s)", "position controller integral gain (0 for PD)"},
+      {"kd", &P::kd, 0, 1e5, "A s/m", "position controller derivative gain"},
+      {"control_frequency", &P::control_frequency, 10, 1e6, "Hz", "digital position controller sample rate"},
+      {"amplifier_kp", &P::amplifier_kp, 0, 1e3, "1/A", "amplifier PI current loop: duty per ampere of error"},
+      {"amplifier_ki", &P::amplifier_ki, 0, 1e3, "1/A", "amplifier PI current loop: duty per ampere of error summed each switching period"},
+      {"switching_frequency", &P::switching_frequency, 100, 1e6, "Hz", "PWM switching frequency"},
+      {"duty_min", &P::duty_min, 0, 1, "1", "lower duty-cycle limit"},
+      {"duty_max", &P::duty_max, 0, 1, "1", "upper duty-cycle limit"},
+      {"supply_voltage", &P::supply_voltage, 0.1, 1e4, "V", "amplifier supply: the coil sees +V or -V"},
+      {"bias_current", &P::bias_current, 1e-3, 1e3, "A", "bias current of differential driving"},
+      {"coil_resistance", &P::coil_resistance, 0, 100, "ohm", "resistance of one magnet coil"},
+      {"coil_turns", &P::coil_turns, 1, 1e4, "1", "turns per pole (two poles per magnet in series)"},
+      {"relative_permeability", &P::relative_permeability, 1, 1e10, "1", "relative permeability of stator and rotor iron"},
+      {"mass", &P::mass, 1e-3, 1e4, "kg", "mass of the point mass"},
+      {"axial_length", &P::axial_length, 1e-3, 2, "m", "axial bearing length"},
+      {"journal_inner_radius", &P::journal_inner_radius, 1e-3, 2, "m", "journal inner radius r_r"},
+      {"journal_outer_radius", &P::journal_outer_radius, 1e-3, 2, "m", "journal outer radius r_j"},
+      {"stator_pole_radius", &P::stator_pole_radius, 1e-3, 2, "m", "stator pole radius r_p"},
+      {"stator_backiron_inner_radius", &P::stator_backiron_inner_radius, 1e-3, 2, "m", "stator back-iron inner radius r_c"},
+      {"stator_outer_radius", &P::stator_outer_radius, 1e-3, 2, "m", "stator outer radius r_s"},
+      {"pole_width", &P::pole_width, 1e-4, 1, "m", "pole width r_w"},
+      {"retainer_clearance", &P::retainer_clearance, 1e-6, 1e-2, "m", "radial clearance of the retainer bearing"},
+      {"gravitational_acceleration", &P::gravitational_acceleration, 0, 100, "m/s^2", "gravity, along -y"},
+      {"eddy_resistance", &P::eddy_resistance, 0, 1e6, "ohm", "eddy-current resistance per magnet, referred to the coil"},
+      {"saturation_flux_density", &P::saturation_flux_density, 0.01, 10, "T", "flux density at which the iron's permeability has halved"},
+      {"saturation_sharpness", &P::saturation_sharpness, 0, 50, "1", "exponent n of the saturation curve mu_r(B) = 1 + (mu_r - 1)/(1 + (|B|/B_sat)^n)"},
+      {"coercive_field", &P::coercive_field, 0, 1e6, "A/m", "hysteresis: coercive field of the iron"},
+      {"hysteresis_width", &P::hysteresis_width, 0, 10, "T", "hysteresis: change of B over which the loop switches branch"},
+      {"sensor_delay", &P::sensor_delay, 0, 0.1, "s", "delay of both position sensors (0 = none)"},
+      {"sensor_noise", &P::sensor_noise, 0, 1e-3, "m", "rms white noise per position-sensor sample (seeded)"},
+      {"sensor_gain_error", &P::sensor_gain_error, -0.9, 10, "1", "relative gain error of the position sensors"},
+      {"sensor_offset", &P::sensor_offset, -1e-3, 1e-3, "m", "offset of the position sensors"},
+      {"imbalance_force", &P::imbalance_force, 0, 1e5, "N", "rotating imbalance force amplitude"},
+      {"rotation_speed", &P::rotation_speed, 0, 1e5, "Hz", "rotor speed of the imbalance force"},
+      {"amplifier_dead_time", &P::amplifier_dead_time, 0, 1e-3, "s", "bridge dead time (turn-on delay for positive current)"},
+      {"amplifier_current_limit", &P::amplifier_current_limit, 0, 1e4, "A", "overcurrent comparator: a coil reaching it ends its +V pulse for the period (0 = none)"},
+      {"misalignment_x", &P::misalignment_x, -1e-2, 1e-2, "m", "stator magnetic centre offset from the sensor origin, x"},
+      {"misalignment_y", &P::misalignment_y, -1e-2, 1e-2, "m", "stator magnetic centre offset from the sensor origin, y"},
   };
   return k;
 }
@@ -145,7 +151,9 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
   const std::string text = is_bundled ? bundled.at(name_or_path) : io::read_text_file(name_or_path);
   const json j = io::parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
-  require(j.value("format", 0) == 1, where + ": key 'format'", "expected 1");
+  require(j.contains("format") && j["format"] == 1, where + ": key 'format'", "expected the number 1");
+  for (const char* key : {"name", "description"})
+    require(!j.contains(key) || j[key].is_string(), where + ": key '" + key + "'", "expected a string");
   SystemParameters p;
   if (j.contains("base")) {
     require(j["base"].is_string(), where + ": key 'base'", "expected the name or path of a system");
@@ -176,8 +184,8 @@ bool switch_value(const SystemParameters& p, const std::string& key) {
 const std::vector<ParameterInfo>& parameter_catalogue() {
   static const std::vector<ParameterInfo> c = [] {
     std::vector<ParameterInfo> v;
-    for (const auto& k : number_keys()) v.push_back({k.key, k.unit, k.description, false});
-    for (const auto& k : switch_keys()) v.push_back({k.key, "", k.description, true});
+    for (const auto& k : number_keys()) v.push_back({k.key, k.unit, k.description, false, k.min, k.max});
+    for (const auto& k : switch_keys()) v.push_back({k.key, "", k.description, true, 0, 1});
     return v;
   }();
   return c;
@@ -215,22 +223,15 @@ SystemParameters load_system(const std::string& name_or_path, const std::map<std
 }
 
 void validate(const SystemParameters& p, const std::string& where) {
+  for (const auto& k : number_keys()) {
+    const double v = p.*k.member;
+    require(v >= k.min && v <= k.max, where + ": key '" + k.key + "'",
+            "must lie in " + format_number(k.min) + " … " + format_number(k.max) + " " + k.unit + ", got " +
+                format_number(v));
+  }
   auto positive = [&](double v, const char* key) {
-    require(v > 0, where + ": key '" + key + "'", "must be positive, got " + std::to_string(v));
+    require(v > 0, where + ": key '" + key + "'", "must be positive, got " + format_number(v));
   };
-  auto non_negative = [&](double v, const char* key) {
-    require(v >= 0, where + ": key '" + key + "'", "must not be negative, got " + std::to_string(v));
-  };
-  for (auto [v, k] : {std::pair{p.mass, "mass"}, {p.bias_current, "bias_current"}, {p.supply_voltage, "supply_voltage"},
-                      {p.switching_frequency, "switching_frequency"}, {p.control_frequency, "control_frequency"},
-                      {p.coil_turns, "coil_turns"}, {p.relative_permeability, "relative_permeability"},
-                      {p.axial_length, "axial_length"}, {p.pole_width, "pole_width"},
-                      {p.retainer_clearance, "retainer_clearance"}, {p.journal_inner_radius, "journal_inner_radius"}})
-    positive(v, k);
-  for (auto [v, k] : {std::pair{p.kp, "kp"}, {p.ki, "ki"}, {p.kd, "kd"}, {p.amplifier_kp, "amplifier_kp"},
-                      {p.amplifier_ki, "amplifier_ki"}, {p.coil_resistance, "coil_resistance"},
-                      {p.gravitational_acceleration, "gravitational_acceleration"}})
-    non_negative(v, k);
   if (p.eddy_currents) positive(p.eddy_resistance, "eddy_resistance");
   if (p.hysteresis) {
     positive(p.coercive_field, "coercive_field");
@@ -238,23 +239,15 @@ void validate(const SystemParameters& p, const std::string& where) {
     require(p.iron_reluctance, where + ": key 'hysteresis'", "needs iron_reluctance (hysteresis is a property of the iron)");
   }
   if (p.saturation) {
-    positive(p.saturation_flux_density, "saturation_flux_density");
     require(p.saturation_sharpness >= 1, where + ": key 'saturation_sharpness'", "must be at least 1");
     require(p.iron_reluctance, where + ": key 'saturation'", "needs iron_reluctance (saturation is a property of the iron)");
   }
-  for (auto [v, k] : {std::pair{p.sensor_delay, "sensor_delay"}, {p.sensor_noise, "sensor_noise"},
-                      {p.imbalance_force, "imbalance_force"}, {p.rotation_speed, "rotation_speed"},
-                      {p.amplifier_dead_time, "amplifier_dead_time"}, {p.amplifier_current_limit, "amplifier_current_limit"}})
-    non_negative(v, k);
   require(p.amplifier_current_limit == 0 || p.amplifier_current_limit > p.bias_current,
           where + ": key 'amplifier_current_limit'", "must exceed bias_current (or be 0 = no limit)");
-  require(p.sensor_delay <= 0.1, where + ": key 'sensor_delay'", "must not exceed 0.1 s");
-  require(p.sensor_gain_error > -1, where + ": key 'sensor_gain_error'", "must be greater than -1");
   require(p.amplifier_dead_time < 0.25 / std::max(p.switching_frequency, 1.0), where + ": key 'amplifier_dead_time'",
           "must be shorter than a quarter switching period");
-  require(p.relative_permeability >= 1, where + ": key 'relative_permeability'", "must be at least 1");
   require(p.duty_min >= 0 && p.duty_max <= 1 && p.duty_min < p.duty_max, where + ": keys 'duty_min'/'duty_max'",
-          "need 0 <= duty_min < duty_max <= 1, got " + std::to_string(p.duty_min) + " and " + std::to_string(p.duty_max));
+          "need 0 <= duty_min < duty_max <= 1, got " + format_number(p.duty_min) + " and " + format_number(p.duty_max));
   require(p.duty_min < 0.5 && p.duty_max > 0.5, where + ": keys 'duty_min'/'duty_max'",
           "the limits must include 50 % (zero mean coil voltage)");
   require(p.journal_inner_radius < p.journal_outer_radius && p.journal_outer_radius < p.stator_pole_radius &&
@@ -263,7 +256,7 @@ void validate(const SystemParameters& p, const std::string& where) {
           where + ": radii", "need journal_inner < journal_outer < stator_pole < stator_backiron_inner < stator_outer");
   require(p.retainer_clearance < p.nominal_air_gap(), where + ": key 'retainer_clearance'",
           "must be smaller than the air gap stator_pole_radius - journal_outer_radius (" +
-              std::to_string(p.nominal_air_gap()) + " m)");
+              format_number(p.nominal_air_gap()) + " m)");
   require(p.pole_width < 2 * p.stator_pole_radius * std::sin(M_PI / 8), where + ": key 'pole_width'",
           "poles 45 degrees apart would overlap at this width");
   require(p.switching_frequency >= p.control_frequency, where + ": key 'control_frequency'",

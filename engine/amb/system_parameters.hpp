@@ -79,6 +79,7 @@ struct ParameterInfo {
   std::string unit;
   std::string description;
   bool is_switch = false;
+  double minimum = 0, maximum = 0;  ///< the values the model is meant for (validate refuses others)
 };
 const std::vector<ParameterInfo>& parameter_catalogue();
 /// The value of switch `key` in p. Throws InvalidInput for a key that is not a switch.
@@ -96,7 +97,8 @@ SystemParameters load_system(const std::string& name_or_path, const std::map<std
 /// Parses "key=value" (one --set argument). Throws InvalidInput for a missing '='.
 std::pair<std::string, std::string> parse_override(const std::string& assignment);
 
-/// Checks the physical constraints; `where` prefixes messages.
+/// Checks every number against its range (parameter_catalogue) and the physical constraints between keys;
+/// `where` prefixes messages.
 void validate(const SystemParameters& p, const std::string& where);
 
 }  // namespace ambstudio::amb

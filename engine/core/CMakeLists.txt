@@ -1,1 +1,1 @@
-ambstudio_module(NAME core SOURCES errors.cpp)
+ambstudio_module(NAME core SOURCES errors.cpp number_text.cpp)

@@ -61,7 +61,9 @@ std::string format_lossless(double x) {
 }
 
 TimeSeries parse_csv(const std::string& text, const std::string& where, const ReadOptions& options) {
-  std::istringstream in(text);
+  // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  std::istringstream in(text.rfind(kBom, 0) == 0 ? text.substr(kBom.size()) : text);
   std::string line;
   size_t lineno = 0;
   std::vector<std::string> header, units;
@@ -138,7 +140,8 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
     ts.start_time = time.front();
   } else {
     require(options.rate_hz > 0 && std::isfinite(options.rate_hz), where,
-            "no time column '" + options.time_column + "'; give the sampling rate (--rate HZ)");
+            "no time column '" + options.time_column + "' and no sampling rate given: add a time column in seconds, "
+            "or give the sampling rate");
     ts.sample_rate_hz = options.rate_hz;
   }
   return ts;

@@ -9,12 +9,16 @@
 namespace ambstudio::io {
 
 CsvStreamWriter::CsvStreamWriter(const std::string& path, const TimeSeries& layout)
-    : path_(path), tmp_(temporary_path_beside(path)), columns_(layout.names.size()), rate_(layout.sample_rate_hz) {
+    : path_(path), columns_(layout.names.size()), rate_(layout.sample_rate_hz) {
   layout.check_layout(path);
+  tmp_ = temporary_path_beside(path);
   file_ = std::fopen(tmp_.c_str(), "w");
-  require(file_ != nullptr, path, "cannot create file");
+  if (file_ == nullptr) {
+    discard_temporary(tmp_);
+    throw InvalidInput(path + ": cannot create file");
+  }
   if (std::fputs(csv_header(layout).c_str(), file_) < 0) {
-    std::fclose(file_), std::remove(tmp_.c_str());
+    std::fclose(file_), discard_temporary(tmp_);
     throw InvalidInput(path_ + ": write failed (disk full?)");
   }
 }
@@ -22,7 +26,7 @@ CsvStreamWriter::CsvStreamWriter(const std::string& path, const TimeSeries& layo
 CsvStreamWriter::~CsvStreamWriter() {
   if (file_) {
     std::fclose(file_);
-    std::remove(tmp_.c_str());
+    discard_temporary(tmp_);
   }
 }
 
@@ -42,7 +46,7 @@ void CsvStreamWriter::finish() {
   const bool ok = std::fclose(file_) == 0 && flushed;
   file_ = nullptr;
   if (!ok) {
-    std::remove(tmp_.c_str());
+    discard_temporary(tmp_);
     throw InvalidInput(path_ + ": cannot write file");
   }
   move_into_place(tmp_, path_);

@@ -7,7 +7,11 @@
 
 namespace ambstudio::io {
 
-/// Parses `text`; throws InvalidInput "<where>: not valid JSON (…)" on a syntax error.
+/// Deepest nesting of arrays and objects accepted (our files need 4).
+constexpr int kMaxJsonDepth = 64;
+
+/// Parses `text`; throws InvalidInput "<where>: not valid JSON (…)" on a syntax error (ill-formed UTF-8
+/// included), and for nesting deeper than kMaxJsonDepth.
 nlohmann::json parse_json_text(const std::string& text, const std::string& where);
 
 }  // namespace ambstudio::io

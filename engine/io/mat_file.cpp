@@ -1,5 +1,7 @@
 #include "io/mat_file.hpp"
 
+#include <H5public.h>
+#include <H5Epublic.h>
 #include <matio.h>
 
 #include <cctype>
@@ -7,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
@@ -22,6 +25,39 @@ struct VarFreer {
 };
 using MatPtr = std::unique_ptr<mat_t, MatCloser>;
 using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
+
+// HDF5 (behind matio's v7.3 files) prints its error stack to stderr and, after a write that failed on a full
+// disk, crashes in its exit-time cleanup of the file it could not close. We report failures ourselves and let
+// the operating system close what is left at exit. Both must be set before HDF5's first use.
+const bool hdf5_quiet = [] {
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  return true;
+}();
+
+// Closes the file, reporting a failed close (HDF5 writes its caches out there: a full disk shows here).
+void close_checked(MatPtr& mat, const std::string& path) {
+  if (Mat_Close(mat.release()) != 0) throw InvalidInput(path + ": cannot write file (closing it failed; disk full?)");
+}
+
+// Reopens a written file and checks that every variable is there with `rows` rows: HDF5 does not report every
+// failed write on the call that made it, so a file is moved into place only once it reads back.
+void verify_written(const std::string& tmp, const std::string& path, const std::vector<std::string>& names,
+                    std::size_t rows) {
+  MatPtr mat(Mat_Open(tmp.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw InvalidInput(path + ": cannot write file (it does not read back; disk full?)");
+  for (const std::string& name : names) {
+    VarPtr v(Mat_VarReadInfo(mat.get(), name.c_str()));
+    if (!v || v->rank != 2 || v->dims[0] * v->dims[1] != rows)
+      throw InvalidInput(path + ": cannot write file (variable '" + name + "' does not read back; disk full?)");
+  }
+}
+
+std::vector<std::string> with_time(const std::vector<std::string>& names) {
+  std::vector<std::string> all{"t"};
+  all.insert(all.end(), names.begin(), names.end());
+  return all;
+}
 
 template <class T>
 void copy_as_double(const void* data, size_t n, std::vector<double>& out) {
@@ -117,6 +153,7 @@ void write_units(mat_t* mat, const std::vector<std::string>& names, const std::v
 }  // namespace
 
 TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
+  require_regular_file(path);
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InvalidInput(path + ": cannot open as a MATLAB .mat file (missing, or not v5/v7.3)");
   std::vector<std::pair<std::string, std::vector<double>>> signals;
@@ -179,7 +216,8 @@ TimeSeries read_mat(const std::string& path, const ReadOptions& options) {
     ts.sample_rate_hz = fs;
   } else {
     require(options.rate_hz > 0 && std::isfinite(options.rate_hz), path,
-            "no time vector '" + options.time_column + "' or rate 'fs'; give the sampling rate (--rate HZ)");
+            "no time vector '" + options.time_column + "' or rate 'fs' and no sampling rate given: add one, or give "
+            "the sampling rate");
     ts.sample_rate_hz = options.rate_hz;
   }
   return ts;
@@ -207,6 +245,8 @@ void write_mat(const std::string& path, const TimeSeries& ts, MatVersion version
       put(ts.names[j], std::vector<double>(c.data(), c.data() + c.size()));
     }
     write_units(mat.get(), ts.names, ts.units, path);
+    close_checked(mat, path);
+    verify_written(tmp, path, with_time(ts.names), std::size_t(ts.samples()));
   });
 }
 
@@ -222,13 +262,16 @@ MatStreamWriter::MatStreamWriter(const std::string& path, const TimeSeries& layo
   require_variable_names(path, names_);
   tmp_ = temporary_path_beside(path);
   file_->mat.reset(Mat_CreateVer(tmp_.c_str(), nullptr, MAT_FT_MAT73));
-  if (!file_->mat) throw InvalidInput(path + ": cannot create .mat file (v7.3)");
+  if (!file_->mat) {
+    discard_temporary(tmp_);
+    throw InvalidInput(path + ": cannot create .mat file (v7.3)");
+  }
 }
 
 MatStreamWriter::~MatStreamWriter() {
-  if (!file_->mat) return;
+  if (tmp_.empty()) return;  // finished
   file_->mat.reset();
-  std::remove(tmp_.c_str());
+  discard_temporary(tmp_);
 }
 
 void MatStreamWriter::write(const double* row) {
@@ -255,8 +298,9 @@ void MatStreamWriter::flush() {
 void MatStreamWriter::finish() {
   if (!columns_[0].empty() || rows_ == 0) flush();
   write_units(file_->mat.get(), names_, units_, path_);
-  file_->mat.reset();  // closes the file
-  move_into_place(tmp_, path_);
+  close_checked(file_->mat, path_);
+  verify_written(tmp_, path_, with_time(names_), std::size_t(rows_));
+  move_into_place(std::exchange(tmp_, std::string()), path_);
 }
 
 }  // namespace ambstudio::io

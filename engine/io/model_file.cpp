@@ -80,7 +80,8 @@ json matrix_json(const Eigen::MatrixXd& M) {
 lti::StateSpace parse_model(const std::string& text, const std::string& where) {
   const json j = parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
-  require(j.value("kind", "") == "state_space", where + ": field 'kind'", "expected \"state_space\"");
+  require(j.contains("kind") && j["kind"] == "state_space", where + ": field 'kind'", "expected \"state_space\"");
+  require(!j.contains("format") || j["format"] == 1, where + ": field 'format'", "expected 1 (the only format so far)");
   double Ts = 0.0;
   if (j.contains("Ts")) {
     require(j["Ts"].is_number(), where + ": field 'Ts'", "expected a number (0 = continuous, else seconds)");

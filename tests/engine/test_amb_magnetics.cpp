@@ -54,7 +54,7 @@ TEST(SystemFile, BundledSystemsLoadWithTableValues) {
 
 TEST(SystemFile, BadKeysAndImpossibleValuesNameTheField) {
   EXPECT_NE(error_of([] { load_system("sensed", {{"masss", "3"}}); }).find("unknown key 'masss'"), std::string::npos);
-  EXPECT_NE(error_of([] { load_system("sensed", {{"mass", "-3"}}); }).find("key 'mass': must be positive"), std::string::npos);
+  EXPECT_NE(error_of([] { load_system("sensed", {{"mass", "-3"}}); }).find("key 'mass': must lie in 0.001 … 10000 kg, got -3"), std::string::npos);
   EXPECT_NE(error_of([] { load_system("sensed", {{"mass", "3kg"}}); }).find("'3kg' is not a finite number"), std::string::npos);
   EXPECT_NE(error_of([] { load_system("sensed", {{"duty_min", "0.8"}}); }).find("duty_min"), std::string::npos);
   EXPECT_NE(error_of([] { load_system("sensed", {{"stator_pole_radius", "0.03"}}); }).find("radii"), std::string::npos);

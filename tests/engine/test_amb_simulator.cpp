@@ -160,6 +160,33 @@ TEST(AmbSimulator, BadOptionsAreRejected) {
   o.duration = 0.001;
   o.injection = Eigen::MatrixXd::Zero(10, 1);
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);  // no injection rate
+  o.injection.resize(0, 0);
+  o.rotor_position = {std::nan(""), 0.0};
+  EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
+}
+
+// Every number key has a range; values outside it are refused before a run, with the range and unit in
+// the message (1e308 printed as 1e+308, not as 309 digits). The coils' L/R must exceed the fixed step:
+// one turn per pole gives L = N²·P(0,0) about 1.3e-5 s at 0.2 ohm, below the 25 us step.
+TEST(AmbSimulator, ParametersOutsideTheirRangeAndUnresolvedTimeConstantsAreRefused) {
+  using ambstudio::testing::invalid_input_message;
+  EXPECT_NE(invalid_input_message([] { load_system("sensed", {{"coil_resistance", "1e308"}}); })
+                .find("key 'coil_resistance': must lie in 0 … 100 ohm, got 1e+308"),
+            std::string::npos);
+  EXPECT_NE(invalid_input_message([] { load_system("sensed", {{"axial_length", "1e-300"}}); })
+                .find("must lie in 0.001 … 2 m, got 1e-300"),
+            std::string::npos);
+  for (const ParameterInfo& info : parameter_catalogue()) {
+    if (info.is_switch) continue;
+    EXPECT_LT(info.minimum, info.maximum) << info.key;
+    EXPECT_THROW(load_system("sensed", {{info.key, "1e308"}}), InvalidInput) << info.key;
+  }
+  TimeSeriesSink sink;
+  SimulationOptions o;
+  o.duration = 0.001;
+  EXPECT_NE(invalid_input_message([&] { simulate(load_system("sensed", {{"coil_turns", "1"}}), o, sink); })
+                .find("electrical time constant L/R = 1.29"),
+            std::string::npos);
 }
 
 TEST(AmbSimulator, BadSignalSelectionAndStepOptionsAreRejected) {

@@ -273,6 +273,11 @@ TEST(ModelFile, BadInputsNameTheField) {
       {R"({"kind":"state_space","A":[["x"]],"B":[[1]],"C":[[1]],"D":[[0]]})", "is not a number"},
       {R"({"kind":"state_space","Ts":-1,"A":[[1]],"B":[[1]],"C":[[1]],"D":[[0]]})", "field 'Ts'"},
       {R"({"kind":"state_space","A":[[1]],"B":[[1]],"C":[[1]],"D":[[0]],"inputs":["a","b"]})", "field 'B'"},
+      {R"({"kind":5})", "field 'kind'"},
+      {R"({"kind":"state_space","format":"1","A":[],"B":[],"C":[],"D":[[0]]})", "field 'format'"},
+      {R"({"kind":"state_space","A":[[1e400]]})", "out of range"},
+      {"{\"kind\":\"state_space\",\"meta\":{\"name\":\"\xff\"}}", "not valid JSON"},  // ill-formed UTF-8
+      {std::string(100000, '[') + std::string(100000, ']'), "nested deeper than 64 levels"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of([&] { parse_model(c.text, "m.json"); });
@@ -294,4 +299,42 @@ TEST(AtomicFile, FailedWriteLeavesNothingBehind) {
   for (auto& e : fs::directory_iterator(d.path)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);  // no temporary left
   EXPECT_THROW(write_text_atomically("/nonexistent_dir/x.txt", "a"), InvalidInput);
+}
+
+// Replacing a device, FIFO or directory by rename would destroy it (as root, /dev/null); reading a FIFO
+// would block. Both are refused, naming the file, and the special file stays as it was.
+TEST(AtomicFile, NonRegularDestinationsAndSourcesAreRefusedAndLeftAlone) {
+  TempDir d;
+  const std::string fifo = d.file("pipe.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(error_of([&] { write_text_atomically(fifo, "x"); }).find("pipe.csv: exists and is not a regular file"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_text_file(fifo); }).find("pipe.csv: not a regular file"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_csv(fifo); }).find("not a regular file"), std::string::npos);
+  EXPECT_NE(error_of([&] { write_text_atomically(d.path.string(), "x"); }).find("not a regular file"), std::string::npos);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  int entries = 0;
+  for (auto& e : fs::directory_iterator(d.path)) entries += 1 + 0 * e.is_regular_file();
+  EXPECT_EQ(entries, 1);
+}
+
+// What a SIGINT/SIGTERM handler calls: every temporary still open is removed; finished files stay.
+TEST(AtomicFile, OpenTemporariesAreRemovedOnRequestAndFinishedOnesAreForgotten) {
+  TempDir d;
+  const std::string done = d.file("done.txt");
+  write_text_atomically(done, "complete");
+  const std::string open = temporary_path_beside(d.file("open.txt"));
+  write_raw(open, "half");
+  ASSERT_TRUE(fs::exists(open));
+  remove_open_temporaries();
+  EXPECT_FALSE(fs::exists(open));
+  EXPECT_EQ(read_text_file(done), "complete");
+  discard_temporary(open);
+}
+
+// A spreadsheet's UTF-8 byte-order mark is not part of the first column's name.
+TEST(Csv, ByteOrderMarkIsSkipped) {
+  const TimeSeries ts = parse_csv("\xEF\xBB\xBFt,x\n0,1\n0.5,2\n", "bom.csv");
+  ASSERT_EQ(ts.names, std::vector<std::string>{"x"});
+  EXPECT_DOUBLE_EQ(ts.sample_rate_hz, 2.0);
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
+#include "core/errors.hpp"
 #include "io/csv.hpp"
 #include "io/mat_file.hpp"
 #include "io/model_file.hpp"
@@ -59,6 +60,55 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   const CliRun r = run_cli_args({"--json", "benchmark", "appendix-z"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(nlohmann::json::parse(r.out)["error"], "usage");
+}
+
+// The JSON contract for what the parser stops on, unknown commands and non-finite option values (CLI11's
+// PositiveNumber lets NaN through): exit 2 and one JSON object naming the option.
+TEST(Cli, UsageErrorsKeepTheJsonContractAndNameTheOption) {
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {
+      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, benchmark, simulate, lti)"},
+      {{"simulate", "--duration", "nan", "--json"}, "--duration: 'nan' is not a finite number > 0"},
+      {{"--json", "simulate", "--duration"}, "--duration"},
+      {{"--json", "simulate", "--seed", "-1"}, "'-1' is not a whole number"},
+      {{"--json", "simulate", "--seed", "18446744073709551616"}, "is not a whole number"},
+      {{"--json", "simulate", "--excitation", ""}, "--excitation: must not be empty"},
+      {{"--json", "figure", "bode", "--from", "m.json", "--out", "o.png", "--fmin", "-1"}, "--fmin"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run_cli_args(c.args);
+    EXPECT_EQ(r.code, 2) << c.message;
+    const nlohmann::json j = nlohmann::json::parse(r.out);  // exactly one object: parse() refuses trailing text
+    EXPECT_EQ(j["exit_code"], 2);
+    EXPECT_NE(j["message"].get<std::string>().find(c.message), std::string::npos) << j["message"];
+  }
+}
+
+// Bytes that are not UTF-8 (a file name, a --set key) cannot go into JSON as they are: nlohmann's dump
+// throws, which used to abort the program. The JSON replaces them by U+FFFD; stderr keeps them.
+TEST(Cli, NonUtf8TextInMessagesStillGivesOneJsonObject) {
+  const CliRun r = run_cli_args({"--json", "simulate", "--system", "\xff.json"});
+  EXPECT_EQ(r.code, 3);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NE(j["message"].get<std::string>().find("\xEF\xBF\xBD.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("\xff.json"), std::string::npos);
+  const CliRun k = run_cli_args({"--json", "simulate", "--set", "kp\xff=1"});
+  EXPECT_EQ(k.code, 3);
+  EXPECT_NO_THROW(nlohmann::json::parse(k.out));
+}
+
+// The non-finite guard of every command's summary: nlohmann would print NaN as null, hiding it.
+TEST(Cli, NonFiniteNumbersInASummaryAreANumericalFailureNamingTheKey) {
+  EXPECT_NO_THROW(cli::require_finite_summary({{"a", 1.5}, {"b", nullptr}, {"c", {1, 2}}}));
+  const nlohmann::json bad = {{"ok", true}, {"network", {{"poles", {{1.0, 0.0}, {std::nan(""), 2.0}}}}}};
+  try {
+    cli::require_finite_summary(bad);
+    ADD_FAILURE() << "no NumericalFailure";
+  } catch (const NumericalFailure& e) {
+    EXPECT_STREQ(e.what(), "the result 'network.poles[1][0]' is nan, not a finite number");
+  }
 }
 
 TEST(Cli, FigureBodeWritesFilesAndBadInputExitsWithThree) {

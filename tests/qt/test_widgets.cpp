@@ -68,7 +68,7 @@ TEST(FigureExport, WritesNonBlankPngAndWellFormedSvgAndPdf) {
   plot.add_model("G", resonance(), 1, 100);
   const std::vector<QwtPlot*> plots{plot.magnitude_plot(), plot.phase_plot()};
   const QString png = QString::fromStdString((d / "bode.png").string());
-  widgets::export_figure(plots, png, {800, 600, 100}, {3, 2});
+  widgets::export_figure(plots, png.toStdString(), {800, 600, 100}, {3, 2});
   QImage img(png);
   ASSERT_FALSE(img.isNull());
   EXPECT_EQ(img.width(), 800);
@@ -78,7 +78,7 @@ TEST(FigureExport, WritesNonBlankPngAndWellFormedSvgAndPdf) {
   EXPECT_LT(ink, 0.6);   // not a filled block
 
   const QString svg = QString::fromStdString((d / "bode.svg").string());
-  widgets::export_figure(plots, svg, {800, 600, 100});
+  widgets::export_figure(plots, svg.toStdString(), {800, 600, 100});
   QFile f(svg);
   ASSERT_TRUE(f.open(QIODevice::ReadOnly));
   QXmlStreamReader xml(&f);
@@ -88,13 +88,13 @@ TEST(FigureExport, WritesNonBlankPngAndWellFormedSvgAndPdf) {
   EXPECT_GT(elements, 20);
 
   const fs::path pdf = d / "bode.pdf";
-  widgets::export_figure(plots, QString::fromStdString(pdf.string()), {800, 600, 100});
+  widgets::export_figure(plots, pdf.string(), {800, 600, 100});
   std::ifstream in(pdf, std::ios::binary);
   std::string content((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(content.rfind("%PDF-", 0), 0u);
   EXPECT_NE(content.find("%%EOF"), std::string::npos);
 
-  EXPECT_THROW(widgets::export_figure(plots, QString::fromStdString((d / "x.bmp").string()), {}), InvalidInput);
+  EXPECT_THROW(widgets::export_figure(plots, (d / "x.bmp").string(), {}), InvalidInput);
   EXPECT_THROW(widgets::export_figure(plots, "/nonexistent_dir/x.png", {}), InvalidInput);
   EXPECT_FALSE(fs::exists(d / "x.bmp"));
   fs::remove_all(d);
@@ -134,8 +134,8 @@ TEST(TimeSeriesAndOrbitPlots, RenderTheSimulatedSignals) {
   EXPECT_EQ(ts.curve_count(), 2);
   widgets::OrbitPlot orbit(x, y, 250e-6);
   const QString a = QString::fromStdString((d / "ts.png").string()), b = QString::fromStdString((d / "orbit.png").string());
-  widgets::export_figure({ts.plot()}, a, {800, 400, 100});
-  widgets::export_figure({orbit.plot()}, b, {500, 500, 100});
+  widgets::export_figure({ts.plot()}, a.toStdString(), {800, 400, 100});
+  widgets::export_figure({orbit.plot()}, b.toStdString(), {500, 500, 100});
   EXPECT_GT(ink_fraction(QImage(a)), 0.01);
   EXPECT_GT(ink_fraction(QImage(b)), 0.01);
   if (std::getenv("AMBSTUDIO_KEEP_FIGURES")) return;  // for looking at them

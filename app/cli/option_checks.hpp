@@ -1,0 +1,44 @@
+#pragma once
+// CLI11 validators shared by the commands: a number option's value must be finite (CLI11's PositiveNumber
+// lets NaN through, since NaN <= 0 is false), so that `--duration nan` is a usage error (exit 2), not a
+// request that fails later.
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace ambstudio::cli {
+
+/// A finite number > 0 (or >= 0 with allow_zero).
+inline CLI::Validator finite_positive(bool allow_zero = false) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < 0 || (v == 0 && !allow_zero))
+          return "'" + text + "' is not a finite number " + (allow_zero ? ">= 0" : "> 0");
+        return "";
+      },
+      allow_zero ? "FINITE>=0" : "FINITE>0");
+}
+
+/// A whole number 0 … 2^64 − 1, digits only (a seed: "-1" and overflowing values are refused, not wrapped).
+inline CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || error != std::errc() || end != text.data() + text.size())
+          return "'" + text + "' is not a whole number from 0 to 18446744073709551615";
+        return "";
+      },
+      "UINT64");
+}
+
+/// A value that is not empty (e.g. --excitation '').
+inline CLI::Validator non_empty() {
+  return CLI::Validator([](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); },
+                        "TEXT");
+}
+
+}  // namespace ambstudio::cli
