@@ -1,5 +1,5 @@
-set(CMAKE_AUTOMOC ON)
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+# The engine-only build (the sanitizer job, AMBSTUDIO_ENGINE_ONLY) has the command line without Qt: every
+# command but `figure`, so that the CLI contract tests run under ASan/UBSan too.
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -10,6 +10,33 @@ add_compile_definitions(AMBSTUDIO_VERSION="${PROJECT_VERSION}")
 add_library(ambstudio_reports common/lti_report.cpp)
 target_include_directories(ambstudio_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti nlohmann_json::nlohmann_json PRIVATE ambstudio::core)
+
+# Command-line commands, as a library so that tests can run them in-process too.
+add_library(ambstudio_cli_commands
+  cli/cli_app.cpp
+  cli/benchmark_command.cpp
+  cli/simulate_command.cpp
+  cli/lti_command.cpp
+)
+target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambstudio_cli_commands
+  PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
+  PRIVATE ambstudio_reports ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals
+          CLI11::CLI11)
+add_executable(ambstudio-cli cli/cli_main.cpp)
+target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)
+set_target_properties(ambstudio_reports ambstudio_cli_commands ambstudio-cli PROPERTIES CXX_STANDARD 17)
+
+if(AMBSTUDIO_ENGINE_ONLY)
+  target_compile_definitions(ambstudio_cli_commands PRIVATE AMBSTUDIO_NO_FIGURES)
+  return()
+endif()
+
+set(CMAKE_AUTOMOC ON)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+target_sources(ambstudio_cli_commands PRIVATE cli/figure_command.cpp)
+target_link_libraries(ambstudio_cli_commands PRIVATE ambwidgets)
+target_link_libraries(ambstudio-cli PRIVATE Qt5::Widgets)
 
 # GUI pieces shared by the executable and the GUI tests.
 add_library(ambstudio_gui
@@ -27,25 +54,7 @@ target_link_libraries(ambstudio_gui
 add_executable(ambstudio gui/gui_main.cpp)
 target_link_libraries(ambstudio PRIVATE ambstudio_gui)
 
-# Command-line commands, as a library so that tests can run them in-process too.
-add_library(ambstudio_cli_commands
-  cli/cli_app.cpp
-  cli/figure_command.cpp
-  cli/benchmark_command.cpp
-  cli/simulate_command.cpp
-  cli/lti_command.cpp
-)
-target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ambstudio_cli_commands
-  PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
-  PRIVATE ambstudio_reports ambwidgets ambstudio::amb ambstudio::core ambstudio::io ambstudio::lti ambstudio::signals
-          CLI11::CLI11)
-
-add_executable(ambstudio-cli cli/cli_main.cpp)
-target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands Qt5::Widgets)
-
 # C++17 like widgets/ (Qwt 6.1 headers).
-set_target_properties(ambstudio_reports ambstudio_gui ambstudio ambstudio_cli_commands ambstudio-cli PROPERTIES
-                      CXX_STANDARD 17)
+set_target_properties(ambstudio_gui ambstudio PROPERTIES CXX_STANDARD 17)
 
 install(TARGETS ambstudio ambstudio-cli RUNTIME DESTINATION bin)

@@ -159,7 +159,9 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   app.add_flag("--json", json, "Print one JSON object on stdout and nothing else there (not for --help, --version)");
   std::function<CommandResult()> action;
   auto set_action = [&](std::function<CommandResult()> a) { action = std::move(a); };
+#ifndef AMBSTUDIO_NO_FIGURES  // the engine-only build (app/CMakeLists.txt) has no Qt
   add_figure_command(app, set_action);
+#endif
   add_benchmark_command(app, set_action);
   add_simulate_command(app, set_action);
   add_lti_command(app, set_action);
