@@ -176,8 +176,10 @@ def odd_file_cases():
         for prefix, exts in outputs:
             for ext in exts:
                 name = ("dest" + ext).encode()
+                # A symlink (dangling, or a loop) may be replaced by a complete file, or refused.
+                link = kind in ("dangling", "loop")
                 c = base_case(f"odd output {kind}: {' '.join(prefix)} dest{ext}", ["--json"] + prefix + [name],
-                              [3], odd={name: kind}, timeout=8)
+                              [0, 3] if link else [3], odd={name: kind}, timeout=8, expect=[name] if link else [])
                 c["extra_files"] = {b"plant.json": plant}
                 out.append(c)
     return out
@@ -404,8 +406,15 @@ def main():
                    (["simulate", "--duration", "0.05", "--rate", "100000", "--out", "r.mat"], "r.mat"),
                    (["benchmark", "appendix-c", "--out", "b.json"], "b.json")]
         for args, outname in writers:
+            ref = base_case(f"full disk reference: {' '.join(args)}", ["--json"] + args, [0], timeout=30,
+                            expect=[outname.encode()])
+            ref["extra_files"] = {b"plant.json": plant}
+            d, rc, *_ = run(cli, ref, work, a.timeout)
+            size = (d / outname).stat().st_size if rc == 0 and (d / outname).exists() else 1 << 40
             for limit in (0, 1, 100, 4096, 65536, 300000):
-                c = base_case(f"full disk {limit} B: {' '.join(args)}", ["--json"] + args, [3], timeout=30)
+                # A limit below the complete output's size must fail (3); at or above it, succeed.
+                c = base_case(f"full disk {limit} B: {' '.join(args)}", ["--json"] + args, [3] if limit < size else [0],
+                              timeout=30, expect=[] if limit < size else [outname.encode()])
                 c["extra_files"] = {b"plant.json": plant}
                 results.append(one(c, extra_env={"LD_PRELOAD": a.shim, "AMB_ENOSPC_AFTER": str(limit)}))
     elapsed = time.monotonic() - t0

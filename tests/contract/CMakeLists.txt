@@ -16,6 +16,9 @@ add_dependencies(contract_tests ambstudio-cli contract_enospc_shim)
 
 set(contract_args --cli=$<TARGET_FILE:ambstudio-cli> --source=${PROJECT_SOURCE_DIR}
                   --work=${CMAKE_CURRENT_BINARY_DIR}/scratch --shim=$<TARGET_FILE:contract_enospc_shim>)
+if(AMBSTUDIO_SANITIZE)
+  list(APPEND contract_args --no-memlimit)  # ASan maps terabytes of shadow: no RLIMIT_AS for it
+endif()
 add_test(NAME contract_cases COMMAND contract_tests ${contract_args} --gtest_filter=Cases/*:ContractTable.*)
 add_test(NAME contract_set_sweep COMMAND contract_tests ${contract_args} --gtest_filter=SetSweep*)
 add_test(NAME contract_full_disk COMMAND contract_tests ${contract_args} --gtest_filter=Writers/FullDisk.*)

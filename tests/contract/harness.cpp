@@ -43,6 +43,7 @@ void parse_config(int argc, char** argv) {
     else if (auto v = value("--work=")) c.work_dir = *v;
     else if (auto v = value("--shim=")) c.shim = *v;
     else if (auto v = value("--jobs=")) c.jobs = std::max(1, std::stoi(*v));
+    else if (a == "--no-memlimit") c.no_memlimit = true;
   }
   if (const char* j = std::getenv("AMB_CONTRACT_JOBS")) c.jobs = std::max(1, std::atoi(j));
   if (c.cli.empty() || c.work_dir.empty()) throw std::runtime_error("contract_tests needs --cli=PATH and --work=DIR");
@@ -101,7 +102,7 @@ RunResult run_cli(const RunSpec& spec) {
     struct sigaction dfl {};
     dfl.sa_handler = SIG_DFL;
     for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGHUP, SIGQUIT}) sigaction(s, &dfl, nullptr);
-    if (spec.memlimit_mb > 0) {
+    if (spec.memlimit_mb > 0 && !config().no_memlimit) {
       struct rlimit rl {};
       rl.rlim_cur = rl.rlim_max = static_cast<rlim_t>(spec.memlimit_mb) << 20;
       setrlimit(RLIMIT_AS, &rl);

@@ -15,9 +15,10 @@ namespace contract {
 struct Config {
   std::string cli, source_dir, work_dir, shim;
   int jobs = 2;
+  bool no_memlimit = false;  // --no-memlimit: sanitizer builds (ASan reserves far more address space than RLIMIT_AS allows)
 };
 Config& config();
-/// Reads --cli=, --source=, --work=, --shim=, --jobs= from argv (after gtest took its own).
+/// Reads --cli=, --source=, --work=, --shim=, --jobs=, --no-memlimit from argv (after gtest took its own).
 void parse_config(int argc, char** argv);
 
 struct RunSpec {
