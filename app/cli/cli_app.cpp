@@ -63,16 +63,17 @@ extern "C" void on_interrupt(int signal_number) {
   ::_exit(kCancelled);
 }
 
-// The subcommand names, for an unknown first word (CLI11 would only say that a subcommand is required).
+// An unknown first word or option before the command, named (CLI11 would only say that a subcommand is
+// required).
 std::string unknown_command(const CLI::App& app, int argc, char** argv) {
+  std::string names;
+  for (const auto* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
   for (int k = 1; k < argc; ++k) {
     const std::string word = argv[k];
-    if (word.empty() || word[0] == '-') continue;
-    std::string names;
-    for (const auto* sub : app.get_subcommands({})) {
+    if (word == "--json") continue;
+    if (!word.empty() && word[0] == '-') return "unknown option '" + word + "' before the command (" + names + ")";
+    for (const auto* sub : app.get_subcommands({}))
       if (sub->get_name() == word) return "";
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
     return "unknown command '" + word + "' (expected one of " + names + ")";
   }
   return "";

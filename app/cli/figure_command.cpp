@@ -96,9 +96,9 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       ->required()
       ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf")->required()->check(non_empty());
-  cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str();
-  cmd->add_option("--height", args->size.height, "Height in pixels")->capture_default_str();
-  cmd->add_option("--dpi", args->size.dpi, "Resolution")->capture_default_str();
+  cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
+  cmd->add_option("--height", args->size.height, "Height in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
+  cmd->add_option("--dpi", args->size.dpi, "Resolution")->capture_default_str()->check(CLI::Range(10, 2400));
   cmd->add_option("--fmin", args->fmin, "Lowest frequency [Hz] (default: from the poles)")->check(finite_positive());
   cmd->add_option("--fmax", args->fmax, "Highest frequency [Hz] (default: from the poles)")->check(finite_positive());
   cmd->add_option("--points", args->points, "Frequencies on the log grid")->capture_default_str()->check(CLI::Range(2, 100000));

@@ -7,6 +7,7 @@
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "app/common/lti_report.hpp"
+#include "core/errors.hpp"
 #include "io/model_file.hpp"
 
 namespace ambstudio::cli {
@@ -15,7 +16,11 @@ namespace {
 CommandResult lti_properties(const std::string& model_path) {
   const lti::StateSpace model = io::read_model(model_path);  // InvalidInput naming file and field: exit 3
   CommandResult r;
-  r.summary = reports::lti_report(model);
+  try {
+    r.summary = reports::lti_report(model);
+  } catch (const InvalidInput& e) {  // a model the file holds, but whose analysis overflows (entries near 1e308)
+    throw NumericalFailure(model_path + ": the analysis failed (" + e.what() + ")");
+  }
   r.summary["model"] = model_path;
   r.text = model_path + ": " + reports::lti_report_text(r.summary);
   return r;

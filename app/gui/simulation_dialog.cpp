@@ -86,6 +86,7 @@ amb::SimulationRequest SimulationDialog::request() const {
   r.point = point_->currentIndex() + 1;
   r.axis = axis_->currentText().toStdString();
   r.seed = static_cast<std::uint64_t>(seed_->value());
+  r.record_in_memory = true;  // the window plots the whole record
   for (const auto& [key, box] : switches_) r.overrides[key] = box->isChecked() ? "true" : "false";
   for (const QString& item : other_keys_->text().split(',', Qt::SkipEmptyParts)) {
     const auto [key, value] = amb::parse_override(item.trimmed().toStdString());

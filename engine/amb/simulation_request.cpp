@@ -5,8 +5,13 @@
 #include <cmath>
 #include <functional>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "amb/position_controller.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
+#include "spectral/streaming_decimator.hpp"
 #include "signals/excitation_spec.hpp"
 
 namespace ambstudio::amb {
@@ -53,7 +58,44 @@ signals::Excitation excitation_of(const SimulationRequest& r, const SystemParame
   return signals::excitation_from_spec(r.excitation, {r.duration_s, p.control_frequency}, r.seed);
 }
 
+// Half of what the machine (or ulimit -v) gives the process: the rest is for the program, its libraries and
+// whatever else runs.
+double memory_budget_bytes() {
+  double bytes = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
+  struct rlimit limit;
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) bytes = std::min(bytes, double(limit.rlim_cur));
+  return 0.5 * bytes;
+}
+
+std::string gigabytes(double bytes) { return format_number(bytes / 1e9, 3) + " GB"; }
+
+void check_resources(const SimulationRequest& r, const SystemParameters& p, std::vector<std::string>& problems) {
+  const ResourceEstimate e = estimate_resources(r, p);
+  if (e.total() <= e.budget_bytes) return;
+  problems.push_back("resources: the run needs about " + gigabytes(e.total()) + " of memory (anti-alias filter " +
+                     gigabytes(e.filter_bytes) + ", excitation " + gigabytes(e.excitation_bytes) + ", record " +
+                     gigabytes(e.record_bytes) + "), more than the " + gigabytes(e.budget_bytes) + " available; " +
+                     (e.filter_bytes >= std::max(e.excitation_bytes, e.record_bytes)
+                          ? "record at a higher rate (a shorter filter) or fewer signals"
+                      : e.excitation_bytes >= e.record_bytes ? "use a shorter excitation or a lower excitation rate"
+                                                             : "record fewer signals, at a lower rate, or to a file"));
+}
+
 }  // namespace
+
+ResourceEstimate estimate_resources(const SimulationRequest& r, const SystemParameters& p) {
+  ResourceEstimate e;
+  const double columns = double(r.signals.empty() ? recorded_signal_names(p).size() : r.signals.size());
+  const int factor = int(std::lround(kBaseRate / r.rate_hz));
+  if (factor > 1) e.filter_bytes = 16.0 * (spectral::automatic_filter_order(factor) + 1) * columns;
+  if (!r.excitation.empty()) {
+    const signals::ExcitationShape x = signals::excitation_shape(r.excitation, {r.duration_s, p.control_frequency});
+    e.excitation_bytes = 24.0 * x.samples * x.channels;
+  }
+  if (r.record_in_memory) e.record_bytes = 8.0 * std::ceil(r.duration_s * r.rate_hz) * (columns + 1);
+  e.budget_bytes = memory_budget_bytes();
+  return e;
+}
 
 std::vector<std::string> SimulationRequest::problems() const {
   std::vector<std::string> problems;
@@ -67,6 +109,7 @@ std::vector<std::string> SimulationRequest::problems() const {
   for (const std::string& s : signals)
     if (std::find(known.begin(), known.end(), s) == known.end())
       problems.push_back("signals: system '" + p.name + "' records no signal named '" + s + "'");
+  if (problems.empty()) collect(problems, [&] { check_resources(*this, p, problems); });
   if (!excitation.empty() && problems.empty())
     collect(problems, [&] {
       const signals::Excitation e = excitation_of(*this, p);

@@ -29,6 +29,9 @@ struct SimulationRequest {
   std::vector<std::string> signals;  ///< recorded signals in this order; empty = all
   bool clamp = false;          ///< go on along the retainer after contact (default: stop at delevitation)
   bool iterate_network = false;  ///< solve the reluctance network at every evaluation (PlantOptions)
+  /// Where the record goes, for the memory estimate (not a JSON field): false when it is streamed to a
+  /// file or not kept (the CLI), true when the whole record is held in memory (the GUI).
+  bool record_in_memory = false;
 
   /// What would stop the run, each as "field: what is wrong (expected …)"; empty if it can run. Loads the
   /// system (with overrides and controller) and builds the excitation to check them.
@@ -38,6 +41,18 @@ struct SimulationRequest {
   /// Throws InvalidInput listing every problem.
   void validate() const;
 };
+
+/// The memory a run needs, estimated before it starts, and what it may use. Requests over the budget are a
+/// problem of the request (SimulationRequest::problems), with the estimate in the message.
+struct ResourceEstimate {
+  double filter_bytes = 0;      ///< the streaming anti-alias filter's history: 16 B × taps × signals
+  double excitation_bytes = 0;  ///< the excitation and its generation work: 24 B × samples × channels
+  double record_bytes = 0;      ///< with record_in_memory: 8 B × samples × (signals + 1)
+  double budget_bytes = 0;      ///< half the physical memory, or half the address-space limit (ulimit -v) if lower
+  double total() const { return filter_bytes + excitation_bytes + record_bytes; }
+};
+/// Throws InvalidInput if the excitation spec cannot be read (problems() reports that separately).
+ResourceEstimate estimate_resources(const SimulationRequest& request, const SystemParameters& system);
 
 /// What amb::simulate needs for a request (the caller adds progress and cancellation to `options`).
 struct PreparedSimulation {

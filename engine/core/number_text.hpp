@@ -1,10 +1,15 @@
 #pragma once
-// Numbers in messages: short and readable (1e+308, not 309 digits; 2.5e-05, not 0.000025).
+// Text in messages and names: numbers short and readable (1e+308, not 309 digits; 2.5e-05, not 0.000025),
+// and a check that names read from files are UTF-8 (they end up in JSON, which holds nothing else).
 #include <string>
+#include <string_view>
 
 namespace ambstudio {
 
 /// `v` with `digits` significant digits (printf's %g): "0.2", "1e+308", "-3", "inf", "nan".
 std::string format_number(double v, int digits = 6);
+
+/// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+bool is_valid_utf8(std::string_view text);
 
 }  // namespace ambstudio

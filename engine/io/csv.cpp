@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ambstudio::io {
@@ -91,6 +92,7 @@ TimeSeries parse_csv(const std::string& text, const std::string& where, const Re
         const std::string name = unquote(f.text);
         double dummy;
         require(!name.empty(), at(f.column), "empty column name in the header row");
+        require(is_valid_utf8(name), at(f.column), "the column name is not UTF-8 text");
         require(!parse_double(name, dummy), at(f.column),
                 "header row expected (signal names), found the number '" + name + "'");
         for (const auto& h : header) require(h != name, at(f.column), "duplicate column name '" + name + "'");

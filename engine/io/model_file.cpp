@@ -100,7 +100,13 @@ lti::StateSpace parse_model(const std::string& text, const std::string& where) {
   const Eigen::MatrixXd B = n == 0 ? Eigen::MatrixXd(0, m) : parse_matrix(j, where, "B", n, m);
   const Eigen::MatrixXd C = n == 0 ? Eigen::MatrixXd(p, 0) : parse_matrix(j, where, "C", p, n);
   const Eigen::MatrixXd D = D0.rows() == 0 ? Eigen::MatrixXd(Eigen::MatrixXd::Zero(p, m)) : parse_matrix(j, where, "D", p, m);
-  lti::StateSpace s(n == 0 ? Eigen::MatrixXd(0, 0) : A, B, C, D, Ts);
+  lti::StateSpace s = [&] {
+    try {
+      return lti::StateSpace(n == 0 ? Eigen::MatrixXd(0, 0) : A, B, C, D, Ts);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where + ": " + e.what());
+    }
+  }();
   s.set_inputs(parse_signals(j, where, "inputs", "input_units", "u", int(m)));
   s.set_outputs(parse_signals(j, where, "outputs", "output_units", "y", int(p)));
   s.set_states(parse_signals(j, where, "states", "state_units", "x", int(n)));

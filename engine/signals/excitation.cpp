@@ -6,18 +6,22 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "spectral/fft.hpp"
 
 namespace ambstudio::signals {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kMaxMultisineTerms = 5e9;
 
 Eigen::Index sample_count(const Timing& t, const char* what) {
   require(std::isfinite(t.rate_hz) && t.rate_hz > 0, what, "rate must be a positive number of hertz");
   require(std::isfinite(t.duration) && t.duration > 0, what, "duration must be a positive number of seconds");
   const double n = std::round(t.duration * t.rate_hz);
-  require(n >= 2 && n <= 2e9, what, "duration × rate gives " + std::to_string(n) + " samples (need 2 … 2e9)");
+  require(n >= 2 && n <= kMaxExcitationSamples, what,
+          "duration × rate gives " + format_number(n) + " samples (" + format_number(n * 8 / 1e9, 3) +
+              " GB a channel); need 2 … " + format_number(kMaxExcitationSamples));
   return static_cast<Eigen::Index>(n);
 }
 
@@ -67,6 +71,14 @@ Excitation multisine(const MultisineOptions& o) {
   check_band(o.f0_hz, o.f1_hz, o.timing.rate_hz, "multisine");
   const double df = o.frequency_step_hz > 0 ? o.frequency_step_hz : o.timing.rate_hz / double(N);
   require(std::isfinite(df) && df > 0, "multisine", "frequency step must be positive");
+  require(df >= o.timing.rate_hz / double(N) * (1 - 1e-9), "multisine",
+          "line spacing " + format_number(df) + " Hz is finer than the record resolves (1/duration = " +
+              format_number(o.timing.rate_hz / double(N)) + " Hz)");
+  // Each line is summed over the whole record: bound the work (≈ 1 ns a term) before starting.
+  const double lines = std::floor(o.f1_hz / df) - std::ceil(o.f0_hz / df) + 1;
+  require(lines * double(N) <= kMaxMultisineTerms, "multisine",
+          format_number(lines) + " lines × " + format_number(double(N)) + " samples is more than " +
+              format_number(kMaxMultisineTerms) + " terms (a minute of work); use a coarser spacing or a shorter record");
   std::vector<double> f;
   for (long k = std::max(1L, long(std::ceil(o.f0_hz / df - 1e-9))); k * df <= o.f1_hz * (1 + 1e-12); ++k)
     f.push_back(k * df);

@@ -17,6 +17,9 @@ struct Excitation {
   std::string description;              ///< what was generated, for reports
 };
 
+/// Longest excitation a generator makes (0.8 GB a channel): longer requests are refused before any allocation.
+constexpr double kMaxExcitationSamples = 1e8;
+
 /// Timing shared by all generators.
 struct Timing {
   double duration = 1.0;     ///< seconds

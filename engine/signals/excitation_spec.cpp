@@ -121,13 +121,27 @@ Spec parse_json_file(const std::string& path) {
   return Spec(j["type"].get<std::string>(), keys, path);
 }
 
-}  // namespace
-
-Excitation excitation_from_spec(const std::string& text, const Timing& defaults, std::uint64_t default_seed) {
+Spec parse_spec(const std::string& text) {
   const bool is_file = text.size() > 5 && text.substr(text.size() - 5) == ".json";
   if (is_file) require(std::filesystem::exists(text), text, "excitation file does not exist");
-  const Spec s = is_file ? parse_json_file(text) : parse_inline(text);
-  const Timing t{s.number("duration", defaults.duration), s.number("rate", defaults.rate_hz)};
+  return is_file ? parse_json_file(text) : parse_inline(text);
+}
+
+Timing timing_of(const Spec& s, const Timing& defaults) {
+  return {s.number("duration", defaults.duration), s.number("rate", defaults.rate_hz)};
+}
+
+}  // namespace
+
+ExcitationShape excitation_shape(const std::string& text, const Timing& defaults) {
+  const Spec s = parse_spec(text);
+  const Timing t = timing_of(s, defaults);
+  return {t.duration * t.rate_hz, s.type() == "square_orbit" || s.type() == "spiral" ? 2 : 1};
+}
+
+Excitation excitation_from_spec(const std::string& text, const Timing& defaults, std::uint64_t default_seed) {
+  const Spec s = parse_spec(text);
+  const Timing t = timing_of(s, defaults);
   const double a = s.required("amplitude");
   const std::string& type = s.type();
   auto seed = [&] {

@@ -24,4 +24,11 @@ namespace ambstudio::signals {
 /// keys, malformed numbers and impossible values.
 Excitation excitation_from_spec(const std::string& spec, const Timing& defaults, std::uint64_t default_seed = 1);
 
+/// The size of the excitation a spec would make, without making it (for memory estimates before a run).
+struct ExcitationShape {
+  double samples = 0;  ///< duration × rate
+  int channels = 1;
+};
+ExcitationShape excitation_shape(const std::string& spec, const Timing& defaults);
+
 }  // namespace ambstudio::signals

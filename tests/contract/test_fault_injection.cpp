@@ -198,7 +198,9 @@ TEST_P(Cancel, CleansUpAndSaysCancelled) {
     wall = r.wall_s;
   }
   std::mt19937 g(seed() + unsigned(GetParam()));
-  std::uniform_real_distribution<double> when(0.02, 0.95 * wall);
+  // Not before 0.3 s: loading the binary's shared libraries (Qt for `figure`) takes about 0.1 s before main()
+  // can install the handlers; a signal then kills a process that has written nothing yet.
+  std::uniform_real_distribution<double> when(0.3, 0.95 * wall);
   for (int trial = 0; trial < run.trials; ++trial) {
     const int sig = trial % 2 ? SIGTERM : SIGINT;
     const double t = when(g);

@@ -210,3 +210,29 @@ TEST(SimulationRequest, RecordsCarryTheirUnits) {
   EXPECT_EQ(sink.record().units, (std::vector<std::string>{"m", "m/s", "A", "V", "1", "A", "N", "T"}));
   EXPECT_EQ(sink.record().samples(), 20);
 }
+
+// The memory estimate before a run: the streaming anti-alias filter holds 2 × taps rows of every recorded
+// signal (taps = 8 × factor + 1, spectral::automatic_filter_order), the excitation 24 B a sample and
+// channel, an in-memory record 8 B a sample and column. A 240 GB excitation exceeds any budget here and is
+// a problem of the request, with the estimate in its message.
+TEST(SimulationRequest, MemoryIsEstimatedBeforeARunAndOversizedRequestsAreRefused) {
+  SimulationRequest r;
+  r.rate_hz = 100;  // factor 10^4
+  r.signals = {"x", "y"};
+  const SystemParameters p = load_system("sensed");
+  ResourceEstimate e = estimate_resources(r, p);
+  EXPECT_DOUBLE_EQ(e.filter_bytes, 16.0 * (8 * 10000 + 1) * 2);
+  EXPECT_EQ(e.excitation_bytes, 0);
+  EXPECT_EQ(e.record_bytes, 0);
+  EXPECT_GT(e.budget_bytes, 0);
+  r.record_in_memory = true;
+  r.duration_s = 2;
+  EXPECT_DOUBLE_EQ(estimate_resources(r, p).record_bytes, 8.0 * 200 * 3);
+  r.excitation = "white:amplitude=1e-6,f1=100,rate=1e10,duration=1";
+  e = estimate_resources(r, p);
+  EXPECT_DOUBLE_EQ(e.excitation_bytes, 24.0 * 1e10);
+  ASSERT_GT(e.total(), e.budget_bytes);
+  const std::vector<std::string> problems = r.problems();
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].rfind("resources: the run needs about 240 GB of memory", 0), 0u) << problems[0];
+}

@@ -8,6 +8,7 @@
 #include <matio.h>
 
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "invalid_input.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
@@ -337,4 +338,16 @@ TEST(Csv, ByteOrderMarkIsSkipped) {
   const TimeSeries ts = parse_csv("\xEF\xBB\xBFt,x\n0,1\n0.5,2\n", "bom.csv");
   ASSERT_EQ(ts.names, std::vector<std::string>{"x"});
   EXPECT_DOUBLE_EQ(ts.sample_rate_hz, 2.0);
+}
+
+// RFC 3629's well-formed sequences (its table in section 4): the boundaries of each length, overlong
+// forms, surrogates and code points beyond U+10FFFF. Column names that are not UTF-8 are refused.
+TEST(Text, Utf8ValidityFollowsRfc3629) {
+  for (const char* good : {"", "x_1", "\xC2\xB5m", "\xE2\x80\xA6", "\xEF\xBF\xBD", "\xF0\x9F\x98\x80", "\xF4\x8F\xBF\xBF"})
+    EXPECT_TRUE(is_valid_utf8(good)) << good;
+  for (const char* bad : {"\xff", "\x80", "\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xE2\x82", "\xF4\x90\x80\x80",
+                          "a\xC2"})
+    EXPECT_FALSE(is_valid_utf8(bad)) << bad;
+  EXPECT_NE(error_of([] { parse_csv("t,x\xff\n0,1\n1,2\n", "names.csv"); }).find("names.csv:1:3: the column name is not UTF-8"),
+            std::string::npos);
 }
