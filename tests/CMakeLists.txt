@@ -58,8 +58,8 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_test(NAME cli_headless
            COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:ambstudio-cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_headless
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_headless.cmake)
-  add_subdirectory(contract)
 endif()
+add_subdirectory(contract)
 
 # Includes against the link graph (cmake/AmbstudioModule.cmake); the fixture's wrong includes show that the
 # check fails on them, naming file and line, and passes the allowed one.

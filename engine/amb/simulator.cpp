@@ -77,9 +77,9 @@ class Run {
   }
 
   SimulationSummary execute();
-  void require_resolved_time_constant() const;
 
  private:
+  void require_resolved_time_constant() const;
   // Rotating imbalance force F (cos 2πft, sin 2πft).
   Eigen::Vector2d imbalance(double t) const {
     if (p_.imbalance_force == 0) return Eigen::Vector2d::Zero();

@@ -18,10 +18,18 @@ set(contract_args --cli=$<TARGET_FILE:ambstudio-cli> --source=${PROJECT_SOURCE_D
                   --work=${CMAKE_CURRENT_BINARY_DIR}/scratch --shim=$<TARGET_FILE:contract_enospc_shim>)
 if(AMBSTUDIO_SANITIZE)
   list(APPEND contract_args --no-memlimit)  # ASan maps terabytes of shadow: no RLIMIT_AS for it
+  list(APPEND contract_args --long-run=0.5)  # the signals' runs: ASan is about 10x slower
+endif()
+if(AMBSTUDIO_ENGINE_ONLY)
+  list(APPEND contract_args --no-figures)  # the CLI without Qt (app/CMakeLists.txt)
 endif()
 add_test(NAME contract_cases COMMAND contract_tests ${contract_args} --gtest_filter=Cases/*:ContractTable.*)
 add_test(NAME contract_set_sweep COMMAND contract_tests ${contract_args} --gtest_filter=SetSweep*)
-add_test(NAME contract_full_disk COMMAND contract_tests ${contract_args} --gtest_filter=Writers/FullDisk.*)
 add_test(NAME contract_signals COMMAND contract_tests ${contract_args} --gtest_filter=Signals/Cancel.*)
-set_tests_properties(contract_cases contract_set_sweep contract_full_disk contract_signals PROPERTIES
-                     LABELS contract TIMEOUT 600)
+set(contract_tests_run contract_cases contract_set_sweep contract_signals)
+# The full-disk shim is preloaded ahead of the sanitizer runtime, which ASan refuses: release builds only.
+if(NOT AMBSTUDIO_SANITIZE)
+  add_test(NAME contract_full_disk COMMAND contract_tests ${contract_args} --gtest_filter=Writers/FullDisk.*)
+  list(APPEND contract_tests_run contract_full_disk)
+endif()
+set_tests_properties(${contract_tests_run} PROPERTIES LABELS contract TIMEOUT 600)

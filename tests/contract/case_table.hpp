@@ -17,7 +17,7 @@ struct Case {
   std::vector<std::string> with;          // input files (defined by `file`) created in the scratch directory
   std::vector<std::string> expect;        // outputs a successful run must create (regular, non-empty)
   std::map<std::string, std::string> special;  // name -> chardev | fifo | dir | emptydir: pre-existing odd entries
-  double timeout_s = 10;
+  double timeout_s = 30;
   long memlimit_mb = 0;
   bool plain = false;                     // --help/--version: plain text on stdout even under --json
   bool json() const;

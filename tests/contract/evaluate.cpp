@@ -39,6 +39,14 @@ std::string Outcome::summary() const {
 Outcome evaluate(const Case& c, const std::map<std::string, std::string>& files, const std::string& dir,
                  const ExtraCheck& extra) {
   Outcome o;
+  if (config().no_figures && std::find(c.args.begin(), c.args.end(), "figure") != c.args.end()) {
+    o.skipped = "this build's CLI has no figure command (engine-only build)";
+    return o;
+  }
+  if (config().no_memlimit && c.memlimit_mb > 0) {
+    o.skipped = "needs an address-space limit, which the sanitizer runtime cannot run under";
+    return o;
+  }
   fresh_dir(dir);
   for (const auto& f : c.with) write_file(dir + "/" + f, files.at(f));
   for (const auto& [name, kind] : c.special) {

@@ -44,6 +44,8 @@ void parse_config(int argc, char** argv) {
     else if (auto v = value("--shim=")) c.shim = *v;
     else if (auto v = value("--jobs=")) c.jobs = std::max(1, std::stoi(*v));
     else if (a == "--no-memlimit") c.no_memlimit = true;
+    else if (a == "--no-figures") c.no_figures = true;
+    else if (auto v = value("--long-run=")) c.long_run_s = *v;
   }
   if (const char* j = std::getenv("AMB_CONTRACT_JOBS")) c.jobs = std::max(1, std::atoi(j));
   if (c.cli.empty() || c.work_dir.empty()) throw std::runtime_error("contract_tests needs --cli=PATH and --work=DIR");

@@ -16,16 +16,18 @@ struct Config {
   std::string cli, source_dir, work_dir, shim;
   int jobs = 2;
   bool no_memlimit = false;  // --no-memlimit: sanitizer builds (ASan reserves far more address space than RLIMIT_AS allows)
+  std::string long_run_s = "5";  // --long-run=S: simulated seconds of the runs that signals interrupt
+  bool no_figures = false;   // --no-figures: the engine-only build's CLI has no `figure` command (no Qt)
 };
 Config& config();
-/// Reads --cli=, --source=, --work=, --shim=, --jobs=, --no-memlimit from argv (after gtest took its own).
+/// Reads --cli=, --source=, --work=, --shim=, --jobs=, --no-memlimit, --no-figures from argv (after gtest took its own).
 void parse_config(int argc, char** argv);
 
 struct RunSpec {
   std::vector<std::string> args;  // after the binary
   std::string cwd;
   std::vector<std::string> env;   // extra NAME=VALUE
-  double timeout_s = 10;
+  double timeout_s = 30;
   long memlimit_mb = 0;           // RLIMIT_AS, 0 = none
   int signal = 0;                 // sent once, signal_after_s after the start (0 = none)
   double signal_after_s = 0;

@@ -125,7 +125,7 @@ const std::vector<Case>& sweep_cases() {
         c.exits = {0, 3, 4};
         c.args = {"--json", "simulate", "--duration", "0.002", "--set", info.key + "=" + value.text, "--out", "r.csv"};
         c.expect = {"r.csv"};
-        c.timeout_s = 10;
+        c.timeout_s = 30;
         cases.push_back(c);
       }
     return cases;

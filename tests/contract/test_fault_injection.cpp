@@ -107,6 +107,7 @@ class FullDisk : public ::testing::TestWithParam<size_t> {};
 TEST_P(FullDisk, RefusesCleanly) {
   ASSERT_FALSE(config().shim.empty()) << "no --shim=";
   const Writer& w = writers().at(GetParam());
+  if (config().no_figures && w.args.front() == "figure") GTEST_SKIP() << "this build's CLI has no figure command";
   const std::string ref = reference_of(w, "full_disk");
   const long long size = static_cast<long long>(read_file(ref).size());
   ASSERT_GT(size, 100);
@@ -186,7 +187,8 @@ unsigned seed() {
 }
 
 TEST_P(Cancel, CleansUpAndSaysCancelled) {
-  const SignalRun& run = signal_runs().at(GetParam());
+  SignalRun run = signal_runs().at(GetParam());
+  run.writer.args.at(2) = config().long_run_s;  // the simulated duration (--long-run, read after the table)
   const std::string ref = reference_of(run.writer, "signals");
   // How long the whole run takes here: signals fall inside it (a few after it, which must then change nothing).
   double wall = 0;
@@ -198,9 +200,13 @@ TEST_P(Cancel, CleansUpAndSaysCancelled) {
     wall = r.wall_s;
   }
   std::mt19937 g(seed() + unsigned(GetParam()));
-  // Not before 0.3 s: loading the binary's shared libraries (Qt for `figure`) takes about 0.1 s before main()
-  // can install the handlers; a signal then kills a process that has written nothing yet.
-  std::uniform_real_distribution<double> when(0.3, 0.95 * wall);
+  // Not before main() has installed the handlers: loading the binary's shared libraries (Qt for `figure`)
+  // takes about 0.1 s (more under ASan), and a signal then kills a process that has written nothing yet.
+  RunSpec version;
+  version.args = {"--version"};
+  version.cwd = dir_of("signals", run.name + "/timing");
+  const double startup = run_cli(version).wall_s;
+  std::uniform_real_distribution<double> when(std::max(0.3, 3 * startup), 0.95 * wall);
   for (int trial = 0; trial < run.trials; ++trial) {
     const int sig = trial % 2 ? SIGTERM : SIGINT;
     const double t = when(g);

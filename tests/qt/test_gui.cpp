@@ -25,6 +25,7 @@
 #include "app/gui/project_model.hpp"
 #include "app/gui/simulation_dialog.hpp"
 #include "core/errors.hpp"
+#include "core/number_text.hpp"
 #include "io/csv.hpp"
 #include "io/model_file.hpp"
 #include "lti/transfer_function.hpp"
@@ -173,6 +174,21 @@ TEST(SimulationDialog, OkWithAProblemKeepsTheDialogOpenAndSaysWhatIsWrong) {
   dialog.accept();
   EXPECT_EQ(dialog.result(), QDialog::Accepted);
   EXPECT_TRUE(dialog.problems_text().isEmpty());
+}
+
+// The window keeps the whole record: 100 s at 1 MHz of all signals is 8 B × 1e8 samples × (signals + time),
+// 28 GB for the sensed system, more than half the memory of any machine this runs on (the issue measured a
+// 3 s run at 1.46 GB). The dialog says so with the estimate before anything runs.
+TEST(SimulationDialog, ARecordTooLargeForMemoryIsRefusedWithTheEstimate) {
+  gui::SimulationDialog dialog;
+  dialog.duration_box()->setValue(100);
+  dialog.rate_box()->setValue(1e6);
+  dialog.accept();
+  EXPECT_EQ(dialog.result(), QDialog::Rejected);
+  EXPECT_TRUE(dialog.problems_text().contains("resources: the run needs about")) << dialog.problems_text().toStdString();
+  const double columns = double(amb::recorded_signal_names(amb::load_system("sensed")).size() + 1);
+  const QString record = QString::fromStdString("record " + format_number(8 * 1e8 * columns / 1e9, 3) + " GB");
+  EXPECT_TRUE(dialog.problems_text().contains(record)) << dialog.problems_text().toStdString();
 }
 
 TEST(MainWindow, ASimulationWithABadKeyReportsTheErrorAndOpensNoPlots) {
