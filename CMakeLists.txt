@@ -16,12 +16,23 @@ option(AMBSTUDIO_ENGINE_ONLY "Build only the engine and its tests (no Qt), e.g. 
 option(AMBSTUDIO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AMBSTUDIO_BENCHMARKS "Build the Google Benchmark targets in tests/bench" ON)
 option(AMBSTUDIO_WERROR "Treat compiler warnings as errors" OFF)
+# libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh). The engine and the targets only, all
+# instrumented for coverage with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(AMBSTUDIO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; engine only, nothing else)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+if(AMBSTUDIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AMBSTUDIO_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(AMBSTUDIO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -34,6 +45,10 @@ endif()
 enable_testing()
 
 add_subdirectory(engine)
+if(AMBSTUDIO_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_subdirectory(widgets)
   add_subdirectory(app)

@@ -42,6 +42,9 @@ ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 
+# The fuzz targets' corpora and crashers, replayed (fuzz/README.md).
+add_subdirectory(fuzz)
+
 # Qt suites (widgets, command line, GUI), on the offscreen platform.
 if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_executable(qt_tests

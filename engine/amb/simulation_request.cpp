@@ -40,6 +40,16 @@ void check_fields(const SimulationRequest& r, std::vector<std::string>& problems
     need(std::count(r.signals.begin(), it, *it) != 1, "signals: '" + *it + "' is listed twice");  // at its 2nd time
 }
 
+// Whether `text` can be a JSON string: dump() throws nlohmann's type_error for ill-formed UTF-8.
+bool is_json_text(const std::string& text) {
+  try {
+    (void)json(text).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
 // Runs `f`; an InvalidInput becomes one problem line.
 void collect(std::vector<std::string>& problems, const std::function<void()>& f) {
   try {
@@ -112,7 +122,10 @@ PreparedSimulation prepare(const SimulationRequest& r) {
 SimulationRequest simulation_request_from_json(const json& j, const std::string& where) {
   require(j.is_object(), where, "a simulation request is a JSON object");
   SimulationRequest r;
-  for (const auto& [key, v] : j.items()) {
+  for (const auto& item : j.items()) {
+    // Not a structured binding: the lambdas below use v, which clang before 16 cannot capture from one.
+    const std::string& key = item.key();
+    const json& v = item.value();
     const std::string at = where + ": field '" + key + "'";
     const auto text = [&] {
       require(v.is_string(), at, "expected a string");
@@ -172,15 +185,21 @@ SimulationRequest simulation_request_from_key_values(const std::vector<std::stri
   for (const std::string& item : items) {
     const auto eq = item.find('=');
     require(eq != std::string::npos && eq > 0, where + ": '" + item + "'", "expected key=value");
+    // The items become JSON strings, and the request must serialise (to_json(r).dump()).
+    require(is_json_text(item), where + ": '" + item + "'", "is not valid UTF-8 text");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1), at = where + ": '" + key + "'";
     const auto number = [&] {
       double x = 0;
       const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), x);
-      require(ec == std::errc() && end == value.data() + value.size(), at, "'" + value + "' is not a number");
+      // Finite: JSON has no NaN or Inf, so to_json would write null, which from_json refuses.
+      require(ec == std::errc() && end == value.data() + value.size() && std::isfinite(x), at,
+              "'" + value + "' is not a number");
       return x;
     };
-    if (key.rfind("set.", 0) == 0) j["set"][key.substr(4)] = value;
-    else if (key == "seed" || key == "point") {
+    if (key.rfind("set.", 0) == 0) {
+      require(!j.contains("set") || j["set"].is_object(), at, "'set' was given a value; give system keys as set.KEY=value");
+      j["set"][key.substr(4)] = value;
+    } else if (key == "seed" || key == "point") {
       const double x = number();
       j[key] = x >= 0 && x == std::floor(x) && x < 1.8e19 ? json(static_cast<std::uint64_t>(x)) : json(x);
     } else if (key == "duration_s" || key == "rate_hz") j[key] = number();

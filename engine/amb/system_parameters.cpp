@@ -145,7 +145,13 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
   const std::string text = is_bundled ? bundled.at(name_or_path) : io::read_text_file(name_or_path);
   const json j = io::parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
-  require(j.value("format", 0) == 1, where + ": key 'format'", "expected 1");
+  // Compared as JSON, and the header strings checked: j.value() throws nlohmann's type_error on a wrong type.
+  require(j.contains("format") && j["format"] == 1, where + ": key 'format'", "expected 1");
+  const auto header_text = [&](const char* key, const std::string& fallback) {
+    if (!j.contains(key)) return fallback;
+    require(j[key].is_string(), where + ": key '" + key + "'", "expected a string");
+    return j[key].get<std::string>();
+  };
   SystemParameters p;
   if (j.contains("base")) {
     require(j["base"].is_string(), where + ": key 'base'", "expected the name or path of a system");
@@ -160,8 +166,8 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
     if (p.controller != "pid" && std::filesystem::path(p.controller).is_relative())
       p.controller = (std::filesystem::path(name_or_path).parent_path() / p.controller).string();
   }
-  p.name = j.value("name", is_bundled ? name_or_path : std::filesystem::path(name_or_path).stem().string());
-  p.description = j.value("description", "");
+  p.name = header_text("name", is_bundled ? name_or_path : std::filesystem::path(name_or_path).stem().string());
+  p.description = header_text("description", "");
   return p;
 }
 

@@ -1,6 +1,43 @@
 #include "core/errors.hpp"
 
+#include <string_view>
+
 namespace ambstudio {
+namespace {
+
+// Length of the well-formed UTF-8 sequence that starts at s[i], or 0 (RFC 3629, table 3-7 of the Unicode
+// standard: no overlong forms, no surrogates, nothing above U+10FFFF).
+std::size_t sequence_length(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = byte(i);
+  if (lead < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+  if (lead >= 0xC2 && lead <= 0xDF) n = 2;
+  else if (lead >= 0xE0 && lead <= 0xEF) n = 3, lo = lead == 0xE0 ? 0xA0 : 0x80, hi = lead == 0xED ? 0x9F : 0xBF;
+  else if (lead >= 0xF0 && lead <= 0xF4) n = 4, lo = lead == 0xF0 ? 0x90 : 0x80, hi = lead == 0xF4 ? 0x8F : 0xBF;
+  if (n == 0 || i + n > s.size() || byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  return n;
+}
+
+std::string valid_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = sequence_length(s, i);
+    out.append(n > 0 ? s.substr(i, n) : "\xEF\xBF\xBD");  // U+FFFD REPLACEMENT CHARACTER
+    i += n > 0 ? n : 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+InvalidInput::InvalidInput(const std::string& message) : std::runtime_error(valid_utf8(message)) {}
+
+NumericalFailure::NumericalFailure(const std::string& message) : std::runtime_error(valid_utf8(message)) {}
 
 void require(bool condition, const std::string& where, const std::string& what) {
   if (!condition) throw InvalidInput(where + ": " + what);

@@ -80,7 +80,8 @@ json matrix_json(const Eigen::MatrixXd& M) {
 lti::StateSpace parse_model(const std::string& text, const std::string& where) {
   const json j = parse_json_text(text, where);
   require(j.is_object(), where, "expected a JSON object");
-  require(j.value("kind", "") == "state_space", where + ": field 'kind'", "expected \"state_space\"");
+  // Compared as JSON: j.value("kind", "") would throw nlohmann's type_error for a kind that is no string.
+  require(j.contains("kind") && j["kind"] == "state_space", where + ": field 'kind'", "expected \"state_space\"");
   double Ts = 0.0;
   if (j.contains("Ts")) {
     require(j["Ts"].is_number(), where + ": field 'Ts'", "expected a number (0 = continuous, else seconds)");

@@ -51,6 +51,8 @@ double uniform_rate_of(const std::vector<double>& t, const std::string& where) {
   require(t.size() >= 2, where, "a time column needs at least two samples");
   const double mean = (t.back() - t.front()) / double(t.size() - 1);
   require(mean > 0, where, "time column must increase");
+  // Steps so large (from ±1e308) or small (subnormal) that the step or the rate is not a finite number.
+  require(std::isfinite(mean) && std::isfinite(1.0 / mean), where, "time steps out of range (no finite sampling rate)");
   double lo = mean, hi = mean, ss = 0;
   for (size_t i = 1; i < t.size(); ++i) {
     const double d = t[i] - t[i - 1];

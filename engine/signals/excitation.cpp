@@ -57,7 +57,8 @@ const std::vector<int>& lfsr_taps(int bits) {
 }  // namespace
 
 double crest_factor(const Eigen::VectorXd& x) {
-  const double rms = std::sqrt(x.squaredNorm() / double(x.size()));
+  // stableNorm: squaredNorm overflows beyond |x| ~ 1e154 and underflows below ~ 1e-162.
+  const double rms = x.stableNorm() / std::sqrt(double(x.size()));
   return rms > 0 ? x.cwiseAbs().maxCoeff() / rms : 0.0;
 }
 
@@ -67,6 +68,8 @@ Excitation multisine(const MultisineOptions& o) {
   check_band(o.f0_hz, o.f1_hz, o.timing.rate_hz, "multisine");
   const double df = o.frequency_step_hz > 0 ? o.frequency_step_hz : o.timing.rate_hz / double(N);
   require(std::isfinite(df) && df > 0, "multisine", "frequency step must be positive");
+  // Bounds the line count (the cost is lines × samples) before the loop converts f/df to an integer.
+  require(o.f1_hz / df <= double(N), "multisine", "frequency step below f1/samples: more lines than samples");
   std::vector<double> f;
   for (long k = std::max(1L, long(std::ceil(o.f0_hz / df - 1e-9))); k * df <= o.f1_hz * (1 + 1e-12); ++k)
     f.push_back(k * df);
@@ -118,8 +121,10 @@ Excitation stepped_sweep(const SteppedSweepOptions& o) {
   check_amplitude(o.amplitude, "stepped sweep");
   check_band(o.f0_hz, o.f1_hz, o.timing.rate_hz, "stepped sweep");
   require(o.max_step_hz > 0, "stepped sweep", "max_step_hz must be positive");
-  const int steps = static_cast<int>(std::ceil((o.f1_hz - o.f0_hz) / o.max_step_hz - 1e-12)) + 1;
-  require(N >= steps, "stepped sweep", "fewer samples than frequency steps");
+  // Compared as a double: a tiny max_step_hz gives a count beyond int.
+  const double steps_needed = std::ceil((o.f1_hz - o.f0_hz) / o.max_step_hz - 1e-12) + 1;
+  require(steps_needed <= double(N), "stepped sweep", "fewer samples than frequency steps");
+  const int steps = static_cast<int>(steps_needed);
   std::vector<double> f(steps);
   for (int s = 0; s < steps; ++s) f[s] = steps == 1 ? o.f0_hz : o.f0_hz + (o.f1_hz - o.f0_hz) * s / (steps - 1);
   Eigen::VectorXd x(N);
@@ -222,7 +227,9 @@ Excitation spiral(const SpiralOptions& o) {
 Excitation step(const StepOptions& o) {
   const Eigen::Index N = sample_count(o.timing, "step");
   require(std::isfinite(o.amplitude) && o.amplitude != 0, "step", "amplitude must be non-zero");
-  require(o.start_time >= 0 && o.start_time < o.timing.duration, "step", "start time must lie inside the record");
+  // The last sample is at (N - 1)/rate: a later start would give a record of zeros.
+  require(o.start_time >= 0 && o.start_time <= double(N - 1) / o.timing.rate_hz, "step",
+          "start time must lie inside the record");
   Eigen::VectorXd x(N);
   for (Eigen::Index n = 0; n < N; ++n) x(n) = double(n) / o.timing.rate_hz >= o.start_time ? o.amplitude : 0.0;
   return finish(x, o.timing.rate_hz, "step of " + std::to_string(o.amplitude) + " at t = " + std::to_string(o.start_time) + " s");
