@@ -11,7 +11,7 @@
 #include <iostream>
 
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ambstudio::cli {

@@ -134,7 +134,7 @@ void add_margins(const lti::StateSpace& sys, json& report) {
   }
 }
 
-std::string number_text(const json& v, const std::string& if_null) {
+std::string message_text(const json& v, const std::string& if_null) {
   if (v.is_null()) return if_null;
   std::ostringstream s;
   s.precision(6);
@@ -147,8 +147,8 @@ std::string complex_list_text(const json& pairs) {
   std::string out;
   for (const auto& z : pairs) {
     const double im = z[1].get<double>();
-    out += (out.empty() ? "" : ", ") + number_text(z[0], "");
-    if (im != 0) out += (im < 0 ? " - " : " + ") + number_text(std::abs(im), "") + "j";
+    out += (out.empty() ? "" : ", ") + message_text(z[0], "");
+    if (im != 0) out += (im < 0 ? " - " : " + ") + message_text(std::abs(im), "") + "j";
   }
   return out;
 }
@@ -157,32 +157,32 @@ std::string matrix_text(const json& rows) {
   std::string out = "[";
   for (const auto& row : rows) {
     out += out.size() > 1 ? "; " : "";
-    for (std::size_t j = 0; j < row.size(); ++j) out += (j ? ", " : "") + number_text(row[j], "inf");
+    for (std::size_t j = 0; j < row.size(); ++j) out += (j ? ", " : "") + message_text(row[j], "inf");
   }
   return out + "]";
 }
 
 std::string peak_text(const json& p) {
   if (p["value"].is_null()) return "infinite (" + p["reason"].get<std::string>() + ")";
-  if (p["frequency_hz"].is_null()) return number_text(p["value"], "") + " as f -> inf";
-  return number_text(p["value"], "") + " at " + number_text(p["frequency_hz"], "") + " Hz";
+  if (p["frequency_hz"].is_null()) return message_text(p["value"], "") + " as f -> inf";
+  return message_text(p["value"], "") + " at " + message_text(p["frequency_hz"], "") + " Hz";
 }
 
 std::string margins_text(const json& r) {
   if (r.contains("margins_error")) return "margins: not computed (" + r["margins_error"].get<std::string>() + ")\n";
   const json& m = r["margins"];
   if (m.is_null()) return "margins: none (not a SISO model)\n";
-  std::string out = "margins: gain margin " + number_text(m["gain_margin"], "inf") + " at " +
-                    number_text(m["phase_crossover_hz"], "-") + " Hz (phase crossover), phase margin " +
-                    number_text(m["phase_margin_deg"], "inf") + " deg at " + number_text(m["gain_crossover_hz"], "-") +
+  std::string out = "margins: gain margin " + message_text(m["gain_margin"], "inf") + " at " +
+                    message_text(m["phase_crossover_hz"], "-") + " Hz (phase crossover), phase margin " +
+                    message_text(m["phase_margin_deg"], "inf") + " deg at " + message_text(m["gain_crossover_hz"], "-") +
                     " Hz (gain crossover), closed loop " +
                     (m["closed_loop_stable"].get<bool>() ? "stable" : "unstable") + "\n";
   out += "  all gain margins:";
   for (const auto& g : m["all_gain_margins"])
-    out += " " + number_text(g["value"], "inf") + " at " + number_text(g["frequency_hz"], "-") + " Hz;";
+    out += " " + message_text(g["value"], "inf") + " at " + message_text(g["frequency_hz"], "-") + " Hz;";
   out += "\n  all phase margins:";
   for (const auto& p : m["all_phase_margins"])
-    out += " " + number_text(p["value_deg"], "inf") + " deg at " + number_text(p["frequency_hz"], "-") + " Hz;";
+    out += " " + message_text(p["value_deg"], "inf") + " deg at " + message_text(p["frequency_hz"], "-") + " Hz;";
   return out + "\n";
 }
 
@@ -207,7 +207,7 @@ json lti_report(const lti::StateSpace& model) {
 
 std::string lti_report_text(const json& r) {
   std::ostringstream t;
-  t << (r["discrete"].get<bool>() ? "discrete (Ts = " + number_text(r["Ts"], "") + " s)" : std::string("continuous"))
+  t << (r["discrete"].get<bool>() ? "discrete (Ts = " + message_text(r["Ts"], "") + " s)" : std::string("continuous"))
     << " model, " << r["states"].size() << " states, inputs " << r["inputs"].dump() << ", outputs "
     << r["outputs"].dump() << "\n"
     << "stable: " << (r["stable"].get<bool>() ? "yes" : "no") << "\n"
@@ -216,7 +216,7 @@ std::string lti_report_text(const json& r) {
     << "DC gain: " << matrix_text(r["dc_gain"]) << "\n"
     << "H-infinity norm: " << peak_text(r["hinf"]) << "\n"
     << "L-infinity norm: " << peak_text(r["linf"]) << "\n"
-    << "H2 norm: " << number_text(r["h2"], "inf") << "\n"
+    << "H2 norm: " << message_text(r["h2"], "inf") << "\n"
     << margins_text(r);
   return t.str();
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 
 namespace ambstudio::amb {
 

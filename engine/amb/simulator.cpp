@@ -18,7 +18,7 @@
 #include "amb/signal_recorder.hpp"
 #include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 #include "stats/fit_measures.hpp"
 
 namespace ambstudio::amb {

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
 
 namespace ambstudio::io {

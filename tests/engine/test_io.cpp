@@ -8,7 +8,7 @@
 #include <matio.h>
 
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 #include "invalid_input.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"

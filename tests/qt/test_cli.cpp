@@ -87,13 +87,13 @@ TEST(Cli, UsageErrorsKeepTheJsonContractAndNameTheOption) {
 }
 
 // Bytes that are not UTF-8 (a file name, a --set key) cannot go into JSON as they are: nlohmann's dump
-// throws, which used to abort the program. The JSON replaces them by U+FFFD; stderr keeps them.
+// throws, which used to abort the program. Error messages replace them by U+FFFD (core/message_text.hpp).
 TEST(Cli, NonUtf8TextInMessagesStillGivesOneJsonObject) {
   const CliRun r = run_cli_args({"--json", "simulate", "--system", "\xff.json"});
   EXPECT_EQ(r.code, 3);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NE(j["message"].get<std::string>().find("\xEF\xBF\xBD.json"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("\xff.json"), std::string::npos);
+  EXPECT_NE(r.err.find("\xEF\xBF\xBD.json"), std::string::npos);
   const CliRun k = run_cli_args({"--json", "simulate", "--set", "kp\xff=1"});
   EXPECT_EQ(k.code, 3);
   EXPECT_NO_THROW(nlohmann::json::parse(k.out));

@@ -25,7 +25,7 @@
 #include "app/gui/project_model.hpp"
 #include "app/gui/simulation_dialog.hpp"
 #include "core/errors.hpp"
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 #include "io/csv.hpp"
 #include "io/model_file.hpp"
 #include "lti/transfer_function.hpp"
