@@ -18,6 +18,12 @@ fi
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(csv model system set request excitation_spec excitation_json)
 
+# libFuzzer is in libclang-rt-14-dev, which clang only recommends (and scripts/install-deps.sh does not
+# install: CI does not fuzz).
+if ! command -v clang++ >/dev/null || [ ! -f "$(clang++ -print-file-name=libclang_rt.fuzzer-x86_64.a)" ]; then
+  echo "fuzz.sh: needs clang and libFuzzer: apt-get install clang libclang-rt-14-dev" >&2
+  exit 2
+fi
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAMBSTUDIO_FUZZ=ON >/dev/null
 cmake --build build/fuzz -j2 --target "${targets[@]/#/fuzz_}" >/dev/null
 
