@@ -22,8 +22,8 @@ std::atomic<bool> json_mode{false}, progress_line_open{false}, polling_command{f
 std::atomic<int> interrupt_signal{0};  // the first SIGINT/SIGTERM received, 0 before
 const jobs::CancellationToken interrupt_token;
 
-// One JSON line that survives any bytes in the message: invalid UTF-8 (a file name, a --set key) is replaced
-// by U+FFFD in the JSON, while stderr keeps the bytes as given.
+// One JSON line whatever the strings hold: messages are UTF-8 already (core/errors.hpp), and a summary's
+// strings that are not (an --out name given in another encoding) have their bad bytes replaced by U+FFFD.
 std::string json_line(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
