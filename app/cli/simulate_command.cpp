@@ -1,5 +1,6 @@
 // `ambstudio-cli simulate`: one nonlinear AMB simulation (DESIGN.md command-line contract).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -48,6 +49,14 @@ class FileSink : public amb::SignalSink {
   std::unique_ptr<io::CsvStreamWriter> csv_;
 };
 
+// A record the disk cannot hold is refused before the run: at least 16 bytes a number in CSV (a real record
+// averages 19), 8 in .mat.
+void require_room_for_record(const std::string& out, const amb::SimulationRequest& r, const amb::SystemParameters& p) {
+  const double columns = double(r.signals.empty() ? amb::recorded_signal_names(p).size() : r.signals.size()) + 1;
+  const double bytes_per_value = io::extension_of(out) == "mat" ? 8 : 16;
+  io::require_free_space(out, std::ceil(r.duration_s * r.rate_hz) * columns * bytes_per_value);
+}
+
 // The request: the --request file (if given), then every option given on the command line over it.
 amb::SimulationRequest request_of(const SimulateArgs& a, const CLI::App& cmd) {
   amb::SimulationRequest r = a.request;
@@ -83,6 +92,7 @@ CommandResult run_simulation(const SimulateArgs& a, const CLI::App& cmd) {
   run.options.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   run.options.cancel = polled_interrupt_token();
   FileSink sink(a.out);
+  if (!a.out.empty()) require_room_for_record(a.out, request, run.system);
   const amb::SimulationSummary s = amb::simulate(run.system, run.options, sink);
   CommandResult r;
   r.summary = amb::summary_to_json(s, run.system);

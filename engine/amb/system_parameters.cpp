@@ -145,8 +145,10 @@ SystemParameters load_recursive(const std::string& name_or_path, std::set<std::s
   const auto& bundled = bundled_system_files();
   const bool is_bundled = bundled.count(name_or_path) > 0;
   const std::string where = is_bundled ? "system '" + name_or_path + "'" : name_or_path;
+  std::error_code error;
   if (!is_bundled)
-    require(std::filesystem::exists(name_or_path), name_or_path,
+    // The error_code form: a symlink loop or an unreadable directory is reported by read_text_file below.
+    require(std::filesystem::exists(name_or_path, error) || error, name_or_path,
             "no such system file, and not a bundled system (bundled: sensed, self_sensing)");
   const std::string text = is_bundled ? bundled.at(name_or_path) : io::read_text_file(name_or_path);
   const json j = io::parse_json_text(text, where);

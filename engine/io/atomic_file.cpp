@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <mutex>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 
 namespace ambstudio::io {
 namespace {
@@ -97,6 +99,15 @@ std::string temporary_path_beside(const std::string& path) {
   const std::string tmp = (dir / name).string();
   remember(tmp);
   return tmp;
+}
+
+void require_free_space(const std::string& path, double bytes) {
+  struct statvfs fs;
+  if (::statvfs(directory_of(path).c_str(), &fs) != 0) return;  // unknown: the writes are checked anyway
+  const double free_bytes = double(fs.f_bavail) * double(fs.f_frsize);
+  if (bytes > free_bytes)
+    throw InvalidInput(path + ": the output needs about " + format_number(bytes / 1e9, 3) + " GB, and its disk has " +
+                       format_number(free_bytes / 1e9, 3) + " GB free");
 }
 
 void discard_temporary(const std::string& temporary_path) {

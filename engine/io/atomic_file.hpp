@@ -22,6 +22,10 @@ std::string temporary_path_beside(const std::string& path);
 /// here at the latest), removes the temporary and throws InvalidInput.
 void move_into_place(const std::string& temporary_path, const std::string& path);
 
+/// Throws InvalidInput, with both figures, if `path`'s file system has less than `bytes` free (checked
+/// before a long run, so that a record that cannot fit is refused at once rather than after hours).
+void require_free_space(const std::string& path, double bytes);
+
 /// Removes an unfinished temporary (a writer that failed or was abandoned) and forgets it.
 void discard_temporary(const std::string& temporary_path);
 

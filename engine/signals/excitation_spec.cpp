@@ -123,7 +123,8 @@ Spec parse_json_file(const std::string& path) {
 
 Spec parse_spec(const std::string& text) {
   const bool is_file = text.size() > 5 && text.substr(text.size() - 5) == ".json";
-  if (is_file) require(std::filesystem::exists(text), text, "excitation file does not exist");
+  std::error_code error;  // the error_code form: a symlink loop is reported by read_text_file
+  if (is_file) require(std::filesystem::exists(text, error) || error, text, "excitation file does not exist");
   return is_file ? parse_json_file(text) : parse_inline(text);
 }
 

@@ -199,7 +199,7 @@ def memory_cases():
         ["simulate", "--duration", "0.002", "--excitation", "multisine:amplitude=1e-6,f0=1e-9,f1=1e6,duration=1"],
     ]
     return [base_case("memory (ulimit -v 4 GB): " + " ".join(a), ["--json"] + a, [0, 2, 3], memlimit=4096, timeout=20,
-                      regex=b"[0-9.]+ ?(GB|GiB|MB|MiB|bytes)|memory|estimat|rate|spacing|duration|\"ok\":true")
+                      regex=b"[0-9.]+ ?(GB|GiB|MB|MiB|bytes)|memory|estimat|rate|spacing|duration|no frequency bin|\"ok\":true")
             for a in big]
 
 
@@ -389,10 +389,12 @@ def main():
         for ext in ("csv", "mat"):
             for trial in range(6):
                 sig = signal.SIGINT if trial % 2 == 0 else signal.SIGTERM
-                t = rng.uniform(0.05, 1.5)
+                # After main() installed the handlers (the shared libraries take about 0.1 s to load); a run
+                # that finished first (exit 0) must have left its complete record.
+                t = rng.uniform(0.3, 1.5)
                 c = base_case(f"signal {sig.name} at {t:.3f} s into simulate --duration 5 --out r.{ext}",
                               ["--json", "simulate", "--duration", "5", "--out", f"r.{ext}"], [5, 0], timeout=30,
-                              regex=b"cancel|\"ok\":true")
+                              regex=b"cancel|\"ok\":true", expect=[f"r.{ext}".encode()])
                 r = one(c, send=(sig, t))
                 results.append(r)
 
