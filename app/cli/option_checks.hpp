@@ -10,16 +10,16 @@
 
 namespace ambstudio::cli {
 
-/// A finite number > 0 (or >= 0 with allow_zero).
-inline CLI::Validator finite_positive(bool allow_zero = false) {
+/// A finite number > 0.
+inline CLI::Validator finite_positive() {
   return CLI::Validator(
-      [allow_zero](std::string& text) -> std::string {
+      [](std::string& text) -> std::string {
         double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < 0 || (v == 0 && !allow_zero))
-          return "'" + text + "' is not a finite number " + (allow_zero ? ">= 0" : "> 0");
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v <= 0)
+          return "'" + text + "' is not a finite number > 0";
         return "";
       },
-      allow_zero ? "FINITE>=0" : "FINITE>0");
+      "FINITE>0");
 }
 
 /// A whole number 0 … 2^64 − 1, digits only (a seed: "-1" and overflowing values are refused, not wrapped).

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <matio.h>
@@ -314,9 +315,7 @@ TEST(AtomicFile, NonRegularDestinationsAndSourcesAreRefusedAndLeftAlone) {
   EXPECT_NE(error_of([&] { read_csv(fifo); }).find("not a regular file"), std::string::npos);
   EXPECT_NE(error_of([&] { write_text_atomically(d.path.string(), "x"); }).find("not a regular file"), std::string::npos);
   EXPECT_TRUE(fs::is_fifo(fifo));
-  int entries = 0;
-  for (auto& e : fs::directory_iterator(d.path)) entries += 1 + 0 * e.is_regular_file();
-  EXPECT_EQ(entries, 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(d.path), fs::directory_iterator()), 1);  // the FIFO alone
 }
 
 // What a SIGINT/SIGTERM handler calls: every temporary still open is removed; finished files stay.
