@@ -41,9 +41,8 @@ void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, 
   require(size.dpi >= 10 && size.dpi <= 2400, "figure dpi", "must lie in 10 … 2400");
   std::vector<int> weights = weights_in.empty() ? std::vector<int>(plots.size(), 1) : weights_in;
   require(weights.size() == plots.size(), "export_figure", "one weight per plot");
-  const std::string& target = path;
-  const std::string ext = io::extension_of(target);
-  require(ext == "png" || ext == "svg" || ext == "pdf", target,
+  const std::string ext = io::extension_of(path);
+  require(ext == "png" || ext == "svg" || ext == "pdf", path,
           (ext.empty() ? std::string("no file extension") : "unknown figure format '." + ext + "'") +
               " (expected .png, .svg or .pdf)");
   // Rendered into memory first: Qt's painters drop write errors silently, so the bytes are written (and every
@@ -60,7 +59,7 @@ void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, 
       QPainter painter(&image);
       draw_stack(painter, plots, area, weights);
     }
-    if (!image.save(&bytes, "PNG")) throw InvalidInput(target + ": encoding the PNG failed");
+    if (!image.save(&bytes, "PNG")) throw InvalidInput(path + ": encoding the PNG failed");
   } else if (ext == "svg") {
     QSvgGenerator gen;
     gen.setOutputDevice(&bytes);
@@ -80,7 +79,7 @@ void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, 
   }
   bytes.close();
   const QByteArray& data = bytes.data();
-  io::write_text_atomically(target, std::string_view(data.constData(), std::size_t(data.size())));
+  io::write_text_atomically(path, std::string_view(data.constData(), std::size_t(data.size())));
 }
 
 }  // namespace ambstudio::widgets

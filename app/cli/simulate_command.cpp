@@ -1,6 +1,5 @@
 // `ambstudio-cli simulate`: one nonlinear AMB simulation (DESIGN.md command-line contract).
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -52,9 +51,8 @@ class FileSink : public amb::SignalSink {
 // A record the disk cannot hold is refused before the run: at least 16 bytes a number in CSV (a real record
 // averages 19), 8 in .mat.
 void require_room_for_record(const std::string& out, const amb::SimulationRequest& r, const amb::SystemParameters& p) {
-  const double columns = double(r.signals.empty() ? amb::recorded_signal_names(p).size() : r.signals.size()) + 1;
   const double bytes_per_value = io::extension_of(out) == "mat" ? 8 : 16;
-  io::require_free_space(out, std::ceil(r.duration_s * r.rate_hz) * columns * bytes_per_value);
+  io::require_free_space(out, amb::record_values(r, p) * bytes_per_value);
 }
 
 // The request: the --request file (if given), then every option given on the command line over it.

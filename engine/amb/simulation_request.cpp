@@ -45,16 +45,6 @@ void check_fields(const SimulationRequest& r, std::vector<std::string>& problems
     need(std::count(r.signals.begin(), it, *it) != 1, "signals: '" + *it + "' is listed twice");  // at its 2nd time
 }
 
-// Whether `text` can be a JSON string: dump() throws nlohmann's type_error for ill-formed UTF-8.
-bool is_json_text(const std::string& text) {
-  try {
-    (void)json(text).dump();
-    return true;
-  } catch (const json::type_error&) {
-    return false;
-  }
-}
-
 // Runs `f`; an InvalidInput becomes one problem line.
 void collect(std::vector<std::string>& problems, const std::function<void()>& f) {
   try {
@@ -66,6 +56,10 @@ void collect(std::vector<std::string>& problems, const std::function<void()>& f)
 
 signals::Excitation excitation_of(const SimulationRequest& r, const SystemParameters& p) {
   return signals::excitation_from_spec(r.excitation, {r.duration_s, p.control_frequency}, r.seed);
+}
+
+std::size_t recorded_signal_count(const SimulationRequest& r, const SystemParameters& p) {
+  return r.signals.empty() ? recorded_signal_names(p).size() : r.signals.size();
 }
 
 // Half of what the machine (or ulimit -v) gives the process: the rest is for the program, its libraries and
@@ -93,16 +87,20 @@ void check_resources(const SimulationRequest& r, const SystemParameters& p, std:
 
 }  // namespace
 
+double record_values(const SimulationRequest& r, const SystemParameters& p) {
+  return std::ceil(r.duration_s * r.rate_hz) * double(recorded_signal_count(r, p) + 1);
+}
+
 ResourceEstimate estimate_resources(const SimulationRequest& r, const SystemParameters& p) {
   ResourceEstimate e;
-  const double columns = double(r.signals.empty() ? recorded_signal_names(p).size() : r.signals.size());
+  const double columns = double(recorded_signal_count(r, p));
   const int factor = int(std::lround(kBaseRate / r.rate_hz));
   if (factor > 1) e.filter_bytes = 16.0 * (spectral::automatic_filter_order(factor) + 1) * columns;
   if (!r.excitation.empty()) {
     const signals::ExcitationShape x = signals::excitation_shape(r.excitation, {r.duration_s, p.control_frequency});
     e.excitation_bytes = 24.0 * x.samples * x.channels;
   }
-  if (r.record_in_memory) e.record_bytes = 8.0 * std::ceil(r.duration_s * r.rate_hz) * (columns + 1);
+  if (r.record_in_memory) e.record_bytes = 8.0 * record_values(r, p);
   e.budget_bytes = memory_budget_bytes();
   return e;
 }
@@ -229,7 +227,7 @@ SimulationRequest simulation_request_from_key_values(const std::vector<std::stri
     const auto eq = item.find('=');
     require(eq != std::string::npos && eq > 0, where + ": '" + item + "'", "expected key=value");
     // The items become JSON strings, and the request must serialise (to_json(r).dump()).
-    require(is_json_text(item), where + ": '" + item + "'", "is not valid UTF-8 text");
+    require(is_valid_utf8(item), where + ": '" + item + "'", "is not valid UTF-8 text");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1), at = where + ": '" + key + "'";
     const auto number = [&] {
       double x = 0;

@@ -53,6 +53,8 @@ struct ResourceEstimate {
 };
 /// Throws InvalidInput if the excitation spec cannot be read (problems() reports that separately).
 ResourceEstimate estimate_resources(const SimulationRequest& request, const SystemParameters& system);
+/// The numbers a run's record holds: samples × (recorded signals + the time), for memory and disk estimates.
+double record_values(const SimulationRequest& request, const SystemParameters& system);
 
 /// What amb::simulate needs for a request (the caller adds progress and cancellation to `options`).
 struct PreparedSimulation {
