@@ -41,15 +41,21 @@ target_link_libraries(ambstudio-cli PRIVATE Qt5::Widgets)
 # GUI pieces shared by the executable and the GUI tests.
 add_library(ambstudio_gui
   gui/main_window.cpp
+  gui/main_window_actions.cpp
+  gui/workspace.cpp
   gui/project_model.cpp
+  gui/project_file.cpp
+  gui/result_views.cpp
+  gui/system_editor.cpp
   gui/job_runner.cpp
+  gui/jobs_panel.cpp
   gui/simulation_dialog.cpp
   gui/model_properties.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
   PUBLIC ambwidgets ambstudio::amb ambstudio::jobs Qt5::Widgets
-  PRIVATE ambstudio_reports ambstudio::core ambstudio::io)
+  PRIVATE ambstudio_reports ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
 
 add_executable(ambstudio gui/gui_main.cpp)
 target_link_libraries(ambstudio PRIVATE ambstudio_gui)

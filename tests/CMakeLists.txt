@@ -52,6 +52,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
     qt/test_widgets.cpp
     qt/test_cli.cpp
     qt/test_gui.cpp
+    qt/test_main_window.cpp
   )
   set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
   find_package(OSMesa REQUIRED)

@@ -4,6 +4,7 @@
 #include <QPointer>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 
 namespace ambstudio::gui {
 
@@ -11,40 +12,63 @@ JobRunner::JobRunner(int threads, QObject* parent)
     : QObject(parent), pool_(std::make_unique<jobs::ThreadPool>(threads)) {}
 
 JobRunner::~JobRunner() {
-  token_.cancel();
-  pool_.reset();  // waits for the jobs still running; they see the cancelled token and stop at their next check
+  cancel_all();
+  pool_.reset();  // waits for the jobs still running; they see their cancelled tokens and stop at their next check
 }
 
-void JobRunner::start(const QString& label, Work work) {
-  ++running_;
-  QPointer<JobRunner> self(this);
-  const jobs::CancellationToken token = token_;
-  // Queued invocations run on this object's (the GUI) thread, whichever thread the job is on.
-  auto post = [self](std::function<void(JobRunner*)> f) {
-    if (!self) return;
-    QMetaObject::invokeMethod(self.data(), [self, f] {
-      if (self) f(self.data());
-    }, Qt::QueuedConnection);
-  };
-  pool_->submit([=] {
-    jobs::ProgressCallback report = [=](double fraction, const std::string& message) {
-      post([=](JobRunner* r) { Q_EMIT r->progress(label, fraction, QString::fromStdString(message)); });
+namespace {
+
+// Queued invocations run on the runner's (the GUI) thread, whichever thread the job is on; none runs after
+// the runner is gone. `self` is made on the GUI thread.
+void post(const QPointer<JobRunner>& self, std::function<void(JobRunner*)> f) {
+  if (!self) return;
+  QMetaObject::invokeMethod(self.data(), [self, f = std::move(f)] {
+    if (self) f(self.data());
+  }, Qt::QueuedConnection);
+}
+
+}  // namespace
+
+int JobRunner::start(const QString& label, Work work) {
+  const int id = next_id_++;
+  const jobs::CancellationToken token;
+  tokens_.emplace(id, token);
+  Q_EMIT started(id, label);
+  const QPointer<JobRunner> self(this);
+  pool_->submit([self, id, token, work = std::move(work)] {
+    jobs::ProgressCallback report = [self, id](double fraction, const std::string& message) {
+      const QString text = QString::fromStdString(valid_utf8(message));
+      post(self, [id, fraction, text](JobRunner* r) { Q_EMIT r->progress(id, fraction, text); });
+    };
+    auto end = [self, id](std::function<void(JobRunner*)> signal) {
+      post(self, [id, signal = std::move(signal)](JobRunner* r) {
+        r->tokens_.erase(id);
+        signal(r);
+      });
     };
     try {
-      const QString message = work(report, token);
-      post([=](JobRunner* r) { --r->running_, Q_EMIT r->finished(label, message); });
+      auto done = std::make_shared<Completion>(work(report, token));
+      end([id, done](JobRunner* r) {
+        if (done->deliver) done->deliver();
+        done->deliver = nullptr;  // frees what the job delivered, now owned by its receiver
+        Q_EMIT r->finished(id, done->message);
+      });
     } catch (const Cancelled&) {
-      post([=](JobRunner* r) { --r->running_, Q_EMIT r->failed(label, "cancelled"); });
+      end([id](JobRunner* r) { Q_EMIT r->cancelled(id); });
     } catch (const std::exception& e) {
-      const QString what = e.what();
-      post([=](JobRunner* r) { --r->running_, Q_EMIT r->failed(label, what); });
+      const QString what = QString::fromStdString(valid_utf8(e.what()));
+      end([id, what](JobRunner* r) { Q_EMIT r->failed(id, what); });
     }
   });
+  return id;
+}
+
+void JobRunner::cancel(int id) {
+  if (const auto it = tokens_.find(id); it != tokens_.end()) it->second.cancel();
 }
 
 void JobRunner::cancel_all() {
-  token_.cancel();
-  token_ = jobs::CancellationToken();
+  for (auto& [id, token] : tokens_) token.cancel();
 }
 
 }  // namespace ambstudio::gui

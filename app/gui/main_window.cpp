@@ -1,180 +1,327 @@
 #include "app/gui/main_window.hpp"
 
 #include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
 #include <QDockWidget>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
-#include <QProgressBar>
-#include <QSplitter>
-#include <QStandardItem>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QScreen>
+#include <QSettings>
 #include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
 #include <QTreeView>
+#include <QTreeWidget>
+#include <QUndoStack>
 
 #include "app/gui/job_runner.hpp"
+#include "app/gui/jobs_panel.hpp"
 #include "app/gui/model_properties.hpp"
 #include "app/gui/project_model.hpp"
+#include "app/gui/result_views.hpp"
+#include "app/gui/system_editor.hpp"
+#include "app/gui/workspace.hpp"
+#include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
-#include "amb/simulation_request.hpp"
-#include "widgets/bode_plot.hpp"
-#include "widgets/display_units.hpp"
-#include "widgets/time_series_plot.hpp"
 
 namespace ambstudio::gui {
+namespace {
+
+QString view_key(int id) { return QString("entry:%1").arg(id); }
+
+// The properties of a data set: where it came from, its rate, length and signals with units.
+QWidget* record_properties(const ProjectEntry& e) {
+  nlohmann::json info = {{"source", e.source.toStdString()},
+                         {"samples", e.record->samples()},
+                         {"sample_rate_hz", e.record->sample_rate_hz},
+                         {"duration_s", double(e.record->samples()) / e.record->sample_rate_hz}};
+  nlohmann::json signals_by_unit = nlohmann::json::object();
+  for (std::size_t k = 0; k < e.record->names.size(); ++k)
+    signals_by_unit[e.record->names[k]] = e.record->units.empty() || e.record->units[k].empty() ? "?" : e.record->units[k];
+  info["signals"] = signals_by_unit;
+  auto* tree = new QTreeWidget;
+  tree->setColumnCount(2);
+  tree->setHeaderLabels({"property", "value"});
+  fill_json_tree(tree, info);
+  return tree;
+}
+
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent)
-    : QMainWindow(parent), project_(new ProjectModel(this)), tree_(new QTreeView), jobs_(new JobRunner(0, this)),
-      progress_(new QProgressBar) {
-  setWindowTitle(QString("AMB Studio %1").arg(AMBSTUDIO_VERSION));
-  resize(1200, 800);
+    : QMainWindow(parent), project_(new ProjectModel(this)), tree_(new QTreeView), workspace_(new Workspace),
+      jobs_(new JobRunner(0, this)), jobs_panel_(new JobsPanel(jobs_)), log_(new QPlainTextEdit),
+      properties_dock_(nullptr), undo_(new QUndoStack(this)), autosave_timer_(new QTimer(this)) {
+  setCentralWidget(workspace_);
   setDockNestingEnabled(true);
-
   tree_->setModel(project_);
-  tree_->expandAll();
-  auto* tree_dock = new QDockWidget("Project", this);
-  tree_dock->setObjectName("project_tree");
-  tree_dock->setWidget(tree_);
-  addDockWidget(Qt::LeftDockWidgetArea, tree_dock);
-  connect(tree_, &QTreeView::doubleClicked, this, &MainWindow::open_selected);
+  tree_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  tree_->setContextMenuPolicy(Qt::CustomContextMenu);
+  tree_->setToolTip("Double-click an entry to open its view; right-click for more");
+  connect(tree_, &QTreeView::doubleClicked, this, [this](const QModelIndex& i) {
+    if (const int id = project_->id_at(i)) open_entry(id);
+  });
+  connect(tree_, &QTreeView::customContextMenuRequested, this, &MainWindow::tree_context_menu);
+  connect(tree_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+          [this](const QModelIndex& i) { show_properties(project_->id_at(i)); });
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(5000);
+  add_panel("Project", "project_panel", tree_, Qt::LeftDockWidgetArea);
+  properties_dock_ = add_panel("Properties", "properties_panel", new QLabel("Select an entry in the project"),
+                               Qt::LeftDockWidgetArea);
+  QDockWidget* jobs = add_panel("Jobs", "jobs_panel", jobs_panel_, Qt::BottomDockWidgetArea);
+  QDockWidget* log_dock = add_panel("Log", "log_panel", log_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(jobs, log_dock);
+  jobs->raise();
 
-  auto* centre = new QLabel("Open a model (File \u2192 Open model…) or double-click an item in the project tree.");
-  centre->setAlignment(Qt::AlignCenter);
-  setCentralWidget(centre);
+  connect(jobs_, &JobRunner::started, this, [this](int, const QString& label) { log(label + " started"); });
+  connect(jobs_, &JobRunner::finished, this, [this](int, const QString& m) { log("finished: " + m); });
+  connect(jobs_, &JobRunner::cancelled, this, [this](int id) { log(QString("job %1 cancelled").arg(id)); });
+  connect(jobs_, &JobRunner::failed, this, [this](int, const QString& e) { log("failed: " + e); });
+  connect(project_, &ProjectModel::entry_removed, this, [this](int id) {
+    workspace_->close_view(view_key(id));
+    if (properties_id_ == id) show_properties(0);
+    set_modified(true);
+  });
+  connect(project_, &ProjectModel::entry_changed, this, [this](int id) {
+    if (const ProjectEntry* e = project_->entry(id)) workspace_->set_title(view_key(id), e->name);
+    set_modified(true);
+  });
+  connect(project_, &QStandardItemModel::rowsInserted, this, [this] { tree_->expandAll(); });
+  connect(autosave_timer_, &QTimer::timeout, this, [this] {
+    if (modified_) autosave_now();
+  });
+  autosave_timer_->start(60 * 1000);
 
-  progress_->setRange(0, 1000);
-  progress_->setMaximumWidth(240);
-  progress_->hide();
-  statusBar()->addPermanentWidget(progress_);
-  connect(jobs_, &JobRunner::progress, this, [this](const QString& label, double f, const QString& msg) {
-    progress_->show();
-    progress_->setValue(int(f * 1000));
-    statusBar()->showMessage(label + ": " + msg);
-  });
-  connect(jobs_, &JobRunner::finished, this, [this](const QString& label, const QString& msg) {
-    progress_->hide();
-    statusBar()->showMessage(label + " finished: " + msg, 10000);
-  });
-  connect(jobs_, &JobRunner::failed, this, [this](const QString& label, const QString& err) {
-    progress_->hide();
-    statusBar()->showMessage(label + " failed: " + err);
-  });
   build_menus();
-  statusBar()->showMessage("Ready");
+  new_project();
+  restore_layout();
+  statusBar()->showMessage("Ready. Press \u201cQuick start\u201d to simulate the bundled self-sensing bearing.");
 }
 
-void MainWindow::build_menus() {
-  auto* file = menuBar()->addMenu("&File");
-  auto* open = file->addAction("&Open model…");
-  open->setShortcut(QKeySequence::Open);
-  connect(open, &QAction::triggered, this, &MainWindow::open_model_dialog);
-  file->addSeparator();
-  auto* quit = file->addAction("&Quit");
-  quit->setShortcut(QKeySequence::Quit);
-  connect(quit, &QAction::triggered, this, &QWidget::close);
-  auto* sim = menuBar()->addMenu("&Simulation");
-  connect(sim->addAction("&Simulate AMB…"), &QAction::triggered, this, &MainWindow::simulation_dialog);
-  auto* jobs = menuBar()->addMenu("&Jobs");
-  connect(jobs->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
+// The jobs stop (and their pending results are dropped) before the project they would deliver to goes.
+MainWindow::~MainWindow() { delete jobs_; }
+
+QDockWidget* MainWindow::add_panel(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(name);  // saveState/restoreState find docks by name
+  dock->setWidget(widget);
+  addDockWidget(area, dock);
+  return dock;
 }
 
-void MainWindow::open_model_dialog() {
-  const QString path = QFileDialog::getOpenFileName(this, "Open state-space model", {}, "Models (*.json)");
-  if (!path.isEmpty()) open_model(path);
+void MainWindow::log(const QString& message) {
+  log_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss  ") + message);
+  statusBar()->showMessage(message, 10000);
 }
 
-void MainWindow::open_selected() {
-  const QString path = tree_->currentIndex().data(ProjectModel::kPathRole).toString();
-  if (!path.isEmpty()) open_model(path);
+QString MainWindow::log_text() const { return log_->toPlainText(); }
+
+QWidget* MainWindow::properties_widget() const { return properties_dock_->widget(); }
+
+// Window geometry and dock layout as the user left them, then clamped to the screen this runs on.
+void MainWindow::restore_layout() {
+  QSettings settings;
+  const bool restored = restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  workspace_->set_tabbed(settings.value("window/tabbed", true).toBool());
+  if (!restored) resize(1400, 900);
+  fit_to_screen();
+}
+
+void MainWindow::fit_to_screen() {
+  const QScreen* screen = this->screen() ? this->screen() : QApplication::primaryScreen();
+  if (!screen) return;
+  const QRect available = screen->availableGeometry();
+  const QSize size = this->size().boundedTo(available.size() * 0.95);
+  resize(size);
+  QRect frame(pos(), size);
+  if (!available.contains(frame)) move(available.topLeft() + QPoint((available.width() - size.width()) / 2,
+                                                                   (available.height() - size.height()) / 2));
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (modified_ && isVisible() && !qEnvironmentVariableIsSet("AMBSTUDIO_NO_PROMPTS")) {
+    const auto answer = QMessageBox::question(this, "AMB Studio", "Save the project before closing?",
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) return event->ignore();
+    if (answer == QMessageBox::Save) {
+      if (project_path_.isEmpty()) save_as_dialog();
+      else save_project(project_path_);
+      if (modified_) return event->ignore();
+    }
+  }
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  settings.setValue("window/tabbed", workspace_->tabbed());
+  jobs_->cancel_all();
+  QFile::remove(autosave_path());  // a clean exit: nothing to recover
+  event->accept();
+}
+
+void MainWindow::add_bundled_systems() {
+  for (const auto& name : amb::bundled_system_names()) {
+    ProjectEntry e;
+    e.kind = EntryKind::System;
+    e.name = e.source = QString::fromStdString(name);
+    project_->add(std::move(e));
+  }
+}
+
+int MainWindow::selected_id() const { return project_->id_at(tree_->currentIndex()); }
+
+void MainWindow::show_properties(int id) {
+  properties_id_ = id;
+  const ProjectEntry* e = project_->entry(id);
+  QWidget* widget = nullptr;
+  if (!e) widget = new QLabel("Select an entry in the project");
+  else if (e->kind == EntryKind::System) widget = new SystemEditor(project_, id, undo_);
+  else if (e->kind == EntryKind::Model) widget = new ModelPropertiesView(*e->model);
+  else if (e->kind == EntryKind::DataSet) widget = record_properties(*e);
+  else {
+    auto* tree = new QTreeWidget;
+    tree->setColumnCount(2);
+    tree->setHeaderLabels({"summary", "value"});
+    fill_json_tree(tree, e->summary);
+    widget = tree;
+  }
+  delete properties_dock_->widget();
+  properties_dock_->setWidget(widget);
+}
+
+void MainWindow::open_entry(int id) {
+  const ProjectEntry* e = project_->entry(id);
+  if (!e) return;
+  if (e->kind == EntryKind::System) {
+    show_properties(id);
+    properties_dock_->show();
+    properties_dock_->raise();
+    return;
+  }
+  workspace_->open_view(view_key(id), e->name, [e]() -> QWidget* {
+    if (e->kind == EntryKind::Model) return new BodeView({{e->name, e->model}});
+    if (e->kind == EntryKind::DataSet) return new RecordView(e->record);
+    return new SimulationView(*e);
+  });
+  show_properties(id);
+}
+
+void MainWindow::open_overlay(const std::vector<int>& ids) {
+  std::vector<BodeView::Curve> curves;
+  QStringList names, keys;
+  for (int id : ids)
+    if (const ProjectEntry* e = project_->entry(id); e && e->model) {
+      curves.push_back({e->name, e->model});
+      names << e->name;
+      keys << QString::number(id);
+    }
+  if (curves.empty()) return;
+  workspace_->open_view("overlay:" + keys.join(','), "Bode: " + names.join(", "),
+                        [&curves] { return new BodeView(curves); });
+}
+
+void MainWindow::delete_entry(int id) { project_->remove(id); }
+
+// An entry of `kind` read from `path` already, or 0: opening a file again shows what is there.
+int MainWindow::entry_from(EntryKind kind, const QString& path) const {
+  for (int id : project_->ids(kind))
+    if (project_->entry(id)->source == path) return id;
+  return 0;
 }
 
 bool MainWindow::open_model(const QString& path) {
+  if (const int id = entry_from(EntryKind::Model, path)) return open_entry(id), true;
   try {
-    const lti::StateSpace model = io::read_model(path.toStdString());
-    const QString name = QFileInfo(path).completeBaseName();
-    auto* plot = new widgets::BodePlot;
-    const auto [fmin, fmax] = widgets::default_frequency_range(model);
-    plot->add_model(name, model, fmin, fmax);
-    auto* dock = new QDockWidget("Bode: " + name, this);
-    dock->setObjectName("bode_" + name);
-    // The model's LTI properties (the `ambstudio-cli lti` numbers) beside its Bode plot, in the same dock.
-    auto* split = new QSplitter(Qt::Horizontal);
-    split->addWidget(plot);
-    split->addWidget(new ModelPropertiesView(model));
-    split->setStretchFactor(0, 3);
-    split->setStretchFactor(1, 1);
-    dock->setWidget(split);
-    addDockWidget(Qt::RightDockWidgetArea, dock);
-    project_->add_entry(ProjectModel::Category::Models, name, path);
-    tree_->expandAll();
-    statusBar()->showMessage("Opened " + path, 5000);
+    ProjectEntry e;
+    e.kind = EntryKind::Model;
+    e.source = path;
+    e.name = QFileInfo(path).completeBaseName();
+    e.model = std::make_shared<lti::StateSpace>(io::read_model(path.toStdString()));
+    const int id = project_->add(std::move(e));
+    set_modified(true);
+    open_entry(id);
+    log("Opened model " + path);
     return true;
-  } catch (const std::exception& e) {
-    statusBar()->showMessage(QString("Cannot open model: ") + e.what());
+  } catch (const std::exception& error) {
+    log(QString("Cannot open model: ") + QString::fromUtf8(error.what()));
     return false;
   }
 }
 
-int MainWindow::dock_count() const { return findChildren<QDockWidget*>().size(); }
-
-void MainWindow::simulation_dialog() {
-  SimulationDialog dialog(this);
-  if (dialog.exec() == QDialog::Accepted) run_simulation(dialog.request());
+bool MainWindow::import_data(const QString& path, double rate_hz) {
+  if (const int id = entry_from(EntryKind::DataSet, path)) return open_entry(id), true;
+  try {
+    io::ReadOptions options;
+    options.rate_hz = rate_hz;
+    ProjectEntry e;
+    e.kind = EntryKind::DataSet;
+    e.source = path;
+    e.name = QFileInfo(path).completeBaseName();
+    e.record = std::make_shared<io::TimeSeries>(io::read_time_series(path.toStdString(), options));
+    const int id = project_->add(std::move(e));
+    set_modified(true);
+    open_entry(id);
+    log("Imported data " + path);
+    return true;
+  } catch (const std::exception& error) {
+    log(QString("Cannot import data: ") + QString::fromUtf8(error.what()));
+    return false;
+  }
 }
 
-// The job's outcome, handed from the engine's thread to the GUI's finished handler, which takes it.
-struct SimulationOutcome {
-  io::TimeSeries record;
-  double retainer_clearance_m = 0;
-  nlohmann::json summary;
-};
-
-void MainWindow::run_simulation(const amb::SimulationRequest& request) {
-  const QString label = QString("simulation %1 (%2)").arg(++simulations_).arg(QString::fromStdString(request.system));
-  auto outcome = std::make_shared<SimulationOutcome>();
-  auto connection = std::make_shared<QMetaObject::Connection>();
-  *connection = connect(jobs_, &JobRunner::finished, this, [this, label, outcome, connection](const QString& done, const QString&) {
-    if (done != label) return;
-    disconnect(*connection);
-    const io::TimeSeries& record = outcome->record;
-    auto column = [&](const char* name) {
-      const Eigen::VectorXd c = record.signal(name);
-      return std::vector<double>(c.data(), c.data() + c.size());
-    };
-    // Axis labels and scales from the record's units (widgets/display_units.hpp), as the figures have them.
-    const widgets::DisplayScale length = widgets::display_scale_of(record.unit("y"));
-    const widgets::DisplayScale current = widgets::display_scale_of(record.unit("i1"));
-    auto* position = new widgets::TimeSeriesPlot("Rotor position", length.axis_label());
-    position->add_series("x", column("x"), record.sample_rate_hz, 0, length.factor);
-    position->add_series("y", column("y"), record.sample_rate_hz, 0, length.factor);
-    position->add_series("reference y", column("ref_y"), record.sample_rate_hz, 0, length.factor);
-    auto* currents = new widgets::TimeSeriesPlot("Coil currents", current.axis_label());
-    for (const char* c : {"i1", "i2", "i3", "i4"}) currents->add_series(c, column(c), record.sample_rate_hz, 0, current.factor);
-    auto* orbit = new widgets::OrbitPlot(column("x"), column("y"), outcome->retainer_clearance_m);
-    for (auto [title, widget] : {std::pair<QString, QWidget*>{"Position", position}, {"Currents", currents}, {"Orbit", orbit}}) {
-      auto* dock = new QDockWidget(label + ": " + title, this);
-      dock->setObjectName(label + title);
-      dock->setWidget(widget);
-      addDockWidget(Qt::RightDockWidgetArea, dock);
-    }
-    QStandardItem* entry = project_->add_entry(ProjectModel::Category::Results, label, "");
-    entry->setToolTip(QString::fromStdString(outcome->summary.dump(2)));
-    outcome->record = io::TimeSeries();  // the plots hold their copies
-    tree_->expandAll();
-  });
-  jobs_->start(label, [request, outcome](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
+  amb::SimulationRequest request = request_in;
+  request.record_in_memory = true;  // the views plot the whole record
+  const QString name = QString("%1 run %2").arg(QString::fromStdString(request.system)).arg(++simulations_);
+  return jobs_->start("simulation " + name, [this, request, name](const jobs::ProgressCallback& progress,
+                                                                  const jobs::CancellationToken& cancel) {
     amb::PreparedSimulation run = amb::prepare(request);
     run.options.progress = progress;
     run.options.cancel = cancel;
     amb::TimeSeriesSink sink;
     const amb::SimulationSummary s = amb::simulate(run.system, run.options, sink);
-    outcome->record = sink.take_record();
-    outcome->retainer_clearance_m = run.system.retainer_clearance;
-    outcome->summary = amb::summary_to_json(s, run.system);
-    return s.levitated ? QString("levitated, %1x real time").arg(s.realtime_factor, 0, 'f', 2)
-                       : QString("delevitated at %1 s").arg(s.delevitation_time);
+    auto entry = std::make_shared<ProjectEntry>();
+    entry->kind = EntryKind::Simulation;
+    entry->name = name;
+    entry->source = QString::fromStdString(request.system);
+    entry->record = std::make_shared<io::TimeSeries>(sink.take_record());
+    entry->request = amb::to_json(request);
+    entry->summary = amb::summary_to_json(s, run.system);
+    entry->retainer_clearance_m = run.system.retainer_clearance;
+    const QString message = s.levitated ? QString("%1 levitated, %2\u00d7 real time").arg(name).arg(s.realtime_factor, 0, 'f', 2)
+                                        : QString("%1 delevitated at %2 s").arg(name).arg(s.delevitation_time);
+    return JobRunner::Completion{message, [this, entry] {
+                                   const int id = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(id);
+                                 }};
   });
+}
+
+int MainWindow::quick_start() {
+  amb::SimulationRequest r;
+  r.system = "self_sensing";
+  r.duration_s = 0.3;
+  r.rate_hz = 20000;
+  r.excitation = "sweep:amplitude=20e-6,f0=5,f1=200,duration=0.3";
+  return run_simulation(r);
+}
+
+void MainWindow::set_modified(bool modified) {
+  modified_ = modified;
+  update_title();
+}
+
+void MainWindow::update_title() {
+  const QString name = project_path_.isEmpty() ? "untitled" : QFileInfo(project_path_).fileName();
+  setWindowTitle(QString("%1%2 \u2014 AMB Studio %3").arg(name, modified_ ? "*" : "", AMBSTUDIO_VERSION));
 }
 
 }  // namespace ambstudio::gui

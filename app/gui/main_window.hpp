@@ -1,44 +1,123 @@
 #pragma once
-// MainWindow: project tree on the left, a dock area for plots, a status bar with job progress.
+// MainWindow: the application shell. A central workspace of result views (tabs or tiles), and tool docks
+// around it: the project tree, the selected entry's properties, the jobs and the log. Every panel has an
+// entry in the View menu; the layout and window state are restored from QSettings and always fit the screen.
+// Projects are saved and reopened (project_file.hpp), autosaved for recovery after a crash; parameter edits
+// are undoable. Analyses run as jobs (JobRunner) and deliver their results as project entries.
 #include <QMainWindow>
+#include <QString>
 
-#include "app/gui/simulation_dialog.hpp"
+#include "amb/simulation_request.hpp"
+#include "widgets/figure_export.hpp"
 
 class QTreeView;
-class QProgressBar;
+class QPlainTextEdit;
+class QDockWidget;
+class QUndoStack;
+class QMenu;
+class QTimer;
 
 namespace ambstudio::gui {
 
 class ProjectModel;
+enum class EntryKind;
 class JobRunner;
+class JobsPanel;
+class Workspace;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
 
   ProjectModel* project() const { return project_; }
   JobRunner* jobs() const { return jobs_; }
-  /// Reads a state-space model file, lists it under Models and opens its Bode plot in a dock.
-  /// Returns false (and shows the reason in the status bar) if the file is invalid.
+  JobsPanel* jobs_panel() const { return jobs_panel_; }
+  Workspace* workspace() const { return workspace_; }
+  QUndoStack* undo_stack() const { return undo_; }
+  /// The entry whose properties the Properties dock shows (0: none).
+  int properties_entry() const { return properties_id_; }
+  QWidget* properties_widget() const;
+  QString log_text() const;
+
+  /// Reads a state-space model file into Models and opens its Bode view. Returns false (the reason in the
+  /// log and status bar) for an invalid file.
   bool open_model(const QString& path);
-  int dock_count() const;
-  /// Runs a simulation in the background (engine thread pool); when it is done, docks with the position
-  /// signals, the coil currents and the orbit open, and the run's summary (amb::summary_to_json, as the
-  /// CLI prints it) is the tool tip of its entry under Results. Progress shows in the status bar.
-  void run_simulation(const amb::SimulationRequest& request);
+  /// Reads a time series (CSV or .mat) into Data and opens its view; `rate_hz` for files without a time
+  /// column. Returns false with the reason logged.
+  bool import_data(const QString& path, double rate_hz = 0);
+  /// Opens (or focuses) the view of entry `id`; its properties go to the Properties dock.
+  void open_entry(int id);
+  /// One Bode view of several models.
+  void open_overlay(const std::vector<int>& model_ids);
+  /// Closes the entry's views and deletes it with its data.
+  void delete_entry(int id);
+  /// Runs a simulation in the background and returns its job id; when done, its result is a new entry under
+  /// Results and its view opens. Problems (a bad key, a request too large) end the job as failed.
+  int run_simulation(const amb::SimulationRequest& request);
+  /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
+  int quick_start();
+
+  /// Project file operations; false with the reason logged on failure.
+  void new_project();
+  bool save_project(const QString& path);
+  bool open_project(const QString& path);
+  QString project_path() const { return project_path_; }
+  bool is_modified() const { return modified_; }
+  /// Writes the autosave copy now (also done every minute while modified).
+  void autosave_now();
+  /// Where the autosave copy goes (the application's data folder).
+  static QString autosave_path();
+
+  /// Exports the view in front (its current plots) to PNG, SVG or PDF; false with the reason logged.
+  bool export_current_view(const QString& path, const widgets::FigureSize& size = {});
+  /// Exports every open view into `folder` as "<title>.<format>"; returns how many were written.
+  int export_all_views(const QString& folder, const QString& format, const widgets::FigureSize& size = {});
+  /// Writes the data behind the view in front (.csv or .mat); false with the reason logged.
+  bool export_view_data(const QString& path);
+
+ protected:
+  void closeEvent(class QCloseEvent* event) override;
 
  private:
+  QDockWidget* add_panel(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area);
   void build_menus();
-  void open_model_dialog();
-  void open_selected();
-  void simulation_dialog();
-  int simulations_ = 0;
+  void build_view_menu(QMenu* view);
+  void restore_layout();
+  void fit_to_screen();
+  void log(const QString& message);
+  void show_properties(int id);
+  void tree_context_menu(const QPoint& at);
+  void simulate_dialog(int system_id);
+  void rename_dialog(int id);
+  void export_entry_dialog(int id);
+  void export_view_dialog();
+  void save_as_dialog();
+  void open_project_dialog();
+  void import_data_dialog();
+  void remember_recent(const QString& path);
+  void rebuild_recent_menu();
+  void set_modified(bool modified);
+  void update_title();
+  void add_bundled_systems();
+  int selected_id() const;
+  int entry_from(EntryKind kind, const QString& path) const;
 
   ProjectModel* project_;
   QTreeView* tree_;
+  Workspace* workspace_;
   JobRunner* jobs_;
-  QProgressBar* progress_;
+  JobsPanel* jobs_panel_;
+  QPlainTextEdit* log_;
+  QDockWidget* properties_dock_;
+  QUndoStack* undo_;
+  QMenu* recent_menu_ = nullptr;
+  QTimer* autosave_timer_;
+  QString project_path_;
+  bool modified_ = false;
+  int properties_id_ = 0;
+  int simulations_ = 0;
 };
 
 }  // namespace ambstudio::gui

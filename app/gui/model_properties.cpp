@@ -74,6 +74,13 @@ void add_value(QTreeWidgetItem* parent, const QString& key, const json& value) {
 
 }  // namespace
 
+void fill_json_tree(QTreeWidget* tree, const json& object) {
+  tree->clear();
+  for (auto it = object.begin(); it != object.end(); ++it)
+    add_value(tree->invisibleRootItem(), QString::fromStdString(it.key()), it.value());
+  tree->expandAll();
+}
+
 ModelPropertiesView::ModelPropertiesView(const lti::StateSpace& model, QWidget* parent)
     : QWidget(parent), tree_(new QTreeWidget) {
   tree_->setColumnCount(2);
@@ -83,13 +90,10 @@ ModelPropertiesView::ModelPropertiesView(const lti::StateSpace& model, QWidget* 
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(tree_);
   try {
-    const json report = reports::lti_report(model);
-    for (auto it = report.begin(); it != report.end(); ++it)
-      add_value(tree_->invisibleRootItem(), QString::fromStdString(it.key()), it.value());
+    fill_json_tree(tree_, reports::lti_report(model));
   } catch (const NumericalFailure& e) {
     new QTreeWidgetItem(tree_->invisibleRootItem(), {"error", QString::fromUtf8(e.what())});
   }
-  tree_->expandAll();
 }
 
 }  // namespace ambstudio::gui

@@ -3,12 +3,17 @@
 // SISO margins) as a tree, built from reports::lti_report — the JSON of `ambstudio-cli lti` — so the GUI
 // and the command line show the same numbers. Meant to sit beside the model's Bode plot.
 #include <QWidget>
+#include <nlohmann/json.hpp>
 
 #include "lti/state_space.hpp"
 
 class QTreeWidget;
 
 namespace ambstudio::gui {
+
+/// Shows a JSON object as a two-column tree (key, value): objects and arrays of structured values as child
+/// rows, arrays of scalars on one line, [re, im] pairs under "poles" and "zeros" as complex numbers.
+void fill_json_tree(QTreeWidget* tree, const nlohmann::json& object);
 
 class ModelPropertiesView : public QWidget {
   Q_OBJECT

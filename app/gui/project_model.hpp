@@ -1,20 +1,73 @@
 #pragma once
-// ProjectModel: the project tree of the main window — systems, data sets, models and results, each
-// item carrying the path of the file behind it.
+// ProjectModel: what a project holds — systems (a bundled system or system file, plus the user's parameter
+// edits), data sets, models and results — as the main window's tree. Each entry has a stable id; the entry
+// owns its data (a model, a recorded time series), and deleting the entry frees it.
 #include <QStandardItemModel>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "io/time_series.hpp"
+#include "lti/state_space.hpp"
 
 namespace ambstudio::gui {
+
+enum class EntryKind { System, DataSet, Model, Simulation };
+
+struct ProjectEntry {
+  EntryKind kind = EntryKind::System;
+  QString name;
+  /// System: bundled name or system file; DataSet and Model: the file it came from (empty if none).
+  QString source;
+  std::map<std::string, std::string> overrides;      ///< System: the user's parameter edits (key → value text)
+  std::shared_ptr<const lti::StateSpace> model;      ///< Model
+  std::shared_ptr<const io::TimeSeries> record;      ///< DataSet, Simulation: the samples
+  nlohmann::json request;                            ///< Simulation: amb::to_json of the request that made it
+  nlohmann::json summary;                            ///< Simulation: amb::summary_to_json
+  double retainer_clearance_m = 0;                   ///< Simulation: radius of the retainer circle in the orbit
+};
 
 class ProjectModel : public QStandardItemModel {
   Q_OBJECT
  public:
+  /// The tree's top-level rows, in this order.
   enum class Category { Systems, Data, Models, Results };
-  static constexpr int kPathRole = Qt::UserRole + 1;
+  static constexpr int kIdRole = Qt::UserRole + 1;
 
   explicit ProjectModel(QObject* parent = nullptr);
-  /// Adds an entry under a category and returns it.
-  QStandardItem* add_entry(Category category, const QString& label, const QString& path);
+
+  /// Adds `entry` under its category (its name made unique there) and returns its id.
+  int add(ProjectEntry entry);
+  /// The entry with `id`, or nullptr.
+  const ProjectEntry* entry(int id) const;
+  /// Replaces the overrides of system `id`.
+  void set_overrides(int id, std::map<std::string, std::string> overrides);
+  void rename(int id, const QString& name);
+  /// Deletes the entry and its data.
+  void remove(int id);
+  /// Deletes every entry.
+  void clear_entries();
+  /// The ids of one kind, in tree order.
+  std::vector<int> ids(EntryKind kind) const;
+  /// The id of the entry at `index`, or 0 for a category row or an invalid index.
+  int id_at(const QModelIndex& index) const;
   QStandardItem* category_item(Category category) const;
+  /// Bytes of recorded samples held by all entries (each record counted once).
+  std::size_t held_bytes() const;
+  /// A name not yet used by an entry of `kind`: `base`, else "base (2)", "base (3)", …
+  QString unique_name(EntryKind kind, const QString& base) const;
+
+ Q_SIGNALS:
+  void entry_changed(int id);
+  void entry_removed(int id);
+
+ private:
+  QStandardItem* item_of(int id) const;
+  std::map<int, ProjectEntry> entries_;
+  int next_id_ = 1;
 };
+
+ProjectModel::Category category_of(EntryKind kind);
 
 }  // namespace ambstudio::gui

@@ -1,5 +1,9 @@
 #include "app/gui/simulation_dialog.hpp"
 
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+#include <qwt_scale_engine.h>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
@@ -7,34 +11,76 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPushButton>
+#include <QSettings>
 #include <QSpinBox>
+#include <QTimer>
 #include <limits>
 
 #include "amb/system_parameters.hpp"
+#include "app/gui/system_editor.hpp"
 #include "core/errors.hpp"
+#include "signals/excitation_spec.hpp"
+#include "spectral/fft.hpp"
+#include "widgets/plot_style.hpp"
 
 namespace ambstudio::gui {
+namespace {
+
+constexpr const char* kMarkStyle = "border: 2px solid #b00020";
+constexpr double kDefaultDuration = 0.2;   ///< s: a first look, a few seconds of computing
+constexpr double kPreviewSamples = 1 << 18;  ///< the preview shows at most this many samples (the first part)
+
+QwtPlot* preview_plot(const QString& title, const QString& x_label, bool log_x) {
+  auto* p = new QwtPlot;
+  widgets::apply_plot_style(p);
+  p->setTitle(title);
+  p->setAxisTitle(QwtPlot::xBottom, x_label);
+  if (log_x) p->setAxisScaleEngine(QwtPlot::xBottom, new QwtLogScaleEngine);
+  p->setMinimumSize(260, 160);
+  return p;
+}
+
+void show_curve(QwtPlot* plot, const std::vector<double>& x, const std::vector<double>& y) {
+  plot->detachItems(QwtPlotItem::Rtti_PlotCurve, true);
+  if (!x.empty()) {
+    auto* c = new QwtPlotCurve;
+    c->setPen(QPen(widgets::curve_colour(0), 1.0));
+    c->setSamples(x.data(), y.data(), int(x.size()));
+    c->attach(plot);
+  }
+  plot->replot();
+}
+
+}  // namespace
 
 SimulationDialog::SimulationDialog(QWidget* parent)
     : QDialog(parent), system_(new QComboBox), point_(new QComboBox), axis_(new QComboBox),
       duration_(new QDoubleSpinBox), rate_(new QDoubleSpinBox), seed_(new QSpinBox), excitation_(new QLineEdit),
-      other_keys_(new QLineEdit), problems_(new QLabel) {
+      other_keys_(new QLineEdit), problems_(new QLabel), ok_(nullptr), check_timer_(new QTimer(this)),
+      waveform_(preview_plot("Excitation", "Time [s]", false)),
+      spectrum_(preview_plot("Amplitude spectrum", "Frequency [Hz]", true)) {
   setWindowTitle("Simulate AMB");
   const amb::SimulationRequest defaults;
   for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
   system_->setCurrentText(QString::fromStdString(defaults.system));
   point_->addItems({"1 reference", "2 controller output", "3 output"});
+  point_->setToolTip("Where the excitation enters the loop (figure 3.14 of the reference)");
   axis_->addItems({"y", "x", "xy"});
-  duration_->setRange(0.001, 100), duration_->setDecimals(3), duration_->setValue(0.2), duration_->setSuffix(" s");
+  duration_->setRange(0.001, 100), duration_->setDecimals(3), duration_->setSuffix(" s");
   rate_->setRange(1000, 1e6), rate_->setDecimals(0), rate_->setValue(defaults.rate_hz), rate_->setSuffix(" Hz");
+  rate_->setToolTip("Rate of the recorded signals: 1 MHz divided by an integer");
   seed_->setRange(0, std::numeric_limits<int>::max()), seed_->setValue(static_cast<int>(defaults.seed));
   seed_->setToolTip("Seed of the sensor noise and of random excitations without a seed of their own");
   problems_->setWordWrap(true);
   problems_->setStyleSheet("color: #b00020");
   problems_->hide();
   excitation_->setPlaceholderText("e.g. sweep:amplitude=50e-6,f0=5,f1=300");
+  excitation_->setToolTip("An excitation spec (DESIGN.md): sweep, chirp, multisine, rectangular, square_orbit, prbs, "
+                          "white, pink, spiral, step; amplitudes in SI units of the injection point");
   other_keys_->setPlaceholderText("e.g. amplifier_current_limit=4, sensor_noise=1e-7");
   // One check box per switch of the system file, with its description as tool tip.
   auto* effects = new QGroupBox("Effects");
@@ -42,13 +88,14 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   int n = 0;
   for (const auto& info : amb::parameter_catalogue()) {
     if (!info.is_switch) continue;
-    auto* box = new QCheckBox(QString::fromStdString(info.key));
-    box->setToolTip(QString::fromStdString(info.description));
+    auto* box = new QCheckBox(friendly_name(info.key));
+    box->setToolTip(QString::fromStdString(info.key + ": " + info.description));
     grid->addWidget(box, n / 2, n % 2);
     switches_[info.key] = box;
+    connect(box, &QCheckBox::toggled, this, &SimulationDialog::schedule_check);
     ++n;
   }
-  auto* form = new QFormLayout(this);
+  auto* form = new QFormLayout;
   form->addRow("System", system_);
   form->addRow("Duration", duration_);
   form->addRow("Recorded rate", rate_);
@@ -58,23 +105,79 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   form->addRow("Seed", seed_);
   form->addRow(effects);
   form->addRow("Other keys", other_keys_);
+  auto* preview = new QVBoxLayout;
+  preview->addWidget(waveform_);
+  preview->addWidget(spectrum_);
+  auto* columns = new QHBoxLayout;
+  columns->addLayout(form, 3);
+  columns->addLayout(preview, 2);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  ok_ = buttons->button(QDialogButtonBox::Ok);
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-  form->addRow(problems_);
-  form->addRow(buttons);
-  connect(system_, &QComboBox::currentTextChanged, this, [this] { show_switches_of_system(); });
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(columns);
+  layout->addWidget(problems_);
+  layout->addWidget(buttons);
+
+  check_timer_->setSingleShot(true);
+  check_timer_->setInterval(250);
+  connect(check_timer_, &QTimer::timeout, this, &SimulationDialog::revalidate);
+  connect(system_, &QComboBox::currentTextChanged, this, [this] {
+    show_switches_of_system();
+    if (!loading_) recall_settings();
+    schedule_check();
+  });
+  for (QDoubleSpinBox* box : {duration_, rate_})
+    connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &SimulationDialog::schedule_check);
+  connect(seed_, qOverload<int>(&QSpinBox::valueChanged), this, &SimulationDialog::schedule_check);
+  for (QComboBox* box : {point_, axis_})
+    connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this, &SimulationDialog::schedule_check);
+  for (QLineEdit* edit : {excitation_, other_keys_})
+    connect(edit, &QLineEdit::textChanged, this, &SimulationDialog::schedule_check);
   show_switches_of_system();
+  recall_settings();
+  revalidate();
+}
+
+void SimulationDialog::set_system(const QString& source, const std::map<std::string, std::string>& overrides) {
+  loading_ = true;
+  if (system_->findText(source) < 0) system_->addItem(source);
+  system_->setCurrentText(source);
+  loading_ = false;
+  recall_settings();
+  QStringList others;
+  for (const auto& [key, value] : overrides) {
+    if (QCheckBox* box = switch_box(key)) box->setChecked(value == "true" || value == "1");
+    else others << QString::fromStdString(key + "=" + value);
+  }
+  other_keys_->setText(others.join(", "));
+  revalidate();
 }
 
 void SimulationDialog::show_switches_of_system() {
-  const amb::SystemParameters p = amb::load_system(system_->currentText().toStdString());
-  for (auto& [key, box] : switches_) box->setChecked(amb::switch_value(p, key));
+  try {
+    const amb::SystemParameters p = amb::load_system(system_->currentText().toStdString());
+    for (auto& [key, box] : switches_) box->setChecked(amb::switch_value(p, key));
+  } catch (const InvalidInput&) {
+    // a system file that does not load: revalidate() lists why
+  }
 }
 
 QCheckBox* SimulationDialog::switch_box(const std::string& key) const {
   const auto it = switches_.find(key);
   return it == switches_.end() ? nullptr : it->second;
+}
+
+std::map<std::string, std::string> SimulationDialog::other_keys() const {
+  std::map<std::string, std::string> keys;
+  for (const QString& item : other_keys_->text().split(',', Qt::SkipEmptyParts)) {
+    const QString text = item.trimmed();
+    const int eq = text.indexOf('=');
+    if (eq <= 0) throw InvalidInput("Other keys: \u201c" + text.toStdString() + "\u201d is not of the form key=value");
+    keys[text.left(eq).trimmed().toStdString()] = text.mid(eq + 1).trimmed().toStdString();
+  }
+  return keys;
 }
 
 amb::SimulationRequest SimulationDialog::request() const {
@@ -88,26 +191,110 @@ amb::SimulationRequest SimulationDialog::request() const {
   r.seed = static_cast<std::uint64_t>(seed_->value());
   r.record_in_memory = true;  // the window plots the whole record
   for (const auto& [key, box] : switches_) r.overrides[key] = box->isChecked() ? "true" : "false";
-  for (const QString& item : other_keys_->text().split(',', Qt::SkipEmptyParts)) {
-    const auto [key, value] = amb::parse_override(item.trimmed().toStdString());
-    r.overrides[key] = value;
-  }
+  for (const auto& [key, value] : other_keys()) r.overrides[key] = value;
   return r;
 }
 
 QString SimulationDialog::problems_text() const { return problems_->isHidden() ? QString() : problems_->text(); }
 
+void SimulationDialog::schedule_check() { check_timer_->start(); }
+
+void SimulationDialog::revalidate() {
+  check_timer_->stop();
+  std::vector<std::string> problems;
+  try {
+    problems = request().problems();
+  } catch (const InvalidInput& e) {
+    problems = {e.what()};
+  }
+  QStringList lines;
+  for (const auto& p : problems) lines << QString::fromStdString(p);
+  problems_->setText(lines.join('\n'));
+  problems_->setVisible(!problems.empty());
+  ok_->setEnabled(problems.empty());
+  mark(problems);
+  update_preview();
+}
+
+// The fields a problem names, by the field words the request's messages start with.
+void SimulationDialog::mark(const std::vector<std::string>& problems) {
+  const std::vector<std::pair<const char*, QWidget*>> fields = {
+      {"excitation", excitation_}, {"duration", duration_}, {"resources", duration_}, {"rate", rate_},
+      {"axis", axis_},             {"point", point_},       {"Other keys", other_keys_}, {"key '", other_keys_},
+      {"system", system_}};
+  for (const auto& [word, widget] : fields) widget->setStyleSheet({});
+  for (const std::string& p : problems)
+    for (const auto& [word, widget] : fields)
+      if (p.find(word) != std::string::npos) {
+        widget->setStyleSheet(kMarkStyle);
+        if (std::string(word) == "resources") rate_->setStyleSheet(kMarkStyle);
+        break;
+      }
+}
+
+std::vector<QWidget*> SimulationDialog::marked_fields() const {
+  std::vector<QWidget*> out;
+  for (QWidget* w : std::initializer_list<QWidget*>{system_, duration_, rate_, excitation_, point_, axis_, other_keys_})
+    if (!w->styleSheet().isEmpty()) out.push_back(w);
+  return out;
+}
+
+// Waveform and one-sided amplitude spectrum (2|X_k|/N) of the first channel, over the first
+// kPreviewSamples samples at most.
+void SimulationDialog::update_preview() {
+  std::vector<double> t, v, f, a;
+  const std::string spec = excitation_->text().trimmed().toStdString();
+  if (!spec.empty()) {
+    try {
+      const double rate = rate_->value();
+      const double duration = std::min(duration_->value(), kPreviewSamples / rate);
+      const signals::Excitation e = signals::excitation_from_spec(spec, {duration, rate}, std::uint64_t(seed_->value()));
+      const Eigen::VectorXd x = e.values.col(0);
+      const Eigen::Index n = x.size();
+      for (Eigen::Index k = 0; k < n; ++k) t.push_back(double(k) / e.sample_rate_hz), v.push_back(x(k));
+      const Eigen::VectorXcd bins = spectral::fft_real(x);
+      for (Eigen::Index k = 1; k < bins.size(); ++k)
+        f.push_back(double(k) * e.sample_rate_hz / double(n)), a.push_back(2 * std::abs(bins(k)) / double(n));
+    } catch (const InvalidInput&) {
+      t.clear(), v.clear(), f.clear(), a.clear();  // the problem is listed by revalidate()
+    }
+  }
+  show_curve(waveform_, t, v);
+  show_curve(spectrum_, f, a);
+}
+
+void SimulationDialog::remember_settings() const {
+  QSettings settings;
+  settings.beginGroup("simulation/" + system_->currentText());
+  settings.setValue("duration", duration_->value());
+  settings.setValue("rate", rate_->value());
+  settings.setValue("excitation", excitation_->text());
+  settings.setValue("point", point_->currentIndex());
+  settings.setValue("axis", axis_->currentText());
+  settings.setValue("seed", seed_->value());
+  settings.setValue("other_keys", other_keys_->text());
+}
+
+// The settings last used with this system, or the defaults for one not used yet.
+void SimulationDialog::recall_settings() {
+  QSettings settings;
+  settings.beginGroup("simulation/" + system_->currentText());
+  const amb::SimulationRequest defaults;
+  duration_->setValue(settings.value("duration", kDefaultDuration).toDouble());
+  rate_->setValue(settings.value("rate", defaults.rate_hz).toDouble());
+  excitation_->setText(settings.value("excitation").toString());
+  point_->setCurrentIndex(settings.value("point", defaults.point - 1).toInt());
+  axis_->setCurrentText(settings.value("axis", QString::fromStdString(defaults.axis)).toString());
+  seed_->setValue(settings.value("seed", int(defaults.seed)).toInt());
+  other_keys_->setText(settings.value("other_keys").toString());
+}
+
 // OK runs only a request that can run; otherwise the problems are shown here, in the dialog.
 void SimulationDialog::accept() {
-  std::string error;
-  try {
-    request().is_valid(&error);
-  } catch (const InvalidInput& e) {
-    error = e.what();
-  }
-  problems_->setText(QString::fromStdString(error));
-  problems_->setVisible(!error.empty());
-  if (error.empty()) QDialog::accept();
+  revalidate();
+  if (!problems_->isHidden()) return;
+  remember_settings();
+  QDialog::accept();
 }
 
 }  // namespace ambstudio::gui

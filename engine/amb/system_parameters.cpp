@@ -187,6 +187,12 @@ bool switch_value(const SystemParameters& p, const std::string& key) {
   throw InvalidInput("system: '" + key + "' is not a switch");
 }
 
+double number_value(const SystemParameters& p, const std::string& key) {
+  for (const auto& k : number_keys())
+    if (key == k.key) return p.*k.member;
+  throw InvalidInput("system: '" + key + "' is not a number key");
+}
+
 const std::vector<ParameterInfo>& parameter_catalogue() {
   static const std::vector<ParameterInfo> c = [] {
     std::vector<ParameterInfo> v;

@@ -84,6 +84,9 @@ struct ParameterInfo {
 const std::vector<ParameterInfo>& parameter_catalogue();
 /// The value of switch `key` in p. Throws InvalidInput for a key that is not a switch.
 bool switch_value(const SystemParameters& p, const std::string& key);
+/// The value of number key `key` in p (SI units, as parameter_catalogue). Throws InvalidInput for a key
+/// that is not a number key.
+double number_value(const SystemParameters& p, const std::string& key);
 
 /// Names of the bundled systems ("sensed", "self_sensing").
 std::vector<std::string> bundled_system_names();

@@ -1,7 +1,12 @@
-// GUI: the main window opens a model into a Bode dock; jobs run without blocking the event loop.
+// GUI pieces: the model properties, the job runner (jobs run without blocking the event loop, each with its
+// own cancel) and the simulation dialog. The main window's tests are in test_main_window.cpp.
 #include <gtest/gtest.h>
 
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+
 #include <QCheckBox>
+#include <QPushButton>
 #include <QComboBox>
 #include <QCoreApplication>
 #include <QDoubleSpinBox>
@@ -42,21 +47,6 @@ void process_events_until(Done done, int timeout_ms) {
 }
 }  // namespace
 
-TEST(MainWindow, OpensAModelIntoABodeDockAndRefusesABadOne) {
-  gui::MainWindow w;
-  w.show();
-  const int docks = w.dock_count();
-  EXPECT_EQ(docks, 1);  // the project tree
-  const auto path = std::filesystem::temp_directory_path() / ("ambstudio_gui_" + std::to_string(::getpid()) + ".json");
-  io::write_model(path.string(), lti::to_state_space(lti::TransferFunction{{1.0}, {1.0, 1.0}, 0.0}));
-  EXPECT_TRUE(w.open_model(QString::fromStdString(path.string())));
-  EXPECT_EQ(w.dock_count(), docks + 1);
-  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Models)->rowCount(), 1);
-  EXPECT_FALSE(w.open_model("/nonexistent/model.json"));
-  EXPECT_EQ(w.dock_count(), docks + 1);
-  std::filesystem::remove(path);
-}
-
 namespace {
 // The value column of the row at `path` (keys from the root, e.g. {"hinf", "value"}); empty if absent.
 QString property_text(const QTreeWidget* tree, const QStringList& path) {
@@ -95,51 +85,53 @@ TEST(ModelPropertiesView, ShowsTheLtiReportOfTheModel) {
 TEST(JobRunner, EventLoopKeepsTurningWhileAJobRuns) {
   gui::JobRunner runner(2);
   int ticks = 0, progress_calls = 0;
-  bool done = false;
+  bool done = false, delivered = false;
   QString message;
-  QObject::connect(&runner, &gui::JobRunner::progress, [&](const QString&, double, const QString&) { ++progress_calls; });
-  QObject::connect(&runner, &gui::JobRunner::finished, [&](const QString&, const QString& m) { done = true, message = m; });
+  QObject::connect(&runner, &gui::JobRunner::progress, [&](int, double, const QString&) { ++progress_calls; });
+  QObject::connect(&runner, &gui::JobRunner::finished, [&](int, const QString& m) { done = true, message = m; });
   QTimer timer;
   QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
   timer.start(10);
-  runner.start("sleepy", [](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+  const int id = runner.start("sleepy", [&delivered](const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
     for (int i = 0; i < 10; ++i) {
       cancel.throw_if_cancelled();
       std::this_thread::sleep_for(std::chrono::milliseconds(30));
       progress((i + 1) / 10.0, "step");
     }
-    return QString("ok");
+    return gui::JobRunner::Completion{"ok", [&delivered] { delivered = true; }};
   });
+  EXPECT_EQ(id, 1);
+  EXPECT_EQ(runner.running(), 1);
   process_events_until([&] { return done; }, 10000);
   ASSERT_TRUE(done);
+  EXPECT_TRUE(delivered);  // on the GUI thread, before `finished`
   EXPECT_EQ(message, "ok");
   EXPECT_EQ(progress_calls, 10);
   EXPECT_GE(ticks, 10);  // the GUI thread handled timer events during the 300 ms job
   EXPECT_EQ(runner.running(), 0);
 }
 
-TEST(JobRunner, CancellationAndFailureAreReported) {
-  gui::JobRunner runner(1);
-  QString error;
-  QObject::connect(&runner, &gui::JobRunner::failed, [&](const QString&, const QString& e) { error = e; });
-  runner.start("failing", [](const jobs::ProgressCallback&, const jobs::CancellationToken&) -> QString {
+// Two jobs at once: cancelling one leaves the other running to its end, and each reports its own outcome.
+TEST(JobRunner, EachJobIsCancelledAloneAndFailuresAreReported) {
+  gui::JobRunner runner(2);
+  std::map<int, QString> outcome;
+  QObject::connect(&runner, &gui::JobRunner::finished, [&](int id, const QString& m) { outcome[id] = "finished " + m; });
+  QObject::connect(&runner, &gui::JobRunner::cancelled, [&](int id) { outcome[id] = "cancelled"; });
+  QObject::connect(&runner, &gui::JobRunner::failed, [&](int id, const QString& e) { outcome[id] = "failed " + e; });
+  auto slow = [](const jobs::ProgressCallback&, const jobs::CancellationToken& cancel) {
+    for (int i = 0; i < 40; ++i) cancel.throw_if_cancelled(), std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return gui::JobRunner::Completion{"done", {}};
+  };
+  const int a = runner.start("a", slow), b = runner.start("b", slow);
+  runner.cancel(a);
+  process_events_until([&] { return outcome.size() == 2; }, 10000);
+  EXPECT_EQ(outcome[a], "cancelled");
+  EXPECT_EQ(outcome[b], "finished done");
+  const int c = runner.start("failing", [](const jobs::ProgressCallback&, const jobs::CancellationToken&) -> gui::JobRunner::Completion {
     throw std::runtime_error("boom");
   });
-  process_events_until([&] { return !error.isEmpty(); }, 10000);
-  EXPECT_EQ(error, "boom");
-}
-
-TEST(MainWindow, RunsASimulationInTheBackgroundAndOpensItsPlots) {
-  gui::MainWindow w;
-  const int docks = w.dock_count();
-  amb::SimulationRequest r;
-  r.duration_s = 0.02;
-  r.excitation = "multisine:amplitude=10e-6,f0=5,f1=100";
-  w.run_simulation(r);
-  EXPECT_EQ(w.dock_count(), docks);  // returned at once; the job runs on the engine's pool
-  process_events_until([&] { return w.dock_count() >= docks + 3; }, 30000);
-  EXPECT_EQ(w.dock_count(), docks + 3);  // position, currents, orbit
-  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 1);
+  process_events_until([&] { return outcome.count(c) > 0; }, 10000);
+  EXPECT_EQ(outcome[c], "failed boom");
 }
 
 TEST(SimulationDialog, ShowsTheSystemsEffectSwitchesAndPassesOverrides) {
@@ -191,19 +183,6 @@ TEST(SimulationDialog, ARecordTooLargeForMemoryIsRefusedWithTheEstimate) {
   EXPECT_TRUE(dialog.problems_text().contains(record)) << dialog.problems_text().toStdString();
 }
 
-TEST(MainWindow, ASimulationWithABadKeyReportsTheErrorAndOpensNoPlots) {
-  gui::MainWindow w;
-  const int docks = w.dock_count();
-  amb::SimulationRequest r;
-  r.duration_s = 0.01;
-  r.overrides["no_such_key"] = "1";
-  w.run_simulation(r);
-  process_events_until([&] { return w.statusBar()->currentMessage().contains("failed"); }, 10000);
-  EXPECT_TRUE(w.statusBar()->currentMessage().contains("unknown key 'no_such_key'")) << w.statusBar()->currentMessage().toStdString();
-  EXPECT_EQ(w.dock_count(), docks);
-  EXPECT_EQ(w.project()->category_item(gui::ProjectModel::Category::Results)->rowCount(), 0);
-}
-
 // The dialog and the CLI fill the same engine request: the same settings and seed give the same record,
 // bit for bit (second path: the CLI's streamed CSV, whose numbers read back exactly).
 TEST(SimulationDialog, GivesTheSameRecordAsTheCliForTheSameRequestAndSeed) {
@@ -235,4 +214,72 @@ TEST(SimulationDialog, GivesTheSameRecordAsTheCliForTheSameRequestAndSeed) {
   ASSERT_EQ(from_cli.values.rows(), sink.record().values.rows());
   EXPECT_TRUE(from_cli.values == sink.record().values);  // bit-identical
   EXPECT_GT(sink.record().signal("x").cwiseAbs().maxCoeff(), 1e-7);  // the excitation did something
+}
+
+// A bad value keeps OK disabled, says what is wrong in plain words and marks the field, as the user types
+// (here: revalidate(), which the dialog runs 250 ms after the last change).
+TEST(SimulationDialog, ABadValueKeepsOkDisabledWithTheFieldNamed) {
+  gui::SimulationDialog dialog;
+  EXPECT_TRUE(dialog.ok_button()->isEnabled());
+  EXPECT_TRUE(dialog.marked_fields().empty());
+  dialog.other_keys_edit()->setText("mass=-2");
+  dialog.revalidate();
+  EXPECT_FALSE(dialog.ok_button()->isEnabled());
+  EXPECT_TRUE(dialog.problems_text().contains("'mass'")) << dialog.problems_text().toStdString();
+  EXPECT_EQ(dialog.marked_fields(), std::vector<QWidget*>{dialog.other_keys_edit()});
+  dialog.other_keys_edit()->setText("mass");  // no '=': said in the dialog's words, not the CLI's
+  dialog.revalidate();
+  EXPECT_TRUE(dialog.problems_text().startsWith("Other keys:")) << dialog.problems_text().toStdString();
+  EXPECT_FALSE(dialog.problems_text().contains("--set"));
+  dialog.other_keys_edit()->clear();
+  dialog.excitation_edit()->setText("sweep:amplitude=abc");
+  dialog.revalidate();
+  EXPECT_FALSE(dialog.ok_button()->isEnabled());
+  EXPECT_EQ(dialog.marked_fields(), std::vector<QWidget*>{dialog.excitation_edit()});
+  dialog.excitation_edit()->clear();
+  dialog.revalidate();
+  EXPECT_TRUE(dialog.ok_button()->isEnabled());
+  EXPECT_TRUE(dialog.marked_fields().empty());
+}
+
+TEST(SimulationDialog, RemembersItsSettingsPerSystem) {
+  {
+    gui::SimulationDialog dialog;
+    dialog.system_box()->setCurrentText("sensed");
+    dialog.duration_box()->setValue(0.5);
+    dialog.excitation_edit()->setText("step:amplitude=1e-5");
+    dialog.accept();
+    ASSERT_EQ(dialog.result(), QDialog::Accepted) << dialog.problems_text().toStdString();
+  }
+  gui::SimulationDialog again;
+  again.system_box()->setCurrentText("self_sensing");
+  EXPECT_DOUBLE_EQ(again.duration_box()->value(), 0.2);  // nothing remembered for this one
+  again.system_box()->setCurrentText("sensed");
+  EXPECT_DOUBLE_EQ(again.duration_box()->value(), 0.5);
+  EXPECT_EQ(again.excitation_edit()->text(), "step:amplitude=1e-5");
+}
+
+// Reference: a square wave of amplitude A has its fundamental at amplitude 4A/π (Fourier series). The preview
+// covers 0.2 s at 10 kHz, 10 whole periods of 50 Hz, so the line falls on one DFT bin.
+TEST(SimulationDialog, PreviewsTheExcitationsWaveformAndSpectrum) {
+  gui::SimulationDialog dialog;
+  dialog.duration_box()->setValue(0.2);
+  dialog.rate_box()->setValue(10000);
+  dialog.excitation_edit()->setText("rectangular:amplitude=2e-5,frequency=50");
+  dialog.revalidate();
+  const auto curves = dialog.spectrum_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
+  ASSERT_EQ(curves.size(), 1);
+  const auto* spectrum = static_cast<const QwtPlotCurve*>(curves[0]);
+  ASSERT_EQ(spectrum->dataSize(), 1000u);  // bins 1 … N/2 of N = 2000
+  QPointF peak(0, 0);
+  for (size_t k = 0; k < spectrum->dataSize(); ++k)
+    if (spectrum->sample(int(k)).y() > peak.y()) peak = spectrum->sample(int(k));
+  EXPECT_DOUBLE_EQ(peak.x(), 50.0);
+  EXPECT_NEAR(peak.y(), 4 * 2e-5 / M_PI, 0.01 * 4 * 2e-5 / M_PI);
+  const auto wave = dialog.waveform_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
+  ASSERT_EQ(wave.size(), 1);
+  EXPECT_EQ(static_cast<const QwtPlotCurve*>(wave[0])->dataSize(), 2000u);
+  dialog.excitation_edit()->clear();
+  dialog.revalidate();
+  EXPECT_TRUE(dialog.spectrum_plot()->itemList(QwtPlotItem::Rtti_PlotCurve).isEmpty());
 }

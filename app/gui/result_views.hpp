@@ -1,0 +1,92 @@
+#pragma once
+// The workspace's views of project entries. Every view can hand its current plots to the figure export
+// and write the data behind it (CSV or .mat), so File → Export works the same for each kind.
+//  - SimulationView: a simulation result — the verdict banner (levitated, or delevitated at t), position,
+//    coil currents, orbit and the run's summary.
+//  - RecordView: a data set — its signals against time, one plot per unit.
+//  - BodeView: one or several models overlaid, with a channel selector.
+#include <QWidget>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/gui/project_model.hpp"
+
+class QComboBox;
+class QLabel;
+class QTabWidget;
+class QwtPlot;
+
+namespace ambstudio::widgets {
+class BodePlot;
+}
+
+namespace ambstudio::gui {
+
+class ResultView : public QWidget {
+  Q_OBJECT
+ public:
+  using QWidget::QWidget;
+  /// The plots shown now (the current tab), top to bottom, and their relative heights (empty: equal).
+  virtual std::vector<QwtPlot*> figure_plots() const = 0;
+  virtual std::vector<int> figure_weights() const { return {}; }
+  /// Writes the data behind the view to `path` (.csv or .mat), atomically. Throws InvalidInput.
+  virtual void export_data(const std::string& path) const = 0;
+};
+
+/// Tabs of plots for the signals of a record, grouped by unit ("Position", "Current", …).
+class RecordView : public ResultView {
+  Q_OBJECT
+ public:
+  explicit RecordView(std::shared_ptr<const io::TimeSeries> record, QWidget* parent = nullptr);
+  std::vector<QwtPlot*> figure_plots() const override;
+  void export_data(const std::string& path) const override;
+  QTabWidget* tabs() const { return tabs_; }
+
+ private:
+  std::shared_ptr<const io::TimeSeries> record_;
+  QTabWidget* tabs_;
+};
+
+class SimulationView : public ResultView {
+  Q_OBJECT
+ public:
+  explicit SimulationView(const ProjectEntry& simulation, QWidget* parent = nullptr);
+  std::vector<QwtPlot*> figure_plots() const override;
+  void export_data(const std::string& path) const override;
+  /// The verdict shown above the plots (e.g. "Delevitated at 0.0123 s: …").
+  QString banner_text() const;
+  bool delevitated() const { return delevitated_; }
+  QTabWidget* tabs() const { return tabs_; }
+
+ private:
+  std::shared_ptr<const io::TimeSeries> record_;
+  QLabel* banner_;
+  QTabWidget* tabs_;
+  bool delevitated_ = false;
+};
+
+class BodeView : public ResultView {
+  Q_OBJECT
+ public:
+  struct Curve {
+    QString name;
+    std::shared_ptr<const lti::StateSpace> model;
+  };
+  explicit BodeView(std::vector<Curve> models, QWidget* parent = nullptr);
+  std::vector<QwtPlot*> figure_plots() const override;
+  std::vector<int> figure_weights() const override { return {3, 2}; }
+  /// CSV: frequency, then magnitude (dB) and phase (deg) of every curve shown. Throws InvalidInput for .mat.
+  void export_data(const std::string& path) const override;
+  /// "All channels", then one entry per output ← input pair (by name) of any model.
+  QComboBox* channel_box() const { return channels_; }
+  widgets::BodePlot* plot() const { return plot_; }
+
+ private:
+  void redraw();
+  std::vector<Curve> models_;
+  QComboBox* channels_;
+  widgets::BodePlot* plot_;
+};
+
+}  // namespace ambstudio::gui

@@ -1,0 +1,317 @@
+// The application shell (issue 11): the window fits the screen, one view per entry, projects round-trip,
+// parameter edits undo, jobs cancel alone and free their memory, verdicts show in the view, views export.
+#include <gtest/gtest.h>
+
+#include <qwt_plot.h>
+
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QGuiApplication>
+#include <QImage>
+#include <QPushButton>
+#include <QScreen>
+#include <QUndoStack>
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "amb/system_parameters.hpp"
+#include "app/gui/job_runner.hpp"
+#include "app/gui/jobs_panel.hpp"
+#include "app/gui/main_window.hpp"
+#include "app/gui/project_model.hpp"
+#include "app/gui/result_views.hpp"
+#include "app/gui/system_editor.hpp"
+#include "app/gui/workspace.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+#include "io/model_file.hpp"
+#include "lti/transfer_function.hpp"
+#include "widgets/bode_plot.hpp"
+
+using namespace ambstudio;
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class Done>
+void process_events_until(Done done, int timeout_ms) {
+  QElapsedTimer clock;
+  clock.start();
+  while (!done() && clock.elapsed() < timeout_ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+
+// A folder of its own for one test, removed with everything in it.
+struct TempFolder {
+  fs::path path;
+  explicit TempFolder(const std::string& name)
+      : path(fs::temp_directory_path() / ("ambstudio_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempFolder() { fs::remove_all(path); }
+  QString file(const std::string& name) const { return QString::fromStdString((path / name).string()); }
+};
+
+QString write_first_order(const TempFolder& dir, const std::string& name, double pole) {
+  const QString path = dir.file(name + ".json");
+  io::write_model(path.toStdString(), lti::to_state_space(lti::TransferFunction{{pole}, {1.0, pole}, 0.0}));
+  return path;
+}
+
+amb::SimulationRequest short_run() {
+  amb::SimulationRequest r;
+  r.duration_s = 0.02;
+  r.excitation = "multisine:amplitude=10e-6,f0=5,f1=100";
+  return r;
+}
+
+// Runs a simulation and waits until its result is in the project; returns the result's id.
+int simulate(gui::MainWindow& w, const amb::SimulationRequest& r) {
+  const std::size_t before = w.project()->ids(gui::EntryKind::Simulation).size();
+  w.run_simulation(r);
+  process_events_until([&] { return w.project()->ids(gui::EntryKind::Simulation).size() > before; }, 60000);
+  const auto ids = w.project()->ids(gui::EntryKind::Simulation);
+  return ids.size() > before ? ids.back() : 0;
+}
+
+}  // namespace
+
+// The issue measured 1200×2014 px with three models on a 1280×800 screen: docks raised the minimum height.
+TEST(MainWindow, StaysWithinTheScreenWithThreeModelsAndTwoSimulations) {
+  TempFolder dir("fit");
+  gui::MainWindow w;
+  w.show();
+  for (int k = 1; k <= 3; ++k) ASSERT_TRUE(w.open_model(write_first_order(dir, "m" + std::to_string(k), k)));
+  ASSERT_NE(simulate(w, short_run()), 0);
+  ASSERT_NE(simulate(w, short_run()), 0);
+  QCoreApplication::processEvents();
+  const QRect available = w.screen()->availableGeometry();
+  EXPECT_EQ(w.workspace()->view_count(), 5);
+  EXPECT_LE(w.frameGeometry().width(), available.width());
+  EXPECT_LE(w.frameGeometry().height(), available.height());
+  EXPECT_LE(w.minimumSizeHint().height(), available.height());
+  EXPECT_TRUE(available.contains(w.geometry()));
+}
+
+TEST(MainWindow, OpeningAnEntryTwiceGivesOneView) {
+  TempFolder dir("once");
+  gui::MainWindow w;
+  const QString path = write_first_order(dir, "plant", 2);
+  ASSERT_TRUE(w.open_model(path));
+  ASSERT_TRUE(w.open_model(path));  // the same file: the same entry
+  const auto models = w.project()->ids(gui::EntryKind::Model);
+  ASSERT_EQ(models.size(), 1u);
+  w.open_entry(models[0]);
+  w.open_entry(models[0]);
+  EXPECT_EQ(w.workspace()->view_count(), 1);
+  EXPECT_FALSE(w.open_model(dir.file("missing.json")));
+  EXPECT_TRUE(w.log_text().contains("missing.json"));
+  EXPECT_EQ(w.workspace()->view_count(), 1);
+}
+
+// Overlaid models: one view, every model's curves; the channel selector picks one output ← input pair.
+TEST(MainWindow, OverlaysModelsInOneBodeViewWithAChannelSelector) {
+  TempFolder dir("overlay");
+  gui::MainWindow w;
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "a", 1)));
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "b", 10)));
+  const lti::StateSpace mimo(Eigen::MatrixXd::Identity(2, 2) * -1.0, Eigen::MatrixXd::Identity(2, 2),
+                             Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(2, 2));
+  const QString mimo_path = dir.file("mimo.json");
+  io::write_model(mimo_path.toStdString(), mimo);
+  ASSERT_TRUE(w.open_model(mimo_path));
+  w.open_overlay(w.project()->ids(gui::EntryKind::Model));
+  auto* view = qobject_cast<gui::BodeView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(view->plot()->curve_count(), 1 + 1 + 4);
+  ASSERT_EQ(view->channel_box()->count(), 1 + 4);  // all, then the MIMO model's four pairs (u1→y1 shared)
+  view->channel_box()->setCurrentIndex(1);         // the first pair, which the SISO models have too
+  EXPECT_EQ(view->plot()->curve_count(), 3);
+}
+
+// The verdict is in the view itself: a banner stating the delevitation time from the run's summary.
+TEST(SimulationView, ShowsDelevitationAsABannerInTheView) {
+  gui::ProjectEntry e;
+  e.kind = gui::EntryKind::Simulation;
+  e.summary = {{"levitated", false}, {"delevitation_time", 0.0123}, {"max_radial_m", 2.6e-4}};
+  gui::SimulationView down(e);
+  EXPECT_TRUE(down.delevitated());
+  EXPECT_TRUE(down.banner_text().startsWith("Delevitated at 0.0123 s")) << down.banner_text().toStdString();
+  EXPECT_TRUE(down.banner_text().contains("260.0 µm"));
+  e.summary = {{"levitated", true}, {"max_radial_m", 1.5e-5}, {"realtime_factor", 2.5}};
+  gui::SimulationView up(e);
+  EXPECT_FALSE(up.delevitated());
+  EXPECT_TRUE(up.banner_text().startsWith("Levitated throughout")) << up.banner_text().toStdString();
+}
+
+TEST(MainWindow, UndoesAndRedoesAParameterEdit) {
+  gui::MainWindow w;
+  const int system = w.project()->ids(gui::EntryKind::System).front();
+  w.open_entry(system);
+  auto* editor = qobject_cast<gui::SystemEditor*>(w.properties_widget());
+  ASSERT_NE(editor, nullptr);
+  const QString before = editor->value_text("mass");
+  ASSERT_TRUE(editor->edit("mass", "3.5"));
+  EXPECT_EQ(w.project()->entry(system)->overrides.at("mass"), "3.5");
+  EXPECT_EQ(editor->value_text("mass"), "3.5");
+  EXPECT_TRUE(w.is_modified());
+  w.undo_stack()->undo();
+  EXPECT_EQ(w.project()->entry(system)->overrides.count("mass"), 0u);
+  EXPECT_EQ(editor->value_text("mass"), before);
+  w.undo_stack()->redo();
+  EXPECT_EQ(editor->value_text("mass"), "3.5");
+  // Out of the key's range (engine/amb/README.md): refused with the parameter named, nothing to undo.
+  const int steps = w.undo_stack()->count();
+  EXPECT_FALSE(editor->edit("mass", "-1"));
+  EXPECT_TRUE(editor->problem_text().startsWith("Mass:")) << editor->problem_text().toStdString();
+  EXPECT_EQ(w.undo_stack()->count(), steps);
+  EXPECT_EQ(editor->value_text("mass"), "3.5");
+}
+
+// A project saved, closed and reopened has every entry back: the system's edits, the model (exactly), the
+// simulation's record (bit for bit, through .mat) and summary, and the views that were open.
+TEST(MainWindow, SavesClosesAndReopensAProjectWithEverythingBack) {
+  TempFolder dir("project");
+  const QString project = dir.file("study.ambproj");
+  const QString model_path = write_first_order(dir, "plant", 3);
+  Eigen::MatrixXd model_a;
+  io::TimeSeries record;
+  nlohmann::json summary;
+  {
+    gui::MainWindow w;
+    const int system = w.project()->ids(gui::EntryKind::System).front();
+    w.project()->set_overrides(system, {{"mass", "2.5"}});
+    ASSERT_TRUE(w.open_model(model_path));
+    const int run = simulate(w, short_run());
+    ASSERT_NE(run, 0);
+    record = *w.project()->entry(run)->record;
+    summary = w.project()->entry(run)->summary;
+    model_a = w.project()->entry(w.project()->ids(gui::EntryKind::Model)[0])->model->A();
+    w.workspace()->close_view(QString("entry:%1").arg(w.project()->ids(gui::EntryKind::Model)[0]));
+    ASSERT_TRUE(w.save_project(project));
+    EXPECT_FALSE(w.is_modified());
+  }
+  fs::remove(model_path.toStdString());  // the project holds the model itself
+  gui::MainWindow w;
+  ASSERT_TRUE(w.open_project(project)) << w.log_text().toStdString();
+  EXPECT_EQ(w.project_path(), project);
+  const auto systems = w.project()->ids(gui::EntryKind::System);
+  ASSERT_EQ(systems.size(), amb::bundled_system_names().size());
+  EXPECT_EQ(w.project()->entry(systems[0])->overrides.at("mass"), "2.5");
+  const auto models = w.project()->ids(gui::EntryKind::Model);
+  ASSERT_EQ(models.size(), 1u);
+  EXPECT_TRUE(w.project()->entry(models[0])->model->A() == model_a);
+  const auto runs = w.project()->ids(gui::EntryKind::Simulation);
+  ASSERT_EQ(runs.size(), 1u);
+  const io::TimeSeries& back = *w.project()->entry(runs[0])->record;
+  EXPECT_EQ(back.names, record.names);
+  EXPECT_EQ(back.units, record.units);
+  EXPECT_EQ(back.sample_rate_hz, record.sample_rate_hz);
+  EXPECT_TRUE(back.values == record.values);
+  EXPECT_EQ(w.project()->entry(runs[0])->summary, summary);
+  // The simulation's view was open, the model's was closed.
+  EXPECT_EQ(w.workspace()->open_keys(), QStringList{QString("entry:%1").arg(runs[0])});
+  // A file that is not a project is refused with its name, and the project stays as it was.
+  const QString bad = dir.file("bad.ambproj");
+  io::write_text_atomically(bad.toStdString(), "{\"format\": \"something else\"}");
+  EXPECT_FALSE(w.open_project(bad));
+  EXPECT_TRUE(w.log_text().contains("not an AMB Studio project"));
+  EXPECT_EQ(w.project()->ids(gui::EntryKind::Simulation).size(), 1u);
+}
+
+TEST(MainWindow, AutosavesACopyThatRecoversTheProject) {
+  const QString autosave = gui::MainWindow::autosave_path();
+  {
+    gui::MainWindow w;
+    w.project()->set_overrides(w.project()->ids(gui::EntryKind::System).front(), {{"kp", "9000"}});
+    w.autosave_now();
+    EXPECT_TRUE(w.is_modified());  // an autosave is no save
+  }
+  ASSERT_TRUE(QFileInfo::exists(autosave));
+  gui::MainWindow recovered;
+  ASSERT_TRUE(recovered.open_project(autosave));
+  EXPECT_EQ(recovered.project()->entry(recovered.project()->ids(gui::EntryKind::System).front())->overrides.at("kp"), "9000");
+  EXPECT_TRUE(recovered.project_path().isEmpty());  // saved nowhere yet
+  QFile::remove(autosave);
+}
+
+// Cancel in the jobs panel stops that job: it is shown as cancelled (not failed), delivers nothing, and
+// what it had recorded is gone. Deleting a result frees its record and closes its view.
+TEST(MainWindow, ACancelledJobIsShownAsCancelledAndItsMemoryIsFreed) {
+  gui::MainWindow w;
+  amb::SimulationRequest r;
+  r.duration_s = 20;  // minutes of work: it can only end by the cancel
+  r.rate_hz = 10000;
+  const int job = w.run_simulation(r);
+  process_events_until([&] { return w.jobs_panel()->state_text(job).startsWith("running:"); }, 30000);
+  QPushButton* cancel = w.jobs_panel()->cancel_button(job);
+  ASSERT_NE(cancel, nullptr);
+  cancel->click();
+  process_events_until([&] { return w.jobs_panel()->state_text(job) == "cancelled"; }, 30000);
+  EXPECT_EQ(w.jobs_panel()->state_text(job), "cancelled");
+  EXPECT_EQ(w.jobs_panel()->cancel_button(job), nullptr);
+  EXPECT_EQ(w.jobs()->running(), 0);
+  EXPECT_TRUE(w.project()->ids(gui::EntryKind::Simulation).empty());
+  EXPECT_EQ(w.project()->held_bytes(), 0u);
+
+  const int run = simulate(w, short_run());
+  ASSERT_NE(run, 0);
+  const auto* record = w.project()->entry(run)->record.get();
+  EXPECT_EQ(w.project()->held_bytes(), sizeof(double) * std::size_t(record->values.size()));
+  std::weak_ptr<const io::TimeSeries> watch = w.project()->entry(run)->record;
+  EXPECT_EQ(w.workspace()->view_count(), 1);
+  w.delete_entry(run);
+  EXPECT_EQ(w.project()->held_bytes(), 0u);
+  EXPECT_EQ(w.workspace()->view_count(), 0);
+  EXPECT_TRUE(watch.expired());  // no view or handler keeps a copy alive
+}
+
+TEST(MainWindow, AFailedJobShowsItsFullMessageAndOpensNothing) {
+  gui::MainWindow w;
+  amb::SimulationRequest r = short_run();
+  r.overrides["no_such_key"] = "1";
+  const int job = w.run_simulation(r);
+  process_events_until([&] { return w.jobs_panel()->state_text(job).startsWith("failed"); }, 10000);
+  EXPECT_TRUE(w.jobs_panel()->state_text(job).contains("unknown key 'no_such_key'")) << w.jobs_panel()->state_text(job).toStdString();
+  EXPECT_EQ(w.workspace()->view_count(), 0);
+  EXPECT_TRUE(w.project()->ids(gui::EntryKind::Simulation).empty());
+}
+
+// Export from the GUI: the view as an image, and its data. Reference for the data: |1/(jω + 1)| in dB,
+// −10 log10(1 + ω²), at the exported frequencies.
+TEST(MainWindow, ExportsTheCurrentViewAndItsData) {
+  TempFolder dir("export");
+  gui::MainWindow w;
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "lowpass", 1)));
+  const QString png = dir.file("bode.png");
+  ASSERT_TRUE(w.export_current_view(png, {640, 480, 100}));
+  const QImage image(png);
+  EXPECT_EQ(image.size(), QSize(640, 480));
+  int dark = 0;
+  for (int y = 0; y < image.height(); y += 2)
+    for (int x = 0; x < image.width(); x += 2) dark += qGray(image.pixel(x, y)) < 128;
+  EXPECT_GT(dark, 200);  // axes, labels and curves drawn
+  const QString csv = dir.file("bode.csv");
+  ASSERT_TRUE(w.export_view_data(csv)) << w.log_text().toStdString();
+  io::ReadOptions no_time;  // the first column is the frequency, not a time
+  no_time.rate_hz = 1.0;
+  no_time.time_column = "";
+  const io::TimeSeries data = io::read_csv(csv.toStdString(), no_time);
+  ASSERT_EQ(data.names.size(), 3u);
+  for (Eigen::Index k = 0; k < data.samples(); k += 97) {
+    const double w_rad = 2 * M_PI * data.values(k, 0);
+    EXPECT_NEAR(data.values(k, 1), -10 * std::log10(1 + w_rad * w_rad), 1e-9);
+  }
+  EXPECT_FALSE(w.export_current_view(dir.file("bode.gif")));
+  EXPECT_TRUE(w.log_text().contains(".gif"));
+  EXPECT_EQ(w.export_all_views(dir.file(""), "svg"), 1);
+}
+
+TEST(JobsPanel, DurationsReadAsAPersonWouldSayThem) {
+  EXPECT_EQ(gui::duration_text(12.4), "12 s");
+  EXPECT_EQ(gui::duration_text(65), "1 min 05 s");
+  EXPECT_EQ(gui::duration_text(3720), "1 h 02 min");
+}
