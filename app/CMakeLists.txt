@@ -50,6 +50,7 @@ add_library(ambstudio_gui
   gui/job_runner.cpp
   gui/jobs_panel.cpp
   gui/simulation_dialog.cpp
+  gui/data_import_dialog.cpp
   gui/model_properties.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -45,6 +45,8 @@ QWidget* record_properties(const ProjectEntry& e) {
   for (std::size_t k = 0; k < e.record->names.size(); ++k)
     signals_by_unit[e.record->names[k]] = e.record->units.empty() || e.record->units[k].empty() ? "?" : e.record->units[k];
   info["signals"] = signals_by_unit;
+  if (!e.inputs.empty()) info["inputs"] = e.inputs;
+  if (!e.outputs.empty()) info["outputs"] = e.outputs;
   auto* tree = new QTreeWidget;
   tree->setColumnCount(2);
   tree->setHeaderLabels({"property", "value"});
@@ -131,7 +133,13 @@ void MainWindow::restore_layout() {
   const bool restored = restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
   workspace_->set_tabbed(settings.value("window/tabbed", true).toBool());
-  if (!restored) resize(1400, 900);
+  if (!restored) {
+    // First start: most of the screen for the views; the panels as narrow as their content allows.
+    resize(1400, 900);
+    resizeDocks({findChild<QDockWidget*>("project_panel")}, {300}, Qt::Horizontal);
+    resizeDocks({findChild<QDockWidget*>("project_panel"), properties_dock_}, {300, 400}, Qt::Vertical);
+    resizeDocks({findChild<QDockWidget*>("jobs_panel")}, {150}, Qt::Vertical);
+  }
   fit_to_screen();
 }
 
@@ -260,20 +268,28 @@ bool MainWindow::import_data(const QString& path, double rate_hz) {
   try {
     io::ReadOptions options;
     options.rate_hz = rate_hz;
-    ProjectEntry e;
-    e.kind = EntryKind::DataSet;
-    e.source = path;
-    e.name = QFileInfo(path).completeBaseName();
-    e.record = std::make_shared<io::TimeSeries>(io::read_time_series(path.toStdString(), options));
-    const int id = project_->add(std::move(e));
-    set_modified(true);
-    open_entry(id);
-    log("Imported data " + path);
+    add_data_set(path, io::read_time_series(path.toStdString(), options), {}, {});
     return true;
   } catch (const std::exception& error) {
     log(QString("Cannot import data: ") + QString::fromUtf8(error.what()));
     return false;
   }
+}
+
+int MainWindow::add_data_set(const QString& source, io::TimeSeries record, std::vector<std::string> inputs,
+                             std::vector<std::string> outputs) {
+  ProjectEntry e;
+  e.kind = EntryKind::DataSet;
+  e.source = source;
+  e.name = QFileInfo(source).completeBaseName();
+  e.record = std::make_shared<io::TimeSeries>(std::move(record));
+  e.inputs = std::move(inputs);
+  e.outputs = std::move(outputs);
+  const int id = project_->add(std::move(e));
+  set_modified(true);
+  open_entry(id);
+  log("Imported data " + source);
+  return id;
 }
 
 int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {

@@ -8,6 +8,7 @@
 #include <QString>
 
 #include "amb/simulation_request.hpp"
+#include "io/time_series.hpp"
 #include "widgets/figure_export.hpp"
 
 class QTreeView;
@@ -47,6 +48,9 @@ class MainWindow : public QMainWindow {
   /// Reads a time series (CSV or .mat) into Data and opens its view; `rate_hz` for files without a time
   /// column. Returns false with the reason logged.
   bool import_data(const QString& path, double rate_hz = 0);
+  /// Adds a data set read elsewhere (the import dialog) and opens its view; returns its id.
+  int add_data_set(const QString& source, io::TimeSeries record, std::vector<std::string> inputs,
+                   std::vector<std::string> outputs);
   /// Opens (or focuses) the view of entry `id`; its properties go to the Properties dock.
   void open_entry(int id);
   /// One Bode view of several models.

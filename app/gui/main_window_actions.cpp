@@ -19,6 +19,7 @@
 #include <QTreeView>
 #include <QUndoStack>
 
+#include "app/gui/data_import_dialog.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/project_file.hpp"
@@ -227,12 +228,12 @@ void MainWindow::export_entry_dialog(int id) {
 void MainWindow::import_data_dialog() {
   const QString path = QFileDialog::getOpenFileName(this, "Import data", {}, "Time series (*.csv *.mat)");
   if (path.isEmpty()) return;
-  if (import_data(path)) return;
-  // Without a time column the file needs its sampling rate.
-  bool ok = false;
-  const double rate = QInputDialog::getDouble(this, "Sampling rate", "The file has no time column t: sampling rate [Hz]",
-                                              1000, 1e-6, 1e9, 3, &ok);
-  if (ok) import_data(path, rate);
+  try {
+    DataImportDialog dialog(path, this);
+    if (dialog.exec() == QDialog::Accepted) add_data_set(path, dialog.data_set(), dialog.inputs(), dialog.outputs());
+  } catch (const std::exception& error) {
+    log(QString("Cannot import data: ") + QString::fromUtf8(error.what()));
+  }
 }
 
 // ---- project files

@@ -68,7 +68,7 @@ void add_value(QTreeWidgetItem* parent, const QString& key, const json& value) {
     add_children(item, key, value);
   } else {
     item->setText(1, value.is_array() ? row_text(value) : scalar_text(value));
-    if (value.is_null()) item->setToolTip(1, kNullTip);
+    item->setToolTip(1, value.is_null() ? kNullTip : item->text(1));
   }
 }
 
@@ -79,6 +79,7 @@ void fill_json_tree(QTreeWidget* tree, const json& object) {
   for (auto it = object.begin(); it != object.end(); ++it)
     add_value(tree->invisibleRootItem(), QString::fromStdString(it.key()), it.value());
   tree->expandAll();
+  tree->resizeColumnToContents(0);  // keys in full; long values are cut (their tool tip has them)
 }
 
 ModelPropertiesView::ModelPropertiesView(const lti::StateSpace& model, QWidget* parent)

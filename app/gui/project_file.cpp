@@ -47,6 +47,7 @@ std::string write_record(const fs::path& folder, int index, const io::TimeSeries
 json entry_json(const ProjectEntry& e, bool open, const fs::path& folder, int& records) {
   json j = {{"name", e.name.toStdString()}, {"source", e.source.toStdString()}, {"open", open}};
   if (e.kind == EntryKind::System) j["overrides"] = e.overrides;
+  if (e.kind == EntryKind::DataSet) j["inputs"] = e.inputs, j["outputs"] = e.outputs;
   if (e.model) j["model"] = json::parse(io::model_to_json(*e.model));
   if (e.kind == EntryKind::Simulation) {
     j["kind"] = "simulation";
@@ -88,11 +89,23 @@ ProjectEntry entry_from_json(EntryKind kind, const json& j, const fs::path& base
     e.summary = j["summary"];
     e.retainer_clearance_m = j.value("retainer_clearance_m", 0.0);
   }
+  if (kind == EntryKind::DataSet) {
+    for (const char* role : {"inputs", "outputs"}) {
+      const json& names = j.value(role, json::array());
+      require(names.is_array(), where, std::string("\"") + role + "\" must be an array of signal names");
+      for (const json& n : names) {
+        require(n.is_string(), where, std::string("\"") + role + "\" must be an array of signal names");
+        (std::string(role) == "inputs" ? e.inputs : e.outputs).push_back(n.get<std::string>());
+      }
+    }
+  }
   if (j.contains("record")) {
     const fs::path record = base / text_of(j, "record", where);
     e.record = std::make_shared<io::TimeSeries>(io::read_time_series(record.string()));
   }
   require(kind == EntryKind::System || kind == EntryKind::Model || e.record, where, "expected a \"record\"");
+  for (const auto* names : {&e.inputs, &e.outputs})
+    for (const std::string& n : *names) e.record->column(n);  // each role names a signal of the record
   return e;
 }
 

@@ -23,6 +23,7 @@ struct ProjectEntry {
   std::map<std::string, std::string> overrides;      ///< System: the user's parameter edits (key → value text)
   std::shared_ptr<const lti::StateSpace> model;      ///< Model
   std::shared_ptr<const io::TimeSeries> record;      ///< DataSet, Simulation: the samples
+  std::vector<std::string> inputs, outputs;          ///< DataSet: the signals' roles, as chosen on import
   nlohmann::json request;                            ///< Simulation: amb::to_json of the request that made it
   nlohmann::json summary;                            ///< Simulation: amb::summary_to_json
   double retainer_clearance_m = 0;                   ///< Simulation: radius of the retainer circle in the orbit

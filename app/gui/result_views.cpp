@@ -30,6 +30,8 @@ std::vector<double> column_of(const io::TimeSeries& record, const std::string& n
 
 // One plot per unit, in the order the units first appear; signals with an unknown unit share one.
 void add_unit_plots(QTabWidget* tabs, const io::TimeSeries& record, const std::set<std::string>& skip = {}) {
+  QStringList taken_titles;
+  for (int k = 0; k < tabs->count(); ++k) taken_titles << tabs->tabText(k);
   std::vector<std::string> order;
   std::map<std::string, std::vector<std::string>> by_unit;
   for (std::size_t k = 0; k < record.names.size(); ++k) {
@@ -44,7 +46,13 @@ void add_unit_plots(QTabWidget* tabs, const io::TimeSeries& record, const std::s
     for (const std::string& name : by_unit[unit])
       plot->add_series(QString::fromStdString(name), column_of(record, name), record.sample_rate_hz, record.start_time,
                        scale.factor);
-    tabs->addTab(plot, scale.quantity);
+    // Named by the quantity; a second plot of one quantity (say, estimated positions) also by its signals.
+    QStringList names;
+    for (const std::string& name : by_unit[unit]) names << QString::fromStdString(name);
+    if (names.size() > 4) names = names.mid(0, 3) << "…";
+    const QString title = taken_titles.contains(scale.quantity) ? scale.quantity + ": " + names.join(", ") : scale.quantity;
+    taken_titles << title;
+    tabs->addTab(plot, title);
   }
 }
 
@@ -116,7 +124,7 @@ SimulationView::SimulationView(const ProjectEntry& simulation, QWidget* parent)
     auto* currents = new widgets::TimeSeriesPlot("Coil currents", current.axis_label());
     for (const char* c : {"i1", "i2", "i3", "i4"})
       currents->add_series(c, column_of(r, c), r.sample_rate_hz, r.start_time, current.factor);
-    tabs_->addTab(currents, "Currents");
+    tabs_->addTab(currents, "Current");
     tabs_->addTab(new widgets::OrbitPlot(column_of(r, "x"), column_of(r, "y"), simulation.retainer_clearance_m), "Orbit");
     add_unit_plots(tabs_, r, {"x", "y", "ref_y", "i1", "i2", "i3", "i4"});
   }

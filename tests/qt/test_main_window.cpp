@@ -5,6 +5,8 @@
 #include <qwt_plot.h>
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QTableWidget>
 #include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QFileInfo>
@@ -18,6 +20,7 @@
 #include <unistd.h>
 
 #include "amb/system_parameters.hpp"
+#include "app/gui/data_import_dialog.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/main_window.hpp"
@@ -314,4 +317,50 @@ TEST(JobsPanel, DurationsReadAsAPersonWouldSayThem) {
   EXPECT_EQ(gui::duration_text(12.4), "12 s");
   EXPECT_EQ(gui::duration_text(65), "1 min 05 s");
   EXPECT_EQ(gui::duration_text(3720), "1 h 02 min");
+}
+
+namespace {
+std::string shared_data(const std::string& name) { return std::string(AMBSTUDIO_SHARED_DATA) + "/" + name; }
+}  // namespace
+
+// Real measured data (Silverbox, ../shared/data/README.md: V1 input, V2 output, fs = 1e7/2^14 Hz, no time
+// column). Second path: the engine's CSV reader with the same rate gives the same numbers.
+TEST(DataImportDialog, ImportsSilverboxWithTheRolesAndRateChosen) {
+  const std::string path = shared_data("silverbox/SNLS80mV.csv");
+  if (!fs::exists(path)) GTEST_SKIP() << "no ../shared/data (see tests/CMakeLists.txt)";
+  gui::DataImportDialog dialog(QString::fromStdString(path));
+  EXPECT_EQ(dialog.preview()->columnCount(), 2);
+  EXPECT_EQ(dialog.role(0), gui::DataImportDialog::Role::Input);   // the first guess
+  EXPECT_EQ(dialog.role(1), gui::DataImportDialog::Role::Output);
+  EXPECT_TRUE(dialog.rate_box()->isEnabled());  // no time column
+  dialog.rate_box()->setValue(1e7 / 16384);
+  ASSERT_TRUE(dialog.ok_button()->isEnabled()) << dialog.problems_text().toStdString();
+  gui::MainWindow w;
+  const int id = w.add_data_set(QString::fromStdString(path), dialog.data_set(), dialog.inputs(), dialog.outputs());
+  const gui::ProjectEntry* e = w.project()->entry(id);
+  io::ReadOptions options;
+  options.rate_hz = 1e7 / 16384;
+  const io::TimeSeries reference = io::read_csv(path, options);
+  EXPECT_EQ(e->record->samples(), 131072);
+  EXPECT_TRUE(e->record->values == reference.values);
+  EXPECT_DOUBLE_EQ(e->record->sample_rate_hz, 610.3515625);
+  EXPECT_EQ(e->inputs, std::vector<std::string>{"V1"});
+  EXPECT_EQ(e->outputs, std::vector<std::string>{"V2"});
+  dialog.set_role(1, gui::DataImportDialog::Role::Ignore);  // no output left
+  EXPECT_FALSE(dialog.ok_button()->isEnabled());
+  EXPECT_TRUE(dialog.problems_text().contains("output"));
+}
+
+// The maglev rig's time column is not uniformly sampled (README: steps of 20.6 ± 10 ms): choosing it as the
+// time keeps OK disabled and says why.
+TEST(DataImportDialog, RefusesANonUniformTimeColumnWithTheReason) {
+  const std::string path = shared_data("maglev_upc/Classic_PID.mat");
+  if (!fs::exists(path)) GTEST_SKIP() << "no ../shared/data (see tests/CMakeLists.txt)";
+  gui::DataImportDialog dialog(QString::fromStdString(path));
+  ASSERT_GE(dialog.preview()->columnCount(), 2);
+  dialog.set_role(0, gui::DataImportDialog::Role::Time);
+  dialog.set_role(1, gui::DataImportDialog::Role::Output);
+  EXPECT_FALSE(dialog.rate_box()->isEnabled());
+  EXPECT_FALSE(dialog.ok_button()->isEnabled());
+  EXPECT_TRUE(dialog.problems_text().contains("uniform")) << dialog.problems_text().toStdString();
 }
