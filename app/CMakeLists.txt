@@ -46,6 +46,7 @@ add_library(ambstudio_gui
   gui/project_model.cpp
   gui/project_file.cpp
   gui/result_views.cpp
+  gui/live_trace.cpp
   gui/system_editor.cpp
   gui/job_runner.cpp
   gui/jobs_panel.cpp

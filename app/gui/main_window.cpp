@@ -10,6 +10,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPlainTextEdit>
+#include <QPointer>
 #include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
@@ -21,6 +22,7 @@
 
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
+#include "app/gui/live_trace.hpp"
 #include "app/gui/model_properties.hpp"
 #include "app/gui/project_model.hpp"
 #include "app/gui/result_views.hpp"
@@ -29,6 +31,7 @@
 #include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
+#include "widgets/display_units.hpp"
 
 namespace ambstudio::gui {
 namespace {
@@ -83,9 +86,18 @@ MainWindow::MainWindow(QWidget* parent)
   jobs->raise();
 
   connect(jobs_, &JobRunner::started, this, [this](int, const QString& label) { log(label + " started"); });
-  connect(jobs_, &JobRunner::finished, this, [this](int, const QString& m) { log("finished: " + m); });
-  connect(jobs_, &JobRunner::cancelled, this, [this](int id) { log(QString("job %1 cancelled").arg(id)); });
-  connect(jobs_, &JobRunner::failed, this, [this](int, const QString& e) { log("failed: " + e); });
+  connect(jobs_, &JobRunner::finished, this, [this](int id, const QString& m) {
+    live_views_.erase(id);
+    log("finished: " + m);
+  });
+  connect(jobs_, &JobRunner::cancelled, this, [this](int id) {
+    end_live_view(id, "cancelled");
+    log(QString("job %1 cancelled").arg(id));
+  });
+  connect(jobs_, &JobRunner::failed, this, [this](int id, const QString& e) {
+    end_live_view(id, "failed: " + e);
+    log("failed: " + e);
+  });
   connect(project_, &ProjectModel::entry_removed, this, [this](int id) {
     workspace_->close_view(view_key(id));
     if (properties_id_ == id) show_properties(0);
@@ -296,12 +308,25 @@ int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
   amb::SimulationRequest request = request_in;
   request.record_in_memory = true;  // the views plot the whole record
   const QString name = QString("%1 run %2").arg(QString::fromStdString(request.system)).arg(++simulations_);
-  return jobs_->start("simulation " + name, [this, request, name](const jobs::ProgressCallback& progress,
-                                                                  const jobs::CancellationToken& cancel) {
+  // The position traces, live, until the result's own view replaces them (live_trace.hpp).
+  const QString live_key = "live:" + name;
+  const std::vector<std::string> traced = {"x", "y", "ref_y"};
+  workspace_->open_view(live_key, name + " (running)", [&traced] {
+    return new LiveTraceView(traced, 1e6, widgets::display_scale_of("m").axis_label());
+  });
+  const QPointer<MainWindow> self(this);
+  const int id = jobs_->start("simulation " + name, [this, self, request, name, live_key, traced](
+                                                        const jobs::ProgressCallback& progress,
+                                                        const jobs::CancellationToken& cancel) {
     amb::PreparedSimulation run = amb::prepare(request);
     run.options.progress = progress;
     run.options.cancel = cancel;
-    amb::TimeSeriesSink sink;
+    StreamingSink sink(traced, [self, live_key](TraceChunk chunk) {
+      QMetaObject::invokeMethod(self.data(), [self, live_key, chunk = std::move(chunk)] {
+        if (!self) return;
+        if (auto* live = qobject_cast<LiveTraceView*>(self->workspace_->view(live_key))) live->append(chunk);
+      }, Qt::QueuedConnection);
+    });
     const amb::SimulationSummary s = amb::simulate(run.system, run.options, sink);
     auto entry = std::make_shared<ProjectEntry>();
     entry->kind = EntryKind::Simulation;
@@ -313,12 +338,26 @@ int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
     entry->retainer_clearance_m = run.system.retainer_clearance;
     const QString message = s.levitated ? QString("%1 levitated, %2\u00d7 real time").arg(name).arg(s.realtime_factor, 0, 'f', 2)
                                         : QString("%1 delevitated at %2 s").arg(name).arg(s.delevitation_time);
-    return JobRunner::Completion{message, [this, entry] {
-                                   const int id = project_->add(std::move(*entry));
+    return JobRunner::Completion{message, [this, entry, live_key] {
+                                   workspace_->close_view(live_key);
+                                   const int result = project_->add(std::move(*entry));
                                    set_modified(true);
-                                   open_entry(id);
+                                   open_entry(result);
                                  }};
   });
+  live_views_[id] = live_key;
+  return id;
+}
+
+// A live view of a job that ended without a result says how it ended.
+void MainWindow::end_live_view(int job, const QString& how) {
+  const auto it = live_views_.find(job);
+  if (it == live_views_.end()) return;
+  if (auto* live = qobject_cast<LiveTraceView*>(workspace_->view(it->second))) {
+    live->set_status(how);
+    workspace_->set_title(it->second, workspace_->view(it->second)->parentWidget()->windowTitle().replace("(running)", "(" + how.section(':', 0, 0) + ")"));
+  }
+  live_views_.erase(it);
 }
 
 int MainWindow::quick_start() {

@@ -6,6 +6,7 @@
 // are undoable. Analyses run as jobs (JobRunner) and deliver their results as project entries.
 #include <QMainWindow>
 #include <QString>
+#include <map>
 
 #include "amb/simulation_request.hpp"
 #include "io/time_series.hpp"
@@ -107,6 +108,7 @@ class MainWindow : public QMainWindow {
   void add_bundled_systems();
   int selected_id() const;
   int entry_from(EntryKind kind, const QString& path) const;
+  void end_live_view(int job, const QString& how);
 
   ProjectModel* project_;
   QTreeView* tree_;
@@ -122,6 +124,7 @@ class MainWindow : public QMainWindow {
   bool modified_ = false;
   int properties_id_ = 0;
   int simulations_ = 0;
+  std::map<int, QString> live_views_;  ///< running simulation job → the key of its live view
 };
 
 }  // namespace ambstudio::gui

@@ -23,6 +23,7 @@
 #include "app/gui/data_import_dialog.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
+#include "app/gui/live_trace.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/project_model.hpp"
 #include "app/gui/result_views.hpp"
@@ -259,6 +260,12 @@ TEST(MainWindow, ACancelledJobIsShownAsCancelledAndItsMemoryIsFreed) {
   EXPECT_EQ(w.jobs()->running(), 0);
   EXPECT_TRUE(w.project()->ids(gui::EntryKind::Simulation).empty());
   EXPECT_EQ(w.project()->held_bytes(), 0u);
+  // Its live traces stay, saying how it ended, until the user closes them.
+  ASSERT_EQ(w.workspace()->view_count(), 1);
+  auto* live = qobject_cast<gui::LiveTraceView*>(w.workspace()->current_view());
+  ASSERT_NE(live, nullptr);
+  EXPECT_TRUE(w.workspace()->current_view()->parentWidget()->windowTitle().endsWith("(cancelled)"));
+  w.workspace()->close_view(w.workspace()->current_key());
 
   const int run = simulate(w, short_run());
   ASSERT_NE(run, 0);
@@ -279,8 +286,13 @@ TEST(MainWindow, AFailedJobShowsItsFullMessageAndOpensNothing) {
   const int job = w.run_simulation(r);
   process_events_until([&] { return w.jobs_panel()->state_text(job).startsWith("failed"); }, 10000);
   EXPECT_TRUE(w.jobs_panel()->state_text(job).contains("unknown key 'no_such_key'")) << w.jobs_panel()->state_text(job).toStdString();
-  EXPECT_EQ(w.workspace()->view_count(), 0);
   EXPECT_TRUE(w.project()->ids(gui::EntryKind::Simulation).empty());
+  // Only its live view is there, and it says the run failed, with the message.
+  ASSERT_EQ(w.workspace()->view_count(), 1);
+  auto* live = qobject_cast<gui::LiveTraceView*>(w.workspace()->current_view());
+  ASSERT_NE(live, nullptr);
+  EXPECT_TRUE(live->status_text().contains("unknown key 'no_such_key'"));
+  EXPECT_TRUE(live->parentWidget()->windowTitle().endsWith("(failed)"));
 }
 
 // Export from the GUI: the view as an image, and its data. Reference for the data: |1/(jω + 1)| in dB,
@@ -363,4 +375,52 @@ TEST(DataImportDialog, RefusesANonUniformTimeColumnWithTheReason) {
   EXPECT_FALSE(dialog.rate_box()->isEnabled());
   EXPECT_FALSE(dialog.ok_button()->isEnabled());
   EXPECT_TRUE(dialog.problems_text().contains("uniform")) << dialog.problems_text().toStdString();
+}
+
+// While a run goes on its position traces grow in a live view, which the result's view replaces at the end.
+TEST(MainWindow, StreamsTheTracesOfARunningSimulationIntoALiveView) {
+  gui::MainWindow w;
+  amb::SimulationRequest r;
+  r.duration_s = 2;
+  r.excitation = "sweep:amplitude=10e-6,f0=5,f1=50";
+  const int job = w.run_simulation(r);
+  auto* live = qobject_cast<gui::LiveTraceView*>(w.workspace()->current_view());
+  ASSERT_NE(live, nullptr);
+  process_events_until([&] { return live->points() > 0 || w.jobs()->running() == 0; }, 60000);
+  EXPECT_GT(live->points(), 0u);
+  EXPECT_EQ(w.jobs()->running(), 1) << "the run ended before any trace arrived";
+  process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
+  EXPECT_TRUE(w.jobs_panel()->state_text(job).startsWith("finished"));
+  ASSERT_EQ(w.workspace()->view_count(), 1);
+  EXPECT_NE(qobject_cast<gui::SimulationView*>(w.workspace()->current_view()), nullptr);
+}
+
+// Reference: the record itself. The traced pieces, joined, are every k-th row of the traced columns, k the
+// smallest keeping at most the given rate, and they arrive every 10 ms of simulated time.
+TEST(StreamingSink, DeliversEveryKthRowOfTheTracedColumnsInPieces) {
+  io::TimeSeries layout = io::layout_of({"a", "y", "b", "x"}, {"", "m", "", "m"}, 10000);
+  std::vector<gui::TraceChunk> chunks;
+  gui::StreamingSink sink({"x", "y", "missing"}, [&](gui::TraceChunk c) { chunks.push_back(std::move(c)); }, 2500);
+  sink.begin(layout);
+  EXPECT_EQ(sink.traced(), (std::vector<std::string>{"x", "y"}));
+  for (int k = 0; k < 1005; ++k) {
+    const double row[4] = {double(k), 1e-6 * k, -1.0 * k, 2e-6 * k};
+    sink.write(row);
+  }
+  sink.end();
+  const io::TimeSeries record = sink.take_record();
+  ASSERT_EQ(record.samples(), 1005);
+  EXPECT_EQ(chunks.size(), 11u);  // ten of 100 rows, then the last 5
+  std::vector<double> t, x, y;
+  for (const auto& c : chunks) {
+    t.insert(t.end(), c.t.begin(), c.t.end());
+    x.insert(x.end(), c.values[0].begin(), c.values[0].end());
+    y.insert(y.end(), c.values[1].begin(), c.values[1].end());
+  }
+  ASSERT_EQ(t.size(), 252u);  // rows 0, 4, 8, …, 1004
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_DOUBLE_EQ(t[i], 4.0 * double(i) / 10000);
+    EXPECT_EQ(x[i], record.values(Eigen::Index(4 * i), 3));
+    EXPECT_EQ(y[i], record.values(Eigen::Index(4 * i), 1));
+  }
 }
