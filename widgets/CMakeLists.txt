@@ -10,6 +10,8 @@ add_library(ambwidgets
   offscreen_gl.cpp
   headless_application.cpp
   plot_style.cpp
+  plot_interaction.cpp
+  plot_view.cpp
   display_units.cpp
 )
 target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -2,6 +2,7 @@
 
 #include <qwt_plot.h>
 #include <qwt_plot_renderer.h>
+#include <qwt_scale_map.h>
 
 #include <QBuffer>
 #include <QImage>
@@ -13,9 +14,43 @@
 
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
+#include "widgets/plot_interaction.hpp"
 
 namespace ambstudio::widgets {
 namespace {
+
+// Records the scale lengths a render gives the plot, drawing nothing: the axes' widths depend on their labels,
+// so the plot area of an export is only known from the renderer's own layout.
+class AreaProbe : public QwtPlotRenderer {
+ public:
+  void renderCanvas(const QwtPlot*, QPainter*, const QRectF&, const QwtScaleMap* maps) const override {
+    area = QSizeF(maps[QwtPlot::xBottom].pDist(), maps[QwtPlot::yLeft].pDist());
+  }
+  mutable QSizeF area;
+};
+
+// The plot area `plot` gets when rendered into `rect` on `device` (its dpi scales the layout).
+QSizeF export_area(QwtPlot* plot, const QPaintDevice& device, const QRectF& rect) {
+  QImage scratch(1, 1, QImage::Format_ARGB32);
+  scratch.setDotsPerMeterX(qRound(device.logicalDpiX() / 0.0254));
+  scratch.setDotsPerMeterY(qRound(device.logicalDpiY() / 0.0254));
+  QPainter painter(&scratch);
+  AreaProbe probe;
+  probe.setDiscardFlag(QwtPlotRenderer::DiscardBackground, false);
+  probe.render(plot, &painter, rect);
+  return probe.area;
+}
+
+// Fits the plot's ticks and aspect to the export's area before rendering (twice: the fit changes the tick
+// labels, hence the axes' widths), and back to the widget's own area afterwards.
+void render_fitted(const QwtPlotRenderer& renderer, QwtPlot* plot, QPainter& painter, const QRectF& rect) {
+  PlotInteraction* interaction = interaction_of(plot);
+  for (int pass = 0; interaction && pass < 2; ++pass)
+    interaction->set_export_area(export_area(plot, *painter.device(), rect));
+  plot->replot();
+  renderer.render(plot, &painter, rect);
+  if (interaction) interaction->set_export_area(std::nullopt);
+}
 
 void draw_stack(QPainter& painter, const std::vector<QwtPlot*>& plots, const QRectF& area, const std::vector<int>& w) {
   QwtPlotRenderer renderer;
@@ -25,8 +60,7 @@ void draw_stack(QPainter& painter, const std::vector<QwtPlot*>& plots, const QRe
   double y = area.top();
   for (size_t i = 0; i < plots.size(); ++i) {
     const double h = area.height() * w[i] / total;
-    plots[i]->replot();
-    renderer.render(plots[i], &painter, QRectF(area.left(), y, area.width(), h));
+    render_fitted(renderer, plots[i], painter, QRectF(area.left(), y, area.width(), h));
     y += h;
   }
 }
