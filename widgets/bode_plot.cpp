@@ -60,7 +60,7 @@ std::pair<double, double> default_frequency_range(const lti::StateSpace& model) 
   return {fmin, fmax};
 }
 
-BodePlot::BodePlot(QWidget* parent) : QWidget(parent) {
+BodePlot::BodePlot(QWidget* parent) : PlotView(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   magnitude_ = make_axis_plot("Magnitude [dB]", false, this);
@@ -68,8 +68,18 @@ BodePlot::BodePlot(QWidget* parent) : QWidget(parent) {
   magnitude_->setTitle("Bode diagram");
   // Legend above the magnitude plot (not beside it) keeps both canvases equally wide.
   magnitude_->insertLegend(new QwtLegend, QwtPlot::TopLegend);
-  layout->addWidget(magnitude_, 3);
-  layout->addWidget(phase_, 2);
+  layout->addWidget(magnitude_, kMagnitudeWeight);
+  layout->addWidget(phase_, kPhaseWeight);
+  PlotInteraction* magnitude = install_interaction(magnitude_, {"f", "Hz"}, {"", "dB"});
+  install_interaction(phase_, {"f", "Hz"}, {"", QString::fromUtf8("\u00b0")});
+  link_x_axes({magnitude_, phase_});
+  // The phase plot has no legend: its curves follow their magnitude curve's entry.
+  connect(magnitude, &PlotInteraction::item_toggled, this, [this](QwtPlotItem* item, bool visible) {
+    const auto it = phase_of_.find(item);
+    if (it == phase_of_.end()) return;
+    it->second->setVisible(visible);
+    phase_->replot();
+  });
 }
 
 void BodePlot::add_curve(const QString& name, const std::vector<double>& f, const std::vector<std::complex<double>>& v,
@@ -78,6 +88,7 @@ void BodePlot::add_curve(const QString& name, const std::vector<double>& f, cons
   for (size_t k = 0; k < v.size(); ++k) db[k] = 20.0 * std::log10(std::max(std::abs(v[k]), 1e-300));
   const auto ph = unwrapped_phase_deg(v);
   const QColor colour = curve_colour(curves_);
+  QwtPlotCurve* pair[2];
   for (int which = 0; which < 2; ++which) {
     auto* c = new QwtPlotCurve(name);
     c->setRenderHint(QwtPlotItem::RenderAntialiased);
@@ -89,11 +100,13 @@ void BodePlot::add_curve(const QString& name, const std::vector<double>& f, cons
     c->setSamples(f.data(), which == 0 ? db.data() : ph.data(), static_cast<int>(f.size()));
     c->setItemAttribute(QwtPlotItem::Legend, which == 0);
     c->attach(which == 0 ? magnitude_ : phase_);
+    pair[which] = c;
   }
+  phase_of_[pair[0]] = pair[1];
   ++curves_;
   if (!f.empty()) {
     fmin_ = std::min(fmin_, f.front()), fmax_ = std::max(fmax_, f.back());
-    for (QwtPlot* p : {magnitude_, phase_}) p->setAxisScale(QwtPlot::xBottom, fmin_, fmax_);
+    for (QwtPlot* p : plots()) interaction_of(p)->set_home(QwtPlot::xBottom, fmin_, fmax_);
   }
   magnitude_->replot();
   phase_->replot();
@@ -126,9 +139,10 @@ void BodePlot::clear() {
     p->detachItems(QwtPlotItem::Rtti_PlotCurve, true);
     p->replot();
   }
+  phase_of_.clear();
   curves_ = 0;
   fmin_ = 1e300, fmax_ = 0;
-  for (QwtPlot* p : {magnitude_, phase_}) p->setAxisAutoScale(QwtPlot::xBottom);
+  for (QwtPlot* p : plots()) interaction_of(p)->clear_home(QwtPlot::xBottom);
 }
 
 }  // namespace ambstudio::widgets

@@ -21,6 +21,12 @@ QwtPlot* embed_plot(QWidget* owner) {
   return p;
 }
 
+// The unit of an axis label "Quantity [unit]", or none.
+QString unit_of_label(const QString& label) {
+  const int open = label.lastIndexOf('['), close = label.lastIndexOf(']');
+  return open >= 0 && close > open ? label.mid(open + 1, close - open - 1) : QString();
+}
+
 QwtPlotCurve* make_curve(const QString& name, int index) {
   auto* c = new QwtPlotCurve(name);
   c->setRenderHint(QwtPlotItem::RenderAntialiased);
@@ -31,11 +37,12 @@ QwtPlotCurve* make_curve(const QString& name, int index) {
 }  // namespace
 
 TimeSeriesPlot::TimeSeriesPlot(const QString& title, const QString& y_label, QWidget* parent)
-    : QWidget(parent), plot_(embed_plot(this)) {
+    : PlotView(parent), plot_(embed_plot(this)) {
   plot_->setTitle(title);
   plot_->setAxisTitle(QwtPlot::xBottom, "Time [s]");
   plot_->setAxisTitle(QwtPlot::yLeft, y_label);
   plot_->insertLegend(new QwtLegend, QwtPlot::TopLegend);
+  install_interaction(plot_, {"t", "s"}, {"", unit_of_label(y_label)});
 }
 
 void TimeSeriesPlot::add_series(const QString& name, const std::vector<double>& values, double rate_hz, double t0,
@@ -49,10 +56,12 @@ void TimeSeriesPlot::add_series(const QString& name, const std::vector<double>& 
 }
 
 OrbitPlot::OrbitPlot(const std::vector<double>& x, const std::vector<double>& y, double retainer_radius, QWidget* parent)
-    : QWidget(parent), plot_(embed_plot(this)) {
+    : PlotView(parent), plot_(embed_plot(this)) {
   plot_->setTitle("Rotor orbit");
   plot_->setAxisTitle(QwtPlot::xBottom, "x [\u00b5m]");
   plot_->setAxisTitle(QwtPlot::yLeft, "y [\u00b5m]");
+  plot_->insertLegend(new QwtLegend, QwtPlot::TopLegend);
+  PlotInteraction* interaction = install_interaction(plot_, {"x", "\u00b5m"}, {"y", "\u00b5m"});
   const double r = retainer_radius * 1e6;
   std::vector<double> cx(361), cy(361);
   for (int k = 0; k <= 360; ++k) cx[k] = r * std::cos(k * M_PI / 180), cy[k] = r * std::sin(k * M_PI / 180);
@@ -66,9 +75,9 @@ OrbitPlot::OrbitPlot(const std::vector<double>& x, const std::vector<double>& y,
   orbit->setSamples(ux.data(), uy.data(), static_cast<int>(ux.size()));
   orbit->attach(plot_);
   const double lim = 1.1 * r;
-  plot_->setAxisScale(QwtPlot::xBottom, -lim, lim);
-  plot_->setAxisScale(QwtPlot::yLeft, -lim, lim);
-  plot_->replot();
+  interaction->set_home(QwtPlot::xBottom, -lim, lim);
+  interaction->set_home(QwtPlot::yLeft, -lim, lim);
+  interaction->set_equal_aspect(true);
 }
 
 }  // namespace ambstudio::widgets
