@@ -200,10 +200,8 @@ QRectF equal_aspect_rect(const QRectF& wanted, const QSizeF& pixels) {
 PlotInteraction::PlotInteraction(QwtPlot* plot, AxisReadout x, AxisReadout y)
     : QObject(plot),
       plot_(plot),
-      x_(std::move(x)),
-      y_(std::move(y)),
       zoomer_(new Zoomer(plot->canvas())),
-      picker_(new Readout(plot->canvas(), x_, y_)) {
+      picker_(new Readout(plot->canvas(), std::move(x), std::move(y))) {
   new WheelZoom(plot->canvas(), [this] { remember_view(); });
   auto* panner = new QwtPlotPanner(plot->canvas());
   panner->setMouseButton(Qt::RightButton);

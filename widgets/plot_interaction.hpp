@@ -74,7 +74,6 @@ class PlotInteraction : public QObject {
   void apply_rect(const QRectF& r);
 
   QwtPlot* plot_;
-  AxisReadout x_, y_;
   QwtPlotZoomer* zoomer_;
   QwtPlotPicker* picker_;
   std::array<std::optional<std::pair<double, double>>, 4> home_;  ///< per QwtPlot::Axis
