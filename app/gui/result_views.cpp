@@ -18,6 +18,7 @@
 #include "io/csv.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/display_units.hpp"
+#include "widgets/plot_view.hpp"
 #include "widgets/time_series_plot.hpp"
 
 namespace ambstudio::gui {
@@ -56,12 +57,10 @@ void add_unit_plots(QTabWidget* tabs, const io::TimeSeries& record, const std::s
   }
 }
 
-// The Qwt plots inside the current tab, top to bottom (a tab holds one plot widget or a Bode pair).
+// The plots of the current tab, top to bottom (a tab that is no plot, like the summary, has none).
 std::vector<QwtPlot*> plots_in(const QWidget* page) {
-  std::vector<QwtPlot*> plots;
-  if (!page) return plots;
-  for (QwtPlot* p : page->findChildren<QwtPlot*>()) plots.push_back(p);
-  return plots;
+  const auto* view = qobject_cast<const widgets::PlotView*>(page);
+  return view ? view->plots() : std::vector<QwtPlot*>{};
 }
 
 QWidget* summary_tree(const nlohmann::json& summary) {
@@ -183,7 +182,9 @@ void BodeView::redraw() {
   }
 }
 
-std::vector<QwtPlot*> BodeView::figure_plots() const { return {plot_->magnitude_plot(), plot_->phase_plot()}; }
+std::vector<QwtPlot*> BodeView::figure_plots() const { return plot_->plots(); }
+
+std::vector<int> BodeView::figure_weights() const { return plot_->plot_weights(); }
 
 void BodeView::export_data(const std::string& path) const {
   require(io::extension_of(path) == "csv", path, "a frequency response is exported as .csv");

@@ -75,7 +75,7 @@ class BodeView : public ResultView {
   };
   explicit BodeView(std::vector<Curve> models, QWidget* parent = nullptr);
   std::vector<QwtPlot*> figure_plots() const override;
-  std::vector<int> figure_weights() const override { return {3, 2}; }
+  std::vector<int> figure_weights() const override;
   /// CSV: frequency, then magnitude (dB) and phase (deg) of every curve shown. Throws InvalidInput for .mat.
   void export_data(const std::string& path) const override;
   /// "All channels", then one entry per output ← input pair (by name) of any model.
