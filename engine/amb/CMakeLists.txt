@@ -21,6 +21,7 @@ ambstudio_module(NAME amb
     simulator.cpp
     simulation_request.cpp
     batch_runner.cpp
+    force_surface.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/bundled_systems.cpp
   DEPENDS core io jobs lti signals spectral stats
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE SUNDIALS::arkode SUNDIALS::nvecserial)
