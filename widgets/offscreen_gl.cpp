@@ -26,4 +26,6 @@ QImage render_offscreen_gl(int width, int height, const std::function<void()>& d
   return image;
 }
 
+void* offscreen_gl_function(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+
 }  // namespace ambstudio::widgets

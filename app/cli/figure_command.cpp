@@ -1,14 +1,17 @@
 // `ambstudio-cli figure KIND --from RESULT.json --out FILE.png|svg|pdf [--width --height --dpi]`.
-// Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat).
+// Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat);
+// force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
+#include "amb/force_surface.hpp"
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/figure_export.hpp"
+#include "widgets/force_surface_view.hpp"
 #include "widgets/headless_application.hpp"
 #include "widgets/time_series_plot.hpp"
 #include "io/time_series.hpp"
@@ -25,6 +28,12 @@ struct FigureArgs {
   double scale = 0;  // 0: from the signals' unit (widgets/display_units.hpp)
   std::string ylabel;
   double retainer = 250e-6;
+  // force-surface
+  std::string system;
+  std::vector<std::string> sets;
+  std::string saturation;  // on | off; empty: the system's
+  widgets::SurfaceAngles angles;
+  amb::ForceSurfaceOptions surface;
 };
 
 std::vector<double> column_of(const io::TimeSeries& ts, const std::string& name) {
@@ -86,16 +95,51 @@ CommandResult bode_figure(const FigureArgs& a) {
   return r;
 }
 
+CommandResult force_surface_figure(const FigureArgs& a) {
+  std::map<std::string, std::string> overrides;
+  for (const auto& s : a.sets) {
+    const auto [key, value] = amb::parse_override(s);
+    overrides.insert_or_assign(key, value);  // the last --set of a key wins
+  }
+  const amb::SystemParameters system = amb::load_system(a.system, overrides);
+  amb::ForceSurfaceOptions options = a.surface;
+  if (!a.saturation.empty()) options.saturation = a.saturation == "on";
+  const amb::ForceSurface s = amb::force_surface(system, options);
+  widgets::export_force_surface(s, a.angles, a.out, a.size);
+  CommandResult r;
+  r.summary = {{"out", a.out},
+               {"width", a.size.width},
+               {"height", a.size.height},
+               {"kind", "force-surface"},
+               {"system", s.system},
+               {"saturation", s.saturation},
+               {"azimuth_deg", a.angles.azimuth_deg},
+               {"elevation_deg", a.angles.elevation_deg},
+               {"positions", s.position.size()},
+               {"currents", s.current.size()},
+               {"position_range_m", s.position.maxCoeff()},
+               {"current_range_a", s.current.maxCoeff()},
+               {"bias_current_a", s.bias_current},
+               {"force_min_n", s.force.minCoeff()},
+               {"force_max_n", s.force.maxCoeff()},
+               {"current_stiffness", s.current_stiffness},
+               {"position_stiffness", s.position_stiffness},
+               {"plane", {{"current_slope", s.plane_current_slope}, {"position_slope", s.plane_position_slope},
+                          {"r_squared", s.plane_r_squared}}},
+               {"method", s.method}};
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 }  // namespace
 
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit"}));
-  cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat")
-      ->required()
-      ->check(non_empty());
-  cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf")->required()->check(non_empty());
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface"}));
+  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat")
+                   ->check(non_empty());
+  cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
   cmd->add_option("--height", args->size.height, "Height in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
   cmd->add_option("--dpi", args->size.dpi, "Resolution")->capture_default_str()->check(CLI::Range(10, 2400));
@@ -107,9 +151,35 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       ->check(finite_positive());
   cmd->add_option("--ylabel", args->ylabel, "timeseries: y-axis label (default: from the signals' unit)");
   cmd->add_option("--retainer", args->retainer, "orbit: retainer clearance [m]")->capture_default_str()->check(finite_positive());
-  cmd->callback([args, set_action] {
+  auto* system = cmd->add_option("--system", args->system, "force-surface: bundled system (sensed, self_sensing) or system file")
+                     ->check(non_empty());
+  cmd->add_option("--set", args->sets, "force-surface: override a system key, key=value (repeatable)");
+  cmd->add_option("--saturation", args->saturation, "force-surface: saturating iron on or off (default: the system's)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--azimuth", args->angles.azimuth_deg, "force-surface: view azimuth [deg], as MATLAB's view")
+      ->capture_default_str()
+      ->check(finite_in(-360, 360));
+  cmd->add_option("--elevation", args->angles.elevation_deg, "force-surface: view elevation [deg]")
+      ->capture_default_str()
+      ->check(finite_in(-90, 90));
+  cmd->add_option("--position-range", args->surface.position_range,
+                  "force-surface: rotor positions -R … R [m] (default: the retainer clearance)")
+      ->check(finite_positive());
+  cmd->add_option("--current-range", args->surface.current_range,
+                  "force-surface: control currents -I … I [A] (default: the bias current)")
+      ->check(finite_positive());
+  cmd->callback([args, set_action, from, system] {
+    // Which input a kind takes: --from, or --system for force-surface (usage errors, exit 2).
+    const bool surface = args->kind == "force-surface";
+    if (!surface && from->count() == 0) throw CLI::RequiredError("--from");
+    if (surface && system->count() == 0) throw CLI::RequiredError("--system");
+    if (surface && from->count() > 0) throw CLI::ValidationError("--from", "not for force-surface, which takes --system");
+    if (!surface && system->count() > 0) throw CLI::ValidationError("--system", "only for force-surface");
+    if (surface && (args->size.width > 4096 || args->size.height > 4096))
+      throw CLI::ValidationError("--width/--height", "force-surface renders at most 4096 pixels a side");
     set_action([args] {
       widgets::ensure_gui_application();
+      if (args->kind == "force-surface") return force_surface_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

@@ -22,6 +22,18 @@ inline CLI::Validator finite_positive() {
       "FINITE>0");
 }
 
+/// A finite number in [lo, hi] (CLI11's Range lets NaN through too).
+inline CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < lo || v > hi)
+          return "'" + text + "' is not a finite number in " + CLI::detail::to_string(lo) + " … " + CLI::detail::to_string(hi);
+        return "";
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+
 /// A whole number 0 … 2^64 − 1, digits only (a seed: "-1" and overflowing values are refused, not wrapped).
 inline CLI::Validator unsigned_integer() {
   return CLI::Validator(
