@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs AMB Studio's build and test dependencies from Debian 12 packages.
+# dpkg-dev: dpkg-shlibdeps, which finds the Debian package's runtime dependencies (packaging/).
 # Idempotent: packages already present are skipped; apt-get update runs only when something is missing.
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ccache
+  build-essential cmake pkg-config ccache dpkg-dev
   qtbase5-dev libqt5svg5-dev libqwt-qt5-dev
   libeigen3-dev libsundials-dev libosmesa6-dev
   libgtest-dev googletest libbenchmark-dev
