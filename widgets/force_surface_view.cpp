@@ -338,9 +338,11 @@ void ForceSurfaceView::set_angles(const SurfaceAngles& a) {
 void ForceSurfaceView::paintGL() {
   QOpenGLContext* context = QOpenGLContext::currentContext();
   const double ratio = devicePixelRatioF();
+  QPainter painter(this);
+  painter.beginNativePainting();  // the raw GL calls between QPainter's own, which restores its state after
   draw_force_surface_gl([context](const char* name) { return reinterpret_cast<void*>(context->getProcAddress(name)); }, surface_,
                         angles_, int(std::lround(width() * ratio)), int(std::lround(height() * ratio)));
-  QPainter painter(this);
+  painter.endNativePainting();
   paint_force_surface_labels(painter, surface_, angles_, width(), height());
 }
 
