@@ -39,7 +39,7 @@ ambstudio_engine_test(signals SOURCES engine/test_signals.cpp)
 ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstudio::lti ambstudio::signals)
 ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
-ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_simulator.cpp
+ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 
 # The fuzz targets' corpora and crashers, replayed (fuzz/README.md).
@@ -50,6 +50,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_executable(qt_tests
     qt/qt_test_main.cpp
     qt/test_widgets.cpp
+    qt/test_force_surface.cpp
     qt/test_cli.cpp
     qt/test_gui.cpp
     qt/test_main_window.cpp

@@ -31,8 +31,9 @@ QWidget* Workspace::open_view(const QString& key, const QString& title, const st
   w->setAttribute(Qt::WA_DeleteOnClose);  // closing a view frees what it draws
   w->setProperty(kKeyProperty, key);
   w->setWindowTitle(title);
-  w->show();
-  if (!tabbed()) tileSubWindows();
+  // As a tab the view fills the area (Qt leaves a view added after a closed one at its own size otherwise).
+  if (tabbed()) w->showMaximized();
+  else w->show(), tileSubWindows();
   setActiveSubWindow(w);
   return widget;
 }
@@ -71,6 +72,7 @@ QString Workspace::current_key() const {
 
 void Workspace::set_tabbed(bool tabbed) {
   setViewMode(tabbed ? QMdiArea::TabbedView : QMdiArea::SubWindowView);
+  for (QMdiSubWindow* w : subWindowList()) tabbed ? w->showMaximized() : w->showNormal();
   if (!tabbed) tileSubWindows();
 }
 
