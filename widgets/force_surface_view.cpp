@@ -325,7 +325,31 @@ void export_force_surface(const amb::ForceSurface& surface, const SurfaceAngles&
   io::write_text_atomically(path, std::string_view(bytes.data().constData(), std::size_t(bytes.data().size())));
 }
 
-ForceSurfaceView::ForceSurfaceView(amb::ForceSurface surface, QWidget* parent) : QOpenGLWidget(parent), surface_(std::move(surface)) {
+namespace {
+
+// The labels as a transparent child widget over the GL surface, painted by the raster engine: QPainter's
+// OpenGL engine inside paintGL, after the fixed-function drawing, drew nothing under Mesa's GLX (Xvfb).
+class SurfaceLabels : public QWidget {
+ public:
+  explicit SurfaceLabels(ForceSurfaceView* view) : QWidget(view), view_(view) {
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+    setAttribute(Qt::WA_NoSystemBackground);
+  }
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter painter(this);
+    paint_force_surface_labels(painter, view_->surface(), view_->angles(), width(), height());
+  }
+
+ private:
+  ForceSurfaceView* view_;
+};
+
+}  // namespace
+
+ForceSurfaceView::ForceSurfaceView(amb::ForceSurface surface, QWidget* parent)
+    : QOpenGLWidget(parent), surface_(std::move(surface)), labels_(new SurfaceLabels(this)) {
   setMinimumSize(320, 240);
 }
 
@@ -333,17 +357,16 @@ void ForceSurfaceView::set_angles(const SurfaceAngles& a) {
   angles_.elevation_deg = std::clamp(a.elevation_deg, -90.0, 90.0);
   angles_.azimuth_deg = std::remainder(a.azimuth_deg, 360.0);
   update();
+  labels_->update();
 }
+
+void ForceSurfaceView::resizeGL(int, int) { labels_->setGeometry(rect()); }
 
 void ForceSurfaceView::paintGL() {
   QOpenGLContext* context = QOpenGLContext::currentContext();
   const double ratio = devicePixelRatioF();
-  QPainter painter(this);
-  painter.beginNativePainting();  // the raw GL calls between QPainter's own, which restores its state after
   draw_force_surface_gl([context](const char* name) { return reinterpret_cast<void*>(context->getProcAddress(name)); }, surface_,
                         angles_, int(std::lround(width() * ratio)), int(std::lround(height() * ratio)));
-  painter.endNativePainting();
-  paint_force_surface_labels(painter, surface_, angles_, width(), height());
 }
 
 void ForceSurfaceView::mousePressEvent(QMouseEvent* event) {

@@ -43,8 +43,8 @@ QImage render_force_surface(const amb::ForceSurface& surface, const SurfaceAngle
 void export_force_surface(const amb::ForceSurface& surface, const SurfaceAngles& angles, const std::string& path,
                           const FigureSize& size);
 
-/// The surface in a QOpenGLWidget: dragging with the left mouse button rotates it (azimuth with the
-/// horizontal motion, elevation with the vertical, 0.5° a pixel).
+/// The surface in a QOpenGLWidget, its labels in a transparent child widget over it: dragging with the left
+/// mouse button rotates it (azimuth with the horizontal motion, elevation with the vertical, 0.5° a pixel).
 class ForceSurfaceView : public QOpenGLWidget {
  public:
   explicit ForceSurfaceView(amb::ForceSurface surface, QWidget* parent = nullptr);
@@ -57,6 +57,7 @@ class ForceSurfaceView : public QOpenGLWidget {
 
  protected:
   void paintGL() override;
+  void resizeGL(int width, int height) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
 
@@ -65,6 +66,7 @@ class ForceSurfaceView : public QOpenGLWidget {
   SurfaceAngles angles_;
   QPoint drag_start_;
   SurfaceAngles angles_at_drag_start_;
+  QWidget* labels_;  ///< the labels, a transparent child over the GL drawing
 };
 
 }  // namespace ambstudio::widgets

@@ -100,11 +100,17 @@ MainWindow::MainWindow(QWidget* parent)
   });
   connect(project_, &ProjectModel::entry_removed, this, [this](int id) {
     workspace_->close_view(view_key(id));
+    workspace_->close_view(QString("force:%1").arg(id));
     if (properties_id_ == id) show_properties(0);
     set_modified(true);
   });
   connect(project_, &ProjectModel::entry_changed, this, [this](int id) {
     if (const ProjectEntry* e = project_->entry(id)) workspace_->set_title(view_key(id), e->name);
+    // A system's force surface follows its parameter edits.
+    if (const QString force = QString("force:%1").arg(id); workspace_->view(force)) {
+      workspace_->close_view(force);
+      open_force_surface(id);
+    }
     set_modified(true);
   });
   connect(project_, &QStandardItemModel::rowsInserted, this, [this] { tree_->expandAll(); });
@@ -231,6 +237,20 @@ void MainWindow::open_entry(int id) {
     return new SimulationView(*e);
   });
   show_properties(id);
+}
+
+bool MainWindow::open_force_surface(int id) {
+  const ProjectEntry* e = project_->entry(id);
+  if (!e || e->kind != EntryKind::System) return false;
+  try {
+    amb::ForceSurface surface = amb::force_surface(amb::load_system(e->source.toStdString(), e->overrides));
+    workspace_->open_view(QString("force:%1").arg(id), "Force surface: " + e->name,
+                          [&surface] { return new ForceSurfaceResult(std::move(surface)); });
+    return true;
+  } catch (const std::exception& error) {
+    log("Cannot compute the force surface: " + QString::fromUtf8(error.what()));
+    return false;
+  }
 }
 
 void MainWindow::open_overlay(const std::vector<int>& ids) {

@@ -54,6 +54,9 @@ class MainWindow : public QMainWindow {
                    std::vector<std::string> outputs);
   /// Opens (or focuses) the view of entry `id`; its properties go to the Properties dock.
   void open_entry(int id);
+  /// The force surface of system `id` (figure 3.3; its parameter edits applied) in a 3-D view. False with
+  /// the reason logged if it cannot be computed.
+  bool open_force_surface(int system_id);
   /// One Bode view of several models.
   void open_overlay(const std::vector<int>& model_ids);
   /// Closes the entry's views and deletes it with its data.

@@ -171,6 +171,10 @@ void MainWindow::tree_context_menu(const QPoint& at) {
   if (e->kind == EntryKind::System) {
     connect(menu.addAction("Simulate…"), &QAction::triggered, this, [this, id] { simulate_dialog(id); });
     connect(menu.addAction("Edit parameters"), &QAction::triggered, this, [this, id] { open_entry(id); });
+    auto* force = menu.addAction("Force surface");
+    force->setToolTip("The bearing's force over rotor position and control current, from the reluctance network "
+                      "(section 3.2.1, figure 3.3)");
+    connect(force, &QAction::triggered, this, [this, id] { open_force_surface(id); });
   } else {
     connect(menu.addAction("Open"), &QAction::triggered, this, [this, id] { open_entry(id); });
   }
@@ -345,7 +349,7 @@ bool MainWindow::export_current_view(const QString& path, const widgets::FigureS
     return false;
   }
   try {
-    widgets::export_figure(view->figure_plots(), path.toStdString(), size, view->figure_weights());
+    view->export_image(path.toStdString(), size);
   } catch (const std::exception& error) {
     log("Export failed: " + QString::fromUtf8(error.what()));
     return false;
@@ -358,11 +362,11 @@ int MainWindow::export_all_views(const QString& folder, const QString& format, c
   int written = 0;
   for (const QString& key : workspace_->open_keys()) {
     auto* view = qobject_cast<ResultView*>(workspace_->view(key));
-    if (!view || view->figure_plots().empty()) continue;
+    if (!view || !view->has_figure()) continue;
     const QString title = view->parentWidget() ? view->parentWidget()->windowTitle() : key;
     const QString path = QDir(folder).filePath(file_name_of(title) + "." + format);
     try {
-      widgets::export_figure(view->figure_plots(), path.toStdString(), size, view->figure_weights());
+      view->export_image(path.toStdString(), size);
       ++written;
     } catch (const std::exception& error) {
       log("Export of " + title + " failed: " + QString::fromUtf8(error.what()));

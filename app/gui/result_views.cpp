@@ -17,6 +17,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "widgets/bode_plot.hpp"
+#include "widgets/force_surface_view.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/plot_view.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -87,6 +88,10 @@ QString verdict_text(const nlohmann::json& s, bool& delevitated) {
 }
 
 }  // namespace
+
+void ResultView::export_image(const std::string& path, const widgets::FigureSize& size) const {
+  widgets::export_figure(figure_plots(), path, size, figure_weights());
+}
 
 RecordView::RecordView(std::shared_ptr<const io::TimeSeries> record, QWidget* parent)
     : ResultView(parent), record_(std::move(record)), tabs_(new QTabWidget) {
@@ -205,6 +210,31 @@ void BodeView::export_data(const std::string& path) const {
               io::format_lossless(static_cast<QwtPlotCurve*>(phase[c])->sample(int(k)).y());
     text += "\n";
   }
+  io::write_text_atomically(path, text);
+}
+
+ForceSurfaceResult::ForceSurfaceResult(amb::ForceSurface surface, QWidget* parent)
+    : ResultView(parent), view_(new widgets::ForceSurfaceView(std::move(surface))) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  auto* hint = new QLabel(QString::fromStdString("Drag to turn. " + view_->surface().method));
+  hint->setWordWrap(true);
+  layout->addWidget(hint);
+  layout->addWidget(view_);
+}
+
+void ForceSurfaceResult::export_image(const std::string& path, const widgets::FigureSize& size) const {
+  widgets::export_force_surface(view_->surface(), view_->angles(), path, size);
+}
+
+void ForceSurfaceResult::export_data(const std::string& path) const {
+  require(io::extension_of(path) == "csv", path, "a force surface is exported as .csv");
+  const amb::ForceSurface& f = view_->surface();
+  std::string text = "position_m,current_A,force_N\n";
+  for (Eigen::Index p = 0; p < f.position.size(); ++p)
+    for (Eigen::Index c = 0; c < f.current.size(); ++c)
+      text += io::format_lossless(f.position(p)) + "," + io::format_lossless(f.current(c)) + "," +
+              io::format_lossless(f.force(p, c)) + "\n";
   io::write_text_atomically(path, text);
 }
 

@@ -5,12 +5,15 @@
 //    coil currents, orbit and the run's summary.
 //  - RecordView: a data set — its signals against time, one plot per unit.
 //  - BodeView: one or several models overlaid, with a channel selector.
+//  - ForceSurfaceResult: a system's force surface (figure 3.3) in 3-D, rotatable.
 #include <QWidget>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "amb/force_surface.hpp"
 #include "app/gui/project_model.hpp"
+#include "widgets/figure_export.hpp"
 
 class QComboBox;
 class QLabel;
@@ -19,6 +22,7 @@ class QwtPlot;
 
 namespace ambstudio::widgets {
 class BodePlot;
+class ForceSurfaceView;
 }
 
 namespace ambstudio::gui {
@@ -30,6 +34,10 @@ class ResultView : public QWidget {
   /// The plots shown now (the current tab), top to bottom, and their relative heights (empty: equal).
   virtual std::vector<QwtPlot*> figure_plots() const = 0;
   virtual std::vector<int> figure_weights() const { return {}; }
+  /// Whether there is a figure to export now (a summary tab has none).
+  virtual bool has_figure() const { return !figure_plots().empty(); }
+  /// The figure shown now, to PNG, SVG or PDF (widgets::export_figure of figure_plots()). Throws InvalidInput.
+  virtual void export_image(const std::string& path, const widgets::FigureSize& size) const;
   /// Writes the data behind the view to `path` (.csv or .mat), atomically. Throws InvalidInput.
   virtual void export_data(const std::string& path) const = 0;
 };
@@ -87,6 +95,22 @@ class BodeView : public ResultView {
   std::vector<Curve> models_;
   QComboBox* channels_;
   widgets::BodePlot* plot_;
+};
+
+class ForceSurfaceResult : public ResultView {
+  Q_OBJECT
+ public:
+  explicit ForceSurfaceResult(amb::ForceSurface surface, QWidget* parent = nullptr);
+  std::vector<QwtPlot*> figure_plots() const override { return {}; }
+  bool has_figure() const override { return true; }
+  /// The view as it is turned now, rendered headless (PNG only: a raster).
+  void export_image(const std::string& path, const widgets::FigureSize& size) const override;
+  /// CSV: one row per grid point, position_m, current_A, force_N.
+  void export_data(const std::string& path) const override;
+  widgets::ForceSurfaceView* view() const { return view_; }
+
+ private:
+  widgets::ForceSurfaceView* view_;
 };
 
 }  // namespace ambstudio::gui

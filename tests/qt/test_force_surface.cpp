@@ -108,7 +108,8 @@ TEST(ForceSurfaceView, DrawsTheSameSurfaceAsTheHeadlessPathWhereOpenGlExists) {
   view.resize(640, 480);
   view.show();
   QCoreApplication::processEvents();
-  const QImage grabbed = view.grabFramebuffer().convertToFormat(QImage::Format_ARGB32);
+  // The widget as shown: the GL drawing with the labels' child widget over it.
+  const QImage grabbed = view.grab().toImage().convertToFormat(QImage::Format_ARGB32);
   const QImage headless = widgets::render_force_surface(sensed_surface(), view.angles(), grabbed.width(), grabbed.height());
   // The GL rasterisers differ a little at edges; the purple and yellow ends of the surface are there alike.
   EXPECT_GT(pixels_where(grabbed, near(0.993, 0.906, 0.144)), 100);

@@ -12,6 +12,7 @@
 #include <QFileInfo>
 #include <QGuiApplication>
 #include <QImage>
+#include "widgets/force_surface_view.hpp"
 #include <QPushButton>
 #include <QScreen>
 #include <QUndoStack>
@@ -423,4 +424,37 @@ TEST(StreamingSink, DeliversEveryKthRowOfTheTracedColumnsInPieces) {
     EXPECT_EQ(x[i], record.values(Eigen::Index(4 * i), 3));
     EXPECT_EQ(y[i], record.values(Eigen::Index(4 * i), 1));
   }
+}
+
+// The force surface of a project system follows its parameter edits. Reference for the numbers: the
+// linearisation F ≈ k_i·i + k_s·y of the surface's own report, which the CSV's points near the centre obey.
+TEST(MainWindow, OpensASystemsForceSurfaceThatFollowsItsEdits) {
+  TempFolder dir("force");
+  gui::MainWindow w;
+  int sensed = 0;
+  for (int id : w.project()->ids(gui::EntryKind::System))
+    if (w.project()->entry(id)->source == "sensed") sensed = id;
+  ASSERT_NE(sensed, 0);
+  ASSERT_TRUE(w.open_force_surface(sensed));
+  auto* view = qobject_cast<gui::ForceSurfaceResult*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  const double ki = view->view()->surface().current_stiffness;
+  const QString csv = dir.file("force.csv");
+  ASSERT_TRUE(w.export_view_data(csv));
+  io::ReadOptions no_time;
+  no_time.rate_hz = 1.0;
+  no_time.time_column = "";
+  const io::TimeSeries grid = io::read_csv(csv.toStdString(), no_time);
+  ASSERT_EQ(grid.samples(), 41 * 41);
+  const Eigen::Index centre = 20 * 41 + 20, next = centre + 1;  // y = 0; i = 0 and one current step up
+  EXPECT_NEAR(grid.values(centre, 2), 0.0, 1e-6);
+  EXPECT_NEAR(grid.values(next, 2) / grid.values(next, 1), ki, 0.01 * ki);
+  EXPECT_TRUE(w.export_current_view(dir.file("force.png"), {400, 300, 100}));
+  EXPECT_EQ(QImage(dir.file("force.png")).size(), QSize(400, 300));
+  // A larger bias current stiffens the bearing: the view is recomputed with the edit.
+  w.project()->set_overrides(sensed, {{"bias_current", "4"}});
+  view = qobject_cast<gui::ForceSurfaceResult*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_GT(view->view()->surface().current_stiffness, 1.1 * ki);
+  EXPECT_EQ(w.workspace()->view_count(), 1);
 }
