@@ -324,6 +324,25 @@ int MainWindow::add_data_set(const QString& source, io::TimeSeries record, std::
   return id;
 }
 
+int MainWindow::data_set_from_simulation(int id) {
+  const ProjectEntry* s = project_->entry(id);
+  if (!s || s->kind != EntryKind::Simulation || !s->record) return 0;
+  ProjectEntry e;
+  e.kind = EntryKind::DataSet;
+  e.name = s->name + " record";
+  e.source = s->name;
+  e.record = s->record;
+  // The loop's inputs (injection points 1 and 2 of figure 3.14) and outputs, where the record has them.
+  for (const char* name : {"ref_x", "ref_y", "u_x", "u_y"})
+    if (std::count(e.record->names.begin(), e.record->names.end(), name)) e.inputs.push_back(name);
+  for (const char* name : {"x", "y"})
+    if (std::count(e.record->names.begin(), e.record->names.end(), name)) e.outputs.push_back(name);
+  const int data = project_->add(std::move(e));
+  set_modified(true);
+  open_entry(data);
+  return data;
+}
+
 int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
   amb::SimulationRequest request = request_in;
   request.record_in_memory = true;  // the views plot the whole record

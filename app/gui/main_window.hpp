@@ -59,6 +59,9 @@ class MainWindow : public QMainWindow {
   bool open_force_surface(int system_id);
   /// One Bode view of several models.
   void open_overlay(const std::vector<int>& model_ids);
+  /// Makes simulation `id`'s record a data set (sharing its samples, not copying them): the references and
+  /// current commands as inputs, the positions as outputs. Returns the data set's id (0 if `id` is no simulation).
+  int data_set_from_simulation(int id);
   /// Closes the entry's views and deletes it with its data.
   void delete_entry(int id);
   /// Runs a simulation in the background and returns its job id; when done, its result is a new entry under

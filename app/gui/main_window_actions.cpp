@@ -178,11 +178,13 @@ void MainWindow::tree_context_menu(const QPoint& at) {
   } else {
     connect(menu.addAction("Open"), &QAction::triggered, this, [this, id] { open_entry(id); });
   }
-  if (e->kind == EntryKind::Simulation)
+  if (e->kind == EntryKind::Simulation) {
     connect(menu.addAction("Re-run"), &QAction::triggered, this, [this, id] {
       if (const ProjectEntry* s = project_->entry(id))
         run_simulation(amb::simulation_request_from_json(s->request, s->name.toStdString()));
     });
+    connect(menu.addAction("Use as data set"), &QAction::triggered, this, [this, id] { data_set_from_simulation(id); });
+  }
   std::vector<int> models;
   for (const QModelIndex& i : tree_->selectionModel()->selectedIndexes())
     if (const ProjectEntry* m = project_->entry(project_->id_at(i)); m && m->kind == EntryKind::Model)

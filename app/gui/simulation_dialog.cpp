@@ -55,6 +55,22 @@ void show_curve(QwtPlot* plot, const std::vector<double>& x, const std::vector<d
   plot->replot();
 }
 
+// Excitations a first-time user can start from (injection point 1, the reference, in metres).
+struct ExcitationPreset {
+  const char* name;
+  const char* spec;
+  const char* why;
+};
+const ExcitationPreset kPresets[] = {
+    {"Step of 20 µm", "step:amplitude=20e-6,start=0.02", "The step response of the position loop"},
+    {"Sweep 5 → 200 Hz, 20 µm", "sweep:amplitude=20e-6,f0=5,f1=200",
+     "A stepped sine of rising frequency (figure 3.8): where the response stops following the reference"},
+    {"Multisine 5–46 Hz, 50 µm (region A)", "multisine:amplitude=50e-6,f0=5,f1=46,phases=random",
+     "Random-phase multisine within the band the reference found linear at point 2 (section 5.1.1)"},
+    {"Rectangular wave 10 Hz, 50 µm", "rectangular:amplitude=50e-6,frequency=10",
+     "The rectangular wave that stays linear at large amplitude (section 5.1.1)"},
+};
+
 }  // namespace
 
 SimulationDialog::SimulationDialog(QWidget* parent)
@@ -99,7 +115,21 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   form->addRow("System", system_);
   form->addRow("Duration", duration_);
   form->addRow("Recorded rate", rate_);
-  form->addRow("Excitation", excitation_);
+  auto* presets = presets_ = new QComboBox;
+  presets->addItem("Presets…");
+  for (const ExcitationPreset& p : kPresets) {
+    presets->addItem(p.name, QString(p.spec));
+    presets->setItemData(presets->count() - 1, p.why, Qt::ToolTipRole);
+  }
+  presets->setToolTip("Fill the excitation with a typical one");
+  connect(presets, qOverload<int>(&QComboBox::activated), this, [this, presets](int index) {
+    if (index > 0) excitation_->setText(presets->itemData(index).toString());
+    presets->setCurrentIndex(0);
+  });
+  auto* excitation_row = new QHBoxLayout;
+  excitation_row->addWidget(excitation_, 1);
+  excitation_row->addWidget(presets);
+  form->addRow("Excitation", excitation_row);
   form->addRow("Injection point", point_);
   form->addRow("Axis", axis_);
   form->addRow("Seed", seed_);

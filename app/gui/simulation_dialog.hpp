@@ -44,6 +44,8 @@ class SimulationDialog : public QDialog {
   QLineEdit* excitation_edit() const { return excitation_; }
   QLineEdit* other_keys_edit() const { return other_keys_; }
   QPushButton* ok_button() const { return ok_; }
+  /// Typical excitations (item data: the spec), "Presets…" first.
+  QComboBox* preset_box() const { return presets_; }
   /// The problems shown (empty when there are none).
   QString problems_text() const;
   /// The widgets marked as having a problem.
@@ -63,7 +65,7 @@ class SimulationDialog : public QDialog {
   void recall_settings();
   std::map<std::string, std::string> other_keys() const;
 
-  QComboBox *system_, *point_, *axis_;
+  QComboBox *system_, *point_, *axis_, *presets_ = nullptr;
   QDoubleSpinBox *duration_, *rate_;
   QSpinBox* seed_;
   QLineEdit *excitation_, *other_keys_;

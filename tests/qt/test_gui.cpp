@@ -283,3 +283,19 @@ TEST(SimulationDialog, PreviewsTheExcitationsWaveformAndSpectrum) {
   dialog.revalidate();
   EXPECT_TRUE(dialog.spectrum_plot()->itemList(QwtPlotItem::Rtti_PlotCurve).isEmpty());
 }
+
+// Every preset is an excitation the bundled systems accept as it stands (the request's own checks).
+TEST(SimulationDialog, EveryExcitationPresetRunsOnBothBundledSystems) {
+  gui::SimulationDialog dialog;
+  ASSERT_GE(dialog.preset_box()->count(), 5);
+  for (const char* system : {"sensed", "self_sensing"}) {
+    dialog.system_box()->setCurrentText(system);
+    for (int k = 1; k < dialog.preset_box()->count(); ++k) {
+      const QString spec = dialog.preset_box()->itemData(k).toString();
+      dialog.excitation_edit()->setText(spec);
+      dialog.revalidate();
+      EXPECT_TRUE(dialog.ok_button()->isEnabled()) << system << " " << spec.toStdString() << ": "
+                                                   << dialog.problems_text().toStdString();
+    }
+  }
+}

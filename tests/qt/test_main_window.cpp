@@ -458,3 +458,24 @@ TEST(MainWindow, OpensASystemsForceSurfaceThatFollowsItsEdits) {
   EXPECT_GT(view->view()->surface().current_stiffness, 1.1 * ki);
   EXPECT_EQ(w.workspace()->view_count(), 1);
 }
+
+// A simulation's record becomes a data set without a copy: its bytes are held once, and they are freed only
+// when neither entry needs them any more.
+TEST(MainWindow, ASimulationRecordBecomesADataSetSharingItsSamples) {
+  gui::MainWindow w;
+  const int run = simulate(w, short_run());
+  ASSERT_NE(run, 0);
+  const std::size_t bytes = w.project()->held_bytes();
+  const int data = w.data_set_from_simulation(run);
+  ASSERT_NE(data, 0);
+  const gui::ProjectEntry* e = w.project()->entry(data);
+  EXPECT_EQ(e->record.get(), w.project()->entry(run)->record.get());
+  EXPECT_EQ(e->inputs, (std::vector<std::string>{"ref_x", "ref_y", "u_x", "u_y"}));
+  EXPECT_EQ(e->outputs, (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(w.project()->held_bytes(), bytes);
+  w.delete_entry(run);
+  EXPECT_EQ(w.project()->held_bytes(), bytes);
+  w.delete_entry(data);
+  EXPECT_EQ(w.project()->held_bytes(), 0u);
+  EXPECT_EQ(w.data_set_from_simulation(run), 0);  // gone
+}
