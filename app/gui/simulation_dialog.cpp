@@ -25,6 +25,7 @@
 #include "core/errors.hpp"
 #include "signals/excitation_spec.hpp"
 #include "spectral/fft.hpp"
+#include "widgets/display_units.hpp"
 #include "widgets/plot_style.hpp"
 
 namespace ambstudio::gui {
@@ -78,7 +79,9 @@ SimulationDialog::SimulationDialog(QWidget* parent)
       duration_(new QDoubleSpinBox), rate_(new QDoubleSpinBox), seed_(new QSpinBox), excitation_(new QLineEdit),
       other_keys_(new QLineEdit), problems_(new QLabel), ok_(nullptr), check_timer_(new QTimer(this)),
       waveform_(preview_plot("Excitation", "Time [s]", false)),
-      spectrum_(preview_plot("Amplitude spectrum", "Frequency [Hz]", true)) {
+      spectrum_(preview_plot("Amplitude spectrum", "Frequency [Hz]", true)),
+      no_excitation_(new QLabel("No excitation: the loop holds the rotor at its reference.\nChoose a preset or type "
+                                "a spec to see its waveform and spectrum here.")) {
   setWindowTitle("Simulate AMB");
   const amb::SimulationRequest defaults;
   for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
@@ -122,6 +125,7 @@ SimulationDialog::SimulationDialog(QWidget* parent)
     presets->setItemData(presets->count() - 1, p.why, Qt::ToolTipRole);
   }
   presets->setToolTip("Fill the excitation with a typical one");
+  presets->setMaximumWidth(160);
   connect(presets, qOverload<int>(&QComboBox::activated), this, [this, presets](int index) {
     if (index > 0) excitation_->setText(presets->itemData(index).toString());
     presets->setCurrentIndex(0);
@@ -135,7 +139,10 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   form->addRow("Seed", seed_);
   form->addRow(effects);
   form->addRow("Other keys", other_keys_);
+  no_excitation_->setWordWrap(true);
+  no_excitation_->setAlignment(Qt::AlignCenter);
   auto* preview = new QVBoxLayout;
+  preview->addWidget(no_excitation_);
   preview->addWidget(waveform_);
   preview->addWidget(spectrum_);
   auto* columns = new QHBoxLayout;
@@ -149,6 +156,7 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   layout->addLayout(columns);
   layout->addWidget(problems_);
   layout->addWidget(buttons);
+  setMinimumWidth(900);
 
   check_timer_->setSingleShot(true);
   check_timer_->setInterval(250);
@@ -279,7 +287,11 @@ void SimulationDialog::update_preview() {
       const double rate = rate_->value();
       const double duration = std::min(duration_->value(), kPreviewSamples / rate);
       const signals::Excitation e = signals::excitation_from_spec(spec, {duration, rate}, std::uint64_t(seed_->value()));
-      const Eigen::VectorXd x = e.values.col(0);
+      // In the unit of the injection point: a position at 1 and 3, a current command at 2.
+      const widgets::DisplayScale unit = widgets::display_scale_of(point_->currentIndex() == 1 ? "A" : "m");
+      waveform_->setAxisTitle(QwtPlot::yLeft, unit.axis_label());
+      spectrum_->setAxisTitle(QwtPlot::yLeft, "Amplitude [" + unit.unit + "]");
+      const Eigen::VectorXd x = unit.factor * e.values.col(0);
       const Eigen::Index n = x.size();
       for (Eigen::Index k = 0; k < n; ++k) t.push_back(double(k) / e.sample_rate_hz), v.push_back(x(k));
       const Eigen::VectorXcd bins = spectral::fft_real(x);
@@ -291,6 +303,9 @@ void SimulationDialog::update_preview() {
   }
   show_curve(waveform_, t, v);
   show_curve(spectrum_, f, a);
+  waveform_->setVisible(!t.empty());
+  spectrum_->setVisible(!t.empty());
+  no_excitation_->setVisible(t.empty());
 }
 
 void SimulationDialog::remember_settings() const {

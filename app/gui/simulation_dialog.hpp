@@ -73,6 +73,7 @@ class SimulationDialog : public QDialog {
   QPushButton* ok_;
   QTimer* check_timer_;
   QwtPlot *waveform_, *spectrum_;
+  QLabel* no_excitation_;  ///< instead of the preview while there is no excitation
   std::map<std::string, QCheckBox*> switches_;
   bool loading_ = false;
 };

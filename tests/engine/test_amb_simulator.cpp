@@ -165,6 +165,19 @@ TEST(AmbSimulator, BadOptionsAreRejected) {
   EXPECT_THROW(simulate(load_system("sensed"), o, sink), InvalidInput);
 }
 
+// Reference: resources/systems/sensed.json (table 2.1 of the reference: m = 3 kg, i0 = 3 A, 50 turns).
+TEST(SystemParameters, NumberValueReadsEveryNumberKeyAndRefusesOthers) {
+  const SystemParameters p = load_system("sensed");
+  EXPECT_EQ(number_value(p, "mass"), 3.0);
+  EXPECT_EQ(number_value(p, "bias_current"), 3.0);
+  EXPECT_EQ(number_value(p, "coil_turns"), 50.0);
+  EXPECT_EQ(number_value(load_system("sensed", {{"kp", "12345"}}), "kp"), 12345.0);
+  for (const auto& info : parameter_catalogue())
+    if (!info.is_switch) EXPECT_NO_THROW(number_value(p, info.key)) << info.key;
+  EXPECT_THROW(number_value(p, "saturation"), InvalidInput);  // a switch
+  EXPECT_THROW(number_value(p, "no_such_key"), InvalidInput);
+}
+
 // Every number key has a range; values outside it are refused before a run, with the range and unit in
 // the message (1e308 printed as 1e+308, not as 309 digits). The coils' L/R must exceed the fixed step:
 // one turn per pole gives L = N²·P(0,0) about 1.3e-5 s at 0.2 ohm, below the 25 us step.

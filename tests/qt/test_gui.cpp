@@ -275,7 +275,7 @@ TEST(SimulationDialog, PreviewsTheExcitationsWaveformAndSpectrum) {
   for (size_t k = 0; k < spectrum->dataSize(); ++k)
     if (spectrum->sample(int(k)).y() > peak.y()) peak = spectrum->sample(int(k));
   EXPECT_DOUBLE_EQ(peak.x(), 50.0);
-  EXPECT_NEAR(peak.y(), 4 * 2e-5 / M_PI, 0.01 * 4 * 2e-5 / M_PI);
+  EXPECT_NEAR(peak.y(), 1e6 * 4 * 2e-5 / M_PI, 0.01 * 1e6 * 4 * 2e-5 / M_PI);  // shown in µm (point 1)
   const auto wave = dialog.waveform_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
   ASSERT_EQ(wave.size(), 1);
   EXPECT_EQ(static_cast<const QwtPlotCurve*>(wave[0])->dataSize(), 2000u);
