@@ -36,7 +36,7 @@
 namespace ambstudio::gui {
 namespace {
 
-QString view_key(int id) { return QString("entry:%1").arg(id); }
+QString force_key(int system_id) { return QString("force:%1").arg(system_id); }
 
 // The properties of a data set: where it came from, its rate, length and signals with units.
 QWidget* record_properties(const ProjectEntry& e) {
@@ -65,6 +65,20 @@ MainWindow::MainWindow(QWidget* parent)
       properties_dock_(nullptr), undo_(new QUndoStack(this)), autosave_timer_(new QTimer(this)) {
   setCentralWidget(workspace_);
   setDockNestingEnabled(true);
+  build_panels();
+  connect_jobs();
+  connect_project();
+  connect(autosave_timer_, &QTimer::timeout, this, [this] {
+    if (modified_) autosave_now();
+  });
+  autosave_timer_->start(60 * 1000);
+  build_menus();
+  new_project();
+  restore_layout();
+  statusBar()->showMessage("Ready. Press \u201cQuick start\u201d to simulate the bundled self-sensing bearing.");
+}
+
+void MainWindow::build_panels() {
   tree_->setModel(project_);
   tree_->setSelectionMode(QAbstractItemView::ExtendedSelection);
   tree_->setContextMenuPolicy(Qt::CustomContextMenu);
@@ -84,7 +98,9 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* log_dock = add_panel("Log", "log_panel", log_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(jobs, log_dock);
   jobs->raise();
+}
 
+void MainWindow::connect_jobs() {
   connect(jobs_, &JobRunner::started, this, [this](int, const QString& label) { log(label + " started"); });
   connect(jobs_, &JobRunner::finished, this, [this](int id, const QString& m) {
     live_views_.erase(id);
@@ -98,31 +114,26 @@ MainWindow::MainWindow(QWidget* parent)
     end_live_view(id, "failed: " + e);
     log("failed: " + e);
   });
+}
+
+// Views follow their entries: closed with a deleted one, retitled with a renamed one, and a system's force
+// surface recomputed with its parameter edits.
+void MainWindow::connect_project() {
   connect(project_, &ProjectModel::entry_removed, this, [this](int id) {
     workspace_->close_view(view_key(id));
-    workspace_->close_view(QString("force:%1").arg(id));
+    workspace_->close_view(force_key(id));
     if (properties_id_ == id) show_properties(0);
     set_modified(true);
   });
   connect(project_, &ProjectModel::entry_changed, this, [this](int id) {
     if (const ProjectEntry* e = project_->entry(id)) workspace_->set_title(view_key(id), e->name);
-    // A system's force surface follows its parameter edits.
-    if (const QString force = QString("force:%1").arg(id); workspace_->view(force)) {
-      workspace_->close_view(force);
+    if (workspace_->view(force_key(id))) {
+      workspace_->close_view(force_key(id));
       open_force_surface(id);
     }
     set_modified(true);
   });
   connect(project_, &QStandardItemModel::rowsInserted, this, [this] { tree_->expandAll(); });
-  connect(autosave_timer_, &QTimer::timeout, this, [this] {
-    if (modified_) autosave_now();
-  });
-  autosave_timer_->start(60 * 1000);
-
-  build_menus();
-  new_project();
-  restore_layout();
-  statusBar()->showMessage("Ready. Press \u201cQuick start\u201d to simulate the bundled self-sensing bearing.");
 }
 
 // The jobs stop (and their pending results are dropped) before the project they would deliver to goes.
@@ -244,7 +255,7 @@ bool MainWindow::open_force_surface(int id) {
   if (!e || e->kind != EntryKind::System) return false;
   try {
     amb::ForceSurface surface = amb::force_surface(amb::load_system(e->source.toStdString(), e->overrides));
-    workspace_->open_view(QString("force:%1").arg(id), "Force surface: " + e->name,
+    workspace_->open_view(force_key(id), "Force surface: " + e->name,
                           [&surface] { return new ForceSurfaceResult(std::move(surface)); });
     return true;
   } catch (const std::exception& error) {

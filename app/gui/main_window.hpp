@@ -93,6 +93,9 @@ class MainWindow : public QMainWindow {
 
  private:
   QDockWidget* add_panel(const QString& title, const QString& name, QWidget* widget, Qt::DockWidgetArea area);
+  void build_panels();
+  void connect_jobs();
+  void connect_project();
   void build_menus();
   void build_view_menu(QMenu* view);
   void restore_layout();

@@ -258,7 +258,7 @@ bool MainWindow::save_project(const QString& path) {
   for (EntryKind kind : {EntryKind::System, EntryKind::DataSet, EntryKind::Model, EntryKind::Simulation})
     for (int id : project_->ids(kind)) {
       contents.entries.push_back(*project_->entry(id));
-      contents.open.push_back(open.contains(QString("entry:%1").arg(id)));
+      contents.open.push_back(open.contains(view_key(id)));
     }
   try {
     gui::save_project(path.toStdString(), contents);

@@ -14,6 +14,8 @@ ProjectModel::Category category_of(EntryKind kind) {
   return ProjectModel::Category::Results;
 }
 
+QString view_key(int id) { return QString("entry:%1").arg(id); }
+
 ProjectModel::ProjectModel(QObject* parent) : QStandardItemModel(parent) {
   setHorizontalHeaderLabels({"Project"});
   for (const char* name : {"Systems", "Data", "Models", "Results"}) {

@@ -70,5 +70,7 @@ class ProjectModel : public QStandardItemModel {
 };
 
 ProjectModel::Category category_of(EntryKind kind);
+/// The workspace key of entry `id`'s view ("entry:ID").
+QString view_key(int id);
 
 }  // namespace ambstudio::gui

@@ -195,7 +195,7 @@ TEST(MainWindow, SavesClosesAndReopensAProjectWithEverythingBack) {
     record = *w.project()->entry(run)->record;
     summary = w.project()->entry(run)->summary;
     model_a = w.project()->entry(w.project()->ids(gui::EntryKind::Model)[0])->model->A();
-    w.workspace()->close_view(QString("entry:%1").arg(w.project()->ids(gui::EntryKind::Model)[0]));
+    w.workspace()->close_view(gui::view_key(w.project()->ids(gui::EntryKind::Model)[0]));
     ASSERT_TRUE(w.save_project(project));
     EXPECT_FALSE(w.is_modified());
   }
@@ -218,7 +218,7 @@ TEST(MainWindow, SavesClosesAndReopensAProjectWithEverythingBack) {
   EXPECT_TRUE(back.values == record.values);
   EXPECT_EQ(w.project()->entry(runs[0])->summary, summary);
   // The simulation's view was open, the model's was closed.
-  EXPECT_EQ(w.workspace()->open_keys(), QStringList{QString("entry:%1").arg(runs[0])});
+  EXPECT_EQ(w.workspace()->open_keys(), QStringList{gui::view_key(runs[0])});
   // A file that is not a project is refused with its name, and the project stays as it was.
   const QString bad = dir.file("bad.ambproj");
   io::write_text_atomically(bad.toStdString(), "{\"format\": \"something else\"}");
