@@ -63,6 +63,7 @@ void JobsPanel::add(int id, const QString& label) {
   tree_->setItemWidget(row.item, kProgress, row.bar);
   tree_->setItemWidget(row.item, kCancel, row.cancel);
   row.clock.start();
+  tree_->scrollToItem(row.item);  // the new job and its Cancel in sight
   rows_.emplace(id, std::move(row));
 }
 

@@ -7,6 +7,7 @@
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QLabel>
+#include <QMdiSubWindow>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPlainTextEdit>
@@ -134,6 +135,16 @@ void MainWindow::connect_project() {
     set_modified(true);
   });
   connect(project_, &QStandardItemModel::rowsInserted, this, [this] { tree_->expandAll(); });
+  // The Properties panel and the tree's selection follow the view in front.
+  connect(workspace_, &QMdiArea::subWindowActivated, this, [this] {
+    const QString key = workspace_->current_key();
+    for (EntryKind kind : {EntryKind::System, EntryKind::DataSet, EntryKind::Model, EntryKind::Simulation})
+      for (int id : project_->ids(kind))
+        if (view_key(id) == key && id != properties_id_) {
+          show_properties(id);
+          tree_->setCurrentIndex(project_->index_of(id));
+        }
+  });
 }
 
 // The jobs stop (and their pending results are dropped) before the project they would deliver to goes.
@@ -148,6 +159,7 @@ QDockWidget* MainWindow::add_panel(const QString& title, const QString& name, QW
 }
 
 void MainWindow::log(const QString& message) {
+  last_message_ = message;
   log_->appendPlainText(QDateTime::currentDateTime().toString("HH:mm:ss  ") + message);
   statusBar()->showMessage(message, 10000);
 }
@@ -386,7 +398,7 @@ int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
     entry->request = amb::to_json(request);
     entry->summary = amb::summary_to_json(s, run.system);
     entry->retainer_clearance_m = run.system.retainer_clearance;
-    const QString message = s.levitated ? QString("%1 levitated, %2\u00d7 real time").arg(name).arg(s.realtime_factor, 0, 'f', 2)
+    const QString message = s.levitated ? QString("%1 levitated, %2\u00d7 faster than real time").arg(name).arg(s.realtime_factor, 0, 'f', 2)
                                         : QString("%1 delevitated at %2 s").arg(name).arg(s.delevitation_time);
     return JobRunner::Completion{message, [this, entry, live_key] {
                                    workspace_->close_view(live_key);

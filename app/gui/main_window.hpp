@@ -62,6 +62,8 @@ class MainWindow : public QMainWindow {
   /// Makes simulation `id`'s record a data set (sharing its samples, not copying them): the references and
   /// current commands as inputs, the positions as outputs. Returns the data set's id (0 if `id` is no simulation).
   int data_set_from_simulation(int id);
+  /// Renames entry `id`, one undoable step (an empty or unchanged name does nothing).
+  void rename_entry(int id, const QString& name);
   /// Closes the entry's views and deletes it with its data.
   void delete_entry(int id);
   /// Runs a simulation in the background and returns its job id; when done, its result is a new entry under
@@ -101,6 +103,7 @@ class MainWindow : public QMainWindow {
   void restore_layout();
   void fit_to_screen();
   void log(const QString& message);
+  void warn(const QString& title);
   void show_properties(int id);
   void tree_context_menu(const QPoint& at);
   void simulate_dialog(int system_id);
@@ -130,6 +133,7 @@ class MainWindow : public QMainWindow {
   QMenu* recent_menu_ = nullptr;
   QTimer* autosave_timer_;
   QString project_path_;
+  QString last_message_;  ///< the log's last line (without its time)
   bool modified_ = false;
   int properties_id_ = 0;
   int simulations_ = 0;

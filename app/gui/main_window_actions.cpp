@@ -17,6 +17,7 @@
 #include <QStandardPaths>
 #include <QToolBar>
 #include <QTreeView>
+#include <QUndoCommand>
 #include <QUndoStack>
 
 #include "app/gui/data_import_dialog.hpp"
@@ -66,6 +67,32 @@ bool ask_figure_size(QWidget* parent, widgets::FigureSize& size) {
   return true;
 }
 
+// A file name from a save dialog, with the extension of the chosen filter ("PNG (*.png)") when none was typed.
+QString ask_save_path(QWidget* parent, const QString& title, const QString& start, const QString& filters) {
+  QString filter;
+  QString path = QFileDialog::getSaveFileName(parent, title, start, filters, &filter);
+  if (path.isEmpty() || !QFileInfo(path).suffix().isEmpty()) return path;
+  const int star = filter.indexOf("*.");
+  if (star >= 0) path += filter.mid(star + 1, filter.indexOf(')', star) - star - 1);
+  return path;
+}
+
+// One renaming, undoable: a project entry's name before and after.
+class RenameEntry : public QUndoCommand {
+ public:
+  RenameEntry(ProjectModel* project, int id, QString name)
+      : project_(project), id_(id), before_(project->entry(id)->name), after_(std::move(name)) {
+    setText("rename " + before_ + " to " + after_);
+  }
+  void redo() override { project_->rename(id_, after_); }
+  void undo() override { project_->rename(id_, before_); }
+
+ private:
+  ProjectModel* project_;
+  int id_;
+  QString before_, after_;
+};
+
 }  // namespace
 
 void MainWindow::build_menus() {
@@ -101,8 +128,8 @@ void MainWindow::build_menus() {
     if (!folder.isEmpty() && ask_figure_size(this, size)) export_all_views(folder, "png", size);
   });
   connect(file->addAction("Export view &data…"), &QAction::triggered, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Export the data of the view", {}, "CSV (*.csv);;MATLAB (*.mat)");
-    if (!path.isEmpty()) export_view_data(path);
+    const QString path = ask_save_path(this, "Export the data of the view", {}, "CSV (*.csv);;MATLAB (*.mat)");
+    if (!path.isEmpty() && !export_view_data(path)) warn("Export failed");
   });
   file->addSeparator();
   auto* quit = file->addAction("&Quit");
@@ -196,7 +223,12 @@ void MainWindow::tree_context_menu(const QPoint& at) {
   if (e->kind != EntryKind::System)
     connect(menu.addAction("Export…"), &QAction::triggered, this, [this, id] { export_entry_dialog(id); });
   menu.addSeparator();
-  connect(menu.addAction("Delete"), &QAction::triggered, this, [this, id] { delete_entry(id); });
+  connect(menu.addAction("Delete"), &QAction::triggered, this, [this, id] {
+    const ProjectEntry* d = project_->entry(id);
+    if (d && QMessageBox::question(this, "Delete", "Delete \u201c" + d->name + "\u201d and its data? This cannot be undone.") ==
+                 QMessageBox::Yes)
+      delete_entry(id);
+  });
   menu.exec(tree_->viewport()->mapToGlobal(at));
 }
 
@@ -212,15 +244,20 @@ void MainWindow::rename_dialog(int id) {
   if (!e) return;
   bool ok = false;
   const QString name = QInputDialog::getText(this, "Rename", "Name", QLineEdit::Normal, e->name, &ok);
-  if (ok) project_->rename(id, name);
+  if (ok) rename_entry(id, name);
+}
+
+void MainWindow::rename_entry(int id, const QString& name) {
+  const ProjectEntry* e = project_->entry(id);
+  if (e && !name.trimmed().isEmpty() && name.trimmed() != e->name) undo_->push(new RenameEntry(project_, id, name.trimmed()));
 }
 
 void MainWindow::export_entry_dialog(int id) {
   const ProjectEntry* e = project_->entry(id);
   if (!e) return;
   const bool model = e->kind == EntryKind::Model;
-  const QString path = QFileDialog::getSaveFileName(this, "Export " + e->name, file_name_of(e->name),
-                                                    model ? "Models (*.json)" : "CSV (*.csv);;MATLAB (*.mat)");
+  const QString path = ask_save_path(this, "Export " + e->name, file_name_of(e->name),
+                                     model ? "Models (*.json)" : "CSV (*.csv);;MATLAB (*.mat)");
   if (path.isEmpty()) return;
   try {
     if (model) io::write_model(path.toStdString(), *e->model);
@@ -228,8 +265,13 @@ void MainWindow::export_entry_dialog(int id) {
     log("Exported " + e->name + " to " + path);
   } catch (const std::exception& error) {
     log("Export failed: " + QString::fromUtf8(error.what()));
+    warn("Export failed");
   }
 }
+
+// The last message of the log in a dialog: for actions the user started from a dialog, a failure must not
+// hide in the status bar.
+void MainWindow::warn(const QString& title) { QMessageBox::warning(this, title, last_message_); }
 
 void MainWindow::import_data_dialog() {
   const QString path = QFileDialog::getOpenFileName(this, "Import data", {}, "Time series (*.csv *.mat)");
@@ -239,6 +281,7 @@ void MainWindow::import_data_dialog() {
     if (dialog.exec() == QDialog::Accepted) add_data_set(path, dialog.data_set(), dialog.inputs(), dialog.outputs());
   } catch (const std::exception& error) {
     log(QString("Cannot import data: ") + QString::fromUtf8(error.what()));
+    warn("Cannot import data");
   }
 }
 
@@ -300,10 +343,10 @@ bool MainWindow::open_project(const QString& path) {
 }
 
 void MainWindow::save_as_dialog() {
-  QString path = QFileDialog::getSaveFileName(this, "Save project", project_path_, "AMB Studio projects (*.ambproj)");
+  QString path = ask_save_path(this, "Save project", project_path_, "AMB Studio projects (*.ambproj)");
   if (path.isEmpty()) return;
   if (!path.endsWith(".ambproj")) path += ".ambproj";
-  save_project(path);
+  if (!save_project(path)) warn("Cannot save the project");
 }
 
 void MainWindow::open_project_dialog() {
@@ -395,9 +438,9 @@ bool MainWindow::export_view_data(const QString& path) {
 }
 
 void MainWindow::export_view_dialog() {
-  const QString path = QFileDialog::getSaveFileName(this, "Export view", {}, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
+  const QString path = ask_save_path(this, "Export view", {}, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
   widgets::FigureSize size;
-  if (!path.isEmpty() && ask_figure_size(this, size)) export_current_view(path, size);
+  if (!path.isEmpty() && ask_figure_size(this, size) && !export_current_view(path, size)) warn("Export failed");
 }
 
 }  // namespace ambstudio::gui

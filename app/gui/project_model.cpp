@@ -99,6 +99,11 @@ std::vector<int> ProjectModel::ids(EntryKind kind) const {
   return out;
 }
 
+QModelIndex ProjectModel::index_of(int id) const {
+  QStandardItem* item = item_of(id);
+  return item ? item->index() : QModelIndex();
+}
+
 int ProjectModel::id_at(const QModelIndex& index) const { return index.isValid() ? index.data(kIdRole).toInt() : 0; }
 
 std::size_t ProjectModel::held_bytes() const {

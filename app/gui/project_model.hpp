@@ -51,6 +51,8 @@ class ProjectModel : public QStandardItemModel {
   void clear_entries();
   /// The ids of one kind, in tree order.
   std::vector<int> ids(EntryKind kind) const;
+  /// The tree index of entry `id` (invalid if there is none).
+  QModelIndex index_of(int id) const;
   /// The id of the entry at `index`, or 0 for a category row or an invalid index.
   int id_at(const QModelIndex& index) const;
   QStandardItem* category_item(Category category) const;

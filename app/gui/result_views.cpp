@@ -82,7 +82,7 @@ QString verdict_text(const nlohmann::json& s, bool& delevitated) {
                    "The loop is not stable for this excitation and these parameters.")
         .arg(s.value("delevitation_time", 0.0), 0, 'g', 4)
         .arg(radial_um, 0, 'f', 1);
-  return QString("Levitated throughout: largest radial displacement %1 µm; simulated at %2× real time.")
+  return QString("Levitated throughout: largest radial displacement %1 µm; simulated %2× faster than real time.")
       .arg(radial_um, 0, 'f', 1)
       .arg(s.value("realtime_factor", 0.0), 0, 'f', 2);
 }

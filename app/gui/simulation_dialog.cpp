@@ -89,7 +89,7 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   point_->addItems({"1 reference", "2 controller output", "3 output"});
   point_->setToolTip("Where the excitation enters the loop (figure 3.14 of the reference)");
   axis_->addItems({"y", "x", "xy"});
-  duration_->setRange(0.001, 100), duration_->setDecimals(3), duration_->setSuffix(" s");
+  duration_->setRange(0.001, 1e5), duration_->setDecimals(3), duration_->setSuffix(" s");
   rate_->setRange(1000, 1e6), rate_->setDecimals(0), rate_->setValue(defaults.rate_hz), rate_->setSuffix(" Hz");
   rate_->setToolTip("Rate of the recorded signals: 1 MHz divided by an integer");
   seed_->setRange(0, std::numeric_limits<int>::max()), seed_->setValue(static_cast<int>(defaults.seed));
@@ -286,6 +286,8 @@ void SimulationDialog::update_preview() {
     try {
       const double rate = rate_->value();
       const double duration = std::min(duration_->value(), kPreviewSamples / rate);
+      waveform_->setTitle(duration < duration_->value() ? QString("Excitation (the first %1 s)").arg(duration, 0, 'g', 3)
+                                                        : QString("Excitation"));
       const signals::Excitation e = signals::excitation_from_spec(spec, {duration, rate}, std::uint64_t(seed_->value()));
       // In the unit of the injection point: a position at 1 and 3, a current command at 2.
       const widgets::DisplayScale unit = widgets::display_scale_of(point_->currentIndex() == 1 ? "A" : "m");

@@ -15,7 +15,7 @@
 namespace ambstudio::gui {
 namespace {
 
-enum Column { kName, kValue, kUnit, kRange };
+enum Column { kName, kValue, kRange };
 constexpr int kKeyRole = Qt::UserRole, kSwitchRole = Qt::UserRole + 1;  ///< on the name column
 
 // One parameter edit of one system: redo sets the new override, undo restores the one before (or none).
@@ -57,9 +57,9 @@ QString friendly_name(const std::string& key) {
 SystemEditor::SystemEditor(ProjectModel* project, int system_id, QUndoStack* undo, QWidget* parent)
     : QWidget(parent), project_(project), id_(system_id), undo_(undo), table_(new QTableWidget), problem_(new QLabel) {
   const auto& catalogue = amb::parameter_catalogue();
-  table_->setColumnCount(4);
+  table_->setColumnCount(3);
   table_->setRowCount(int(catalogue.size()));
-  table_->setHorizontalHeaderLabels({"Parameter", "Value", "Unit", "Range"});
+  table_->setHorizontalHeaderLabels({"Parameter", "Value", "Range"});
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(kName, QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
@@ -70,7 +70,8 @@ SystemEditor::SystemEditor(ProjectModel* project, int system_id, QUndoStack* und
       item->setFlags(item->flags() & ~Qt::ItemIsEditable);
       return item;
     };
-    QTableWidgetItem* name = fixed(friendly_name(info.key));
+    const QString unit = info.unit.empty() || info.unit == "1" ? QString() : " [" + QString::fromStdString(info.unit) + "]";
+    QTableWidgetItem* name = fixed(friendly_name(info.key) + unit);
     name->setToolTip(QString::fromStdString(info.key + ": " + info.description));
     name->setData(kKeyRole, QString::fromStdString(info.key));
     name->setData(kSwitchRole, info.is_switch);
@@ -79,10 +80,9 @@ SystemEditor::SystemEditor(ProjectModel* project, int system_id, QUndoStack* und
     value->setFlags(info.is_switch ? (value->flags() | Qt::ItemIsUserCheckable) & ~Qt::ItemIsEditable
                                    : value->flags() & ~Qt::ItemIsUserCheckable);
     table_->setItem(r, kValue, value);
-    table_->setItem(r, kUnit, fixed(QString::fromStdString(info.unit)));
     table_->setItem(r, kRange, fixed(info.is_switch ? "on / off"
                                                      : QString::fromStdString(format_number(info.minimum) + " … " +
-                                                                              format_number(info.maximum))));
+                                                                              format_number(info.maximum)) + unit));
   }
   problem_->setWordWrap(true);
   problem_->setStyleSheet("color: #b00020");
@@ -119,16 +119,26 @@ bool SystemEditor::edit(const std::string& key, const QString& text) {
   // The whole system with this edit must load: the key's range and the constraints between keys.
   auto overrides = e->overrides;
   overrides[key] = value;
+  amb::SystemParameters edited;
   try {
-    amb::load_system(e->source.toStdString(), overrides);
+    edited = amb::load_system(e->source.toStdString(), overrides);
   } catch (const InvalidInput& error) {
     problem_->setText(QString("%1: %2").arg(friendly_name(key), QString::fromStdString(error.what())));
     problem_->show();
     return false;
   }
   problem_->hide();
-  if (value != value_text(key).toStdString()) undo_->push(new SetParameter(project_, id_, key, value));
+  // The table shows the typed text already; an edit is a step only if it changes the system's value
+  // ("3.0" for 3 is none).
+  if (shown_text(edited, key) != shown_text(amb::load_system(e->source.toStdString(), e->overrides), key))
+    undo_->push(new SetParameter(project_, id_, key, value));
+  else refresh();
   return true;
+}
+
+// The value of `key` in system `p`, as the table shows it.
+std::string SystemEditor::shown_text(const amb::SystemParameters& p, const std::string& key) const {
+  return is_switch(row_of(key)) ? (amb::switch_value(p, key) ? "true" : "false") : format_number(amb::number_value(p, key), 10);
 }
 
 QString SystemEditor::value_text(const std::string& key) const {
@@ -151,7 +161,7 @@ void SystemEditor::refresh() {
     const std::string key = key_of(r);
     QTableWidgetItem* v = table_->item(r, kValue);
     if (is_switch(r)) v->setCheckState(amb::switch_value(p, key) ? Qt::Checked : Qt::Unchecked);
-    else v->setText(QString::fromStdString(format_number(amb::number_value(p, key), 10)));
+    else v->setText(QString::fromStdString(shown_text(p, key)));
     QFont font = v->font();
     font.setBold(e->overrides.count(key) > 0);
     v->setFont(font);

@@ -1,11 +1,13 @@
 #pragma once
-// SystemEditor: the parameters of one project system as an editable table — name, value, unit and the range
-// the model is meant for (amb::parameter_catalogue) — with effect switches as check boxes. A value is checked
+// SystemEditor: the parameters of one project system as an editable table — name with its unit, value and the
+// range the model is meant for (amb::parameter_catalogue) — with effect switches as check boxes. A value is checked
 // as it is entered; an accepted edit is one undoable step on the window's QUndoStack and changes the
 // system's overrides in the project, which the next simulation of that system uses.
 #include <QString>
 #include <QWidget>
 #include <string>
+
+#include "amb/system_parameters.hpp"
 
 class QTableWidget;
 class QUndoStack;
@@ -36,6 +38,7 @@ class SystemEditor : public QWidget {
   int row_of(const std::string& key) const;
   std::string key_of(int row) const;
   bool is_switch(int row) const;
+  std::string shown_text(const amb::SystemParameters& p, const std::string& key) const;
   ProjectModel* project_;
   int id_;
   QUndoStack* undo_;

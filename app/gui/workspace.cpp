@@ -12,6 +12,10 @@ Workspace::Workspace(QWidget* parent) : QMdiArea(parent) {
   setDocumentMode(true);
   setTabsClosable(true);
   setTabsMovable(true);
+  // With scroll bars the area's minimum size no longer grows with its views' (QMdiArea::minimumSizeHint adds
+  // the views' only without them): tiling many views must not push the window off the screen.
+  setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+  setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
   set_tabbed(true);
 }
 

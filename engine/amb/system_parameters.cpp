@@ -223,7 +223,7 @@ SystemParameters load_system(const std::string& name_or_path, const std::map<std
       p.controller = value;
       continue;
     }
-    require(assign(p, key, value, "--set " + key), "--set", unknown_key_message(key));
+    require(assign(p, key, value, "override '" + key + "'"), "override", unknown_key_message(key));
     seen.insert(key);
   }
   const std::string where =

@@ -479,3 +479,81 @@ TEST(MainWindow, ASimulationRecordBecomesADataSetSharingItsSamples) {
   EXPECT_EQ(w.project()->held_bytes(), 0u);
   EXPECT_EQ(w.data_set_from_simulation(run), 0);  // gone
 }
+
+// As a user types into the table (the newcomer's report: an edit typed there was shown but never applied).
+TEST(SystemEditor, AValueTypedIntoTheTableIsAppliedAndUndoable) {
+  gui::MainWindow w;
+  const int system = w.project()->ids(gui::EntryKind::System).front();
+  w.open_entry(system);
+  auto* editor = qobject_cast<gui::SystemEditor*>(w.properties_widget());
+  ASSERT_NE(editor, nullptr);
+  QTableWidget* table = editor->table();
+  int ki_row = -1, gravity_row = -1;
+  for (int r = 0; r < table->rowCount(); ++r) {
+    if (table->item(r, 0)->text().startsWith("Ki ")) ki_row = r;
+    if (table->item(r, 0)->text() == "Gravity") gravity_row = r;
+  }
+  ASSERT_GE(ki_row, 0);
+  ASSERT_GE(gravity_row, 0);
+  EXPECT_TRUE(table->item(ki_row, 0)->text().contains("[A/(m s)]"));  // the unit beside the name
+  ASSERT_NE(table->item(ki_row, 1)->text(), "123456");
+  table->item(ki_row, 1)->setText("123456");
+  ASSERT_EQ(w.project()->entry(system)->overrides.count("ki"), 1u) << editor->problem_text().toStdString();
+  EXPECT_EQ(w.project()->entry(system)->overrides.at("ki"), "123456");
+  EXPECT_EQ(w.undo_stack()->count(), 1);
+  table->item(gravity_row, 1)->setCheckState(table->item(gravity_row, 1)->checkState() == Qt::Checked ? Qt::Unchecked : Qt::Checked);
+  EXPECT_EQ(w.undo_stack()->count(), 2);
+  table->item(ki_row, 1)->setText("123456.0");  // the same value again: no step
+  EXPECT_EQ(w.undo_stack()->count(), 2);
+  // Shown again after another entry was selected, it has the edit.
+  w.open_entry(w.project()->ids(gui::EntryKind::System).back());
+  w.open_entry(system);
+  editor = qobject_cast<gui::SystemEditor*>(w.properties_widget());
+  EXPECT_EQ(editor->value_text("ki"), "123456");
+  w.undo_stack()->undo();
+  w.undo_stack()->undo();
+  EXPECT_TRUE(w.project()->entry(system)->overrides.empty());
+}
+
+TEST(MainWindow, RenamingIsUndoable) {
+  TempFolder dir("rename");
+  gui::MainWindow w;
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "plant", 1)));
+  const int id = w.project()->ids(gui::EntryKind::Model)[0];
+  w.rename_entry(id, "amplifier model");
+  EXPECT_EQ(w.project()->entry(id)->name, "amplifier model");
+  EXPECT_EQ(w.workspace()->current_view()->parentWidget()->windowTitle(), "amplifier model");
+  w.undo_stack()->undo();
+  EXPECT_EQ(w.project()->entry(id)->name, "plant");
+  w.undo_stack()->redo();
+  EXPECT_EQ(w.project()->entry(id)->name, "amplifier model");
+}
+
+// The newcomer's report: tiling seven views made the window 1400×3044 px.
+TEST(MainWindow, TilingManyViewsKeepsTheWindowOnTheScreen) {
+  TempFolder dir("tile");
+  gui::MainWindow w;
+  w.show();
+  for (int k = 1; k <= 7; ++k) ASSERT_TRUE(w.open_model(write_first_order(dir, "m" + std::to_string(k), k)));
+  w.workspace()->set_tabbed(false);
+  QCoreApplication::processEvents();
+  const QRect available = w.screen()->availableGeometry();
+  EXPECT_LE(w.frameGeometry().height(), available.height());
+  EXPECT_LE(w.minimumSizeHint().height(), available.height());
+  w.workspace()->set_tabbed(true);
+  QCoreApplication::processEvents();
+  EXPECT_LE(w.frameGeometry().height(), available.height());
+}
+
+TEST(MainWindow, ThePropertiesFollowTheViewInFront) {
+  TempFolder dir("front");
+  gui::MainWindow w;
+  w.show();
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "a", 1)));
+  ASSERT_TRUE(w.open_model(write_first_order(dir, "b", 2)));
+  const auto models = w.project()->ids(gui::EntryKind::Model);
+  EXPECT_EQ(w.properties_entry(), models[1]);
+  w.workspace()->activatePreviousSubWindow();
+  EXPECT_EQ(w.workspace()->current_key(), gui::view_key(models[0]));
+  EXPECT_EQ(w.properties_entry(), models[0]);
+}
