@@ -1,7 +1,7 @@
 #include "fagraph/consistency.hpp"
 
 #include <array>
-#include <cstdio>
+#include "core/message_text.hpp"
 
 namespace ambstudio::fagraph {
 namespace {
@@ -12,11 +12,7 @@ const std::optional<double>& value(const BoundaryRow& r, Boundary b) {
   return b == Boundary::AB ? r.f_ab_hz : b == Boundary::BC ? r.f_bc_hz : r.f_d_hz;
 }
 
-std::string hz(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g Hz", v);
-  return text;
-}
+std::string hz(double v) { return format_number(v) + " Hz"; }
 
 // An earlier boundary (b) must not lie above a later one (later) in the same row, where both were reached.
 void check_order(const std::vector<BoundaryRow>& rows, int i, Boundary b, Boundary later, Consistency& c) {
@@ -25,7 +21,7 @@ void check_order(const std::vector<BoundaryRow>& rows, int i, Boundary b, Bounda
   const auto& hi = value(r, later);
   if (!lo || !hi || *lo <= *hi) return;
   ConsistencyIssue issue{ConsistencyIssue::Kind::Order, b, later, i, i, *lo - *hi, false, ""};
-  issue.message = "amplitude " + std::to_string(r.amplitude) + ": " + boundary_name(b) + " = " + hz(*lo) +
+  issue.message = "amplitude " + format_number(r.amplitude) + ": " + boundary_name(b) + " = " + hz(*lo) +
                   " lies above " + boundary_name(later) + " = " + hz(*hi);
   c.issues.push_back(issue);
 }
@@ -40,9 +36,9 @@ void check_monotonic(const std::vector<BoundaryRow>& rows, Boundary b, double to
     const double seen = v ? *v : r.end_frequency_hz;  // not reached: above the end frequency
     if (lowest && seen > *lowest + tolerance) {
       ConsistencyIssue issue{ConsistencyIssue::Kind::Monotonic, b, b, i, lowest_row, seen - *lowest, !v, ""};
-      issue.message = std::string(boundary_name(b)) + " at amplitude " + std::to_string(r.amplitude) +
+      issue.message = std::string(boundary_name(b)) + " at amplitude " + format_number(r.amplitude) +
                       (v ? " = " + hz(*v) : " not reached below " + hz(r.end_frequency_hz)) + " lies above " +
-                      hz(*lowest) + " at the smaller amplitude " + std::to_string(rows[std::size_t(lowest_row)].amplitude);
+                      hz(*lowest) + " at the smaller amplitude " + format_number(rows[std::size_t(lowest_row)].amplitude);
       c.issues.push_back(issue);
     }
     if (v && (!lowest || *v < *lowest)) {

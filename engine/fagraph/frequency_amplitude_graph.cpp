@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 
 namespace ambstudio::fagraph {
 namespace {
@@ -14,7 +15,7 @@ std::vector<double> sorted_amplitudes(const std::vector<double>& grid) {
   require(!grid.empty(), "amplitudes", "must list at least one amplitude");
   for (std::size_t i = 0; i < grid.size(); ++i)
     require(std::isfinite(grid[i]) && grid[i] > 0, "amplitudes[" + std::to_string(i) + "]",
-            "must be a finite number > 0 (got " + std::to_string(grid[i]) + ")");
+            "must be a finite number > 0 (got " + format_number(grid[i]) + ")");
   std::vector<double> a = grid;
   std::sort(a.begin(), a.end());
   require(std::adjacent_find(a.begin(), a.end()) == a.end(), "amplitudes", "must be distinct");

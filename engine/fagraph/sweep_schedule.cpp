@@ -6,12 +6,13 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 
 namespace ambstudio::fagraph {
 namespace {
 
 void require_positive(double v, const char* field) {
-  require(std::isfinite(v) && v > 0, field, "must be a finite number > 0 (got " + std::to_string(v) + ")");
+  require(std::isfinite(v) && v > 0, field, "must be a finite number > 0 (got " + format_number(v) + ")");
 }
 
 }  // namespace
@@ -45,7 +46,7 @@ double SweepSchedule::frequency_at(double t) const {
 
 signals::Excitation SweepSchedule::excitation(double amplitude) const {
   require(std::isfinite(amplitude) && amplitude > 0, "amplitude",
-          "must be a finite number > 0 (got " + std::to_string(amplitude) + ")");
+          "must be a finite number > 0 (got " + format_number(amplitude) + ")");
   const double fs = options_.sample_rate_hz;
   const auto n = Eigen::Index(std::ceil(duration_s() * fs));
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
