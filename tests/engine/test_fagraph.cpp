@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "amb/system_parameters.hpp"
+#include "fagraph/excitation_evaluation.hpp"
 #include "fagraph/frequency_amplitude_graph.hpp"
 #include "fagraph/graph_json.hpp"
 #include "invalid_input.hpp"
@@ -232,4 +233,32 @@ TEST(FrequencyAmplitudeGraph, RefusesBadOptionsNamingTheField) {
   o.detection.zeta_m = NAN;
   EXPECT_NE(message(o).find("zeta"), std::string::npos);
   EXPECT_NE(invalid_input_message([] { amb::load_system("no_such_system"); }).find("no_such_system"), std::string::npos);
+}
+
+// Reference: excitations whose spectra are known by construction (signals: a multisine's lines lie in its
+// band; a sine's power sits at its frequency), against a hand-made graph row.
+TEST(ExcitationEvaluation, SharesFollowTheSpectrum) {
+  const std::vector<BoundaryRow> rows = {{50e-6, 50.0, 150.0, 300.0, 300}, {100e-6, 40.0, 120.0, std::nullopt, 200}};
+  signals::MultisineOptions m;
+  m.amplitude = 40e-6;
+  m.f0_hz = 5;
+  m.f1_hz = 40;
+  const ExcitationEvaluation in_a = evaluate_excitation(rows, signals::multisine(m));
+  EXPECT_EQ(in_a.row.amplitude, 50e-6);  // the smallest amplitude at or above the multisine's peak
+  EXPECT_NEAR(in_a.share_a, 1.0, 1e-9);
+  signals::ChirpOptions c;
+  c.amplitude = 80e-6;
+  c.f0_hz = 130;
+  c.f1_hz = 190;
+  const ExcitationEvaluation in_c = evaluate_excitation(rows, signals::chirp(c));
+  EXPECT_EQ(in_c.row.amplitude, 100e-6);
+  EXPECT_GT(in_c.share_c, 0.95);  // 130–190 Hz lies in [f_bc, end) of the 100 µm row
+  c.f0_hz = 250;
+  c.f1_hz = 400;
+  EXPECT_GT(evaluate_excitation(rows, signals::chirp(c)).share_unknown, 0.95);  // above that row's sweep
+  c.amplitude = 200e-6;
+  EXPECT_NE(invalid_input_message([&] { evaluate_excitation(rows, signals::chirp(c)); }).find("excitation"),
+            std::string::npos);
+  const AmplitudeSpectrum s = amplitude_spectrum(signals::multisine(m));
+  EXPECT_NEAR(s.frequency_hz[1], 1.0, 1e-12);  // 1 s at 10 kHz: 1 Hz bins
 }
