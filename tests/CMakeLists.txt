@@ -51,6 +51,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_executable(qt_tests
     qt/qt_test_main.cpp
     qt/test_widgets.cpp
+    qt/test_frequency_amplitude_plot.cpp
     qt/test_force_surface.cpp
     qt/test_cli.cpp
     qt/test_gui.cpp

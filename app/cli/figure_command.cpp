@@ -1,17 +1,24 @@
 // `ambstudio-cli figure KIND --from RESULT.json --out FILE.png|svg|pdf [--width --height --dpi]`.
 // Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat);
-// force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only).
+// force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
+// fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
 #include "amb/force_surface.hpp"
+#include "fagraph/excitation_evaluation.hpp"
+#include "fagraph/graph_json.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json_text.hpp"
+#include "signals/excitation_spec.hpp"
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/figure_export.hpp"
 #include "widgets/force_surface_view.hpp"
+#include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/headless_application.hpp"
 #include "widgets/time_series_plot.hpp"
 #include "io/time_series.hpp"
@@ -34,6 +41,8 @@ struct FigureArgs {
   std::string saturation;  // on | off; empty: the system's
   widgets::SurfaceAngles angles;
   amb::ForceSurfaceOptions surface;
+  // fagraph
+  std::string excitation;
 };
 
 std::vector<double> column_of(const io::TimeSeries& ts, const std::string& name) {
@@ -73,6 +82,32 @@ CommandResult record_figure(const FigureArgs& a) {
   }
   CommandResult r;
   r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", a.kind}, {"samples", ts.samples()}};
+  r.text = "wrote " + a.out;
+  return r;
+}
+
+// The excitation's evaluation against the graph (section 5.1.1): where its power falls, at its amplitude.
+nlohmann::json evaluation_json(const fagraph::ExcitationEvaluation& v) {
+  return {{"peak_amplitude", v.peak_amplitude}, {"row_amplitude", v.row.amplitude}, {"share_a", v.share_a},
+          {"share_b", v.share_b}, {"share_c", v.share_c}, {"share_d", v.share_d}, {"share_unknown", v.share_unknown}};
+}
+
+CommandResult fagraph_figure(const FigureArgs& a) {
+  const fagraph::GraphFileRows graph = fagraph::graph_rows_from_json(io::parse_json_text(io::read_text_file(a.from), a.from), a.from);
+  widgets::FrequencyAmplitudePlot plot(graph.point == 1 ? "m" : "A");
+  plot.resize(a.size.width, a.size.height);
+  plot.set_rows(graph.rows);
+  CommandResult r;
+  r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", "fagraph"},
+               {"rows", graph.rows.size()}};
+  if (!a.excitation.empty()) {
+    const signals::Excitation e = signals::excitation_from_spec(a.excitation, {});
+    const fagraph::ExcitationEvaluation v = fagraph::evaluate_excitation(graph.rows, e);
+    const fagraph::AmplitudeSpectrum s = fagraph::amplitude_spectrum(e);
+    plot.set_excitation_spectrum(s.frequency_hz, s.amplitude, v.peak_amplitude);
+    r.summary["excitation"] = evaluation_json(v);
+  }
+  widgets::export_figure({plot.plot()}, a.out, a.size);
   r.text = "wrote " + a.out;
   return r;
 }
@@ -136,8 +171,8 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface"}));
-  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat")
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph"}));
+  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -168,18 +203,24 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   cmd->add_option("--current-range", args->surface.current_range,
                   "force-surface: control currents -I … I [A] (default: the bias current)")
       ->check(finite_positive());
-  cmd->callback([args, set_action, from, system] {
+  auto* excitation = cmd->add_option("--excitation", args->excitation,
+                                     "fagraph: overlay this excitation's spectrum (JSON file or TYPE:key=value,…) and report "
+                                     "the share of its power per region")
+                         ->check(non_empty());
+  cmd->callback([args, set_action, from, system, excitation] {
     // Which input a kind takes: --from, or --system for force-surface (usage errors, exit 2).
     const bool surface = args->kind == "force-surface";
     if (!surface && from->count() == 0) throw CLI::RequiredError("--from");
     if (surface && system->count() == 0) throw CLI::RequiredError("--system");
     if (surface && from->count() > 0) throw CLI::ValidationError("--from", "not for force-surface, which takes --system");
     if (!surface && system->count() > 0) throw CLI::ValidationError("--system", "only for force-surface");
+    if (args->kind != "fagraph" && excitation->count() > 0) throw CLI::ValidationError("--excitation", "only for fagraph");
     if (surface && (args->size.width > 4096 || args->size.height > 4096))
       throw CLI::ValidationError("--width/--height", "force-surface renders at most 4096 pixels a side");
     set_action([args] {
       widgets::ensure_gui_application();
       if (args->kind == "force-surface") return force_surface_figure(*args);
+      if (args->kind == "fagraph") return fagraph_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });
