@@ -6,9 +6,11 @@
 #include <numbers>
 
 #include "amb/system_parameters.hpp"
+#include "fagraph/excitation_design.hpp"
 #include "fagraph/excitation_evaluation.hpp"
 #include "fagraph/frequency_amplitude_graph.hpp"
 #include "fagraph/graph_json.hpp"
+#include "fagraph/two_tone_test.hpp"
 #include "invalid_input.hpp"
 
 using namespace ambstudio;
@@ -261,4 +263,41 @@ TEST(ExcitationEvaluation, SharesFollowTheSpectrum) {
             std::string::npos);
   const AmplitudeSpectrum s = amplitude_spectrum(signals::multisine(m));
   EXPECT_NEAR(s.frequency_hz[1], 1.0, 1e-12);  // 1 s at 10 kHz: 1 Hz bins
+}
+
+// Reference: the construction of design_excitation on a hand-made graph — the multisine's lines lie in
+// [5 Hz, f_ab) of the row at or above its amplitude, so all its power is in region A.
+TEST(ExcitationDesign, MultisineStaysBelowTheRowsAB) {
+  const std::vector<BoundaryRow> rows = {{50e-6, 46.5, 150.0, 300.0, 300}, {100e-6, 30.0, 120.0, std::nullopt, 200}};
+  const ExcitationDesign d = design_excitation(rows, {.amplitude = 40e-6});
+  EXPECT_EQ(d.row.amplitude, 50e-6);
+  EXPECT_EQ(d.band_low_hz, 5.0);
+  EXPECT_EQ(d.band_high_hz, 46.5);
+  EXPECT_EQ(d.multisine.excitation.frequencies_hz.front(), 5.0);
+  EXPECT_EQ(d.multisine.excitation.frequencies_hz.back(), 46.0);
+  EXPECT_NEAR(d.multisine.evaluation.share_a, 1.0, 1e-9);
+  EXPECT_NEAR(d.multisine.excitation.values.cwiseAbs().maxCoeff(), 40e-6, 1e-12);
+  EXPECT_GT(d.multisine.excitation.crest_factor, 1.0);
+  EXPECT_GT(d.rectangular.evaluation.share_a, 0.9);  // 5 Hz square: 1/k² harmonics, ~97 % below 46.5 Hz
+  EXPECT_NE(invalid_input_message([&] { design_excitation(rows, {.amplitude = 2e-4}); }).find("amplitude"),
+            std::string::npos);
+  EXPECT_NE(invalid_input_message([&] { design_excitation(rows, {.amplitude = 4e-5, .f_min_hz = 50}); }).find("f_min"),
+            std::string::npos);
+}
+
+// Reference: figure 5.4 and section 5.1.1 — a sensed bearing answers two tones in region A (30 and 50 Hz at
+// 30 µm each, below f_ab ≈ 130–250 Hz of the 20–60 µm rows measured by this module) at the tones only, and
+// in region B (80 and 100 Hz at 60 µm each, above f_ab ≈ 45 Hz at 100–120 µm, the sum's peak) with
+// visible products. Tolerances: < 0.1 % of the response's power off the tones inside A, ten times more
+// beyond it.
+TEST(TwoToneTest, ProductsAppearOnlyBeyondRegionA) {
+  const amb::SystemParameters p = amb::load_system("sensed");
+  const TwoToneResult inside = two_tone_test(p, {.tone_amplitude = 30e-6, .f1_hz = 30, .f2_hz = 50, .record_s = 0.5});
+  const TwoToneResult beyond = two_tone_test(p, {.tone_amplitude = 60e-6, .f1_hz = 80, .f2_hz = 100, .record_s = 0.5});
+  EXPECT_LT(inside.nonlinear_fraction, 1e-3);
+  EXPECT_GT(beyond.nonlinear_fraction, 10 * inside.nonlinear_fraction);
+  EXPECT_FALSE(inside.lines.empty());
+  EXPECT_NE(invalid_input_message([&] { two_tone_test(p, {.tone_amplitude = 1e-5, .f1_hz = 30.5, .f2_hz = 50}); })
+                .find("record"),
+            std::string::npos);
 }
