@@ -39,6 +39,7 @@ ambstudio_engine_test(signals SOURCES engine/test_signals.cpp)
 ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstudio::lti ambstudio::signals)
 ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
+ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp)
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 
@@ -50,6 +51,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   add_executable(qt_tests
     qt/qt_test_main.cpp
     qt/test_widgets.cpp
+    qt/test_frequency_amplitude_plot.cpp
     qt/test_force_surface.cpp
     qt/test_cli.cpp
     qt/test_gui.cpp
