@@ -23,13 +23,16 @@
 
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
+#include "app/gui/fagraph_panel.hpp"
 #include "app/gui/live_trace.hpp"
+#include "app/gui/simulation_dialog.hpp"
 #include "app/gui/model_properties.hpp"
 #include "app/gui/project_model.hpp"
 #include "app/gui/result_views.hpp"
 #include "app/gui/system_editor.hpp"
 #include "app/gui/workspace.hpp"
 #include "amb/system_parameters.hpp"
+#include "fagraph/graph_json.hpp"
 #include "core/errors.hpp"
 #include "io/model_file.hpp"
 #include "widgets/display_units.hpp"
@@ -95,6 +98,10 @@ void MainWindow::build_panels() {
   add_panel("Project", "project_panel", tree_, Qt::LeftDockWidgetArea);
   properties_dock_ = add_panel("Properties", "properties_panel", new QLabel("Select an entry in the project"),
                                Qt::LeftDockWidgetArea);
+  fagraph_panel_ = new FagraphPanel(project_);
+  fagraph_dock_ = add_panel("Frequency-amplitude graph", "fagraph_panel", fagraph_panel_, Qt::RightDockWidgetArea);
+  fagraph_dock_->hide();  // Analysis → Frequency-amplitude graph… shows it
+  connect(fagraph_panel_, &FagraphPanel::run_requested, this, &MainWindow::run_fagraph);
   QDockWidget* jobs = add_panel("Jobs", "jobs_panel", jobs_panel_, Qt::BottomDockWidgetArea);
   QDockWidget* log_dock = add_panel("Log", "log_panel", log_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(jobs, log_dock);
@@ -138,7 +145,7 @@ void MainWindow::connect_project() {
   // The Properties panel and the tree's selection follow the view in front.
   connect(workspace_, &QMdiArea::subWindowActivated, this, [this] {
     const QString key = workspace_->current_key();
-    for (EntryKind kind : {EntryKind::System, EntryKind::DataSet, EntryKind::Model, EntryKind::Simulation})
+    for (EntryKind kind : kAllEntryKinds)
       for (int id : project_->ids(kind))
         if (view_key(id) == key && id != properties_id_) {
           show_properties(id);
@@ -254,9 +261,10 @@ void MainWindow::open_entry(int id) {
     properties_dock_->raise();
     return;
   }
-  workspace_->open_view(view_key(id), e->name, [e]() -> QWidget* {
+  workspace_->open_view(view_key(id), e->name, [this, e]() -> QWidget* {
     if (e->kind == EntryKind::Model) return new BodeView({{e->name, e->model}});
     if (e->kind == EntryKind::DataSet) return new RecordView(e->record);
+    if (e->kind == EntryKind::Graph) return graph_view(GraphView::of_graph(e->summary), e->source);
     return new SimulationView(*e);
   });
   show_properties(id);
@@ -415,11 +423,72 @@ int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
 void MainWindow::end_live_view(int job, const QString& how) {
   const auto it = live_views_.find(job);
   if (it == live_views_.end()) return;
-  if (auto* live = qobject_cast<LiveTraceView*>(workspace_->view(it->second))) {
-    live->set_status(how);
-    workspace_->set_title(it->second, workspace_->view(it->second)->parentWidget()->windowTitle().replace("(running)", "(" + how.section(':', 0, 0) + ")"));
-  }
+  QWidget* view = workspace_->view(it->second);
+  if (auto* live = qobject_cast<LiveTraceView*>(view)) live->set_status(how);
+  if (auto* graph = qobject_cast<GraphView*>(view)) graph->set_status(how);
+  if (view)
+    workspace_->set_title(it->second, view->parentWidget()->windowTitle().replace("(running)", "(" + how.section(':', 0, 0) + ")"));
   live_views_.erase(it);
+}
+
+// A graph view whose designed excitation goes to the simulation dialog, for the graph's system.
+GraphView* MainWindow::graph_view(GraphView* view, const QString& system) {
+  connect(view, &GraphView::simulate_with, this, [this, system](const QString& spec, int point) {
+    SimulationDialog dialog(this);
+    dialog.set_system(system, {});
+    dialog.set_excitation(spec, point);
+    if (dialog.exec() == QDialog::Accepted) run_simulation(dialog.request());
+  });
+  return view;
+}
+
+int MainWindow::run_fagraph(int system_id, fagraph::GraphOptions options) {
+  const ProjectEntry* system = project_->entry(system_id);
+  if (!system || system->kind != EntryKind::System) return 0;
+  const QString name = QString("%1 graph %2").arg(system->name).arg(++graphs_);
+  const QString live_key = "live:" + name;
+  const int point = int(options.point);
+  workspace_->open_view(live_key, name + " (running)", [point] { return new GraphView(point); });
+  // Rows as they finish, kept on the GUI thread and drawn in amplitude order.
+  auto rows = std::make_shared<std::map<std::size_t, fagraph::BoundaryRow>>();
+  const QPointer<MainWindow> self(this);
+  options.on_row = [self, live_key, rows](std::size_t index, const fagraph::GraphRow& row) {
+    const fagraph::BoundaryRow boundary = fagraph::boundary_rows({row}).front();
+    QMetaObject::invokeMethod(self.data(), [self, live_key, rows, index, boundary] {
+      if (!self) return;
+      (*rows)[index] = boundary;
+      std::vector<fagraph::BoundaryRow> sorted;
+      for (const auto& [k, r] : *rows) sorted.push_back(r);
+      if (auto* view = qobject_cast<GraphView*>(self->workspace_->view(live_key))) view->set_rows(sorted, false);
+    }, Qt::QueuedConnection);
+  };
+  const std::string source = system->source.toStdString();
+  const auto overrides = system->overrides;
+  const QString source_name = system->source;
+  const int id = jobs_->start("frequency-amplitude graph " + name,
+                              [this, options, source, overrides, source_name, name, live_key](
+                                  const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+    fagraph::GraphOptions o = options;
+    o.progress = progress;
+    o.cancel = cancel;
+    jobs::ThreadPool pool;  // the sweeps on every core, beside the job's own thread
+    const fagraph::FrequencyAmplitudeGraph graph = fagraph::compute_graph(amb::load_system(source, overrides), o, pool);
+    auto entry = std::make_shared<ProjectEntry>();
+    entry->kind = EntryKind::Graph;
+    entry->name = name;
+    entry->source = source_name;
+    entry->summary = fagraph::graph_to_json(graph);
+    const QString message = QString("%1: %2 rows, %3").arg(name).arg(graph.rows.size())
+                                .arg(graph.consistency.consistent ? "consistent" : "not consistent");
+    return JobRunner::Completion{message, [this, entry, live_key] {
+                                   workspace_->close_view(live_key);
+                                   const int result = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(result);
+                                 }};
+  });
+  live_views_[id] = live_key;
+  return id;
 }
 
 int MainWindow::quick_start() {

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "amb/simulation_request.hpp"
+#include "fagraph/frequency_amplitude_graph.hpp"
 #include "io/time_series.hpp"
 #include "widgets/figure_export.hpp"
 
@@ -26,6 +27,8 @@ enum class EntryKind;
 class JobRunner;
 class JobsPanel;
 class Workspace;
+class FagraphPanel;
+class GraphView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -69,6 +72,11 @@ class MainWindow : public QMainWindow {
   /// Runs a simulation in the background and returns its job id; when done, its result is a new entry under
   /// Results and its view opens. Problems (a bad key, a request too large) end the job as failed.
   int run_simulation(const amb::SimulationRequest& request);
+  /// Computes the frequency-amplitude graph of system `system_id` (its edits applied) as a job; the graph fills
+  /// in row by row in a live view, and the finished graph is an entry under Results. Returns the job id (0 if
+  /// `system_id` is no system).
+  int run_fagraph(int system_id, fagraph::GraphOptions options);
+  FagraphPanel* fagraph_panel() const { return fagraph_panel_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -121,6 +129,7 @@ class MainWindow : public QMainWindow {
   int selected_id() const;
   int entry_from(EntryKind kind, const QString& path) const;
   void end_live_view(int job, const QString& how);
+  GraphView* graph_view(GraphView* view, const QString& system);
 
   ProjectModel* project_;
   QTreeView* tree_;
@@ -137,6 +146,9 @@ class MainWindow : public QMainWindow {
   bool modified_ = false;
   int properties_id_ = 0;
   int simulations_ = 0;
+  int graphs_ = 0;
+  FagraphPanel* fagraph_panel_ = nullptr;
+  QDockWidget* fagraph_dock_ = nullptr;
   std::map<int, QString> live_views_;  ///< running simulation job → the key of its live view
 };
 

@@ -153,6 +153,13 @@ void MainWindow::build_menus() {
   auto* quick = sim->addAction("&Quick start: self-sensing bearing");
   quick->setToolTip("A 0.3 s sweep of 20 µm, 5 → 200 Hz, at the reference of the bundled self-sensing bearing");
   connect(quick, &QAction::triggered, this, &MainWindow::quick_start);
+  auto* analysis = menuBar()->addMenu("&Analysis");
+  auto* fagraph = analysis->addAction("&Frequency-amplitude graph…");
+  fagraph->setToolTip("Where the bearing behaves linearly: sweeps over amplitudes, regions A–D (section 3.2.3)");
+  connect(fagraph, &QAction::triggered, this, [this] {
+    fagraph_dock_->show();
+    fagraph_dock_->raise();
+  });
   auto* jobs_menu = menuBar()->addMenu("&Jobs");
   connect(jobs_menu->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
 
@@ -298,7 +305,7 @@ void MainWindow::new_project() {
 bool MainWindow::save_project(const QString& path) {
   ProjectContents contents;
   const QStringList open = workspace_->open_keys();
-  for (EntryKind kind : {EntryKind::System, EntryKind::DataSet, EntryKind::Model, EntryKind::Simulation})
+  for (EntryKind kind : kAllEntryKinds)
     for (int id : project_->ids(kind)) {
       contents.entries.push_back(*project_->entry(id));
       contents.open.push_back(open.contains(view_key(id)));

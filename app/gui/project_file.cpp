@@ -5,6 +5,7 @@
 
 #include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
+#include "fagraph/graph_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
 #include "io/mat_file.hpp"
@@ -21,11 +22,13 @@ const char* kind_key(EntryKind kind) {
     case EntryKind::System: return "systems";
     case EntryKind::DataSet: return "data";
     case EntryKind::Model: return "models";
-    case EntryKind::Simulation: return "results";
+    case EntryKind::Simulation:
+    case EntryKind::Graph: return "results";
   }
   return "results";
 }
-constexpr EntryKind kKinds[] = {EntryKind::System, EntryKind::DataSet, EntryKind::Model, EntryKind::Simulation};
+// The kind field of a result ("results" holds simulations and frequency-amplitude graphs).
+const char* result_kind(EntryKind kind) { return kind == EntryKind::Graph ? "fagraph" : "simulation"; }
 
 fs::path records_folder(const std::string& project) {
   const fs::path p(project);
@@ -50,11 +53,12 @@ json entry_json(const ProjectEntry& e, bool open, const fs::path& folder, int& r
   if (e.kind == EntryKind::DataSet) j["inputs"] = e.inputs, j["outputs"] = e.outputs;
   if (e.model) j["model"] = json::parse(io::model_to_json(*e.model));
   if (e.kind == EntryKind::Simulation) {
-    j["kind"] = "simulation";
+    j["kind"] = result_kind(e.kind);
     j["request"] = e.request;
     j["summary"] = e.summary;
     j["retainer_clearance_m"] = e.retainer_clearance_m;
   }
+  if (e.kind == EntryKind::Graph) j["kind"] = result_kind(e.kind), j["graph"] = e.summary;
   if (e.record) j["record"] = folder.filename().string() + "/" + write_record(folder, ++records, *e.record);
   return j;
 }
@@ -82,8 +86,12 @@ ProjectEntry entry_from_json(EntryKind kind, const json& j, const fs::path& base
     require(j.contains("model"), where, "expected the \"model\"");
     e.model = std::make_shared<lti::StateSpace>(io::parse_model(j["model"].dump(), where + ": model"));
   }
+  if (kind == EntryKind::Graph) {
+    require(j.contains("graph") && j["graph"].is_object(), where, "expected an object \"graph\"");
+    fagraph::graph_rows_from_json(j["graph"], where + ": graph");  // the rows a view draws must read
+    e.summary = j["graph"];
+  }
   if (kind == EntryKind::Simulation) {
-    require(j.value("kind", "") == "simulation", where, "expected \"kind\": \"simulation\"");
     require(j.contains("summary") && j["summary"].is_object(), where, "expected an object \"summary\"");
     e.request = j.value("request", json::object());
     e.summary = j["summary"];
@@ -103,7 +111,8 @@ ProjectEntry entry_from_json(EntryKind kind, const json& j, const fs::path& base
     const fs::path record = base / text_of(j, "record", where);
     e.record = std::make_shared<io::TimeSeries>(io::read_time_series(record.string()));
   }
-  require(kind == EntryKind::System || kind == EntryKind::Model || e.record, where, "expected a \"record\"");
+  require(kind == EntryKind::System || kind == EntryKind::Model || kind == EntryKind::Graph || e.record, where,
+          "expected a \"record\"");
   for (const auto* names : {&e.inputs, &e.outputs})
     for (const std::string& n : *names) e.record->column(n);  // each role names a signal of the record
   return e;
@@ -118,7 +127,7 @@ void save_project(const std::string& path, const ProjectContents& contents) {
   fs::create_directories(folder, ec);
   require(!ec, folder.string(), "cannot create the folder for the project's records (" + ec.message() + ")");
   json doc = {{"format", kProjectFormat}, {"version", kProjectVersion}};
-  for (EntryKind kind : kKinds) doc[kind_key(kind)] = json::array();
+  for (EntryKind kind : kAllEntryKinds) doc[kind_key(kind)] = json::array();
   int records = 0;
   for (std::size_t k = 0; k < contents.entries.size(); ++k) {
     const ProjectEntry& e = contents.entries[k];
@@ -127,8 +136,8 @@ void save_project(const std::string& path, const ProjectContents& contents) {
   io::write_text_atomically(path, doc.dump(2) + "\n");
   // Records of an earlier save that this one does not name.
   std::set<std::string> used;
-  for (EntryKind kind : kKinds)
-    for (const json& j : doc[kind_key(kind)])
+  for (const char* key : {"systems", "data", "models", "results"})
+    for (const json& j : doc[key])
       if (j.contains("record")) used.insert(fs::path(j["record"].get<std::string>()).filename().string());
   for (const auto& file : fs::directory_iterator(folder, ec)) {
     const std::string name = file.path().filename().string();
@@ -145,11 +154,16 @@ ProjectContents load_project(const std::string& path) {
               std::to_string(kProjectVersion) + ")");
   const fs::path base = fs::path(path).parent_path();
   ProjectContents contents;
-  for (EntryKind kind : kKinds) {
+  for (EntryKind kind : kAllEntryKinds) {
     const json& list = doc.value(kind_key(kind), json::array());
     require(list.is_array(), path, std::string("\"") + kind_key(kind) + "\" must be an array");
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string where = path + ": " + kind_key(kind) + "[" + std::to_string(k) + "]";
+      if (std::string(kind_key(kind)) == "results") {
+        const std::string result = list[k].is_object() ? list[k].value("kind", "") : "";
+        require(result == "simulation" || result == "fagraph", where, "expected \"kind\": \"simulation\" or \"fagraph\"");
+        if (result != result_kind(kind)) continue;  // read with its own kind
+      }
       contents.entries.push_back(entry_from_json(kind, list[k], base, where));
       contents.open.push_back(list[k].value("open", false));
     }

@@ -9,7 +9,8 @@ ProjectModel::Category category_of(EntryKind kind) {
     case EntryKind::System: return ProjectModel::Category::Systems;
     case EntryKind::DataSet: return ProjectModel::Category::Data;
     case EntryKind::Model: return ProjectModel::Category::Models;
-    case EntryKind::Simulation: return ProjectModel::Category::Results;
+    case EntryKind::Simulation:
+    case EntryKind::Graph: return ProjectModel::Category::Results;
   }
   return ProjectModel::Category::Results;
 }
@@ -43,9 +44,11 @@ int ProjectModel::add(ProjectEntry entry) {
   item->setEditable(false);
   item->setData(id, kIdRole);
   item->setToolTip(entry.source.isEmpty() ? entry.name : entry.source);
-  if (entry.kind == EntryKind::Simulation) item->setToolTip(QString::fromStdString(entry.summary.dump(2)));
-  category_item(category_of(entry.kind))->appendRow(item);
-  entries_.emplace(id, std::move(entry));
+  if (entry.kind == EntryKind::Simulation || entry.kind == EntryKind::Graph)
+    item->setToolTip(QString::fromStdString(entry.summary.dump(2)).left(4000));
+  const EntryKind kind = entry.kind;
+  entries_.emplace(id, std::move(entry));  // before the row appears: its listeners look the entry up
+  category_item(category_of(kind))->appendRow(item);
   return id;
 }
 
@@ -95,7 +98,10 @@ void ProjectModel::clear_entries() {
 std::vector<int> ProjectModel::ids(EntryKind kind) const {
   std::vector<int> out;
   QStandardItem* category = category_item(category_of(kind));
-  for (int r = 0; r < category->rowCount(); ++r) out.push_back(category->child(r)->data(kIdRole).toInt());
+  for (int r = 0; r < category->rowCount(); ++r) {
+    const int id = category->child(r)->data(kIdRole).toInt();
+    if (entries_.at(id).kind == kind) out.push_back(id);  // Results holds simulations and graphs
+  }
   return out;
 }
 

@@ -13,7 +13,10 @@
 
 namespace ambstudio::gui {
 
-enum class EntryKind { System, DataSet, Model, Simulation };
+enum class EntryKind { System, DataSet, Model, Simulation, Graph };
+/// Every kind, in the order the project tree and file list them.
+inline constexpr EntryKind kAllEntryKinds[] = {EntryKind::System, EntryKind::DataSet, EntryKind::Model,
+                                               EntryKind::Simulation, EntryKind::Graph};
 
 struct ProjectEntry {
   EntryKind kind = EntryKind::System;
@@ -25,7 +28,7 @@ struct ProjectEntry {
   std::shared_ptr<const io::TimeSeries> record;      ///< DataSet, Simulation: the samples
   std::vector<std::string> inputs, outputs;          ///< DataSet: the signals' roles, as chosen on import
   nlohmann::json request;                            ///< Simulation: amb::to_json of the request that made it
-  nlohmann::json summary;                            ///< Simulation: amb::summary_to_json
+  nlohmann::json summary;                            ///< Simulation: amb::summary_to_json; Graph: fagraph::graph_to_json
   double retainer_clearance_m = 0;                   ///< Simulation: radius of the retainer circle in the orbit
 };
 

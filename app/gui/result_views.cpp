@@ -4,6 +4,12 @@
 #include <qwt_plot_curve.h>
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QPushButton>
+#include <QSplitter>
+#include <QTableWidget>
 #include <QLabel>
 #include <QTabWidget>
 #include <QTreeWidget>
@@ -14,10 +20,13 @@
 #include "app/gui/model_properties.hpp"
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
+#include "fagraph/excitation_design.hpp"
+#include "fagraph/graph_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/force_surface_view.hpp"
+#include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/plot_view.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -236,6 +245,141 @@ void ForceSurfaceResult::export_data(const std::string& path) const {
       text += io::format_lossless(f.position(p)) + "," + io::format_lossless(f.current(c)) + "," +
               io::format_lossless(f.force(p, c)) + "\n";
   io::write_text_atomically(path, text);
+}
+
+namespace {
+
+QString hz_text(const std::optional<double>& f) { return f ? QString::number(*f, 'f', 1) : QString("—"); }
+
+// The verdict of section 3.2.3's two criteria for ζ, from the rows alone.
+QString consistency_text(const std::vector<fagraph::BoundaryRow>& rows, bool& ok) {
+  const fagraph::Consistency c = fagraph::check_consistency(rows);
+  ok = c.consistent;
+  if (c.consistent)
+    return QString("Consistent: in every row f_ab ≤ f_bc ≤ f_d, and no boundary rises with amplitude (section 3.2.3).");
+  QStringList issues;
+  for (const auto& issue : c.issues) issues << QString::fromStdString(issue.message);
+  return QString("Not consistent (%1): %2").arg(c.issues.size()).arg(issues.join("; "));
+}
+
+}  // namespace
+
+GraphView::GraphView(int point, QWidget* parent)
+    : ResultView(parent), point_(point), banner_(new QLabel("Running: rows appear as their sweeps finish")),
+      plot_(new widgets::FrequencyAmplitudePlot(point == 2 ? "A" : "m")), table_(new QTableWidget),
+      design_amplitude_(new QDoubleSpinBox), design_(new QLabel) {
+  banner_->setWordWrap(true);
+  banner_->setStyleSheet("padding:6px");
+  const bool current = point == 2;
+  table_->setColumnCount(4);
+  table_->setHorizontalHeaderLabels({current ? "Amplitude [mA]" : "Amplitude [µm]", "f_ab [Hz]", "f_bc [Hz]", "f_d [Hz]"});
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  design_amplitude_->setRange(0.001, 1e6), design_amplitude_->setDecimals(3);
+  design_amplitude_->setSuffix(current ? " mA" : " µm");
+  design_amplitude_->setValue(current ? 500 : 50);
+  auto* design = new QPushButton("Design excitation");
+  design->setToolTip("A random-phase multisine whose lines stay in region A at this amplitude (section 5.1.1)");
+  auto* simulate = new QPushButton("Simulate with it…");
+  simulate->setEnabled(false);
+  design_->setWordWrap(true);
+  connect(design, &QPushButton::clicked, this, [this, simulate] {
+    simulate->setEnabled(!design_excitation(design_amplitude_->value() / plot_->amplitude_scale()).isEmpty());
+  });
+  connect(simulate, &QPushButton::clicked, this, [this] { Q_EMIT simulate_with(designed_spec_, point_); });
+  auto* design_row = new QHBoxLayout;
+  design_row->addWidget(new QLabel("Amplitude"));
+  design_row->addWidget(design_amplitude_);
+  design_row->addWidget(design);
+  design_row->addWidget(simulate);
+  design_row->addStretch();
+  auto* side = new QWidget;
+  auto* side_layout = new QVBoxLayout(side);
+  side_layout->setContentsMargins(0, 0, 0, 0);
+  side_layout->addWidget(table_);
+  side_layout->addLayout(design_row);
+  side_layout->addWidget(design_);
+  auto* split = new QSplitter(Qt::Horizontal);
+  split->addWidget(plot_);
+  split->addWidget(side);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 2);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(banner_);
+  layout->addWidget(split);
+}
+
+GraphView* GraphView::of_graph(const nlohmann::json& graph) {
+  const fagraph::GraphFileRows file = fagraph::graph_rows_from_json(graph, "graph");
+  auto* view = new GraphView(file.point);
+  view->set_rows(file.rows, true);
+  return view;
+}
+
+void GraphView::set_rows(const std::vector<fagraph::BoundaryRow>& rows, bool done) {
+  rows_ = rows;
+  plot_->set_rows(rows);
+  table_->setRowCount(int(rows.size()));
+  for (int r = 0; r < int(rows.size()); ++r) {
+    const auto& row = rows[r];
+    const QStringList cells = {QString::number(row.amplitude * plot_->amplitude_scale(), 'g', 4), hz_text(row.f_ab_hz),
+                               hz_text(row.f_bc_hz), hz_text(row.f_d_hz)};
+    for (int c = 0; c < 4; ++c) table_->setItem(r, c, new QTableWidgetItem(cells[c]));
+  }
+  if (!done) return;
+  bool ok = false;
+  banner_->setText(consistency_text(rows, ok));
+  banner_->setStyleSheet(ok ? "background:#e6f4ea; color:#0b5a22; padding:6px"
+                            : "background:#fff4e5; color:#7a4b00; padding:6px");
+}
+
+void GraphView::set_status(const QString& text) {
+  banner_->setText(text);
+  banner_->setStyleSheet("background:#fde7e9; color:#8a0016; padding:6px; font-weight:bold");
+}
+
+QString GraphView::banner_text() const { return banner_->text(); }
+QString GraphView::design_text() const { return design_->text(); }
+
+std::vector<QwtPlot*> GraphView::figure_plots() const { return plot_->plots(); }
+
+void GraphView::export_data(const std::string& path) const {
+  require(io::extension_of(path) == "csv", path, "a frequency-amplitude graph is exported as .csv (or as JSON by the CLI)");
+  auto cell = [](const std::optional<double>& f) { return f ? io::format_lossless(*f) : std::string(); };
+  std::string text = std::string(point_ == 2 ? "amplitude_A" : "amplitude_m") + ",f_ab_hz,f_bc_hz,f_d_hz,end_frequency_hz\n";
+  for (const auto& row : rows_)
+    text += io::format_lossless(row.amplitude) + "," + cell(row.f_ab_hz) + "," + cell(row.f_bc_hz) + "," +
+            cell(row.f_d_hz) + "," + io::format_lossless(row.end_frequency_hz) + "\n";
+  io::write_text_atomically(path, text);
+}
+
+QString GraphView::design_excitation(double amplitude) {
+  designed_spec_.clear();
+  try {
+    fagraph::ExcitationDesignOptions options;
+    options.amplitude = amplitude;
+    const fagraph::ExcitationDesign d = fagraph::design_excitation(rows_, options);
+    const auto& m = d.multisine;
+    designed_spec_ = QString::fromStdString("multisine:amplitude=" + io::format_lossless(amplitude) + ",f0=" +
+                                            io::format_lossless(d.band_low_hz) + ",f1=" + io::format_lossless(d.band_high_hz) +
+                                            ",duration=" + io::format_lossless(options.duration_s) + ",seed=1,phases=random");
+    design_->setText(QString("Multisine %1–%2 Hz (judged by the row of %3), crest factor %4; its power in region A "
+                             "%5 %, B %6 %, C %7 %, D %8 %.\nSpec: %9")
+                         .arg(d.band_low_hz, 0, 'g', 3)
+                         .arg(d.band_high_hz, 0, 'g', 3)
+                         .arg(d.row.amplitude * plot_->amplitude_scale(), 0, 'g', 4)
+                         .arg(m.excitation.crest_factor, 0, 'f', 2)
+                         .arg(100 * m.evaluation.share_a, 0, 'f', 1)
+                         .arg(100 * m.evaluation.share_b, 0, 'f', 1)
+                         .arg(100 * m.evaluation.share_c, 0, 'f', 1)
+                         .arg(100 * m.evaluation.share_d, 0, 'f', 1)
+                         .arg(designed_spec_));
+  } catch (const InvalidInput& e) {
+    design_->setText(QString("No design: ") + QString::fromStdString(e.what()));
+  }
+  return designed_spec_;
 }
 
 }  // namespace ambstudio::gui

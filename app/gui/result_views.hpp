@@ -6,12 +6,15 @@
 //  - RecordView: a data set — its signals against time, one plot per unit.
 //  - BodeView: one or several models overlaid, with a channel selector.
 //  - ForceSurfaceResult: a system's force surface (figure 3.3) in 3-D, rotatable.
+//  - GraphView: a frequency-amplitude graph (section 3.2.3) — the consistency verdict, the graph with its
+//    regions, the rows as a table — filled row by row while its sweeps run; it designs region-A excitations.
 #include <QWidget>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "amb/force_surface.hpp"
+#include "fagraph/consistency.hpp"
 #include "app/gui/project_model.hpp"
 #include "widgets/figure_export.hpp"
 
@@ -23,7 +26,10 @@ class QwtPlot;
 namespace ambstudio::widgets {
 class BodePlot;
 class ForceSurfaceView;
+class FrequencyAmplitudePlot;
 }
+class QTableWidget;
+class QDoubleSpinBox;
 
 namespace ambstudio::gui {
 
@@ -111,6 +117,43 @@ class ForceSurfaceResult : public ResultView {
 
  private:
   widgets::ForceSurfaceView* view_;
+};
+
+class GraphView : public ResultView {
+  Q_OBJECT
+ public:
+  /// point: the injection point (1: amplitudes in m, 2: in A).
+  explicit GraphView(int point, QWidget* parent = nullptr);
+  /// The view of a finished graph (its graph_to_json).
+  static GraphView* of_graph(const nlohmann::json& graph);
+  /// Draws `rows` (ascending amplitude) and states their consistency; `done` = all sweeps have finished.
+  void set_rows(const std::vector<fagraph::BoundaryRow>& rows, bool done);
+  /// Shows how an unfinished run ended (cancelled, failed: …).
+  void set_status(const QString& text);
+  QString banner_text() const;
+  std::vector<QwtPlot*> figure_plots() const override;
+  /// CSV: amplitude (SI units of the point), f_ab_hz, f_bc_hz, f_d_hz (empty: not reached), end_frequency_hz.
+  void export_data(const std::string& path) const override;
+  /// Designs a random-phase multisine within region A at `amplitude` (SI) (section 5.1.1) and shows it;
+  /// returns its excitation spec ("" and the reason shown when the graph cannot give one).
+  QString design_excitation(double amplitude);
+  QString design_text() const;
+  QTableWidget* table() const { return table_; }
+  widgets::FrequencyAmplitudePlot* plot() const { return plot_; }
+
+ Q_SIGNALS:
+  /// "Simulate with it": the designed excitation spec at the graph's injection point.
+  void simulate_with(const QString& excitation, int point);
+
+ private:
+  int point_;
+  std::vector<fagraph::BoundaryRow> rows_;
+  QLabel* banner_;
+  widgets::FrequencyAmplitudePlot* plot_;
+  QTableWidget* table_;
+  QDoubleSpinBox* design_amplitude_;
+  QLabel* design_;
+  QString designed_spec_;
 };
 
 }  // namespace ambstudio::gui

@@ -193,6 +193,12 @@ void SimulationDialog::set_system(const QString& source, const std::map<std::str
   revalidate();
 }
 
+void SimulationDialog::set_excitation(const QString& spec, int point) {
+  excitation_->setText(spec);
+  point_->setCurrentIndex(point - 1);
+  revalidate();
+}
+
 void SimulationDialog::show_switches_of_system() {
   try {
     const amb::SystemParameters p = amb::load_system(system_->currentText().toStdString());

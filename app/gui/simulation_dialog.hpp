@@ -29,6 +29,8 @@ class SimulationDialog : public QDialog {
   explicit SimulationDialog(QWidget* parent = nullptr);
   /// Chooses system `source` (a bundled name or a system file) with the project's parameter edits.
   void set_system(const QString& source, const std::map<std::string, std::string>& overrides);
+  /// Fills the excitation and its injection point (1 … 3), e.g. a design from a frequency-amplitude graph.
+  void set_excitation(const QString& spec, int point);
   /// The request as set. Throws InvalidInput for an item of the other keys without '='.
   amb::SimulationRequest request() const;
   /// Checks the request now (otherwise done 250 ms after the last change) and updates OK and the marks.

@@ -13,6 +13,7 @@
 #include <QGuiApplication>
 #include <QImage>
 #include "widgets/force_surface_view.hpp"
+#include <QLineEdit>
 #include <QPushButton>
 #include <QScreen>
 #include <QUndoStack>
@@ -22,6 +23,7 @@
 
 #include "amb/system_parameters.hpp"
 #include "app/gui/data_import_dialog.hpp"
+#include "app/gui/fagraph_panel.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/live_trace.hpp"
@@ -30,6 +32,7 @@
 #include "app/gui/result_views.hpp"
 #include "app/gui/system_editor.hpp"
 #include "app/gui/workspace.hpp"
+#include "fagraph/graph_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/model_file.hpp"
@@ -556,4 +559,78 @@ TEST(MainWindow, ThePropertiesFollowTheViewInFront) {
   w.workspace()->activatePreviousSubWindow();
   EXPECT_EQ(w.workspace()->current_key(), gui::view_key(models[0]));
   EXPECT_EQ(w.properties_entry(), models[0]);
+}
+
+TEST(FagraphPanel, ChecksTheAmplitudesAsTheyAreTypedAndScalesThemToSi) {
+  gui::ProjectModel project;
+  gui::FagraphPanel panel(&project);
+  EXPECT_FALSE(panel.run_button()->isEnabled());  // no system in the project yet
+  EXPECT_TRUE(panel.problems_text().contains("system"));
+  gui::ProjectEntry sensed;
+  sensed.kind = gui::EntryKind::System;
+  sensed.name = sensed.source = "sensed";
+  project.add(sensed);
+  EXPECT_TRUE(panel.run_button()->isEnabled()) << panel.problems_text().toStdString();
+  panel.amplitudes_edit()->setText("20, abc");
+  EXPECT_FALSE(panel.run_button()->isEnabled());
+  EXPECT_TRUE(panel.problems_text().contains("item 2")) << panel.problems_text().toStdString();
+  panel.amplitudes_edit()->setText("20, 20");
+  EXPECT_TRUE(panel.problems_text().contains("repeats")) << panel.problems_text().toStdString();
+  panel.amplitudes_edit()->setText("20, 50");
+  EXPECT_EQ(panel.options().amplitudes, (std::vector<double>{20e-6, 50e-6}));  // µm at the reference
+  panel.point_box()->setCurrentIndex(1);
+  EXPECT_EQ(panel.options().amplitudes, (std::vector<double>{20e-3, 50e-3}));  // mA at the controller output
+  EXPECT_EQ(panel.options().point, amb::InjectionPoint::ControllerOutput);
+}
+
+// The GUI's graph is the engine's (second path: fagraph::compute_graph with the same options), delivered
+// row by row into a live view, then kept as a project entry that saves, reopens and designs an excitation.
+TEST(MainWindow, ComputesAFrequencyAmplitudeGraphAsAJob) {
+  TempFolder dir("fagraph");
+  gui::MainWindow w;
+  int sensed = 0;
+  for (int id : w.project()->ids(gui::EntryKind::System))
+    if (w.project()->entry(id)->source == "sensed") sensed = id;
+  fagraph::GraphOptions o;
+  o.amplitudes = {20e-6, 100e-6};
+  o.sweep.f_max_hz = 120;
+  const int job = w.run_fagraph(sensed, o);
+  ASSERT_NE(job, 0);
+  auto* live = qobject_cast<gui::GraphView*>(w.workspace()->current_view());
+  ASSERT_NE(live, nullptr);
+  process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
+  ASSERT_TRUE(w.jobs_panel()->state_text(job).startsWith("finished")) << w.jobs_panel()->state_text(job).toStdString();
+  const auto graphs = w.project()->ids(gui::EntryKind::Graph);
+  ASSERT_EQ(graphs.size(), 1u);
+  EXPECT_TRUE(w.project()->ids(gui::EntryKind::Simulation).empty());  // Results holds both kinds apart
+  auto* view = qobject_cast<gui::GraphView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(view->table()->rowCount(), 2);
+
+  jobs::ThreadPool pool(1);
+  const fagraph::FrequencyAmplitudeGraph direct = fagraph::compute_graph(amb::load_system("sensed"), o, pool);
+  const auto rows = fagraph::graph_rows_from_json(w.project()->entry(graphs[0])->summary, "graph").rows;
+  ASSERT_EQ(rows.size(), direct.rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].f_ab_hz, direct.rows[k].f_ab_hz);
+    EXPECT_EQ(rows[k].f_bc_hz, direct.rows[k].f_bc_hz);
+    EXPECT_EQ(rows[k].f_d_hz, direct.rows[k].f_d_hz);
+  }
+  EXPECT_EQ(view->banner_text().startsWith("Consistent"), direct.consistency.consistent) << view->banner_text().toStdString();
+
+  // A designed excitation is one the simulator accepts.
+  const QString spec = view->design_excitation(20e-6);
+  ASSERT_FALSE(spec.isEmpty()) << view->design_text().toStdString();
+  amb::SimulationRequest r;
+  r.excitation = spec.toStdString();
+  EXPECT_TRUE(r.problems().empty()) << spec.toStdString();
+
+  const QString project = dir.file("graph.ambproj");
+  ASSERT_TRUE(w.save_project(project));
+  gui::MainWindow again;
+  ASSERT_TRUE(again.open_project(project)) << again.log_text().toStdString();
+  const auto reopened = again.project()->ids(gui::EntryKind::Graph);
+  ASSERT_EQ(reopened.size(), 1u);
+  EXPECT_EQ(again.project()->entry(reopened[0])->summary, w.project()->entry(graphs[0])->summary);
+  EXPECT_NE(qobject_cast<gui::GraphView*>(again.workspace()->view(gui::view_key(reopened[0]))), nullptr);
 }
