@@ -1,0 +1,14 @@
+# DESIGN.md: ident builds on lti, spectral (decimation), io and stats, and never reaches the simulator.
+ambstudio_module(NAME ident
+  SOURCES
+    compressed_data.cpp
+    identification_data.cpp
+    innovations_model.cpp
+    subspace.cpp
+    arx.cpp
+    pem.cpp
+    validation.cpp
+    identify.cpp
+  DEPENDS core io lti spectral stats jobs
+  LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  NEVER amb)

@@ -1,0 +1,291 @@
+#include "ident/subspace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "ident/compressed_data.hpp"
+#include "ident/identification_data.hpp"
+
+namespace ambstudio::ident {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+
+// Column blocks of the Hankel matrix's rows [U_f, U_p, Y_p, Y_f]; W_p = [U_p, Y_p] is contiguous.
+struct HankelLayout {
+  Index s, m, p;
+  Index uf() const { return 0; }
+  Index wp() const { return s * m; }
+  Index yf() const { return 2 * s * m + s * p; }
+  Index past() const { return s * (m + p); }
+  Index width() const { return 2 * s * (m + p); }
+};
+
+// Time-major copies (column k = sample k), so that a window of consecutive samples is one contiguous segment.
+struct TimeMajor {
+  MatrixXd ut, yt;
+  Eigen::Map<const Eigen::RowVectorXd> u(Index k, Index len) const { return {ut.data() + k * ut.rows(), len * ut.rows()}; }
+  Eigen::Map<const Eigen::RowVectorXd> y(Index k, Index len) const { return {yt.data() + k * yt.rows(), len * yt.rows()}; }
+};
+
+void report(const SubspaceOptions& o, double fraction, const char* what) {
+  o.cancel.throw_if_cancelled();
+  if (o.progress) o.progress(fraction, what);
+}
+
+// R of the QR factorisation of the Hankel matrix's transpose (its LQ factor L = Rᵀ), row chunk by row chunk.
+MatrixXd hankel_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
+  const Index columns = data.ut.cols() - 2 * h.s + 1;
+  CompressedData acc(h.width());
+  MatrixXd block(std::min(o.chunk_rows, columns), h.width());
+  for (Index t0 = 0; t0 < columns; t0 += block.rows()) {
+    const Index rows = std::min<Index>(block.rows(), columns - t0);
+    for (Index r = 0; r < rows; ++r) {
+      const Index t = t0 + r;
+      block.row(r) << data.u(t + h.s, h.s), data.u(t, h.s), data.y(t, h.s), data.y(t + h.s, h.s);
+    }
+    acc.add_rows(block.topRows(rows));
+    report(o, 0.8 * double(t0 + rows) / double(columns), "subspace: factorising the Hankel matrix");
+  }
+  return acc.R();
+}
+
+void require_persistent_excitation(const MatrixXd& R, const HankelLayout& h) {
+  const Eigen::VectorXd d = R.diagonal().head(h.s * h.m).cwiseAbs();
+  require(d.minCoeff() > 1e-10 * d.maxCoeff(), "subspace identification",
+          "the inputs are not persistently exciting of order " + std::to_string(h.s) +
+              " (the future-input block of the Hankel matrix is rank-deficient): excite more frequencies or lower the "
+              "block rows");
+}
+
+// Row indices (of L = Rᵀ, i.e. of the Hankel matrix) of a set of block rows.
+std::vector<Index> row_set(std::initializer_list<std::pair<Index, Index>> ranges) {
+  std::vector<Index> rows;
+  for (const auto& [begin, count] : ranges)
+    for (Index i = 0; i < count; ++i) rows.push_back(begin + i);
+  return rows;
+}
+
+// Oblique projection A /_B C of Hankel rows on the rows C along the rows B, as the matrix Θ with
+// A /_B C = Θ · C: the C part of the least-squares fit of A on [C; B], computed on the rows' coefficients in
+// the orthonormal basis of the LQ factorisation (L's rows), minimum-norm where [C; B] is rank-deficient
+// (exact data: the past outputs lie in the span of the states and past inputs).
+MatrixXd oblique_map(const MatrixXd& L, const std::vector<Index>& a, const std::vector<Index>& c,
+                     const std::vector<Index>& b) {
+  std::vector<Index> cb = c;
+  cb.insert(cb.end(), b.begin(), b.end());
+  Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(L(cb, Eigen::all).transpose());
+  cod.setThreshold(1e-11);
+  return cod.solve(L(a, Eigen::all).transpose()).transpose().leftCols(static_cast<Index>(c.size()));
+}
+
+struct Projection {
+  MatrixXd weighted;    // the matrix whose SVD gives Γ
+  MatrixXd w1, w1_inv;  // row weighting (identity unless CVA)
+  MatrixXd now, next;   // O_i = now · w_p[k] (s past samples), O_{i+1} = next · w_p⁺[k] (s + 1 past samples)
+};
+
+Projection weighted_projection(const MatrixXd& R, const HankelLayout& h, SubspaceWeighting w) {
+  const MatrixXd L = R.transpose();
+  const Index sm = h.s * h.m, sp = h.s * h.p, m = h.m, p = h.p;
+  const Index up = h.wp(), yp = h.wp() + sm, yf = h.yf();
+  // O_i = Y_f /_{U_f} W_p, and O_{i+1} = Y_f⁻ /_{U_f⁻} W_p⁺ with one block row moved from the future to the past
+  // (W_p⁺ = [U_p; u_s; Y_p; y_s], ordered as the window [u(k−s … k), y(k−s … k)]).
+  const auto wp = row_set({{up, sm}, {yp, sp}}), uf = row_set({{0, sm}}), yfr = row_set({{yf, sp}});
+  const auto wp_next = row_set({{up, sm}, {0, m}, {yp, sp}, {yf, p}});
+  Projection pr;
+  pr.now = oblique_map(L, yfr, wp, uf);
+  pr.next = oblique_map(L, row_set({{yf + p, sp - p}}), wp_next, row_set({{m, sm - m}}));
+  MatrixXd O = pr.now * L(wp, Eigen::all);  // O_i's coefficients on the orthonormal rows
+  pr.w1 = pr.w1_inv = MatrixXd::Identity(sp, sp);
+  if (w != SubspaceWeighting::Unit) O.leftCols(sm).setZero();  // · Π⊥_{U_f}: U_f spans the first sm rows of Q
+  if (w == SubspaceWeighting::Cva) {
+    MatrixXd Yf = L(yfr, Eigen::all);
+    Yf.leftCols(sm).setZero();
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Yf * Yf.transpose());  // Y_f Π⊥ Y_fᵀ
+    const Eigen::VectorXd lam = es.eigenvalues().cwiseMax(1e-14 * es.eigenvalues().maxCoeff());
+    pr.w1 = es.eigenvectors() * lam.cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    pr.w1_inv = es.eigenvectors() * lam.cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  }
+  pr.weighted = pr.w1 * O;
+  return pr;
+}
+
+// Compressed rows [x̂[k], u[k], y[k], x̂[k+1]], k = s … N−1: x̂[k] = Γ^† O_i from the s samples before k, and
+// x̂[k+1] = Γ⁻^† O_{i+1} from the s + 1 samples up to k (N4SID's two state sequences, which keeps the
+// regression consistent where one window length for both would bias A by the predictor's decay over s).
+CompressedData state_regression_data(const TimeMajor& data, const HankelLayout& h, const MatrixXd& map_now,
+                                     const MatrixXd& map_next, const SubspaceOptions& o) {
+  const Index N = data.ut.cols(), n = map_now.rows();
+  CompressedData acc(2 * n + h.m + h.p);
+  const Index chunk = std::min<Index>(o.chunk_rows, N - h.s);
+  MatrixXd past(chunk, h.past()), past_next(chunk, h.past() + h.m + h.p), rows(chunk, acc.columns());
+  for (Index k0 = h.s; k0 < N; k0 += chunk) {
+    const Index c = std::min(chunk, N - k0);
+    for (Index r = 0; r < c; ++r) {
+      const Index k = k0 + r;
+      past.row(r) << data.u(k - h.s, h.s), data.y(k - h.s, h.s);
+      past_next.row(r) << data.u(k - h.s, h.s + 1), data.y(k - h.s, h.s + 1);
+    }
+    const MatrixXd X = past.topRows(c) * map_now.transpose(), Xn = past_next.topRows(c) * map_next.transpose();
+    for (Index r = 0; r < c; ++r) rows.row(r) << X.row(r), data.u(k0 + r, 1), data.y(k0 + r, 1), Xn.row(r);
+    acc.add_rows(rows.topRows(c));
+    report(o, 0.8 + 0.15 * double(k0 + c - h.s) / double(N - h.s), "subspace: regressing the state sequence");
+  }
+  return acc;
+}
+
+struct Matrices {
+  MatrixXd A, B, C, D;
+};
+
+// B and D (and x0) minimising the simulation error with A and C fixed: y[k] = C Aᵏ x0 + C Σ A^{k−1−τ} B u[τ] + D u[k]
+// is linear in (vec B, x0, vec D); W[k] = ∂x[k]/∂(vec B, x0) follows W[k+1] = A W[k] + [u[k]ᵀ ⊗ I, 0].
+void output_error_input_matrices(const TimeMajor& data, Matrices& s, bool feedthrough) {
+  const Index n = s.A.rows(), m = data.ut.rows(), p = data.yt.rows(), N = data.ut.cols();
+  const Index q = n * m + n + (feedthrough ? p * m : 0);
+  CompressedData acc(q + 1);
+  const Index chunk = 1024;
+  MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n);
+  W.rightCols(n).setIdentity();
+  for (Index k0 = 0; k0 < N; k0 += chunk) {
+    const Index c = std::min(chunk, N - k0);
+    for (Index r = 0; r < c; ++r) {
+      const auto uk = data.ut.col(k0 + r);
+      rows.block(r * p, 0, p, n * m + n) = s.C * W;
+      if (feedthrough)
+        for (Index j = 0; j < m; ++j) rows.block(r * p, n * m + n + j * p, p, p) = uk(j) * MatrixXd::Identity(p, p);
+      rows.block(r * p, q, p, 1) = data.yt.col(k0 + r);
+      W = (s.A * W).eval();
+      for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
+    }
+    acc.add_rows(rows.topRows(c * p));
+  }
+  const Eigen::VectorXd theta = solve_least_squares(acc.R().leftCols(q), acc.R().col(q), "subspace input matrices");
+  s.B = theta.head(n * m).reshaped(n, m);
+  s.D = feedthrough ? MatrixXd(theta.tail(p * m).reshaped(p, m)) : MatrixXd::Zero(p, m);
+}
+
+// A and C from the shift invariance Γ↑ A = Γ↓ and the first block row of Γ (both methods, as SLICOT's IB01BD);
+// B and D by the simulation error when A is stable. An unstable A (a plant identified under feedback) makes
+// the simulation regression meaningless; then all four come from the state-sequence regression
+// [x̂[k+1]; y[k]] = [A B; C D] [x̂[k]; u[k]] (N4SID's first algorithm), which needs no simulation.
+Matrices regress_system(const CompressedData& acc, const MatrixXd& gamma, const HankelLayout& h, Index n,
+                        const TimeMajor& data, const SubspaceOptions& o) {
+  const MatrixXd& R = acc.R();
+  const Index m = h.m, p = h.p;
+  Matrices s;
+  const Index rows = (h.s - 1) * p;
+  s.A = solve_least_squares(gamma.topRows(rows), gamma.bottomRows(rows), "subspace shift invariance");
+  s.C = gamma.topRows(p);
+  if (spectral_radius(s.A) < 1) {
+    output_error_input_matrices(data, s, o.feedthrough);
+    return s;
+  }
+  const MatrixXd X = R.leftCols(n), Y = R.middleCols(n + m, p), Xn = R.rightCols(n);
+  const MatrixXd XU = R.leftCols(n + m);
+  const MatrixXd AB = solve_least_squares(XU, Xn, "subspace state equation").transpose();
+  s.A = AB.leftCols(n), s.B = AB.rightCols(m);
+  if (o.feedthrough) {
+    const MatrixXd CD = solve_least_squares(XU, Y, "subspace output equation").transpose();
+    s.C = CD.leftCols(n), s.D = CD.rightCols(m);
+  } else {
+    s.C = solve_least_squares(X, Y, "subspace output equation").transpose();
+    s.D = MatrixXd::Zero(p, m);
+  }
+  return s;
+}
+
+SubspaceWeighting resolved(const SubspaceOptions& o) {
+  if (o.weighting != SubspaceWeighting::Default) return o.weighting;
+  return o.method == SubspaceMethod::N4sid ? SubspaceWeighting::Cva : SubspaceWeighting::Moesp;
+}
+
+}  // namespace
+
+const char* to_string(SubspaceMethod m) { return m == SubspaceMethod::N4sid ? "n4sid" : "moesp"; }
+
+const char* to_string(SubspaceWeighting w) {
+  switch (w) {
+    case SubspaceWeighting::Unit: return "unit";
+    case SubspaceWeighting::Moesp: return "moesp";
+    case SubspaceWeighting::Cva: return "cva";
+    default: return "default";
+  }
+}
+
+int order_from_singular_values(const Eigen::VectorXd& sv, int max_order) {
+  const int last = std::min<int>(max_order, static_cast<int>(sv.size()) - 1);
+  require(last >= 1, "order selection", "needs at least two singular values");
+  const double floor = 1e-12 * sv(0);
+  int best = 1;
+  double best_gap = -1;
+  for (int n = 1; n <= last; ++n) {
+    const double gap = std::log(std::max(sv(n - 1), floor) / std::max(sv(n), floor));
+    if (gap > best_gap) best_gap = gap, best = n;
+  }
+  return best;
+}
+
+SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, double Ts,
+                                 const SubspaceOptions& o) {
+  require(o.order >= 0 && o.max_order >= 1 && o.block_rows >= 0 && o.chunk_rows >= 1, "subspace identification",
+          "order, max_order, block_rows and chunk_rows must be positive (order 0 = proposed)");
+  const int s = o.block_rows > 0 ? o.block_rows : std::max((o.order > 0 ? o.order : o.max_order) + 1, 10);
+  require(o.order < s, "subspace identification",
+          "order " + std::to_string(o.order) + " must be less than the " + std::to_string(s) + " block rows");
+  const HankelLayout h{s, u.cols(), y.cols()};
+  IdentificationData d{u, y, Ts, {}, {}};
+  check_identification_data(d, h.width() + 2 * s - 1, "subspace identification");
+  const TimeMajor data{u.transpose(), y.transpose()};
+
+  const MatrixXd R = hankel_factor(data, h, o);
+  require_persistent_excitation(R, h);
+  const SubspaceWeighting weighting = resolved(o);
+  const Projection pr = weighted_projection(R, h, weighting);
+  Eigen::BDCSVD<MatrixXd> svd(pr.weighted, Eigen::ComputeThinU);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const bool proposed = o.order == 0;
+  const int n = proposed ? order_from_singular_values(sv, std::min(o.max_order, s - 1)) : o.order;
+  require(sv(n - 1) > 1e-12 * sv(0), "subspace identification",
+          "the data determine only " + std::to_string((sv.array() > 1e-12 * sv(0)).count()) + " states; order " +
+              std::to_string(n) + " is not identifiable from them");
+
+  // Γ = W1⁻¹ U1 S1^{1/2}; Γ^† = S1^{-1/2} U1ᵀ W1.
+  const Eigen::VectorXd root = sv.head(n).cwiseSqrt();
+  const MatrixXd U1 = svd.matrixU().leftCols(n);
+  const MatrixXd gamma = pr.w1_inv * U1 * root.asDiagonal();
+  const MatrixXd map_now = solve_least_squares(gamma, pr.now, "subspace state sequence");
+  const MatrixXd map_next = solve_least_squares(gamma.topRows((s - 1) * h.p), pr.next, "subspace state sequence");
+
+  const CompressedData acc = state_regression_data(data, h, map_now, map_next, o);
+  const Matrices sys = regress_system(acc, gamma, h, n, data, o);
+  // Residual covariances of the two equations (their compressed rows), for the Kalman gain.
+  const MatrixXd& Rs = acc.R();
+  MatrixXd res_rows(Rs.rows(), n + h.p);
+  res_rows << Rs.rightCols(n) - Rs.leftCols(n) * sys.A.transpose() - Rs.middleCols(n, h.m) * sys.B.transpose(),
+      Rs.middleCols(n + h.m, h.p) - Rs.leftCols(n) * sys.C.transpose() - Rs.middleCols(n, h.m) * sys.D.transpose();
+  const MatrixXd cov = res_rows.transpose() * res_rows / double(acc.rows_seen());
+  MatrixXd Rv = cov.bottomRightCorner(h.p, h.p);
+  Rv.diagonal().array() += 1e-12 * y.squaredNorm() / double(y.size());  // exact data: Rv = 0
+  std::string gain_note = "K from the Riccati equation of the residual covariances";
+  MatrixXd K;
+  try {
+    K = kalman_gain(sys.A, sys.C, cov.topLeftCorner(n, n), Rv, cov.topRightCorner(n, h.p));
+  } catch (const NumericalFailure& e) {
+    K = MatrixXd::Zero(n, h.p);
+    gain_note = std::string("K = 0 (") + e.what() + ")";
+  }
+  const std::string description =
+      std::string(o.method == SubspaceMethod::N4sid ? "N4SID" : "MOESP") + ", " + to_string(weighting) + " weighting, " +
+      std::to_string(s) + " block rows, order " + std::to_string(n) + (proposed ? " (largest singular-value gap)" : "") +
+      (o.feedthrough ? ", D estimated" : ", no feedthrough") + ", " + gain_note;
+  report(o, 1.0, "subspace: done");
+  return {InnovationsModel{lti::StateSpace(sys.A, sys.B, sys.C, sys.D, Ts), K, cov.bottomRightCorner(h.p, h.p)},
+          sv, n, proposed, s, o.method, weighting, description};
+}
+
+}  // namespace ambstudio::ident
