@@ -48,5 +48,6 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
 void add_benchmark_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_simulate_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
+void add_identify_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 
 }  // namespace ambstudio::cli

@@ -1,0 +1,152 @@
+// `ambstudio-cli identify`: a discrete state-space model from recorded inputs and outputs (engine/ident;
+// DESIGN.md command-line contract; options and summary keys in app/README.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
+#include "core/errors.hpp"
+#include "ident/identify.hpp"
+#include "io/model_file.hpp"
+#include "io/time_series.hpp"
+
+namespace ambstudio::cli {
+namespace {
+
+struct IdentifyArgs {
+  std::string data, validation_file, out, method = "n4sid", order = "auto", focus = "prediction", detrend = "none";
+  std::vector<std::string> inputs, outputs;
+  double split = 0.7, rate = 0;
+  std::string estimate, validate;
+  int decimate = 1, block_rows = 0;
+  bool feedthrough = false;
+};
+
+ident::IdentificationData read_data(const std::string& path, const IdentifyArgs& a) {
+  io::ReadOptions ro;
+  ro.rate_hz = a.rate;
+  const io::TimeSeries ts = io::read_time_series(path, ro);
+  return {ts.columns(a.inputs), ts.columns(a.outputs), 1.0 / ts.sample_rate_hz, a.inputs, a.outputs};
+}
+
+ident::Detrend detrend_of(const std::string& s) {
+  return s == "mean" ? ident::Detrend::Mean : s == "linear" ? ident::Detrend::Linear : ident::Detrend::None;
+}
+
+ident::IdentificationData prepared(ident::IdentificationData d, const IdentifyArgs& a) {
+  d = ident::decimate(d, a.decimate);
+  ident::detrend(d, detrend_of(a.detrend));
+  return d;
+}
+
+std::string range_text(const ident::SampleRange& r) { return std::to_string(r.begin) + ":" + std::to_string(r.end); }
+
+std::string fits_text(const Eigen::VectorXd& f) {
+  std::string t;
+  for (Eigen::Index i = 0; i < f.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%.2f %%", i ? ", " : "", f(i));
+    t += buf;
+  }
+  return t;
+}
+
+CommandResult run_identify(const IdentifyArgs& a) {
+  const ident::IdentificationData all = read_data(a.data, a);
+  ident::IdentificationData est, val;
+  std::string est_text, val_text;
+  if (!a.validation_file.empty()) {
+    est = all, val = read_data(a.validation_file, a);
+    est_text = "0:" + std::to_string(all.samples()), val_text = a.validation_file;
+  } else {
+    const ident::DataSplit s =
+        a.estimate.empty() ? ident::split_by_fraction(all.samples(), a.split)
+                           : ident::DataSplit{ident::parse_sample_range(a.estimate, "--estimate"),
+                                              ident::parse_sample_range(a.validate, "--validate")};
+    ident::check_split(s, all.samples());
+    est = all.slice(s.estimation.begin, s.estimation.end), val = all.slice(s.validation.begin, s.validation.end);
+    est_text = range_text(s.estimation), val_text = range_text(s.validation);
+  }
+  ident::IdentificationRequest r;
+  r.method = ident::method_from_string(a.method);
+  r.order = a.order == "auto" ? 0 : std::stoi(a.order);
+  r.focus = a.focus == "simulation" ? ident::PemFocus::Simulation : ident::PemFocus::Prediction;
+  r.feedthrough = a.feedthrough;
+  r.block_rows = a.block_rows;
+  r.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
+  r.cancel = polled_interrupt_token();
+  const ident::IdentificationResult res = ident::identify(prepared(est, a), prepared(val, a), r);
+
+  CommandResult out;
+  out.summary = ident::summary_to_json(res);
+  out.summary["data"] = a.data;
+  out.summary["estimation"] = est_text;
+  out.summary["validation"] = val_text;
+  require_finite_summary(out.summary);
+  if (!a.out.empty()) {
+    lti::StateSpace model = res.model.plant;
+    model.set_input_names(a.inputs);
+    model.set_output_names(a.outputs);
+    model.meta = {{"data", a.data},           {"estimation", est_text},
+                  {"validation", val_text},   {"method", res.method},
+                  {"order", std::to_string(res.order)},
+                  {"focus", r.method == ident::Method::Pem ? a.focus : "none"},
+                  {"decimate", std::to_string(a.decimate)}, {"detrend", a.detrend},
+                  {"fit_percent", fits_text(res.validation.fit_percent)}, {"description", res.description}};
+    io::write_model(a.out, model);
+    out.summary["out"] = a.out;
+  }
+  out.text = res.method + " order " + std::to_string(res.order) + (res.stable ? ", stable" : ", unstable") +
+             ": validation fit " + fits_text(res.validation.fit_percent) + " (x0 estimated), " +
+             fits_text(res.validation.fit_percent_zero_state) + " (x0 = 0)" + (a.out.empty() ? "" : ", wrote " + a.out);
+  return out;
+}
+
+CLI::Validator order_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "auto") return "";
+        int v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || v < 1 || v > 200) return "'" + text + "' is not auto or an order 1 … 200";
+        return "";
+      },
+      "N|auto");
+}
+
+}  // namespace
+
+void add_identify_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
+  auto a = std::make_shared<IdentifyArgs>();
+  auto* cmd = app.add_subcommand("identify", "Identify a discrete state-space model from recorded inputs and outputs");
+  cmd->add_option("--data", a->data, "Record (CSV or .mat) holding the inputs and outputs")->required()->check(non_empty());
+  cmd->add_option("--inputs", a->inputs, "Input signals (comma-separated names)")->required()->delimiter(',');
+  cmd->add_option("--outputs", a->outputs, "Output signals (comma-separated names)")->required()->delimiter(',');
+  cmd->add_option("--method", a->method, "Estimator")->check(CLI::IsMember({"n4sid", "moesp", "pem", "arx"}))->capture_default_str();
+  cmd->add_option("--order", a->order, "Model order, or auto (from the singular-value gap; subspace methods)")
+      ->check(order_value())->capture_default_str();
+  cmd->add_option("--focus", a->focus, "PEM criterion: one-step prediction error or simulation (output) error")
+      ->check(CLI::IsMember({"prediction", "simulation"}))->capture_default_str();
+  auto* split = cmd->add_option("--split", a->split, "Estimation fraction of the record (the rest validates)")
+                    ->check(finite_in(0, 1))->capture_default_str();
+  auto* estimate = cmd->add_option("--estimate", a->estimate, "Estimation samples A:B (0-based, end exclusive)")->check(non_empty());
+  auto* validate = cmd->add_option("--validate", a->validate, "Validation samples C:D (0-based, end exclusive)")->check(non_empty());
+  auto* validation = cmd->add_option("--validation", a->validation_file, "Validation record (the whole --data estimates)")
+                         ->check(non_empty());
+  estimate->needs(validate);
+  validate->needs(estimate);
+  split->excludes(estimate)->excludes(validation);
+  validation->excludes(estimate);
+  cmd->add_option("--decimate", a->decimate, "Decimation factor applied to each part (anti-alias FIR)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--rate", a->rate, "Sampling rate [Hz] of records without a time column")->check(finite_positive());
+  cmd->add_option("--detrend", a->detrend, "Remove the mean or a line from every signal (default none, section 3.4)")
+      ->check(CLI::IsMember({"none", "mean", "linear"}))->capture_default_str();
+  cmd->add_flag("--feedthrough", a->feedthrough, "Estimate a direct feedthrough D (default D = 0)");
+  cmd->add_option("--block-rows", a->block_rows, "Subspace block rows (default max(order + 1, 10))")->check(CLI::Range(2, 500));
+  cmd->add_option("--out", a->out, "Model file (JSON, DESIGN.md \"File formats\") with provenance in meta")->check(non_empty());
+  cmd->callback([a, set_action] { set_action([a] { return run_identify(*a); }); });
+}
+
+}  // namespace ambstudio::cli
