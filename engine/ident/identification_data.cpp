@@ -11,8 +11,8 @@ namespace {
 
 std::string range_text(const SampleRange& r) { return std::to_string(r.begin) + ":" + std::to_string(r.end); }
 
-std::string signal_name(const std::vector<std::string>& names, Eigen::Index i, const char* kind) {
-  return i < static_cast<Eigen::Index>(names.size()) ? "'" + names[i] + "'" : std::string(kind) + " " + std::to_string(i + 1);
+std::string signal_name(const std::vector<std::string>& names, Eigen::Index i) {
+  return i < static_cast<Eigen::Index>(names.size()) ? "'" + names[i] + "'" : std::to_string(i + 1);
 }
 
 Eigen::Index parse_index(const std::string& text, const std::string& where) {
@@ -79,15 +79,15 @@ void check_identification_data(const IdentificationData& d, Eigen::Index min_sam
   require(d.u.rows() == d.y.rows(), where, "inputs and outputs have different numbers of samples");
   require(std::isfinite(d.Ts) && d.Ts > 0, where, "the sampling period must be finite and > 0");
   for (Eigen::Index c = 0; c < d.u.cols(); ++c)
-    require(d.u.col(c).allFinite(), where, "input " + signal_name(d.input_names, c, "input") + " contains NaN or Inf");
+    require(d.u.col(c).allFinite(), where, "input " + signal_name(d.input_names, c) + " contains NaN or Inf");
   for (Eigen::Index c = 0; c < d.y.cols(); ++c)
-    require(d.y.col(c).allFinite(), where, "output " + signal_name(d.output_names, c, "output") + " contains NaN or Inf");
+    require(d.y.col(c).allFinite(), where, "output " + signal_name(d.output_names, c) + " contains NaN or Inf");
   require(d.samples() >= min_samples, where,
           std::to_string(d.samples()) + " samples are too few: this estimate has more parameters than that; it needs at least " +
               std::to_string(min_samples));
   for (Eigen::Index c = 0; c < d.u.cols(); ++c)
     require(d.u.col(c).maxCoeff() > d.u.col(c).minCoeff(), where,
-            "input " + signal_name(d.input_names, c, "input") + " is constant: it is not persistently exciting");
+            "input " + signal_name(d.input_names, c) + " is constant: it is not persistently exciting");
 }
 
 void detrend(IdentificationData& d, Detrend how) {

@@ -41,6 +41,8 @@ const char* to_string(Method m) {
 
 IdentificationResult identify(const IdentificationData& est, const IdentificationData& val, const IdentificationRequest& r) {
   require(r.order >= 0, "identify", "the order must be ≥ 0 (0 = proposed)");
+  check_identification_data(est, 2, "estimation data");
+  check_identification_data(val, 2, "validation data");
   require(val.u.cols() == est.u.cols() && val.y.cols() == est.y.cols(), "identify",
           "estimation and validation data must have the same inputs and outputs");
   IdentificationResult res{InnovationsModel{lti::StateSpace::gain(Eigen::MatrixXd::Zero(est.y.cols(), est.u.cols()), est.Ts),
