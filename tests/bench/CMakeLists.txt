@@ -7,3 +7,5 @@ find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS arkode nvecserial sunmatrixde
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE ambstudio::amb benchmark::benchmark SUNDIALS::arkode
                       SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+add_executable(bench_ident bench_ident.cpp)
+target_link_libraries(bench_ident PRIVATE ambstudio::ident benchmark::benchmark)
