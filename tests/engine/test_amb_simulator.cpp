@@ -173,7 +173,9 @@ TEST(SystemParameters, NumberValueReadsEveryNumberKeyAndRefusesOthers) {
   EXPECT_EQ(number_value(p, "coil_turns"), 50.0);
   EXPECT_EQ(number_value(load_system("sensed", {{"kp", "12345"}}), "kp"), 12345.0);
   for (const auto& info : parameter_catalogue())
-    if (!info.is_switch) EXPECT_NO_THROW(number_value(p, info.key)) << info.key;
+    if (!info.is_switch) {
+      EXPECT_NO_THROW(number_value(p, info.key)) << info.key;
+    }
   EXPECT_THROW(number_value(p, "saturation"), InvalidInput);  // a switch
   EXPECT_THROW(number_value(p, "no_such_key"), InvalidInput);
 }
