@@ -9,3 +9,5 @@ target_link_libraries(bench_integrators PRIVATE ambstudio::amb benchmark::benchm
                       SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 add_executable(bench_fagraph bench_fagraph.cpp)
 target_link_libraries(bench_fagraph PRIVATE ambstudio::fagraph benchmark::benchmark)
+add_executable(bench_ident bench_ident.cpp)
+target_link_libraries(bench_ident PRIVATE ambstudio::ident benchmark::benchmark)
