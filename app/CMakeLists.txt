@@ -55,11 +55,12 @@ add_library(ambstudio_gui
   gui/simulation_dialog.cpp
   gui/data_import_dialog.cpp
   gui/fagraph_panel.cpp
+  gui/identify_panel.cpp
   gui/model_properties.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
-  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::jobs Qt5::Widgets
+  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs Qt5::Widgets
   PRIVATE ambstudio_reports ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
 
 add_executable(ambstudio gui/gui_main.cpp)

@@ -24,6 +24,7 @@
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/fagraph_panel.hpp"
+#include "app/gui/identify_panel.hpp"
 #include "app/gui/live_trace.hpp"
 #include "app/gui/simulation_dialog.hpp"
 #include "app/gui/model_properties.hpp"
@@ -102,6 +103,10 @@ void MainWindow::build_panels() {
   fagraph_dock_ = add_panel("Frequency-amplitude graph", "fagraph_panel", fagraph_panel_, Qt::RightDockWidgetArea);
   fagraph_dock_->hide();  // Analysis → Frequency-amplitude graph… shows it
   connect(fagraph_panel_, &FagraphPanel::run_requested, this, &MainWindow::run_fagraph);
+  identify_panel_ = new IdentifyPanel(project_);
+  identify_dock_ = add_panel("Identification", "identify_panel", identify_panel_, Qt::RightDockWidgetArea);
+  identify_dock_->hide();  // Analysis → Identification… shows it
+  connect(identify_panel_, &IdentifyPanel::run_requested, this, &MainWindow::run_identification);
   QDockWidget* jobs = add_panel("Jobs", "jobs_panel", jobs_panel_, Qt::BottomDockWidgetArea);
   QDockWidget* log_dock = add_panel("Log", "log_panel", log_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(jobs, log_dock);
@@ -262,6 +267,7 @@ void MainWindow::open_entry(int id) {
     return;
   }
   workspace_->open_view(view_key(id), e->name, [this, e]() -> QWidget* {
+    if (e->kind == EntryKind::Model && e->identification) return new IdentificationView(*e);
     if (e->kind == EntryKind::Model) return new BodeView({{e->name, e->model}});
     if (e->kind == EntryKind::DataSet) return new RecordView(e->record);
     if (e->kind == EntryKind::Graph) return graph_view(GraphView::of_graph(e->summary), e->source);
@@ -489,6 +495,65 @@ int MainWindow::run_fagraph(int system_id, fagraph::GraphOptions options) {
   });
   live_views_[id] = live_key;
   return id;
+}
+
+namespace {
+
+// The task's columns of the record, sampled at its rate.
+ident::IdentificationData identification_data(const io::TimeSeries& record, const IdentificationTask& task) {
+  ident::IdentificationData d;
+  d.u = record.columns(task.inputs);
+  d.y = record.columns(task.outputs);
+  d.Ts = 1.0 / record.sample_rate_hz;
+  d.input_names = task.inputs;
+  d.output_names = task.outputs;
+  return d;
+}
+
+QString range_text(const ident::SampleRange& r) { return QString("%1:%2").arg(r.begin).arg(r.end); }
+
+}  // namespace
+
+int MainWindow::run_identification(const IdentificationTask& task) {
+  const ProjectEntry* data = project_->entry(task.data_id);
+  if (!data || !data->record) return 0;
+  const std::shared_ptr<const io::TimeSeries> record = data->record;
+  const QString data_name = data->name;
+  return jobs_->start("identification of " + data_name, [this, task, record, data_name](
+                                                          const jobs::ProgressCallback& progress,
+                                                          const jobs::CancellationToken& cancel) {
+    const ident::IdentificationData all = identification_data(*record, task);
+    const ident::DataSplit split = ident::split_by_fraction(all.samples(), task.estimation_fraction);
+    ident::IdentificationRequest request = task.request;
+    request.progress = progress;
+    request.cancel = cancel;
+    ident::IdentificationData validation = all.slice(split.validation.begin, split.validation.end);
+    ident::IdentificationResult result = ident::identify(all.slice(split.estimation.begin, split.estimation.end), validation, request);
+    ident::ResidualAnalysis residuals = ident::analyse_residuals(result.model, validation.u, validation.y);
+    const auto outcome = std::make_shared<const IdentificationOutcome>(
+        IdentificationOutcome{std::move(result), std::move(validation), std::move(residuals)});
+    auto entry = std::make_shared<ProjectEntry>();
+    entry->kind = EntryKind::Model;
+    entry->name = QString("%1 %2 order %3").arg(data_name, QString::fromStdString(outcome->result.method)).arg(outcome->result.order);
+    entry->source = data_name;
+    lti::StateSpace model = outcome->result.model.plant;
+    model.set_input_names(task.inputs);
+    model.set_output_names(task.outputs);
+    model.meta = {{"data", data_name.toStdString()}, {"estimation", range_text(split.estimation).toStdString()},
+                  {"validation", range_text(split.validation).toStdString()}, {"method", outcome->result.method},
+                  {"order", std::to_string(outcome->result.order)}, {"description", outcome->result.description}};
+    entry->model = std::make_shared<lti::StateSpace>(std::move(model));
+    entry->summary = ident::summary_to_json(outcome->result);
+    entry->summary["estimation"] = range_text(split.estimation).toStdString();
+    entry->summary["validation"] = range_text(split.validation).toStdString();
+    entry->identification = outcome;
+    const QString message = QString("%1: %2").arg(entry->name, outcome->result.stable ? "stable" : "unstable");
+    return JobRunner::Completion{message, [this, entry] {
+                                   const int id = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(id);
+                                 }};
+  });
 }
 
 int MainWindow::quick_start() {

@@ -28,6 +28,8 @@ class JobRunner;
 class JobsPanel;
 class Workspace;
 class FagraphPanel;
+class IdentifyPanel;
+struct IdentificationTask;
 class GraphView;
 
 class MainWindow : public QMainWindow {
@@ -77,6 +79,11 @@ class MainWindow : public QMainWindow {
   /// `system_id` is no system).
   int run_fagraph(int system_id, fagraph::GraphOptions options);
   FagraphPanel* fagraph_panel() const { return fagraph_panel_; }
+  /// Identifies a model from a data set as a job (engine/ident); the model is a new entry under Models, its
+  /// view the diagnostics (fit, singular values, compare, residuals, Bode against the ETFE). Returns the
+  /// job id (0 if the data has no record).
+  int run_identification(const IdentificationTask& task);
+  IdentifyPanel* identify_panel() const { return identify_panel_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -148,6 +155,8 @@ class MainWindow : public QMainWindow {
   int simulations_ = 0;
   int graphs_ = 0;
   FagraphPanel* fagraph_panel_ = nullptr;
+  IdentifyPanel* identify_panel_ = nullptr;
+  QDockWidget* identify_dock_ = nullptr;
   QDockWidget* fagraph_dock_ = nullptr;
   std::map<int, QString> live_views_;  ///< running simulation job → the key of its live view
 };

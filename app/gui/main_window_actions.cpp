@@ -160,6 +160,12 @@ void MainWindow::build_menus() {
     fagraph_dock_->show();
     fagraph_dock_->raise();
   });
+  auto* identification = analysis->addAction("&Identification…");
+  identification->setToolTip("MIMO state-space models from input/output data: N4SID, MOESP, PEM, ARX (sections 3.3–3.7)");
+  connect(identification, &QAction::triggered, this, [this] {
+    identify_dock_->show();
+    identify_dock_->raise();
+  });
   auto* jobs_menu = menuBar()->addMenu("&Jobs");
   connect(jobs_menu->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
 

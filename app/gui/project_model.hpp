@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "ident/identify.hpp"
+#include "ident/validation.hpp"
 #include "io/time_series.hpp"
 #include "lti/state_space.hpp"
 
@@ -17,6 +19,14 @@ enum class EntryKind { System, DataSet, Model, Simulation, Graph };
 /// Every kind, in the order the project tree and file list them.
 inline constexpr EntryKind kAllEntryKinds[] = {EntryKind::System, EntryKind::DataSet, EntryKind::Model,
                                                EntryKind::Simulation, EntryKind::Graph};
+
+/// What an identification run leaves beside its model, for its diagnostics view (not saved in the project
+/// file: a reopened model shows its Bode view).
+struct IdentificationOutcome {
+  ident::IdentificationResult result;
+  ident::IdentificationData validation;  ///< the data it was validated on
+  ident::ResidualAnalysis residuals;     ///< of the validation data
+};
 
 struct ProjectEntry {
   EntryKind kind = EntryKind::System;
@@ -30,6 +40,7 @@ struct ProjectEntry {
   nlohmann::json request;                            ///< Simulation: amb::to_json of the request that made it
   nlohmann::json summary;                            ///< Simulation: amb::summary_to_json; Graph: fagraph::graph_to_json
   double retainer_clearance_m = 0;                   ///< Simulation: radius of the retainer circle in the orbit
+  std::shared_ptr<const IdentificationOutcome> identification;  ///< Model: how it was identified, if it was
 };
 
 class ProjectModel : public QStandardItemModel {

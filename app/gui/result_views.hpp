@@ -6,6 +6,9 @@
 //  - RecordView: a data set — its signals against time, one plot per unit.
 //  - BodeView: one or several models overlaid, with a channel selector.
 //  - ForceSurfaceResult: a system's force surface (figure 3.3) in 3-D, rotatable.
+//  - IdentificationView: an identified model's diagnostics (MATLAB's compare and resid): fit table, singular
+//    values (the order choice), measured against model output, residual correlations with their 99 % bands,
+//    and the model's Bode against the validation data's ETFE.
 //  - GraphView: a frequency-amplitude graph (section 3.2.3) — the consistency verdict, the graph with its
 //    regions, the rows as a table — filled row by row while its sweeps run; it designs region-A excitations.
 #include <QWidget>
@@ -117,6 +120,22 @@ class ForceSurfaceResult : public ResultView {
 
  private:
   widgets::ForceSurfaceView* view_;
+};
+
+class IdentificationView : public ResultView {
+  Q_OBJECT
+ public:
+  explicit IdentificationView(const ProjectEntry& model, QWidget* parent = nullptr);
+  std::vector<QwtPlot*> figure_plots() const override;
+  /// CSV of the validation: time, then each output measured and as the model gives it.
+  void export_data(const std::string& path) const override;
+  QTabWidget* tabs() const { return tabs_; }
+  QTableWidget* fit_table() const { return fit_; }
+
+ private:
+  std::shared_ptr<const IdentificationOutcome> outcome_;
+  QTabWidget* tabs_;
+  QTableWidget* fit_;
 };
 
 class GraphView : public ResultView {

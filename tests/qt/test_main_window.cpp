@@ -6,6 +6,8 @@
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QSpinBox>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -19,11 +21,13 @@
 #include <QUndoStack>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <unistd.h>
 
 #include "amb/system_parameters.hpp"
 #include "app/gui/data_import_dialog.hpp"
 #include "app/gui/fagraph_panel.hpp"
+#include "app/gui/identify_panel.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/live_trace.hpp"
@@ -36,6 +40,8 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/model_file.hpp"
+#include "lti/analysis.hpp"
+#include "lti/simulate.hpp"
 #include "lti/transfer_function.hpp"
 #include "widgets/bode_plot.hpp"
 
@@ -633,4 +639,66 @@ TEST(MainWindow, ComputesAFrequencyAmplitudeGraphAsAJob) {
   ASSERT_EQ(reopened.size(), 1u);
   EXPECT_EQ(again.project()->entry(reopened[0])->summary, w.project()->entry(graphs[0])->summary);
   EXPECT_NE(qobject_cast<gui::GraphView*>(again.workspace()->view(gui::view_key(reopened[0]))), nullptr);
+}
+
+namespace {
+// y from u through the discrete system with poles 0.9 ± 0.2j (Ts = 1 ms), u seeded white noise: a data set
+// whose true model is known.
+io::TimeSeries known_system_record() {
+  const lti::StateSpace sys((Eigen::Matrix2d() << 1.8, -0.85, 1.0, 0.0).finished(), Eigen::Vector2d(1.0, 0.0),
+                            Eigen::RowVector2d(0.5, 0.3), Eigen::MatrixXd::Zero(1, 1), 1e-3);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd u(4000, 1);
+  for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = n(rng);
+  const Eigen::MatrixXd y = lti::lsim(sys, u).y;
+  io::TimeSeries ts = io::layout_of({"u", "y"}, {"V", "V"}, 1000);
+  ts.values.resize(u.rows(), 2);
+  ts.values << u, y;
+  return ts;
+}
+}  // namespace
+
+// Reference: the data's own system (poles 0.9 ± 0.2j), and the engine called directly with the same data
+// and split (second path): the GUI's job gives the same fit to the last bit.
+TEST(MainWindow, IdentifiesAModelFromADataSetAsAJob) {
+  gui::MainWindow w;
+  const io::TimeSeries record = known_system_record();
+  const int data = w.add_data_set("known.csv", record, {"u"}, {"y"});
+  gui::IdentifyPanel* panel = w.identify_panel();
+  panel->data_box()->setCurrentIndex(panel->data_box()->findData(data));
+  EXPECT_EQ(panel->inputs_edit()->text(), "u");  // the data set's roles
+  panel->outputs_edit()->setText("z");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().contains("\u201cz\u201d")) << panel->problems_text().toStdString();
+  panel->outputs_edit()->setText("y");
+  panel->order_box()->setValue(2);
+  ASSERT_TRUE(panel->run_button()->isEnabled());
+  const gui::IdentificationTask task = panel->task();
+  const int job = w.run_identification(task);
+  process_events_until([&] { return w.jobs()->running() == 0; }, 60000);
+  ASSERT_TRUE(w.jobs_panel()->state_text(job).startsWith("finished")) << w.jobs_panel()->state_text(job).toStdString();
+  const auto models = w.project()->ids(gui::EntryKind::Model);
+  ASSERT_EQ(models.size(), 1u);
+  const gui::ProjectEntry* m = w.project()->entry(models[0]);
+  auto poles = lti::poles(*m->model);
+  ASSERT_EQ(poles.size(), 2u);
+  std::sort(poles.begin(), poles.end(), [](auto a, auto b) { return a.imag() < b.imag(); });
+  EXPECT_NEAR(std::abs(poles[0] - std::complex<double>(0.9, -0.2)), 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(poles[1] - std::complex<double>(0.9, 0.2)), 0.0, 1e-6);
+  EXPECT_EQ(m->model->meta.at("method"), "n4sid");
+  auto* view = qobject_cast<gui::IdentificationView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(view->fit_table()->rowCount(), 1);
+  EXPECT_EQ(view->tabs()->count(), 5);  // fit, singular values, compare, residuals, Bode
+
+  ident::IdentificationData all;
+  all.u = record.columns({"u"});
+  all.y = record.columns({"y"});
+  all.Ts = 1e-3;
+  const ident::DataSplit split = ident::split_by_fraction(all.samples(), task.estimation_fraction);
+  const ident::IdentificationResult direct = ident::identify(all.slice(split.estimation.begin, split.estimation.end),
+                                                             all.slice(split.validation.begin, split.validation.end), task.request);
+  EXPECT_EQ(m->identification->result.validation.fit_percent(0), direct.validation.fit_percent(0));
+  EXPECT_GT(direct.validation.fit_percent(0), 99.9);  // noise-free data of an order-2 system
 }
