@@ -80,6 +80,11 @@ void IdentifyPanel::take_roles() {
   const ProjectEntry* e = project_->entry(data_->currentData().toInt());
   std::vector<std::string> in, out;
   if (e && e->kind == EntryKind::DataSet) in = e->inputs, out = e->outputs;
+  if (e && e->kind == EntryKind::DataSet && in.empty() && out.empty() && !e->record->names.empty()) {
+    // No roles given on import: the import dialog's first guess, the first signal in and the others out.
+    in = {e->record->names.front()};
+    out.assign(e->record->names.begin() + 1, e->record->names.end());
+  }
   if (e && e->kind == EntryKind::Simulation) in = {"u_x", "u_y"}, out = {"x", "y"};
   auto join = [](const std::vector<std::string>& v) {
     QStringList l;
