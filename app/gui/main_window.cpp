@@ -414,15 +414,21 @@ int MainWindow::run_simulation(const amb::SimulationRequest& request_in) {
     entry->retainer_clearance_m = run.system.retainer_clearance;
     const QString message = s.levitated ? QString("%1 levitated, %2\u00d7 faster than real time").arg(name).arg(s.realtime_factor, 0, 'f', 2)
                                         : QString("%1 delevitated at %2 s").arg(name).arg(s.delevitation_time);
-    return JobRunner::Completion{message, [this, entry, live_key] {
-                                   workspace_->close_view(live_key);
-                                   const int result = project_->add(std::move(*entry));
-                                   set_modified(true);
-                                   open_entry(result);
-                                 }};
+    return result_completion(message, entry, live_key);
   });
   live_views_[id] = live_key;
   return id;
+}
+
+// A job's result, delivered on the GUI thread: its live view (if any) gives way to the new entry's view.
+JobRunner::Completion MainWindow::result_completion(const QString& message, std::shared_ptr<ProjectEntry> entry,
+                                                    const QString& live_key) {
+  return {message, [this, entry, live_key] {
+            if (!live_key.isEmpty()) workspace_->close_view(live_key);
+            const int id = project_->add(std::move(*entry));
+            set_modified(true);
+            open_entry(id);
+          }};
 }
 
 // A live view of a job that ended without a result says how it ended.
@@ -486,12 +492,7 @@ int MainWindow::run_fagraph(int system_id, fagraph::GraphOptions options) {
     entry->summary = fagraph::graph_to_json(graph);
     const QString message = QString("%1: %2 rows, %3").arg(name).arg(graph.rows.size())
                                 .arg(graph.consistency.consistent ? "consistent" : "not consistent");
-    return JobRunner::Completion{message, [this, entry, live_key] {
-                                   workspace_->close_view(live_key);
-                                   const int result = project_->add(std::move(*entry));
-                                   set_modified(true);
-                                   open_entry(result);
-                                 }};
+    return result_completion(message, entry, live_key);
   });
   live_views_[id] = live_key;
   return id;
@@ -548,11 +549,7 @@ int MainWindow::run_identification(const IdentificationTask& task) {
     entry->summary["validation"] = range_text(split.validation).toStdString();
     entry->identification = outcome;
     const QString message = QString("%1: %2").arg(entry->name, outcome->result.stable ? "stable" : "unstable");
-    return JobRunner::Completion{message, [this, entry] {
-                                   const int id = project_->add(std::move(*entry));
-                                   set_modified(true);
-                                   open_entry(id);
-                                 }};
+    return result_completion(message, entry, {});
   });
 }
 

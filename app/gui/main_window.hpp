@@ -9,6 +9,8 @@
 #include <map>
 
 #include "amb/simulation_request.hpp"
+#include "app/gui/job_runner.hpp"
+#include "app/gui/project_model.hpp"
 #include "fagraph/frequency_amplitude_graph.hpp"
 #include "io/time_series.hpp"
 #include "widgets/figure_export.hpp"
@@ -22,9 +24,6 @@ class QTimer;
 
 namespace ambstudio::gui {
 
-class ProjectModel;
-enum class EntryKind;
-class JobRunner;
 class JobsPanel;
 class Workspace;
 class FagraphPanel;
@@ -136,6 +135,8 @@ class MainWindow : public QMainWindow {
   int selected_id() const;
   int entry_from(EntryKind kind, const QString& path) const;
   void end_live_view(int job, const QString& how);
+  JobRunner::Completion result_completion(const QString& message, std::shared_ptr<ProjectEntry> entry,
+                                          const QString& live_key);
   GraphView* graph_view(GraphView* view, const QString& system);
 
   ProjectModel* project_;

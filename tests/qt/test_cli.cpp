@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
+#include "qt/qt_test_support.hpp"
 #include "core/errors.hpp"
 #include "io/csv.hpp"
 #include "io/mat_file.hpp"
@@ -17,23 +18,12 @@
 #include "lti/transfer_function.hpp"
 
 using namespace ambstudio;
+using qt_tests::CliRun;
+using qt_tests::run_cli_args;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run_cli_args(std::vector<std::string> args) {
-  args.insert(args.begin(), "ambstudio-cli");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  std::ostringstream out, err;
-  const int code = cli::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
 
 fs::path temp_dir() {
   const fs::path d = fs::temp_directory_path() / ("ambstudio_cli_" + std::to_string(::getpid()));

@@ -14,9 +14,12 @@
 
 #include "amb/force_surface.hpp"
 #include "app/cli/cli_app.hpp"
+#include "qt/qt_test_support.hpp"
 #include "widgets/force_surface_view.hpp"
 
 using namespace ambstudio;
+using qt_tests::CliRun;
+using qt_tests::run_cli_args;
 namespace fs = std::filesystem;
 
 namespace {
@@ -45,18 +48,6 @@ std::function<bool(QColor)> near(double r, double g, double b) {
   return [=](QColor c) { return std::abs(c.redF() - r) + std::abs(c.greenF() - g) + std::abs(c.blueF() - b) < 0.12; };
 }
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-CliRun run_cli_args(std::vector<std::string> args) {
-  args.insert(args.begin(), "ambstudio-cli");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  std::ostringstream out, err;
-  const int code = cli::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
 
 }  // namespace
 

@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "app/cli/cli_app.hpp"
+#include "qt/qt_test_support.hpp"
 #include "app/common/lti_report.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/main_window.hpp"
@@ -36,16 +37,7 @@
 #include "lti/transfer_function.hpp"
 
 using namespace ambstudio;
-
-namespace {
-// Turns the event loop until `done()` holds or `timeout_ms` have passed.
-template <class Done>
-void process_events_until(Done done, int timeout_ms) {
-  QElapsedTimer clock;
-  clock.start();
-  while (!done() && clock.elapsed() < timeout_ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-}
-}  // namespace
+using qt_tests::process_events_until;
 
 namespace {
 // The value column of the row at `path` (keys from the root, e.g. {"hinf", "value"}); empty if absent.

@@ -44,18 +44,13 @@
 #include "lti/simulate.hpp"
 #include "lti/transfer_function.hpp"
 #include "widgets/bode_plot.hpp"
+#include "qt/qt_test_support.hpp"
 
 using namespace ambstudio;
+using qt_tests::process_events_until;
 namespace fs = std::filesystem;
 
 namespace {
-
-template <class Done>
-void process_events_until(Done done, int timeout_ms) {
-  QElapsedTimer clock;
-  clock.start();
-  while (!done() && clock.elapsed() < timeout_ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-}
 
 // A folder of its own for one test, removed with everything in it.
 struct TempFolder {
