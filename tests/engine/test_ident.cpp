@@ -7,7 +7,9 @@
 #include <complex>
 #include <fstream>
 #include <random>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "core/errors.hpp"
 #include "ident/arx.hpp"
@@ -143,6 +145,26 @@ TEST(Subspace, ProposesTheTrueOrderFromExactDataAndReproducesIt) {
     EXPECT_LT(response_error(truth, s.model.plant), 1e-6) << to_string(w);
     EXPECT_GT(s.singular_values(5) / s.singular_values(6), 1e6);
   }
+}
+
+// Reference: the same computation on the main thread. A run on another thread (a GUI job) must give the same
+// bits: with exact data the oblique projection's system is rank-deficient, and a minimum-norm solve that read
+// uninitialised memory there proposed order 1 for this order-2 system on worker threads (found through the GUI).
+TEST(Subspace, ExactDataGiveTheSameModelOnEveryThread) {
+  const lti::StateSpace truth((MatrixXd(2, 2) << 1.8, -0.85, 1.0, 0.0).finished(), (MatrixXd(2, 1) << 1.0, 0.0).finished(),
+                              (MatrixXd(1, 2) << 0.5, 0.3).finished(), MatrixXd::Zero(1, 1), 1e-3);
+  const Record r = simulate_open_loop(truth, 2800, 0.0, 7);
+  const SubspaceResult here = subspace_identify(r.u, r.y, 1e-3, {});
+  for (int k = 0; k < 3; ++k) {
+    std::optional<SubspaceResult> there;
+    std::thread([&] { there = subspace_identify(r.u, r.y, 1e-3, {}); }).join();
+    ASSERT_TRUE(there.has_value());
+    EXPECT_EQ(there->order, 2);
+    EXPECT_TRUE(there->singular_values == here.singular_values);
+    EXPECT_TRUE(there->model.plant.A() == here.model.plant.A());
+  }
+  EXPECT_EQ(here.order, 2);
+  EXPECT_LT(pole_error(truth, here.model.plant), 1e-6);
 }
 
 // Reference: an open-loop unstable plant (poles 1.05 and 0.7∠±0.8) under the static output feedback
