@@ -13,6 +13,7 @@
 #include <QSplitter>
 #include <QTableWidget>
 #include <QLabel>
+#include <QLineEdit>
 #include <QTabWidget>
 #include <QTreeWidget>
 #include <QVBoxLayout>
@@ -395,7 +396,9 @@ void IdentificationView::export_data(const std::string& path) const {
 GraphView::GraphView(int point, QWidget* parent)
     : ResultView(parent), point_(point), banner_(new QLabel("Running: rows appear as their sweeps finish")),
       plot_(new widgets::FrequencyAmplitudePlot(point == 2 ? "A" : "m")), table_(new QTableWidget),
-      design_amplitude_(new QDoubleSpinBox), design_(new QLabel) {
+      design_amplitude_(new QDoubleSpinBox), design_(new QLabel), spec_(new QLineEdit) {
+  spec_->setReadOnly(true);
+  spec_->setPlaceholderText("the designed excitation spec");
   banner_->setWordWrap(true);
   banner_->setStyleSheet("padding:6px");
   const bool current = point == 2;
@@ -416,27 +419,31 @@ GraphView::GraphView(int point, QWidget* parent)
     simulate->setEnabled(!design_excitation(design_amplitude_->value() / plot_->amplitude_scale()).isEmpty());
   });
   connect(simulate, &QPushButton::clicked, this, [this] { Q_EMIT simulate_with(designed_spec_, point_); });
+  auto* amplitude_row = new QHBoxLayout;
+  amplitude_row->addWidget(new QLabel("Design at amplitude"));
+  amplitude_row->addWidget(design_amplitude_, 1);
   auto* design_row = new QHBoxLayout;
-  design_row->addWidget(new QLabel("Amplitude"));
-  design_row->addWidget(design_amplitude_);
   design_row->addWidget(design);
   design_row->addWidget(simulate);
-  design_row->addStretch();
   auto* side = new QWidget;
+  side->setMaximumWidth(460);
   auto* side_layout = new QVBoxLayout(side);
   side_layout->setContentsMargins(0, 0, 0, 0);
-  side_layout->addWidget(table_);
+  side_layout->addWidget(table_, 1);
+  side_layout->addLayout(amplitude_row);
   side_layout->addLayout(design_row);
   side_layout->addWidget(design_);
+  side_layout->addWidget(spec_);
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(plot_);
   split->addWidget(side);
   split->setStretchFactor(0, 3);
-  split->setStretchFactor(1, 2);
+  split->setStretchFactor(1, 1);
+  banner_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);  // a line or two, not half the view
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(banner_);
-  layout->addWidget(split);
+  layout->addWidget(split, 1);
 }
 
 GraphView* GraphView::of_graph(const nlohmann::json& graph) {
@@ -494,7 +501,7 @@ QString GraphView::design_excitation(double amplitude) {
                                             io::format_lossless(d.band_low_hz) + ",f1=" + io::format_lossless(d.band_high_hz) +
                                             ",duration=" + io::format_lossless(options.duration_s) + ",seed=1,phases=random");
     design_->setText(QString("Multisine %1–%2 Hz (judged by the row of %3), crest factor %4; its power in region A "
-                             "%5 %, B %6 %, C %7 %, D %8 %.\nSpec: %9")
+                             "%5 %, B %6 %, C %7 %, D %8 %.")
                          .arg(d.band_low_hz, 0, 'g', 3)
                          .arg(d.band_high_hz, 0, 'g', 3)
                          .arg(d.row.amplitude * plot_->amplitude_scale(), 0, 'g', 4)
@@ -502,10 +509,11 @@ QString GraphView::design_excitation(double amplitude) {
                          .arg(100 * m.evaluation.share_a, 0, 'f', 1)
                          .arg(100 * m.evaluation.share_b, 0, 'f', 1)
                          .arg(100 * m.evaluation.share_c, 0, 'f', 1)
-                         .arg(100 * m.evaluation.share_d, 0, 'f', 1)
-                         .arg(designed_spec_));
+                         .arg(100 * m.evaluation.share_d, 0, 'f', 1));
+    spec_->setText(designed_spec_);
   } catch (const InvalidInput& e) {
     design_->setText(QString("No design: ") + QString::fromStdString(e.what()));
+    spec_->clear();
   }
   return designed_spec_;
 }

@@ -22,8 +22,11 @@
 #include "widgets/figure_export.hpp"
 
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QTabWidget;
+class QTableWidget;
 class QwtPlot;
 
 namespace ambstudio::widgets {
@@ -31,8 +34,6 @@ class BodePlot;
 class ForceSurfaceView;
 class FrequencyAmplitudePlot;
 }
-class QTableWidget;
-class QDoubleSpinBox;
 
 namespace ambstudio::gui {
 
@@ -172,6 +173,7 @@ class GraphView : public ResultView {
   QTableWidget* table_;
   QDoubleSpinBox* design_amplitude_;
   QLabel* design_;
+  QLineEdit* spec_;  ///< the designed spec, selectable
   QString designed_spec_;
 };
 
