@@ -209,7 +209,8 @@ PlotInteraction::PlotInteraction(QwtPlot* plot, AxisReadout x, AxisReadout y)
   connect(panner, &QwtPanner::panned, this, [this] { remember_view(); });
   plot->canvas()->setFocusPolicy(Qt::StrongFocus);  // for the Home and +/- keys
   // Installed after the Qwt tools, so this filter sees the canvas' events first (resize, double-click, Home).
-  plot->canvas()->installEventFilter(this);
+  canvas_ = plot->canvas();
+  canvas_->installEventFilter(this);
   install_legend_toggles();
   wanted_ = current_rect();
 }
@@ -310,8 +311,11 @@ void PlotInteraction::apply_rect(const QRectF& r) {
   plot_->setAxisScale(QwtPlot::yLeft, r.top(), r.bottom());
 }
 
+// Compares with the canvas kept at construction and touches the plot only for the events handled: while the
+// plot is being destroyed its canvas's children still send events here (valgrind: QwtPlot::canvas() of a
+// half-destroyed plot, from ~QwtPicker's setAttribute).
 bool PlotInteraction::eventFilter(QObject* watched, QEvent* event) {
-  if (watched != plot_->canvas()) return false;
+  if (watched != canvas_) return false;
   switch (event->type()) {
     case QEvent::Resize:
       // A fit changes tick labels, hence the axes' widths and the canvas again: refit until it settles.

@@ -74,6 +74,7 @@ class PlotInteraction : public QObject {
   void apply_rect(const QRectF& r);
 
   QwtPlot* plot_;
+  QWidget* canvas_ = nullptr;  ///< the plot's canvas, watched for resizes, double-clicks and Home
   QwtPlotZoomer* zoomer_;
   QwtPlotPicker* picker_;
   std::array<std::optional<std::pair<double, double>>, 4> home_;  ///< per QwtPlot::Axis

@@ -77,9 +77,14 @@ MatrixXd oblique_map(const MatrixXd& L, const std::vector<Index>& a, const std::
                      const std::vector<Index>& b) {
   std::vector<Index> cb = c;
   cb.insert(cb.end(), b.begin(), b.end());
-  Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(L(cb, Eigen::all).transpose());
-  cod.setThreshold(1e-11);
-  return cod.solve(L(a, Eigen::all).transpose()).transpose().leftCols(static_cast<Index>(c.size()));
+  // The minimum-norm solve by SVD: Eigen 3.4.0's CompleteOrthogonalDecomposition::solve read uninitialised
+  // memory on these rank-deficient systems (valgrind), and a GUI job on noise-free data then proposed order 1
+  // for an order-2 system. The matrix has only 2s(m + p) columns.
+  const MatrixXd M = L(cb, Eigen::all).transpose();
+  Eigen::JacobiSVD<MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-11);
+  const MatrixXd rhs = L(a, Eigen::all).transpose();
+  return svd.solve(rhs).transpose().leftCols(static_cast<Index>(c.size()));
 }
 
 struct Projection {

@@ -637,9 +637,9 @@ TEST(MainWindow, ComputesAFrequencyAmplitudeGraphAsAJob) {
 }
 
 namespace {
-// y from u through the discrete system with poles 0.9 ± 0.2j (Ts = 1 ms), u seeded white noise, plus 1 %
-// output noise: a data set whose true model is known.
-io::TimeSeries known_system_record() {
+// y from u through the discrete system with poles 0.9 ± 0.2j (Ts = 1 ms), u seeded white noise, plus output
+// noise of standard deviation `noise` (1 % of y by default): a data set whose true model is known.
+io::TimeSeries known_system_record(double noise = 0.01) {
   const lti::StateSpace sys((Eigen::Matrix2d() << 1.8, -0.85, 1.0, 0.0).finished(), Eigen::Vector2d(1.0, 0.0),
                             Eigen::RowVector2d(0.5, 0.3), Eigen::MatrixXd::Zero(1, 1), 1e-3);
   std::mt19937_64 rng(7);
@@ -647,7 +647,7 @@ io::TimeSeries known_system_record() {
   Eigen::MatrixXd u(4000, 1);
   for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = n(rng);
   Eigen::MatrixXd y = lti::lsim(sys, u).y;
-  for (Eigen::Index k = 0; k < y.rows(); ++k) y(k, 0) += 0.01 * n(rng);  // measurement noise: a well-posed fit
+  for (Eigen::Index k = 0; k < y.rows(); ++k) y(k, 0) += noise * n(rng);  // measurement noise: a well-posed fit
   io::TimeSeries ts = io::layout_of({"u", "y"}, {"V", "V"}, 1000);
   ts.values.resize(u.rows(), 2);
   ts.values << u, y;
@@ -699,3 +699,23 @@ TEST(MainWindow, IdentifiesAModelFromADataSetAsAJob) {
   EXPECT_GT(direct.validation.fit_percent(0), 95.0);  // the noise alone limits the fit
 }
 
+
+// Auto order on noise-free data in a job (a worker thread). Reference: the data's own order, 2. Noise-free data
+// read from a CSV written elsewhere once gave order 1 here: the minimum-norm solve of the rank-deficient
+// oblique projection (Eigen 3.4.0's CompleteOrthogonalDecomposition) read uninitialised memory, which valgrind
+// showed and which is gone with the SVD solve (engine/ident/subspace.cpp). These data did not show it.
+TEST(MainWindow, AutoOrderOnNoiseFreeDataInAJobFindsTheTrueOrder) {
+  gui::MainWindow w;
+  const int data = w.add_data_set("exact.csv", known_system_record(0.0), {"u"}, {"y"});
+  gui::IdentificationTask task;
+  task.data_id = data;
+  task.inputs = {"u"};
+  task.outputs = {"y"};
+  const int job = w.run_identification(task);
+  process_events_until([&] { return w.jobs()->running() == 0; }, 60000);
+  ASSERT_TRUE(w.jobs_panel()->state_text(job).startsWith("finished")) << w.jobs_panel()->state_text(job).toStdString();
+  const gui::ProjectEntry* m = w.project()->entry(w.project()->ids(gui::EntryKind::Model).at(0));
+  EXPECT_EQ(m->identification->result.order, 2);
+  EXPECT_TRUE(m->identification->result.stable);
+  EXPECT_GT(m->identification->result.validation.fit_percent(0), 99.99);
+}
