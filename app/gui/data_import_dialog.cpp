@@ -10,6 +10,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "app/gui/form_problems.hpp"
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
 
@@ -37,7 +38,7 @@ DataImportDialog::Role guessed_role(const std::string& name, bool& input_taken) 
 
 DataImportDialog::DataImportDialog(const QString& path, QWidget* parent)
     : QDialog(parent), all_(read_every_column(path)), preview_(new QTableWidget), rate_(new QDoubleSpinBox),
-      problems_(new QLabel), ok_(nullptr) {
+      problems_(new_problem_label()), ok_(nullptr) {
   setWindowTitle("Import data: " + path);
   const int columns = int(all_.names.size());
   const int rows = int(std::min<Eigen::Index>(kPreviewRows, all_.samples()));
@@ -67,8 +68,6 @@ DataImportDialog::DataImportDialog(const QString& path, QWidget* parent)
   rate_->setRange(1e-6, 1e9), rate_->setDecimals(9), rate_->setValue(1000), rate_->setSuffix(" Hz");
   rate_->setToolTip("Sampling rate, for a file without a time column");
   connect(rate_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &DataImportDialog::check);
-  problems_->setWordWrap(true);
-  problems_->setStyleSheet("color: #b00020");
   auto* info = new QLabel(QString("%1 samples, %2 columns; the first %3 rows:").arg(all_.samples()).arg(columns).arg(rows));
   auto* form = new QFormLayout;
   form->addRow("Sampling rate", rate_);
@@ -130,8 +129,7 @@ void DataImportDialog::check() {
     problem = QString::fromStdString(e.what());
   }
   rate_->setEnabled(columns_with(Role::Time).empty());
-  problems_->setText(problem);
-  problems_->setVisible(!problem.isEmpty());
+  show_problem(problems_, problem);
   ok_->setEnabled(problem.isEmpty());
 }
 

@@ -8,6 +8,7 @@
 #include <QPushButton>
 #include <QSpinBox>
 
+#include "app/gui/form_problems.hpp"
 #include "app/gui/project_model.hpp"
 #include "core/errors.hpp"
 
@@ -22,8 +23,8 @@ double display_per_si(int point) { return point == 2 ? 1e3 : 1e6; }
 
 FagraphPanel::FagraphPanel(ProjectModel* project, QWidget* parent)
     : QWidget(parent), project_(project), system_(new QComboBox), point_(new QComboBox), axis_(new QComboBox),
-      amplitudes_(new QLineEdit("20, 40, 60, 100, 140")), fmax_(new QDoubleSpinBox), zeta_(new QDoubleSpinBox),
-      wave_(new QSpinBox), unit_(new QLabel("µm")), problems_(new QLabel), run_(new QPushButton("Run")) {
+      amplitudes_(new QLineEdit("20, 40, 60, 100, 140")), fmax_(new QDoubleSpinBox), zeta_(new QLineEdit),
+      wave_(new QSpinBox), unit_(new QLabel("µm")), problems_(new_problem_label()), run_(new QPushButton("Run")) {
   const fagraph::GraphOptions defaults;
   point_->addItems({"1 reference", "2 controller output"});
   point_->setToolTip("Where the sweeps enter the loop (figure 3.14)");
@@ -32,13 +33,11 @@ FagraphPanel::FagraphPanel(ProjectModel* project, QWidget* parent)
   amplitudes_->setToolTip("The sweeps' peak amplitudes, comma separated");
   fmax_->setRange(1, 1e5), fmax_->setDecimals(0), fmax_->setSuffix(" Hz"), fmax_->setValue(600);
   fmax_->setToolTip("The highest sweep frequency of the first wave (step 7 lowers it for later ones)");
-  zeta_->setRange(1e-15, 1), zeta_->setDecimals(15), zeta_->setValue(defaults.detection.zeta_m);
+  zeta_->setText(QString::number(defaults.detection.zeta_m, 'g', 6));
   zeta_->setToolTip("ζ of step 6: the change of the short-time average's gradient that starts region B [m]");
   wave_->setRange(1, 1000), wave_->setValue(defaults.wave_size);
   wave_->setToolTip("Sweeps run together in waves of this many; each wave ends at the lowest delevitation "
                     "frequency so far (step 7). 1 = the reference's one-by-one algorithm");
-  problems_->setWordWrap(true);
-  problems_->setStyleSheet("color: #b00020");
   run_->setToolTip("Run the sweeps as a job: the graph fills in row by row");
   auto* amplitudes = new QHBoxLayout;
   amplitudes->addWidget(amplitudes_, 1);
@@ -57,7 +56,7 @@ FagraphPanel::FagraphPanel(ProjectModel* project, QWidget* parent)
     unit_->setText(index == 1 ? "mA" : "µm");
     check();
   });
-  connect(amplitudes_, &QLineEdit::textChanged, this, &FagraphPanel::check);
+  for (QLineEdit* e : {amplitudes_, zeta_}) connect(e, &QLineEdit::textChanged, this, &FagraphPanel::check);
   connect(run_, &QPushButton::clicked, this, [this] { Q_EMIT run_requested(system_id(), options()); });
   connect(project_, &QStandardItemModel::rowsInserted, this, &FagraphPanel::list_systems);
   connect(project_, &QStandardItemModel::rowsRemoved, this, &FagraphPanel::list_systems);
@@ -95,7 +94,9 @@ fagraph::GraphOptions FagraphPanel::options() const {
            : axis_->currentText() == "y" ? amb::InjectionAxis::Y
                                          : amb::InjectionAxis::XY;
   o.sweep.f_max_hz = fmax_->value();
-  o.detection.zeta_m = zeta_->value();
+  bool zeta_ok = false;
+  o.detection.zeta_m = zeta_->text().trimmed().toDouble(&zeta_ok);
+  require(zeta_ok && o.detection.zeta_m > 0, "\u03b6", "\u201c" + zeta_->text().toStdString() + "\u201d is not a number above 0");
   o.wave_size = wave_->value();
   return o;
 }
@@ -116,9 +117,9 @@ void FagraphPanel::check() {
   } catch (const InvalidInput& e) {
     problem = QString::fromStdString(e.what());
   }
-  problems_->setText(problem);
-  problems_->setVisible(!problem.isEmpty());
-  amplitudes_->setStyleSheet(problem.startsWith("Amplitudes") ? "border: 2px solid #b00020" : "");
+  show_problem(problems_, problem);
+  mark_field(amplitudes_, problem.startsWith("Amplitudes"));
+  mark_field(zeta_, problem.startsWith("\u03b6"));
   run_->setEnabled(problem.isEmpty());
 }
 

@@ -34,6 +34,7 @@ class FagraphPanel : public QWidget {
   QComboBox* point_box() const { return point_; }
   QLineEdit* amplitudes_edit() const { return amplitudes_; }
   QDoubleSpinBox* fmax_box() const { return fmax_; }
+  QLineEdit* zeta_edit() const { return zeta_; }
   QPushButton* run_button() const { return run_; }
   QString problems_text() const;
 
@@ -45,7 +46,8 @@ class FagraphPanel : public QWidget {
   ProjectModel* project_;
   QComboBox *system_, *point_, *axis_;
   QLineEdit* amplitudes_;
-  QDoubleSpinBox *fmax_, *zeta_;
+  QDoubleSpinBox* fmax_;
+  QLineEdit* zeta_;  ///< text, so that 2e-08 reads as such
   QSpinBox* wave_;
   QLabel *unit_, *problems_;
   QPushButton* run_;

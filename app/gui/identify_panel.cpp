@@ -9,6 +9,7 @@
 #include <QSpinBox>
 #include <algorithm>
 
+#include "app/gui/form_problems.hpp"
 #include "app/gui/project_model.hpp"
 
 namespace ambstudio::gui {
@@ -23,7 +24,7 @@ std::vector<std::string> signal_list(const QString& text) {
 IdentifyPanel::IdentifyPanel(ProjectModel* project, QWidget* parent)
     : QWidget(parent), project_(project), data_(new QComboBox), method_(new QComboBox), focus_(new QComboBox),
       inputs_(new QLineEdit), outputs_(new QLineEdit), order_(new QSpinBox), fraction_(new QDoubleSpinBox),
-      problems_(new QLabel), run_(new QPushButton("Run")) {
+      problems_(new_problem_label()), run_(new QPushButton("Run")) {
   data_->setToolTip("A data set of the project, or a simulation's record");
   inputs_->setToolTip("Input signals, comma separated (the data set's inputs by default)");
   outputs_->setToolTip("Output signals, comma separated");
@@ -37,8 +38,6 @@ IdentifyPanel::IdentifyPanel(ProjectModel* project, QWidget* parent)
                      "simulation error (a stable model)");
   fraction_->setRange(0.05, 0.95), fraction_->setDecimals(2), fraction_->setSingleStep(0.05), fraction_->setValue(0.7);
   fraction_->setToolTip("The first part of the record estimates, the rest validates (fit % as (3.7))");
-  problems_->setWordWrap(true);
-  problems_->setStyleSheet("color: #b00020");
   auto* form = new QFormLayout(this);
   form->addRow("Data", data_);
   form->addRow("Inputs", inputs_);
@@ -123,10 +122,9 @@ void IdentifyPanel::check() {
         if (problem.isEmpty() && std::find(e->record->names.begin(), e->record->names.end(), n) == e->record->names.end())
           problem = QString("%1: the data has no signal \u201c%2\u201d").arg(names == &t.inputs ? "Inputs" : "Outputs",
                                                                             QString::fromStdString(n));
-  problems_->setText(problem);
-  problems_->setVisible(!problem.isEmpty());
-  inputs_->setStyleSheet(problem.startsWith("Inputs") ? "border: 2px solid #b00020" : "");
-  outputs_->setStyleSheet(problem.startsWith("Outputs") ? "border: 2px solid #b00020" : "");
+  show_problem(problems_, problem);
+  mark_field(inputs_, problem.startsWith("Inputs"));
+  mark_field(outputs_, problem.startsWith("Outputs"));
   run_->setEnabled(problem.isEmpty());
 }
 

@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "amb/system_parameters.hpp"
+#include "app/gui/form_problems.hpp"
 #include "app/gui/system_editor.hpp"
 #include "core/errors.hpp"
 #include "signals/excitation_spec.hpp"
@@ -31,7 +32,6 @@
 namespace ambstudio::gui {
 namespace {
 
-constexpr const char* kMarkStyle = "border: 2px solid #b00020";
 constexpr double kDefaultDuration = 0.2;   ///< s: a first look, a few seconds of computing
 constexpr double kPreviewSamples = 1 << 18;  ///< the preview shows at most this many samples (the first part)
 
@@ -77,7 +77,7 @@ const ExcitationPreset kPresets[] = {
 SimulationDialog::SimulationDialog(QWidget* parent)
     : QDialog(parent), system_(new QComboBox), point_(new QComboBox), axis_(new QComboBox),
       duration_(new QDoubleSpinBox), rate_(new QDoubleSpinBox), seed_(new QSpinBox), excitation_(new QLineEdit),
-      other_keys_(new QLineEdit), problems_(new QLabel), ok_(nullptr), check_timer_(new QTimer(this)),
+      other_keys_(new QLineEdit), problems_(new_problem_label()), ok_(nullptr), check_timer_(new QTimer(this)),
       waveform_(preview_plot("Excitation", "Time [s]", false)),
       spectrum_(preview_plot("Amplitude spectrum", "Frequency [Hz]", true)),
       no_excitation_(new QLabel("No excitation: the loop holds the rotor at its reference.\nChoose a preset or type "
@@ -94,9 +94,6 @@ SimulationDialog::SimulationDialog(QWidget* parent)
   rate_->setToolTip("Rate of the recorded signals: 1 MHz divided by an integer");
   seed_->setRange(0, std::numeric_limits<int>::max()), seed_->setValue(static_cast<int>(defaults.seed));
   seed_->setToolTip("Seed of the sensor noise and of random excitations without a seed of their own");
-  problems_->setWordWrap(true);
-  problems_->setStyleSheet("color: #b00020");
-  problems_->hide();
   excitation_->setPlaceholderText("e.g. sweep:amplitude=50e-6,f0=5,f1=300");
   excitation_->setToolTip("An excitation spec (DESIGN.md): sweep, chirp, multisine, rectangular, square_orbit, prbs, "
                           "white, pink, spiral, step; amplitudes in SI units of the injection point");
@@ -253,8 +250,7 @@ void SimulationDialog::revalidate() {
   }
   QStringList lines;
   for (const auto& p : problems) lines << QString::fromStdString(p);
-  problems_->setText(lines.join('\n'));
-  problems_->setVisible(!problems.empty());
+  show_problem(problems_, lines.join('\n'));
   ok_->setEnabled(problems.empty());
   mark(problems);
   update_preview();
@@ -266,12 +262,12 @@ void SimulationDialog::mark(const std::vector<std::string>& problems) {
       {"excitation", excitation_}, {"duration", duration_}, {"resources", duration_}, {"rate", rate_},
       {"axis", axis_},             {"point", point_},       {"Other keys", other_keys_}, {"key '", other_keys_},
       {"system", system_}};
-  for (const auto& [word, widget] : fields) widget->setStyleSheet({});
+  for (const auto& [word, widget] : fields) mark_field(widget, false);
   for (const std::string& p : problems)
     for (const auto& [word, widget] : fields)
       if (p.find(word) != std::string::npos) {
-        widget->setStyleSheet(kMarkStyle);
-        if (std::string(word) == "resources") rate_->setStyleSheet(kMarkStyle);
+        mark_field(widget, true);
+        if (std::string(word) == "resources") mark_field(rate_, true);
         break;
       }
 }

@@ -8,6 +8,7 @@
 #include <QVBoxLayout>
 
 #include "amb/system_parameters.hpp"
+#include "app/gui/form_problems.hpp"
 #include "app/gui/project_model.hpp"
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
@@ -55,7 +56,7 @@ QString friendly_name(const std::string& key) {
 }
 
 SystemEditor::SystemEditor(ProjectModel* project, int system_id, QUndoStack* undo, QWidget* parent)
-    : QWidget(parent), project_(project), id_(system_id), undo_(undo), table_(new QTableWidget), problem_(new QLabel) {
+    : QWidget(parent), project_(project), id_(system_id), undo_(undo), table_(new QTableWidget), problem_(new_problem_label()) {
   const auto& catalogue = amb::parameter_catalogue();
   table_->setColumnCount(3);
   table_->setRowCount(int(catalogue.size()));
@@ -84,9 +85,6 @@ SystemEditor::SystemEditor(ProjectModel* project, int system_id, QUndoStack* und
                                                      : QString::fromStdString(format_number(info.minimum) + " … " +
                                                                               format_number(info.maximum)) + unit));
   }
-  problem_->setWordWrap(true);
-  problem_->setStyleSheet("color: #b00020");
-  problem_->hide();
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(problem_);
@@ -123,11 +121,10 @@ bool SystemEditor::edit(const std::string& key, const QString& text) {
   try {
     edited = amb::load_system(e->source.toStdString(), overrides);
   } catch (const InvalidInput& error) {
-    problem_->setText(QString("%1: %2").arg(friendly_name(key), QString::fromStdString(error.what())));
-    problem_->show();
+    show_problem(problem_, QString("%1: %2").arg(friendly_name(key), QString::fromStdString(error.what())));
     return false;
   }
-  problem_->hide();
+  show_problem(problem_, {});
   // The table shows the typed text already; an edit is a step only if it changes the system's value
   // ("3.0" for 3 is none).
   if (shown_text(edited, key) != shown_text(amb::load_system(e->source.toStdString(), e->overrides), key))

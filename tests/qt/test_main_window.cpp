@@ -579,6 +579,12 @@ TEST(FagraphPanel, ChecksTheAmplitudesAsTheyAreTypedAndScalesThemToSi) {
   EXPECT_TRUE(panel.problems_text().contains("repeats")) << panel.problems_text().toStdString();
   panel.amplitudes_edit()->setText("20, 50");
   EXPECT_EQ(panel.options().amplitudes, (std::vector<double>{20e-6, 50e-6}));  // µm at the reference
+  EXPECT_EQ(panel.options().detection.zeta_m, 2e-8);                            // section 3.2.3's value
+  panel.zeta_edit()->setText("-1e-8");
+  EXPECT_FALSE(panel.run_button()->isEnabled());
+  EXPECT_TRUE(panel.problems_text().startsWith("\u03b6")) << panel.problems_text().toStdString();
+  panel.zeta_edit()->setText("5e-8");
+  EXPECT_EQ(panel.options().detection.zeta_m, 5e-8);
   panel.point_box()->setCurrentIndex(1);
   EXPECT_EQ(panel.options().amplitudes, (std::vector<double>{20e-3, 50e-3}));  // mA at the controller output
   EXPECT_EQ(panel.options().point, amb::InjectionPoint::ControllerOutput);
