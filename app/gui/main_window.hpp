@@ -66,6 +66,9 @@ class MainWindow : public QMainWindow {
   /// Makes simulation `id`'s record a data set (sharing its samples, not copying them): the references and
   /// current commands as inputs, the positions as outputs. Returns the data set's id (0 if `id` is no simulation).
   int data_set_from_simulation(int id);
+  /// Writes entry `id` to `path`: a model as a model file, a graph as its JSON (format ambstudio.fagraph/1), a
+  /// data set or simulation record as .csv or .mat. False with the reason logged (systems have nothing to write).
+  bool export_entry(int id, const QString& path);
   /// Renames entry `id`, one undoable step (an empty or unchanged name does nothing).
   void rename_entry(int id, const QString& name);
   /// Closes the entry's views and deletes it with its data.

@@ -29,6 +29,7 @@
 #include "app/gui/simulation_dialog.hpp"
 #include "app/gui/workspace.hpp"
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 
 namespace ambstudio::gui {
@@ -268,18 +269,26 @@ void MainWindow::rename_entry(int id, const QString& name) {
 void MainWindow::export_entry_dialog(int id) {
   const ProjectEntry* e = project_->entry(id);
   if (!e) return;
-  const bool model = e->kind == EntryKind::Model;
+  const bool records = e->kind == EntryKind::DataSet || e->kind == EntryKind::Simulation;
   const QString path = ask_save_path(this, "Export " + e->name, file_name_of(e->name),
-                                     model ? "Models (*.json)" : "CSV (*.csv);;MATLAB (*.mat)");
-  if (path.isEmpty()) return;
+                                     records ? "CSV (*.csv);;MATLAB (*.mat)" : "JSON (*.json)");
+  if (!path.isEmpty() && !export_entry(id, path)) warn("Export failed");
+}
+
+bool MainWindow::export_entry(int id, const QString& path) {
+  const ProjectEntry* e = project_->entry(id);
+  if (!e || e->kind == EntryKind::System) return false;
   try {
-    if (model) io::write_model(path.toStdString(), *e->model);
+    // A model as a model file, a graph as the `fagraph --out` file (figure fagraph reads it), a record as data.
+    if (e->kind == EntryKind::Model) io::write_model(path.toStdString(), *e->model);
+    else if (e->kind == EntryKind::Graph) io::write_text_atomically(path.toStdString(), e->summary.dump(2) + "\n");
     else io::write_time_series(path.toStdString(), *e->record);
-    log("Exported " + e->name + " to " + path);
   } catch (const std::exception& error) {
     log("Export failed: " + QString::fromUtf8(error.what()));
-    warn("Export failed");
+    return false;
   }
+  log("Exported " + e->name + " to " + path);
+  return true;
 }
 
 // The last message of the log in a dialog: for actions the user started from a dialog, a failure must not

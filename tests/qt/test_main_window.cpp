@@ -632,6 +632,12 @@ TEST(MainWindow, ComputesAFrequencyAmplitudeGraphAsAJob) {
   r.excitation = spec.toStdString();
   EXPECT_TRUE(r.problems().empty()) << spec.toStdString();
 
+  // Exported, the graph is the CLI's file: `figure fagraph --from` reads it.
+  const QString graph_file = dir.file("graph.json");
+  ASSERT_TRUE(w.export_entry(graphs[0], graph_file));
+  EXPECT_EQ(fagraph::graph_rows_from_json(nlohmann::json::parse(io::read_text_file(graph_file.toStdString())), "file").rows.size(), 2u);
+  EXPECT_FALSE(w.export_entry(sensed, dir.file("system.json")));  // a system has no file of its own here
+
   const QString project = dir.file("graph.ambproj");
   ASSERT_TRUE(w.save_project(project));
   gui::MainWindow again;
