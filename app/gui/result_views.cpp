@@ -178,8 +178,15 @@ BodeView::BodeView(std::vector<Curve> models, QWidget* parent)
   redraw();
 }
 
+void BodeView::add_response(const QString& name, const std::vector<double>& f, const std::vector<std::complex<double>>& v) {
+  responses_.push_back({name, f, v});
+  redraw();
+}
+
+// Measured responses first, as markers, so that the models' lines are drawn over them.
 void BodeView::redraw() {
   plot_->clear();
+  for (const Response& r : responses_) plot_->add_response(r.name, r.frequencies_hz, r.values, true);
   // One frequency grid for every model (so the exported columns line up): the union of their ranges.
   double fmin = 1e300, fmax = 0;
   for (const Curve& c : models_) {
@@ -207,8 +214,9 @@ std::vector<int> BodeView::figure_weights() const { return plot_->plot_weights()
 
 void BodeView::export_data(const std::string& path) const {
   require(io::extension_of(path) == "csv", path, "a frequency response is exported as .csv");
-  const auto magnitude = plot_->magnitude_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
-  const auto phase = plot_->phase_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
+  // The models' curves, on one grid; measured responses (drawn first, on grids of their own) are not part of it.
+  const auto magnitude = plot_->magnitude_plot()->itemList(QwtPlotItem::Rtti_PlotCurve).mid(int(responses_.size()));
+  const auto phase = plot_->phase_plot()->itemList(QwtPlotItem::Rtti_PlotCurve).mid(int(responses_.size()));
   require(!magnitude.isEmpty() && magnitude.size() == phase.size(), path, "no curve to export");
   std::string text = "frequency_hz";
   for (QwtPlotItem* item : magnitude) {
@@ -332,7 +340,7 @@ QWidget* bode_against_etfe(const IdentificationOutcome& o, const std::shared_ptr
     std::vector<std::complex<double>> v;
     for (Eigen::Index k = 0; k < e.frequencies_hz.size(); ++k)
       if (e.frequencies_hz(k) > 0) f.push_back(e.frequencies_hz(k)), v.push_back(e.values(k));
-    view->plot()->add_response("ETFE (first input → first output)", f, v, true);
+    view->add_response("ETFE (first input → first output)", f, v);
   } catch (const InvalidInput&) {
     // too few excited bins: the model alone
   }

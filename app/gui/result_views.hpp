@@ -12,6 +12,7 @@
 //  - GraphView: a frequency-amplitude graph (section 3.2.3) — the consistency verdict, the graph with its
 //    regions, the rows as a table — filled row by row while its sweeps run; it designs region-A excitations.
 #include <QWidget>
+#include <complex>
 #include <memory>
 #include <string>
 #include <vector>
@@ -92,6 +93,9 @@ class BodeView : public ResultView {
     std::shared_ptr<const lti::StateSpace> model;
   };
   explicit BodeView(std::vector<Curve> models, QWidget* parent = nullptr);
+  /// A measured response (an ETFE) drawn as markers under the models; kept when the channel changes.
+  void add_response(const QString& name, const std::vector<double>& frequencies_hz,
+                    const std::vector<std::complex<double>>& values);
   std::vector<QwtPlot*> figure_plots() const override;
   std::vector<int> figure_weights() const override;
   /// CSV: frequency, then magnitude (dB) and phase (deg) of every curve shown. Throws InvalidInput for .mat.
@@ -102,7 +106,13 @@ class BodeView : public ResultView {
 
  private:
   void redraw();
+  struct Response {
+    QString name;
+    std::vector<double> frequencies_hz;
+    std::vector<std::complex<double>> values;
+  };
   std::vector<Curve> models_;
+  std::vector<Response> responses_;
   QComboBox* channels_;
   widgets::BodePlot* plot_;
 };

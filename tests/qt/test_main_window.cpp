@@ -731,3 +731,21 @@ TEST(MainWindow, AutoOrderOnNoiseFreeDataInAJobFindsTheTrueOrder) {
   EXPECT_TRUE(m->identification->result.stable);
   EXPECT_GT(m->identification->result.validation.fit_percent(0), 99.99);
 }
+
+// A measured response stays when the channel changes, lies under the models, and is not in the models' CSV
+// (it has a grid of its own). Reference: the curves counted, and the CSV's columns.
+TEST(BodeView, KeepsAMeasuredResponseAcrossChannelsAndExportsTheModelsOnly) {
+  TempFolder dir("bode_etfe");
+  const lti::StateSpace mimo(Eigen::MatrixXd::Identity(2, 2) * -1.0, Eigen::MatrixXd::Identity(2, 2),
+                             Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(2, 2));
+  gui::BodeView view({{"plant", std::make_shared<lti::StateSpace>(mimo)}});
+  view.add_response("ETFE", {0.1, 1.0, 10.0}, {{1.0, 0.0}, {0.5, -0.5}, {0.01, -0.1}});
+  EXPECT_EQ(view.plot()->curve_count(), 1 + 4);
+  view.channel_box()->setCurrentIndex(1);
+  EXPECT_EQ(view.plot()->curve_count(), 1 + 1);
+  ASSERT_NO_THROW(view.export_data(dir.file("bode.csv").toStdString()));
+  io::ReadOptions no_time;
+  no_time.rate_hz = 1.0;
+  no_time.time_column = "";
+  EXPECT_EQ(io::read_csv(dir.file("bode.csv").toStdString(), no_time).names.size(), 3u);  // f, dB, degrees
+}
