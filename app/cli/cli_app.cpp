@@ -10,6 +10,7 @@
 #include <functional>
 #include <iostream>
 
+#include "amb/system_parameters.hpp"
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
@@ -140,6 +141,13 @@ void install_interrupt_handlers() {
 const jobs::CancellationToken& polled_interrupt_token() {
   polling_command.store(true);
   return interrupt_token;
+}
+
+void apply_set_options(const std::vector<std::string>& sets, std::map<std::string, std::string>& overrides) {
+  for (const auto& s : sets) {
+    const auto [key, value] = amb::parse_override(s);
+    overrides.insert_or_assign(key, value);
+  }
 }
 
 void show_progress(std::ostream& err, const std::string& what, double fraction) {

@@ -4,6 +4,7 @@
 // (SIGINT, SIGTERM), 1 other.
 #include <functional>
 #include <iosfwd>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ const jobs::CancellationToken& polled_interrupt_token();
 /// Progress on stderr as one rewritten line; end_progress_line clears it before anything else is printed.
 void show_progress(std::ostream& err, const std::string& what, double fraction);
 void end_progress_line(std::ostream& err);
+
+/// Applies the `--set key=value` items to `overrides` in order: the last --set of a key wins. Throws InvalidInput
+/// for an item without '=' (amb::parse_override).
+void apply_set_options(const std::vector<std::string>& sets, std::map<std::string, std::string>& overrides);
 
 // Registration of each command (one file per command).
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);

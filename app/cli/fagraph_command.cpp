@@ -59,10 +59,7 @@ std::string boundary_text(const std::optional<double>& f) {
 
 CommandResult run_fagraph(const FagraphArgs& a) {
   std::map<std::string, std::string> overrides;
-  for (const auto& s : a.sets) {
-    const auto [key, value] = amb::parse_override(s);
-    overrides.insert_or_assign(key, value);  // the last --set of a key wins
-  }
+  apply_set_options(a.sets, overrides);
   const fagraph::GraphOptions options = graph_options(a);
   const amb::SystemParameters system = amb::load_system(a.system, overrides);
   jobs::ThreadPool pool(a.threads);

@@ -132,10 +132,7 @@ CommandResult bode_figure(const FigureArgs& a) {
 
 CommandResult force_surface_figure(const FigureArgs& a) {
   std::map<std::string, std::string> overrides;
-  for (const auto& s : a.sets) {
-    const auto [key, value] = amb::parse_override(s);
-    overrides.insert_or_assign(key, value);  // the last --set of a key wins
-  }
+  apply_set_options(a.sets, overrides);
   const amb::SystemParameters system = amb::load_system(a.system, overrides);
   amb::ForceSurfaceOptions options = a.surface;
   if (!a.saturation.empty()) options.saturation = a.saturation == "on";

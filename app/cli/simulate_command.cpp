@@ -77,10 +77,7 @@ amb::SimulationRequest request_of(const SimulateArgs& a, const CLI::App& cmd) {
     set_if_given("--clamp", &amb::SimulationRequest::clamp);
     set_if_given("--iterate-network", &amb::SimulationRequest::iterate_network);
   }
-  for (const auto& s : a.sets) {
-    const auto [key, value] = amb::parse_override(s);
-    r.overrides.insert_or_assign(key, value);  // the last --set of a key wins
-  }
+  apply_set_options(a.sets, r.overrides);  // over the request file's `set`
   return r;
 }
 

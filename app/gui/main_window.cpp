@@ -55,11 +55,7 @@ QWidget* record_properties(const ProjectEntry& e) {
   info["signals"] = signals_by_unit;
   if (!e.inputs.empty()) info["inputs"] = e.inputs;
   if (!e.outputs.empty()) info["outputs"] = e.outputs;
-  auto* tree = new QTreeWidget;
-  tree->setColumnCount(2);
-  tree->setHeaderLabels({"property", "value"});
-  fill_json_tree(tree, info);
-  return tree;
+  return json_tree(info, "property");
 }
 
 }  // namespace
@@ -149,13 +145,10 @@ void MainWindow::connect_project() {
   connect(project_, &QStandardItemModel::rowsInserted, this, [this] { tree_->expandAll(); });
   // The Properties panel and the tree's selection follow the view in front.
   connect(workspace_, &QMdiArea::subWindowActivated, this, [this] {
-    const QString key = workspace_->current_key();
-    for (EntryKind kind : kAllEntryKinds)
-      for (int id : project_->ids(kind))
-        if (view_key(id) == key && id != properties_id_) {
-          show_properties(id);
-          tree_->setCurrentIndex(project_->index_of(id));
-        }
+    const int id = entry_of_view_key(workspace_->current_key());
+    if (!project_->entry(id) || id == properties_id_) return;
+    show_properties(id);
+    tree_->setCurrentIndex(project_->index_of(id));
   });
 }
 
@@ -246,13 +239,7 @@ void MainWindow::show_properties(int id) {
   else if (e->kind == EntryKind::System) widget = new SystemEditor(project_, id, undo_);
   else if (e->kind == EntryKind::Model) widget = new ModelPropertiesView(*e->model);
   else if (e->kind == EntryKind::DataSet) widget = record_properties(*e);
-  else {
-    auto* tree = new QTreeWidget;
-    tree->setColumnCount(2);
-    tree->setHeaderLabels({"summary", "value"});
-    fill_json_tree(tree, e->summary);
-    widget = tree;
-  }
+  else widget = json_tree(e->summary, "summary");
   delete properties_dock_->widget();
   properties_dock_->setWidget(widget);
 }

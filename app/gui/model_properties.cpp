@@ -82,6 +82,14 @@ void fill_json_tree(QTreeWidget* tree, const json& object) {
   tree->resizeColumnToContents(0);  // keys in full; long values are cut (their tool tip has them)
 }
 
+QTreeWidget* json_tree(const json& object, const QString& key_header) {
+  auto* tree = new QTreeWidget;
+  tree->setColumnCount(2);
+  tree->setHeaderLabels({key_header, "value"});
+  fill_json_tree(tree, object);
+  return tree;
+}
+
 ModelPropertiesView::ModelPropertiesView(const lti::StateSpace& model, QWidget* parent)
     : QWidget(parent), tree_(new QTreeWidget) {
   tree_->setColumnCount(2);

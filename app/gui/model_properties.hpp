@@ -14,6 +14,8 @@ namespace ambstudio::gui {
 /// Shows a JSON object as a two-column tree (key, value): objects and arrays of structured values as child
 /// rows, arrays of scalars on one line, [re, im] pairs under "poles" and "zeros" as complex numbers.
 void fill_json_tree(QTreeWidget* tree, const nlohmann::json& object);
+/// A new two-column tree (headers `key_header`, "value") showing `object` as fill_json_tree does.
+QTreeWidget* json_tree(const nlohmann::json& object, const QString& key_header);
 
 class ModelPropertiesView : public QWidget {
   Q_OBJECT

@@ -17,6 +17,8 @@ ProjectModel::Category category_of(EntryKind kind) {
 
 QString view_key(int id) { return QString("entry:%1").arg(id); }
 
+int entry_of_view_key(const QString& key) { return key.startsWith("entry:") ? key.mid(6).toInt() : 0; }
+
 ProjectModel::ProjectModel(QObject* parent) : QStandardItemModel(parent) {
   setHorizontalHeaderLabels({"Project"});
   for (const char* name : {"Systems", "Data", "Models", "Results"}) {

@@ -86,7 +86,8 @@ class ProjectModel : public QStandardItemModel {
 };
 
 ProjectModel::Category category_of(EntryKind kind);
-/// The workspace key of entry `id`'s view ("entry:ID").
+/// The workspace key of entry `id`'s view ("entry:ID"), and the entry of such a key (0 for any other key).
 QString view_key(int id);
+int entry_of_view_key(const QString& key);
 
 }  // namespace ambstudio::gui

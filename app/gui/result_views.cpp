@@ -78,15 +78,6 @@ std::vector<QwtPlot*> plots_in(const QWidget* page) {
   return view ? view->plots() : std::vector<QwtPlot*>{};
 }
 
-QWidget* summary_tree(const nlohmann::json& summary) {
-  auto* tree = new QTreeWidget;
-  tree->setColumnCount(2);
-  tree->setHeaderLabels({"summary", "value"});
-  fill_json_tree(tree, summary);
-  tree->resizeColumnToContents(0);
-  return tree;
-}
-
 // The verdict of a run in words, from its summary (amb::summary_to_json; app/README.md, command simulate).
 QString verdict_text(const nlohmann::json& s, bool& delevitated) {
   delevitated = !s.value("levitated", true);
@@ -146,7 +137,7 @@ SimulationView::SimulationView(const ProjectEntry& simulation, QWidget* parent)
     tabs_->addTab(new widgets::OrbitPlot(column_of(r, "x"), column_of(r, "y"), simulation.retainer_clearance_m), "Orbit");
     add_unit_plots(tabs_, r, {"x", "y", "ref_y", "i1", "i2", "i3", "i4"});
   }
-  tabs_->addTab(summary_tree(simulation.summary), "Summary");
+  tabs_->addTab(json_tree(simulation.summary, "summary"), "Summary");
 }
 
 QString SimulationView::banner_text() const { return banner_->text(); }
