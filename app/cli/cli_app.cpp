@@ -21,7 +21,9 @@ namespace {
 // State the signal handler reads: plain atomics and buffers filled before the handlers are installed.
 std::atomic<bool> json_mode{false}, progress_line_open{false}, polling_command{false};
 std::atomic<int> interrupt_signal{0};  // the first SIGINT/SIGTERM received, 0 before
-const jobs::CancellationToken interrupt_token;
+// Never destroyed: a signal can arrive while exit() runs the static destructors (and LeakSanitizer), after
+// main() returned; a token destroyed by then would be written to after its free.
+const jobs::CancellationToken& interrupt_token = *new jobs::CancellationToken;
 
 // One JSON line whatever the strings hold: messages are UTF-8 already (core/errors.hpp), and a summary's
 // strings that are not (an --out name given in another encoding) have their bad bytes replaced by U+FFFD.

@@ -207,9 +207,11 @@ TEST_P(Cancel, CleansUpAndSaysCancelled) {
   version.cwd = dir_of("signals", run.name + "/timing");
   const double startup = run_cli(version).wall_s;
   std::uniform_real_distribution<double> when(std::max(0.3, 3 * startup), 0.95 * wall);
-  for (int trial = 0; trial < run.trials; ++trial) {
+  // The last trial aims at the process's exit (static destructors, LeakSanitizer's check): the handler
+  // must not touch state destroyed by then (it once wrote to the freed cancellation token there).
+  for (int trial = 0; trial <= run.trials; ++trial) {
     const int sig = trial % 2 ? SIGTERM : SIGINT;
-    const double t = when(g);
+    const double t = trial < run.trials ? when(g) : std::max(0.3, wall - 0.5 * startup);
     SCOPED_TRACE(run.name + ": " + sigabbrev_np(sig) + " after " + std::to_string(t) + " s of " + std::to_string(wall) +
                  " s (AMB_CONTRACT_SEED=" + std::to_string(seed()) + ")");
     const std::string dir = dir_of("signals", run.name + "/trial_" + std::to_string(trial));
@@ -222,7 +224,8 @@ TEST_P(Cancel, CleansUpAndSaysCancelled) {
     const Leftovers l = leftovers(dir, run.writer.out);
     for (const auto& o : l.others) ADD_FAILURE() << "file left behind: " << o;
     if (r.term_signal) {
-      ADD_FAILURE() << "killed by the signal (" << r.describe() << "): no cleanup, no exit code 5";
+      ADD_FAILURE() << "killed by the signal (" << r.describe() << "): no cleanup, no exit code 5; stderr ends: "
+                    << printable(r.err.substr(r.err.size() > 2000 ? r.err.size() - 2000 : 0));
       EXPECT_FALSE(l.final_present && !complete(run.writer.kind, dir + "/" + run.writer.out, ref)) << "incomplete output";
       continue;
     }
