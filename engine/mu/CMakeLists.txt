@@ -1,0 +1,7 @@
+# DESIGN.md: mu builds on lti and never reaches the simulator.
+ambstudio_module(NAME mu
+  SOURCES
+    block_structure.cpp
+  DEPENDS core lti jobs
+  LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  NEVER amb)
