@@ -48,12 +48,14 @@ UncertaintyBlock parse_block(const std::string& item, int index) {
 }  // namespace
 
 std::string UncertaintyBlock::text() const {
-  switch (kind) {
-    case BlockKind::RepeatedReal: return "r" + std::to_string(outputs);
-    case BlockKind::RepeatedComplex: return "c" + std::to_string(outputs);
-    case BlockKind::FullComplex: break;
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "r" + std::to_string(…) here.
+  std::string s(1, kind == BlockKind::RepeatedReal ? 'r' : kind == BlockKind::RepeatedComplex ? 'c' : 'f');
+  s += std::to_string(outputs);
+  if (kind == BlockKind::FullComplex) {
+    s += 'x';
+    s += std::to_string(inputs);
   }
-  return "f" + std::to_string(outputs) + "x" + std::to_string(inputs);
+  return s;
 }
 
 BlockStructure::BlockStructure(std::vector<UncertaintyBlock> blocks) : blocks_(std::move(blocks)) {
