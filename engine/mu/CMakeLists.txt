@@ -2,6 +2,10 @@
 ambstudio_module(NAME mu
   SOURCES
     block_structure.cpp
+    square_structure.cpp
+    upper_bound.cpp
+    lower_bound.cpp
+    mu_sweep.cpp
   DEPENDS core lti jobs
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   NEVER amb)
