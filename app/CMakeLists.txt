@@ -14,7 +14,7 @@ target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti nlohmann_json::nlo
 # Command-line commands, as a library so that tests can run them in-process too.
 add_library(ambstudio_cli_commands
   cli/cli_app.cpp
-  cli/benchmark_command.cpp
+  cli/mu_command.cpp
   cli/simulate_command.cpp
   cli/lti_command.cpp
   cli/fagraph_command.cpp
@@ -23,7 +23,7 @@ add_library(ambstudio_cli_commands
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_cli_commands
   PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
-  PRIVATE ambstudio_reports ambstudio::amb ambstudio::fagraph ambstudio::core ambstudio::ident ambstudio::io ambstudio::lti
+  PRIVATE ambstudio_reports ambstudio::amb ambstudio::fagraph ambstudio::core ambstudio::ident ambstudio::io ambstudio::lti ambstudio::mu
           ambstudio::signals CLI11::CLI11)
 add_executable(ambstudio-cli cli/cli_main.cpp)
 target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)

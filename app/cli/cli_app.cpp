@@ -173,7 +173,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
 #ifndef AMBSTUDIO_NO_FIGURES  // the engine-only build (app/CMakeLists.txt) has no Qt
   add_figure_command(app, set_action);
 #endif
-  add_benchmark_command(app, set_action);
+  add_mu_command(app, set_action);
   add_simulate_command(app, set_action);
   add_lti_command(app, set_action);
   add_fagraph_command(app, set_action);

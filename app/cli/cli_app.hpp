@@ -50,7 +50,7 @@ void apply_set_options(const std::vector<std::string>& sets, std::map<std::strin
 
 // Registration of each command (one file per command).
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
-void add_benchmark_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
+void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_simulate_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_fagraph_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);

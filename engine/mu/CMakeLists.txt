@@ -6,6 +6,9 @@ ambstudio_module(NAME mu
     upper_bound.cpp
     lower_bound.cpp
     mu_sweep.cpp
+    exact_margin.cpp
+    appendix_c.cpp
+    mu_json.cpp
   DEPENDS core lti jobs
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   NEVER amb)

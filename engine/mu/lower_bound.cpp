@@ -132,21 +132,36 @@ LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, con
   return best;
 }
 
-// Purely real structures: Newton's method on the equation λ(δ) = 1 for an eigenvalue λ of M Δ(δ),
-// Δ = diag(δ_i I), with the minimum-norm step through the two real equations Re, Im (∂λ/∂δ_i =
-// y* M E_i x / y* x); then shrinking ‖δ‖∞ while re-projecting. A point on the set certifies 1/‖δ‖∞.
-LowerBound real_projection(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
-                           const MatrixXcd& Ms, const Eigen::VectorXd& start, double real_tolerance) {
+// Newton's method on the equation λ(d) = 1 for an eigenvalue λ of M Δ(d), Δ = diag(d_b U_b) with
+// U_b = I for scalar blocks and the start's unit block for full ones, d_b real for real blocks and complex
+// otherwise: the minimum-norm step through the two real equations Re, Im (∂λ/∂d_b = y* M E_b U_b x / y* x,
+// times j for an imaginary part); then shrinking max |d_b| while re-projecting. Any point on that set
+// certifies 1/max |d_b|. This is what finds real (and mixed) μ, where no eigenvalue of M Q is real at the
+// vertices the power iteration visits.
+LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
+                                   const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance) {
   const int k = int(s.blocks.size());
-  auto delta_of = [&](const Eigen::VectorXd& d) {
+  std::vector<MatrixXcd> shape(k);
+  VectorXcd d(k);
+  for (int i = 0; i < k; ++i) {
+    const auto& b = s.blocks[i];
+    const MatrixXcd q = Q.block(b.offset, b.offset, b.size, b.size);
+    const bool full = b.kind == BlockKind::FullComplex;
+    shape[i] = full ? q : MatrixXcd::Identity(b.size, b.size);
+    d(i) = full ? cd(1, 0) : (b.kind == BlockKind::RepeatedReal ? cd(q(0, 0).real(), 0) : q(0, 0));
+  }
+  auto delta_of = [&](const VectorXcd& v) {
     MatrixXcd D = MatrixXcd::Zero(s.n, s.n);
-    for (int i = 0; i < k; ++i) D.block(s.blocks[i].offset, s.blocks[i].offset, s.blocks[i].size, s.blocks[i].size).diagonal().setConstant(d(i));
+    for (int i = 0; i < k; ++i) D.block(s.blocks[i].offset, s.blocks[i].offset, s.blocks[i].size, s.blocks[i].size) = v(i) * shape[i];
     return D;
   };
-  // Moves d onto the singular set; false if Newton does not converge.
-  auto project = [&](Eigen::VectorXd& d) {
+  std::vector<int> column;  // first Jacobian column of each block (real: one, complex: two)
+  int columns = 0;
+  for (int i = 0; i < k; ++i) column.push_back(columns), columns += s.blocks[i].kind == BlockKind::RepeatedReal ? 1 : 2;
+  // Moves v onto the singular set; false if Newton does not converge.
+  auto project = [&](VectorXcd& v) {
     for (int it = 0; it < 40; ++it) {
-      Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * delta_of(d));
+      Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * delta_of(v));
       Eigen::Index near = 0;
       for (Eigen::Index i = 1; i < s.n; ++i)
         if (std::abs(eig.eigenvalues()(i) - 1.0) < std::abs(eig.eigenvalues()(near) - 1.0)) near = i;
@@ -157,28 +172,29 @@ LowerBound real_projection(const MatrixXcd& M, const BlockStructure& structure, 
       e(near) = 1.0;
       const VectorXcd x = V.col(near), y = Eigen::PartialPivLU<MatrixXcd>(V.transpose()).solve(e).conjugate();
       const cd yx = y.dot(x);
-      Eigen::MatrixXd J(2, k);
+      Eigen::MatrixXd J(2, columns);
       for (int i = 0; i < k; ++i) {
         const auto& b = s.blocks[i];
-        const cd c = y.dot(Ms.middleCols(b.offset, b.size) * x.segment(b.offset, b.size)) / yx;
-        J(0, i) = c.real(), J(1, i) = c.imag();
+        const cd c = y.dot(Ms.middleCols(b.offset, b.size) * (shape[i] * x.segment(b.offset, b.size))) / yx;
+        J(0, column[i]) = c.real(), J(1, column[i]) = c.imag();
+        if (b.kind != BlockKind::RepeatedReal) J(0, column[i] + 1) = -c.imag(), J(1, column[i] + 1) = c.real();  // j·c
       }
       Eigen::VectorXd step = J.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(Eigen::Vector2d(residual.real(), residual.imag()));
       if (!step.allFinite()) return false;
-      const double cap = 0.5 * std::max(1.0, d.norm());
+      const double cap = 0.5 * std::max(1.0, v.norm());
       if (step.norm() > cap) step *= cap / step.norm();
-      d += step;
+      for (int i = 0; i < k; ++i)
+        v(i) += s.blocks[i].kind == BlockKind::RepeatedReal ? cd(step(column[i]), 0) : cd(step(column[i]), step(column[i] + 1));
     }
     return false;
   };
-  // Scaled so that the top eigenvalue has modulus 1: Newton starts near the set.
-  Eigen::VectorXd d = start;
   LowerBound best;
+  // Scaled so that the top eigenvalue has modulus 1: Newton starts near the set.
   const double top = std::abs(top_eigenvalue(Ms * delta_of(d)));
   if (!(top > 0)) return best;
   d /= top;
   if (!project(d)) return best;
-  auto certify = [&](const Eigen::VectorXd& on_set) {
+  auto certify = [&](const VectorXcd& on_set) {
     const double norm = on_set.cwiseAbs().maxCoeff();
     if (!(norm > 0)) return;
     const LowerBound c = certify_direction(M, structure, delta_of(on_set / norm), real_tolerance);
@@ -187,9 +203,10 @@ LowerBound real_projection(const MatrixXcd& M, const BlockStructure& structure, 
   certify(d);
   double shrink = 0.9;
   for (int step = 0; step < 300 && shrink < 0.9999; ++step) {
-    Eigen::VectorXd trial = d;
+    VectorXcd trial = d;
     const double norm = trial.cwiseAbs().maxCoeff();
-    trial = trial.cwiseMax(-shrink * norm).cwiseMin(shrink * norm);  // clip the largest entries
+    for (int i = 0; i < k; ++i)  // clip the largest entries to shrink·norm
+      if (std::abs(trial(i)) > shrink * norm) trial(i) *= shrink * norm / std::abs(trial(i));
     if (project(trial) && trial.cwiseAbs().maxCoeff() < norm) {
       d = trial;
       certify(d);
@@ -294,7 +311,7 @@ LowerBound mu_lower_bound(const MatrixXcd& M, const BlockStructure& structure, c
     if (!structure.all_real()) {
       VectorXcd b(s.n);
       for (int i = 0; i < s.n; ++i) b(i) = cd(std::normal_distribution<double>()(rng), std::normal_distribution<double>()(rng));
-      const MatrixXcd Qp = power_iteration(s, Ms, b.normalized(), options.iterations);
+      const MatrixXcd Qp = power_iteration(s, Ms, b.normalized(), 5 * options.iterations);
       const LowerBound c = has_real ? phase_search(M, structure, s, Ms, Qp, options.real_tolerance)
                                     : certify_direction(M, structure, Qp, options.real_tolerance);
       if (c.value > best.value) best = c;
@@ -303,12 +320,15 @@ LowerBound mu_lower_bound(const MatrixXcd& M, const BlockStructure& structure, c
       const LowerBound c = phase_search(M, structure, s, Ms, Q, options.real_tolerance);
       if (c.value > best.value) best = c;
     }
-    if (structure.all_real()) {
-      // From the ascent's vertex and, for the later starts, random points of the box.
-      Eigen::VectorXd d(structure.size());
-      for (int i = 0; i < structure.size(); ++i)
-        d(i) = start < 2 ? Q(s.blocks[i].offset, s.blocks[i].offset).real() : std::uniform_real_distribution<double>(-1, 1)(rng);
-      const LowerBound c = real_projection(M, structure, s, Ms, d, options.real_tolerance);
+    if (has_real) {
+      // From the ascent's end point (a vertex for the real blocks) and, for the later starts, a random
+      // point of the box for them.
+      MatrixXcd from = Q;
+      for (const auto& b : s.blocks)
+        if (start >= 2 && b.kind == BlockKind::RepeatedReal)
+          from.block(b.offset, b.offset, b.size, b.size) =
+              MatrixXcd::Identity(b.size, b.size) * std::uniform_real_distribution<double>(-1, 1)(rng);
+      const LowerBound c = singular_set_projection(M, structure, s, Ms, from, options.real_tolerance);
       if (c.value > best.value) best = c;
     }
   }

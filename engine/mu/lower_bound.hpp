@@ -15,7 +15,7 @@ namespace ambstudio::mu {
 
 struct LowerBoundOptions {
   int starts = 6;          ///< starting perturbations: +I, −I, then seeded random ones
-  int iterations = 80;     ///< ascent steps per start
+  int iterations = 80;     ///< ascent steps per start (the power iteration, converging linearly, takes 5×)
   std::uint64_t seed = 1;  ///< for the random starts
   /// A real eigenvalue is one with |Im λ| ≤ real_tolerance·|λ| (with real blocks only).
   double real_tolerance = 1e-9;

@@ -157,7 +157,11 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
           const LowerBound at = certify_direction(ev.matrix(f), structure, Q, 1e-6);
           if (at.value > e.lower.value) e.lower = at, e.point.lower = at.value, e.point.upper = std::max(e.point.upper, at.value);
           e.point.refined = true;
-          if (e.lower.value > std::max(evaluated[k].lower.value, evaluated[k + 1].lower.value)) added.push_back(std::move(e));
+          const bool known = std::any_of(added.begin(), added.end(), [f](const Evaluated& x) {
+            return std::abs(x.point.frequency_hz - f) <= 1e-9 * f;
+          });
+          if (!known && e.lower.value > std::max(evaluated[k].lower.value, evaluated[k + 1].lower.value))
+            added.push_back(std::move(e));
         }
       }
     }

@@ -15,7 +15,7 @@ namespace ambstudio::mu {
 
 struct UpperBoundOptions {
   int max_iterations = 200;        ///< BFGS iterations
-  double relative_tolerance = 1e-9;  ///< stop when an iteration lowers β² by less than this (relative)
+  double relative_tolerance = 1e-12;  ///< stop when an iteration lowers β² by less than this (relative)
   bool use_g_scalings = true;      ///< G on the real blocks (off: the complex bound, which ignores realness)
 };
 

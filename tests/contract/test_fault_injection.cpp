@@ -31,7 +31,7 @@ const std::vector<Writer>& writers() {
       {"figure_bode_png", {"figure", "bode", "--from", "plant.json", "--out", "o.png"}, "o.png", Kind::Bytes},
       {"simulate_csv", {"simulate", "--duration", "0.05", "--out", "r.csv"}, "r.csv", Kind::Bytes},
       {"simulate_mat", {"simulate", "--duration", "0.05", "--rate", "100000", "--out", "r.mat"}, "r.mat", Kind::Mat},
-      {"benchmark_json", {"benchmark", "appendix-c", "--out", "b.json"}, "b.json", Kind::Bytes},
+      {"mu_json", {"mu", "--benchmark", "appendix-c", "--out", "b.json"}, "b.json", Kind::Bytes},
   };
   return w;
 }

@@ -34,12 +34,19 @@ fs::path temp_dir() {
 }  // namespace
 
 TEST(Cli, AppendixCBenchmarkJson) {
-  const CliRun r = run_cli_args({"--json", "benchmark", "appendix-c"});
+  const CliRun r = run_cli_args({"--json", "mu", "--benchmark", "appendix-c"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object
-  EXPECT_NEAR(j["stable_gain_range"][1].get<double>(), 2.39, 0.005);
-  EXPECT_NEAR(j["limit_oscillation_rad_s"].get<double>(), 1.32, 0.01);
-  EXPECT_NEAR(j["tustin_numerator"][0].get<double>(), -6.5, 1e-9);  // −½·13, (C.2)
+  const auto& c = j["classical"];
+  EXPECT_NEAR(c["stable_gain_range"][1].get<double>(), 2.39, 0.005);
+  EXPECT_NEAR(c["limit_oscillation_rad_s"].get<double>(), 1.32, 0.01);
+  EXPECT_NEAR(c["tustin_numerator"][0].get<double>(), -6.5, 1e-9);  // −½·13, (C.2)
+  // μ of K ∈ (0, 2.39) about its midpoint (figure C.5: "quite close to one"), and the exact margin.
+  EXPECT_NEAR(j["mu_upper_peak"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(j["mu_lower_peak"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(j["margin"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(j["exact_margin"].get<double>(), 1.0, 1e-6);
+  EXPECT_TRUE(j["verification"]["verified"].get<bool>());
 }
 
 TEST(Cli, UsageErrorsExitWithTwo) {
@@ -47,7 +54,7 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run_cli_args({"nonsense"}).code, 2);
   EXPECT_EQ(run_cli_args({"figure", "bode"}).code, 2);  // --from and --out missing
   EXPECT_EQ(run_cli_args({"figure", "pie", "--from", "a", "--out", "b.png"}).code, 2);
-  const CliRun r = run_cli_args({"--json", "benchmark", "appendix-z"});
+  const CliRun r = run_cli_args({"--json", "mu", "--benchmark", "appendix-z"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(nlohmann::json::parse(r.out)["error"], "usage");
 }
@@ -59,7 +66,7 @@ TEST(Cli, UsageErrorsKeepTheJsonContractAndNameTheOption) {
     std::vector<std::string> args;
     std::string message;
   } cases[] = {
-      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, benchmark, simulate, lti, fagraph, identify)"},
+      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, mu, simulate, lti, fagraph, identify)"},
       {{"simulate", "--duration", "nan", "--json"}, "--duration: 'nan' is not a finite number > 0"},
       {{"--json", "simulate", "--duration"}, "--duration"},
       {{"--json", "simulate", "--seed", "-1"}, "'-1' is not a whole number"},

@@ -1,0 +1,233 @@
+// `ambstudio-cli mu`: mixed μ bounds over frequency (or at one frequency) of an uncertain loop, with the
+// stability margin, the destabilising perturbation checked against the loop's poles, and the exact
+// real-parameter margin where there are one or two real parameters (engine/mu; DESIGN.md command-line
+// contract; keys in engine/mu/README.md). `--benchmark appendix-c` is the reference's appendix C problem,
+// with its classical analysis (stable gain range, margins, the Tustin image (C.2)) beside μ.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/model_file.hpp"
+#include "lti/analysis.hpp"
+#include "lti/conversions.hpp"
+#include "lti/frequency_response.hpp"
+#include "lti/interconnect.hpp"
+#include "lti/margins.hpp"
+#include "lti/norms.hpp"
+#include "lti/transfer_function.hpp"
+#include "mu/appendix_c.hpp"
+#include "mu/mu_json.hpp"
+
+namespace ambstudio::cli {
+namespace {
+
+struct MuArgs {
+  std::string benchmark, model, controller, blocks, out;
+  int grid = 1000;
+  double fmin = 0, fmax = 0, frequency = 0;
+  bool no_refine = false;
+};
+
+// Largest K with a stable appendix C loop, by bisection on the closed-loop spectral radius (stable at K_lo).
+double stability_limit(double K_lo, double K_hi) {
+  for (int i = 0; i < 200 && K_hi - K_lo > 1e-13 * K_hi; ++i) {
+    const double K = 0.5 * (K_lo + K_hi);
+    (lti::is_stable(mu::appendix_c_closed_loop(K)) ? K_lo : K_hi) = K;
+  }
+  return K_lo;
+}
+
+std::string polynomial_text(const std::vector<double>& c) {
+  std::ostringstream s;
+  const int n = static_cast<int>(c.size()) - 1;
+  for (int k = 0; k <= n; ++k) {
+    s << (k ? (c[k] < 0 ? " - " : " + ") : (c[k] < 0 ? "-" : "")) << std::abs(c[k]);
+    if (n - k > 1) s << " s^" << n - k;
+    if (n - k == 1) s << " s";
+  }
+  return s.str();
+}
+
+// The classical analysis of appendix C: root-locus gain range, margins at K = 1 (figure C.4), and the
+// Tustin image (C.2) of the plant (C.1), scaled to the reference's denominator 171 s² + 158 s.
+nlohmann::json appendix_c_classical(std::string& text) {
+  const lti::StateSpace plant = lti::to_state_space(lti::TransferFunction{{0.368, 0.264}, {1.0, -1.368, 0.368}, 1.0});
+  const double K_max = stability_limit(1.0, 10.0);
+  double w_osc = 0;
+  for (auto p : lti::poles(mu::appendix_c_closed_loop(K_max))) w_osc = std::max(w_osc, std::abs(std::arg(p)) / plant.Ts());
+  const auto m = lti::margins(plant);
+  const auto tf = lti::to_transfer_function(lti::d2c(plant, {lti::Discretization::Tustin, 0.0}));
+  std::vector<double> num = tf.value.num, den = tf.value.den;
+  const double scale = 171.0 / den[0];
+  for (auto* poly : {&num, &den}) {  // coefficients at rounding level (the integrator's zero) print as 0
+    double largest = 0;
+    for (double& v : *poly) largest = std::max(largest, std::abs(v *= scale));
+    for (double& v : *poly)
+      if (std::abs(v) < 1e-12 * largest) v = 0.0;
+  }
+  const auto hinf = lti::hinf_norm(mu::appendix_c_closed_loop(1.0));
+  nlohmann::json s;
+  s["plant"] = "G_P(z) = (0.368 z + 0.264)/(z^2 - 1.368 z + 0.368), T = 1 s (C.1)";
+  s["stable_gain_range"] = {0.0, K_max};
+  s["limit_oscillation_rad_s"] = w_osc;
+  s["gain_margin_at_K1"] = m.gain_margin;
+  s["phase_crossover_rad_s"] = 2 * M_PI * m.phase_crossover_hz;
+  s["phase_margin_deg_at_K1"] = m.phase_margin_deg;
+  s["gain_crossover_rad_s"] = 2 * M_PI * m.gain_crossover_hz;
+  s["tustin_numerator"] = num;
+  s["tustin_denominator"] = den;
+  s["tustin_text"] = "(" + polynomial_text(num) + ")/(" + polynomial_text(den) + ")";
+  s["closed_loop_hinf_at_K1"] = hinf.value;
+  s["closed_loop_hinf_peak_rad_s"] = 2 * M_PI * hinf.peak_frequency_hz;
+  std::ostringstream t;
+  t << "Appendix C (reference: stable for 0 < K < 2.39, oscillation ~1.3 rad/s)\n"
+    << "  root locus: stable for 0 < K < " << K_max << ", oscillation at the limit " << w_osc << " rad/s\n"
+    << "  at K = 1: gain margin " << m.gain_margin << " at " << 2 * M_PI * m.phase_crossover_hz
+    << " rad/s, phase margin " << m.phase_margin_deg << " deg\n"
+    << "  Tustin image of G_P: " << s["tustin_text"].get<std::string>() << "\n";
+  text += t.str();
+  return s;
+}
+
+struct Problem {
+  lti::StateSpace M = lti::StateSpace::gain(Eigen::MatrixXd::Zero(1, 1));
+  mu::BlockStructure blocks;
+  std::optional<mu::ParametricStudy> study;
+};
+
+Problem problem_of(const MuArgs& a) {
+  Problem p;
+  if (!a.benchmark.empty()) {
+    p.study = mu::appendix_c_study();
+    p.M = p.study->M;
+    p.blocks = p.study->blocks;
+    return p;
+  }
+  p.blocks = mu::BlockStructure::parse(a.blocks);
+  p.M = io::read_model(a.model);
+  // A generalized plant closed with its controller on its last channels leaves the N11 system (4.9).
+  if (!a.controller.empty()) p.M = lti::lft_lower(p.M, io::read_model(a.controller));
+  p.blocks.require_fits(p.M.num_outputs(), p.M.num_inputs(), a.controller.empty() ? a.model : a.model + " closed with " + a.controller);
+  return p;
+}
+
+// "K may vary by ±100 % about 1.195, i.e. 0 < K < 2.39" for each parameter of a study.
+std::string margin_in_units(const mu::ParametricStudy& s, double margin) {
+  std::ostringstream t;
+  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+    const double p0 = s.nominal[i];
+    t << (i ? "; " : "") << s.parameters[i] << " may vary by ±" << 100 * margin << " % about " << p0 << " ("
+      << p0 * (1 - margin) << " < " << s.parameters[i] << " < " << p0 * (1 + margin) << ")";
+  }
+  return t.str();
+}
+
+CommandResult one_frequency(const Problem& p, const MuArgs& a) {
+  if (p.M.is_discrete()) require(a.frequency <= 0.5 / p.M.Ts(), "--frequency", "expected at most the Nyquist frequency of the discrete model");
+  const Eigen::MatrixXcd Mf = lti::TransferMatrixEvaluator(p.M).at_frequency(a.frequency);
+  const mu::UpperBound ub = mu::mu_upper_bound(Mf, p.blocks);
+  const mu::LowerBound lb = mu::mu_lower_bound(Mf, p.blocks);
+  CommandResult r;
+  r.summary = {{"blocks", p.blocks.text()},
+               {"frequency_hz", a.frequency},
+               {"mu_upper", ub.value},
+               {"mu_lower", std::min(lb.value, ub.value)},
+               {"perturbation", mu::complex_matrix_json(lb.perturbation)},
+               {"singularity_residual", lb.singularity_residual}};
+  std::ostringstream t;
+  t << "μ at " << a.frequency << " Hz (blocks " << p.blocks.text() << "): " << lb.value << " ≤ μ ≤ " << ub.value;
+  r.text = t.str();
+  return r;
+}
+
+CommandResult sweep(const Problem& p, const MuArgs& a) {
+  mu::MuSweepOptions o;
+  o.points = a.grid;
+  o.refine = !a.no_refine;
+  if (p.study) o.fmin_hz = 1e-4, o.fmax_hz = 0.5;  // appendix C: T = 1 s, up to Nyquist
+  if (a.fmin > 0) o.fmin_hz = a.fmin;
+  if (a.fmax > 0) o.fmax_hz = a.fmax;
+  o.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
+  o.cancel = polled_interrupt_token();
+  const mu::MuSweep s = mu::mu_sweep(p.M, p.blocks, o);
+  std::optional<mu::ExactMargin> exact;
+  if (p.blocks.all_real() && p.blocks.size() <= 2) exact = mu::exact_real_margin(p.M, p.blocks);
+  nlohmann::json file = mu::sweep_json(s, p.blocks, exact);
+  CommandResult r;
+  r.summary = {{"blocks", p.blocks.text()},
+               {"points", s.points.size()},
+               {"refined_points", s.refined_points},
+               {"mu_upper_peak", s.peak_upper},
+               {"mu_lower_peak", s.peak_lower},
+               {"peak_frequency_hz", s.peak_upper_frequency_hz},
+               {"lower_peak_frequency_hz", s.peak_lower_frequency_hz},
+               {"margin", file["margin"]},
+               {"gap_at_peak", s.gap_at_peak},
+               {"exact_margin", file["exact_margin"]},
+               {"verification", file["verification"]},
+               {"warnings", s.warnings}};
+  std::ostringstream t;
+  t << "μ over " << s.points.size() << " frequencies (" << s.refined_points << " refined), blocks " << p.blocks.text()
+    << ": peak " << s.peak_lower << " ≤ μ ≤ " << s.peak_upper << " at " << s.peak_upper_frequency_hz << " Hz; margin 1/μ = "
+    << s.margin << "\n";
+  if (exact && exact->found)
+    t << "  exact real-parameter margin " << exact->value << " (pole on the boundary at " << exact->crossing_frequency_hz << " Hz)\n";
+  t << "  worst perturbation at " << s.verification.frequency_hz << " Hz puts a pole "
+    << (s.verification.verified ? "on the stability boundary" : "off the boundary (not verified)") << "\n";
+  for (const auto& w : s.warnings) t << "  warning: " << w << "\n";
+  if (p.study) {
+    r.summary["benchmark"] = p.study->name;
+    r.summary["margin_text"] = margin_in_units(*p.study, s.margin);
+    file["benchmark"] = p.study->name;
+    t << "  " << r.summary["margin_text"].get<std::string>() << "\n";
+    std::string classical;
+    r.summary["classical"] = appendix_c_classical(classical);
+    t << classical;
+  }
+  if (!a.out.empty()) {
+    io::write_text_atomically(a.out, file.dump(1) + "\n");
+    r.summary["out"] = a.out;
+  }
+  r.text = t.str();
+  return r;
+}
+
+}  // namespace
+
+void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
+  auto a = std::make_shared<MuArgs>();  // owned by the callback, as long as the command lives
+  auto* cmd = app.add_subcommand("mu", "Mixed μ bounds, stability margin and exact real-parameter margin of an uncertain loop");
+  auto* bench = cmd->add_option("--benchmark", a->benchmark, "A bundled study: appendix-c (the reference's appendix C)")
+                    ->check(CLI::IsMember({"appendix-c"}));
+  auto* model = cmd->add_option("--model", a->model, "The N11 system M (state-space model file), or a generalized plant with --controller")
+                    ->check(non_empty());
+  cmd->add_option("--controller", a->controller, "Controller model closed on the plant's last channels (lower LFT)")
+      ->check(non_empty())->needs(model);
+  cmd->add_option("--blocks", a->blocks, "Block structure in the order of M's uncertainty channels: rK, cK, fMxN (r1,r1,f2x2)")
+      ->needs(model);
+  cmd->add_option("--grid", a->grid, "Log-spaced frequencies (default 1000)")->check(CLI::Range(2, 1000000));
+  cmd->add_option("--fmin", a->fmin, "Lowest grid frequency in Hz")->check(finite_positive());
+  cmd->add_option("--fmax", a->fmax, "Highest grid frequency in Hz (clipped to Nyquist for a discrete M)")->check(finite_positive());
+  auto* freq = cmd->add_option("--frequency", a->frequency, "Evaluate at this one frequency (Hz) instead of a sweep")
+                   ->check(finite_in(0, 1e300));
+  cmd->add_flag("--no-refine", a->no_refine, "Grid only: no search for real-μ spikes or the peak between grid points");
+  cmd->add_option("--out", a->out, "Write the μ result (JSON, format ambstudio.mu/1) here")->check(non_empty())->excludes(freq);
+  bench->excludes(model);
+  cmd->callback([a, set_action, bench, model, freq] {
+    if (bench->count() == 0 && model->count() == 0) throw CLI::RequiredError("--benchmark or --model");
+    if (model->count() > 0 && a->blocks.empty()) throw CLI::RequiredError("--blocks (with --model)");
+    const bool one = freq->count() > 0;
+    set_action([a, one] {
+      const Problem p = problem_of(*a);
+      return one ? one_frequency(p, *a) : sweep(p, *a);
+    });
+  });
+}
+
+}  // namespace ambstudio::cli

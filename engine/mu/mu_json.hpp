@@ -1,0 +1,27 @@
+#pragma once
+// The μ result file (format "ambstudio.mu/1", README "Result file"): the sweep's points and peak, the
+// verification, the exact margin where computed. Written by `ambstudio-cli mu --out` and read by
+// `figure mu` and the GUI.
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "mu/exact_margin.hpp"
+#include "mu/mu_sweep.hpp"
+
+namespace ambstudio::mu {
+
+/// A complex matrix as rows of [re, im] pairs.
+nlohmann::json complex_matrix_json(const Eigen::MatrixXcd& m);
+
+nlohmann::json sweep_json(const MuSweep& sweep, const BlockStructure& blocks, const std::optional<ExactMargin>& exact);
+
+/// The parts a figure needs, read back with checks (InvalidInput naming the field).
+struct MuCurves {
+  std::vector<double> frequency_hz, upper, lower;
+  double peak_upper = 0, peak_frequency_hz = 0, margin = 0;
+  std::optional<double> exact_margin;
+  std::string blocks;
+};
+MuCurves read_mu_curves(const nlohmann::json& j, const std::string& where);
+
+}  // namespace ambstudio::mu

@@ -1,0 +1,205 @@
+// engine/mu against independent references: closed forms (spectral radius, σ̄, rank-one mixed μ), the
+// theorem that the D-scaled bound equals μ for at most three full blocks, the appendix C benchmark of
+// the reference (root-locus limit K < 2.39, oscillation ≈ 1.3 rad/s, computed here by bisection on the
+// closed-loop poles, a second method), and the certificate every lower bound carries (det(I − MΔ) = 0).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "invalid_input.hpp"
+#include "lti/analysis.hpp"
+#include "lti/interconnect.hpp"
+#include "mu/appendix_c.hpp"
+#include "mu/exact_margin.hpp"
+#include "mu/mu_sweep.hpp"
+#include "mu/square_structure.hpp"
+
+namespace ambstudio::mu {
+namespace {
+
+using Eigen::MatrixXcd;
+using cd = std::complex<double>;
+
+MatrixXcd random_matrix(int rows, int cols, std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  MatrixXcd M(rows, cols);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) M(r, c) = cd(n(rng), n(rng));
+  return M;
+}
+
+TEST(MuBlockStructure, ParsesAndNamesBadItems) {
+  const BlockStructure s = BlockStructure::parse("r2, C1,f4x2");
+  EXPECT_EQ(s.text(), "r2,c1,f4x2");
+  EXPECT_EQ(s.delta_outputs(), 2 + 1 + 4);
+  EXPECT_EQ(s.delta_inputs(), 2 + 1 + 2);
+  using testing::invalid_input_message;
+  EXPECT_NE(invalid_input_message([] { BlockStructure::parse("q1"); }).find("item 1 'q1'"), std::string::npos);
+  EXPECT_NE(invalid_input_message([] { BlockStructure::parse("r1,r0"); }).find("item 2 'r0'"), std::string::npos);
+  EXPECT_NE(invalid_input_message([] { BlockStructure::parse("f2"); }).find("fMxN"), std::string::npos);
+  EXPECT_NE(invalid_input_message([] { BlockStructure::parse("r1,,c1"); }).find("item 2"), std::string::npos);
+  EXPECT_NE(invalid_input_message([&] { s.require_fits(3, 3, "model.json"); }).find("5 outputs and 7 inputs"),
+            std::string::npos);
+}
+
+// A repeated complex scalar δI: μ = ρ(M); one full block: μ = σ̄(M) (Packard & Doyle 1993, section 3).
+TEST(MuBounds, ScalarAndFullBlockClosedForms) {
+  std::mt19937_64 rng(1);
+  for (int t = 0; t < 10; ++t) {
+    const MatrixXcd M = random_matrix(3, 3, rng);
+    const double rho = M.eigenvalues().cwiseAbs().maxCoeff();
+    const auto s = BlockStructure::parse("c3");
+    EXPECT_NEAR(mu_upper_bound(M, s).value, rho, 1e-6 * rho);
+    EXPECT_NEAR(mu_lower_bound(M, s).value, rho, 1e-6 * rho);
+    const MatrixXcd F = random_matrix(2, 3, rng);  // Δ is 3×2
+    const double sv = Eigen::JacobiSVD<MatrixXcd>(F).singularValues()(0);
+    const auto f = BlockStructure::parse("f3x2");
+    EXPECT_NEAR(mu_upper_bound(F, f).value, sv, 1e-9 * sv);
+    EXPECT_NEAR(mu_lower_bound(F, f).value, sv, 1e-9 * sv);
+  }
+}
+
+// Doyle (1982): for at most three full complex blocks, inf_D σ̄(D M D⁻¹) = μ; so the bounds must meet.
+TEST(MuBounds, ThreeFullBlocksBoundsMeet) {
+  std::mt19937_64 rng(11);
+  for (const char* spec : {"f1x1,f2x2,f1x1", "f2x2,f2x1,f1x2", "f1x1,f1x1,f1x1", "f3x3,f1x1"}) {
+    const auto s = BlockStructure::parse(spec);
+    for (int t = 0; t < 10; ++t) {
+      const MatrixXcd M = random_matrix(s.delta_inputs(), s.delta_outputs(), rng);
+      const double ub = mu_upper_bound(M, s).value, lb = mu_lower_bound(M, s).value;
+      EXPECT_LE((ub - lb) / ub, 1e-6) << spec << " trial " << t << ": " << lb << " ≤ μ ≤ " << ub;
+    }
+  }
+}
+
+// Rank one, M = a b*, scalar blocks: I − MΔ is singular iff Σ c_i δ_i = 1 with c_i = conj(b_i) a_i, so
+// μ = min over |θ| < π/2 of (Σ_real |Re(e^{−jθ} c_i)| + Σ_complex |c_i|) / cos θ (a support-function
+// argument; Young 1993 gives the same form with x = tan θ). The minimum is taken on a fine θ grid.
+TEST(MuBounds, RankOneMixedMatchesClosedForm) {
+  std::mt19937_64 rng(5);
+  const auto s = BlockStructure::parse("r1,r1,c1,r1");
+  for (int t = 0; t < 8; ++t) {
+    const Eigen::VectorXcd a = random_matrix(4, 1, rng), b = random_matrix(4, 1, rng);
+    const MatrixXcd M = a * b.adjoint();
+    double exact = std::numeric_limits<double>::infinity();
+    for (int k = -200000; k <= 200000; ++k) {
+      const double theta = 0.5 * M_PI * k / 200001.0;
+      double sum = 0;
+      for (int i = 0; i < 4; ++i) {
+        const cd c = std::conj(b(i)) * a(i);
+        sum += i == 2 ? std::abs(c) : std::abs((std::polar(1.0, -theta) * c).real());
+      }
+      exact = std::min(exact, sum / std::cos(theta));
+    }
+    const double ub = mu_upper_bound(M, s).value, lb = mu_lower_bound(M, s).value;
+    EXPECT_NEAR(ub, exact, 1e-4 * exact) << "trial " << t;
+    EXPECT_LE(lb, exact * (1 + 1e-9)) << "trial " << t;
+    EXPECT_GE(lb, 0.98 * exact) << "trial " << t;
+  }
+}
+
+// Any structure: lower ≤ upper, and every lower bound's Δ singularises I − MΔ with ‖Δ‖ = 1/lower.
+TEST(MuBounds, LowerBoundIsCertifiedAndBelowUpper) {
+  std::mt19937_64 rng(9);
+  int certified = 0, total = 0;
+  for (const char* spec : {"r1,r1,r1", "r1,c1,f2x2", "r2,c2", "c2,f1x2", "r1,r2,f2x1"}) {
+    const auto s = BlockStructure::parse(spec);
+    const detail::SquareStructure sq(s);
+    for (int t = 0; t < 10; ++t, ++total) {
+      const MatrixXcd M = random_matrix(s.delta_inputs(), s.delta_outputs(), rng);
+      const double ub = mu_upper_bound(M, s).value;
+      const LowerBound lb = mu_lower_bound(M, s);
+      EXPECT_LE(lb.value, ub * (1 + 1e-9)) << spec;
+      if (lb.value == 0) continue;
+      ++certified;
+      const MatrixXcd I = MatrixXcd::Identity(M.rows(), M.rows());
+      EXPECT_LE(Eigen::JacobiSVD<MatrixXcd>(I - M * lb.perturbation).singularValues().tail(1)(0), 1e-8) << spec;
+      // Real blocks stay real, and the norm is the one claimed.
+      for (int k = 0; k < s.size(); ++k)
+        if (s.blocks()[k].is_real()) {
+          const cd d = lb.perturbation(s.output_offset(k), s.input_offset(k));
+          EXPECT_LE(std::abs(d.imag()), 1e-12 * std::max(1.0, std::abs(d))) << spec;
+        }
+      Eigen::MatrixXcd square = Eigen::MatrixXcd::Zero(sq.n, sq.n);
+      for (int r = 0; r < sq.n; ++r)
+        for (int c = 0; c < sq.n; ++c)
+          if (sq.w_of[r] >= 0 && sq.z_of[c] >= 0) square(r, c) = lb.perturbation(sq.w_of[r], sq.z_of[c]);
+      EXPECT_NEAR(sq.block_norm(square), 1 / lb.value, 1e-9 / lb.value) << spec;
+    }
+  }
+  EXPECT_GE(certified, total * 8 / 10);  // mixed μ of a complex matrix is rarely 0
+}
+
+// Appendix C: K ∈ (0, 2.39) about its midpoint. Two boundaries: DC (K → 0, M → −1) and the phase crossover,
+// where |M| = K₀/(K_max − K₀) with K_max from bisection on the closed-loop poles.
+TEST(MuSweep, AppendixCBenchmark) {
+  double lo = 1, hi = 10;
+  for (int i = 0; i < 200; ++i) (lti::is_stable(appendix_c_closed_loop(0.5 * (lo + hi))) ? lo : hi) = 0.5 * (lo + hi);
+  const double K_max = lo, K0 = 1.195;
+  const ParametricStudy study = appendix_c_study();
+  MuSweepOptions o;
+  o.fmin_hz = 1e-4, o.fmax_hz = 0.5;
+  const MuSweep s = mu_sweep(study.M, study.blocks, o);
+  EXPECT_NEAR(s.peak_upper, 1.0, 1e-9);
+  EXPECT_NEAR(s.peak_lower, 1.0, 1e-9);
+  EXPECT_EQ(s.peak_upper_frequency_hz, 0.0);
+  EXPECT_TRUE(s.verification.verified) << s.verification.distance;
+  EXPECT_NEAR(s.margin, 1.0, 1e-9);
+  // The spike at the phase crossover is found by the refinement, not the grid.
+  double spike = 0, spike_f = 0;
+  for (const auto& p : s.points)
+    if (p.frequency_hz > 0.1 && p.lower > spike) spike = p.lower, spike_f = p.frequency_hz;
+  EXPECT_NEAR(spike, K0 / (K_max - K0), 1e-7);
+  EXPECT_NEAR(2 * M_PI * spike_f, 1.3248, 1e-3);
+  o.refine = false;
+  double grid_spike = 0;
+  for (const auto& p : mu_sweep(study.M, study.blocks, o).points)
+    if (p.frequency_hz > 0.1) grid_spike = std::max(grid_spike, p.lower);
+  EXPECT_LT(grid_spike, 0.5 * spike) << "the grid alone should miss a zero-width real-μ spike";
+  // Exact margin: δ = −1 (K = 0) is the nearer boundary; the other is (K_max − K₀)/K₀.
+  const ExactMargin exact = exact_real_margin(study.M, study.blocks);
+  ASSERT_TRUE(exact.found);
+  EXPECT_NEAR(exact.value, 1.0, 1e-8);
+}
+
+TEST(MuSweep, BadInputIsNamed) {
+  const ParametricStudy study = appendix_c_study();
+  using testing::invalid_input_message;
+  EXPECT_NE(invalid_input_message([&] { mu_sweep(study.M, BlockStructure::parse("r2"), {}); }).find("2 outputs"), std::string::npos);
+  MuSweepOptions beyond;
+  beyond.fmin_hz = 0.6, beyond.fmax_hz = 2;  // above the 0.5 Hz Nyquist frequency of T = 1 s
+  EXPECT_NE(invalid_input_message([&] { mu_sweep(study.M, study.blocks, beyond); }).find("Nyquist"), std::string::npos);
+  const lti::StateSpace unstable(Eigen::MatrixXd::Constant(1, 1, 0.5), Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1),
+                                 Eigen::MatrixXd::Zero(1, 1));
+  EXPECT_THROW(mu_sweep(unstable, BlockStructure::parse("r1"), {}), NumericalFailure);
+  EXPECT_THROW(exact_real_margin(unstable, BlockStructure::parse("r1")), NumericalFailure);
+  EXPECT_NE(invalid_input_message([&] { exact_real_margin(study.M, BlockStructure::parse("c1")); }).find("real"), std::string::npos);
+  Eigen::MatrixXcd nan = Eigen::MatrixXcd::Zero(1, 1);
+  nan(0, 0) = cd(std::nan(""), 0);
+  EXPECT_NE(invalid_input_message([&] { mu_upper_bound(nan, BlockStructure::parse("r1")); }).find("non-finite"), std::string::npos);
+}
+
+// A second-order continuous loop with one real parameter whose boundary is known in closed form:
+// M = −k/(s² + a s + b + k)... closed with δ: s² + a s + b + k(1 + δ) stays stable while b + k(1+δ) > 0,
+// i.e. δ > −(b + k)/k; the exact margin is (b + k)/k when that is below the other side (none here).
+TEST(MuSweep, ContinuousExactMarginClosedForm) {
+  const double a = 2, b = 1, k = 3;
+  // x' = A x + B w, z = C x: the loop of 1/(s² + a s + b) with gain k, δ scaling the gain: z = −k y.
+  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2), D = Eigen::MatrixXd::Zero(1, 1);
+  A << 0, 1, -(b + k), -a;
+  B << 0, 1;
+  C << -k, 0;
+  const lti::StateSpace M(A, B, C, D);
+  const ExactMargin e = exact_real_margin(M, BlockStructure::parse("r1"));
+  ASSERT_TRUE(e.found);
+  EXPECT_NEAR(e.value, (b + k) / k, 1e-8);
+  EXPECT_NEAR(e.crossing_frequency_hz, 0.0, 1e-6);  // a real pole through s = 0
+  MuSweepOptions o;
+  o.fmin_hz = 1e-4, o.fmax_hz = 10;
+  const MuSweep s = mu_sweep(M, BlockStructure::parse("r1"), o);
+  EXPECT_NEAR(s.peak_upper, k / (b + k), 1e-9);  // at DC, |M(0)| = k/(b + k)
+  EXPECT_NEAR(1 / s.peak_upper, e.value, 1e-8);
+}
+
+}  // namespace
+}  // namespace ambstudio::mu
