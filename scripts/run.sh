@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release
 cmake --build build/release -j2
 mkdir -p out
-./build/release/app/ambstudio-cli benchmark appendix-c --out out/appendix_c.json
+./build/release/app/ambstudio-cli mu --benchmark appendix-c --out out/appendix_c.json
 ./build/release/app/ambstudio-cli figure bode --from resources/examples/appendix_c_plant.json --out out/appendix_c_bode.png
 ./build/release/app/ambstudio-cli simulate --system sensed --duration 1 --rate 10000 \
   --excitation "sweep:amplitude=50e-6,f0=5,f1=300" --out out/sensed_sweep.csv

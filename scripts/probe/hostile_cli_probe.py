@@ -170,7 +170,7 @@ def odd_file_cases():
         (["figure", "bode", "--from", "plant.json", "--out"], [".svg", ".pdf", ".png"]),
         (["figure", "orbit", "--from", "plant.json", "--out"], [".svg"]),
         (["simulate", "--duration", "0.002", "--out"], [".csv", ".mat"]),
-        (["benchmark", "appendix-c", "--out"], [".json"]),
+        (["mu", "--benchmark", "appendix-c", "--out"], [".json"]),
     ]
     for kind in ["fifo", "dir", "chardev", "dangling", "loop"]:
         for prefix, exts in outputs:
@@ -406,7 +406,7 @@ def main():
                    (["figure", "bode", "--from", "plant.json", "--out", "o.png"], "o.png"),
                    (["simulate", "--duration", "0.05", "--out", "r.csv"], "r.csv"),
                    (["simulate", "--duration", "0.05", "--rate", "100000", "--out", "r.mat"], "r.mat"),
-                   (["benchmark", "appendix-c", "--out", "b.json"], "b.json")]
+                   (["mu", "--benchmark", "appendix-c", "--out", "b.json"], "b.json")]
         for args, outname in writers:
             ref = base_case(f"full disk reference: {' '.join(args)}", ["--json"] + args, [0], timeout=30,
                             expect=[outname.encode()])
