@@ -139,7 +139,7 @@ LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, con
 // certifies 1/max |d_b|. This is what finds real (and mixed) μ, where no eigenvalue of M Q is real at the
 // vertices the power iteration visits.
 LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
-                                   const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance) {
+                                   const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance, int shrink_steps) {
   const int k = int(s.blocks.size());
   std::vector<MatrixXcd> shape(k);
   VectorXcd d(k);
@@ -202,7 +202,7 @@ LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& str
   };
   certify(d);
   double shrink = 0.9;
-  for (int step = 0; step < 300 && shrink < 0.9999; ++step) {
+  for (int step = 0; step < shrink_steps && shrink < 0.9999; ++step) {
     VectorXcd trial = d;
     const double norm = trial.cwiseAbs().maxCoeff();
     for (int i = 0; i < k; ++i)  // clip the largest entries to shrink·norm
@@ -328,7 +328,32 @@ LowerBound mu_lower_bound(const MatrixXcd& M, const BlockStructure& structure, c
         if (start >= 2 && b.kind == BlockKind::RepeatedReal)
           from.block(b.offset, b.offset, b.size, b.size) =
               MatrixXcd::Identity(b.size, b.size) * std::uniform_real_distribution<double>(-1, 1)(rng);
-      const LowerBound c = singular_set_projection(M, structure, s, Ms, from, options.real_tolerance);
+      const LowerBound c = singular_set_projection(M, structure, s, Ms, from, options.real_tolerance, 300);
+      if (c.value > best.value) best = c;
+    }
+  }
+  return best;
+}
+
+LowerBound mu_lower_bound_from(const MatrixXcd& M, const BlockStructure& structure, const MatrixXcd& Q,
+                               const LowerBoundOptions& options) {
+  structure.require_fits(int(M.rows()), int(M.cols()), "mu_lower_bound_from: M");
+  const detail::SquareStructure s(structure);
+  const MatrixXcd Ms = s.pad(M);
+  LowerBound best = certify_direction(M, structure, Q, options.real_tolerance);
+  if (structure.has_real_blocks()) {
+    const LowerBound c = singular_set_projection(M, structure, s, Ms, Q, options.real_tolerance, 60);
+    if (c.value > best.value) best = c;
+  } else {
+    // The power iteration from the right vector of Q's top eigenvalue.
+    Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * Q);
+    Eigen::Index top = 0;
+    for (Eigen::Index i = 1; i < s.n; ++i)
+      if (std::abs(eig.eigenvalues()(i)) > std::abs(eig.eigenvalues()(top))) top = i;
+    const VectorXcd b = Q * eig.eigenvectors().col(top);
+    if (b.norm() > 0) {
+      const LowerBound c = certify_direction(M, structure, power_iteration(s, Ms, b.normalized(), 5 * options.iterations),
+                                             options.real_tolerance);
       if (c.value > best.value) best = c;
     }
   }

@@ -32,6 +32,11 @@ struct LowerBound {
 LowerBound mu_lower_bound(const Eigen::MatrixXcd& M, const BlockStructure& structure,
                           const LowerBoundOptions& options = {});
 
+/// One local search from a given unit-norm Q (square structure), e.g. the worst direction at a neighbouring
+/// frequency: much cheaper than mu_lower_bound's multi-start, and as certified.
+LowerBound mu_lower_bound_from(const Eigen::MatrixXcd& M, const BlockStructure& structure, const Eigen::MatrixXcd& Q,
+                               const LowerBoundOptions& options = {});
+
 /// The bound certified by one unit-norm direction Q (square structure) at M, or value 0 if M Q has no
 /// admissible eigenvalue. Used by mu_sweep to re-evaluate a direction at a nearby frequency.
 LowerBound certify_direction(const Eigen::MatrixXcd& M, const BlockStructure& structure, const Eigen::MatrixXcd& Q,

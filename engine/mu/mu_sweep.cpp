@@ -28,16 +28,16 @@ class PointEvaluator {
 
   MatrixXcd matrix(double f_hz) const { return tf_.at_frequency(f_hz); }
 
-  Evaluated evaluate(double f_hz, const Evaluated* neighbour) const {
+  Evaluated evaluate(double f_hz, const Evaluated* neighbour, bool full_lower_bound = true) const {
     const MatrixXcd Mf = matrix(f_hz);
     Evaluated e;
     e.point.frequency_hz = f_hz;
     const UpperBound ub = mu_upper_bound(Mf, s_, o_.upper, neighbour ? neighbour->scalings : std::vector<double>{});
     e.scalings = ub.scaling_parameters;
-    e.lower = mu_lower_bound(Mf, s_, o_.lower);
-    // The neighbour's worst direction is often still the worst one here: try it too.
+    if (full_lower_bound || !neighbour || neighbour->lower.value == 0) e.lower = mu_lower_bound(Mf, s_, o_.lower);
+    // The neighbour's worst direction is often still the worst one here: continue it too.
     if (neighbour && neighbour->lower.value > 0) {
-      LowerBound again = certify_direction(Mf, s_, neighbour->lower.direction, o_.lower.real_tolerance);
+      LowerBound again = mu_lower_bound_from(Mf, s_, neighbour->lower.direction, o_.lower);
       if (again.value > e.lower.value) e.lower = again;
     }
     e.point.upper = ub.value;
@@ -133,7 +133,8 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
   evaluated.reserve(grid.size());
   for (std::size_t k = 0; k < grid.size(); ++k) {
     o.cancel.throw_if_cancelled();
-    evaluated.push_back(ev.evaluate(grid[k], k ? &evaluated.back() : nullptr));
+    const bool full = o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
+    evaluated.push_back(ev.evaluate(grid[k], k ? &evaluated.back() : nullptr, full));
     if (o.progress && k % 50 == 0) o.progress(0.9 * double(k) / double(grid.size()), "μ at " + std::to_string(grid[k]) + " Hz");
   }
 
@@ -153,7 +154,7 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
           const cd a = top_eigenvalue(M_lo, Q), b = top_eigenvalue(M_hi, Q);
           if (a.imag() == 0 || b.imag() == 0 || (a.imag() > 0) == (b.imag() > 0)) continue;
           const double f = real_crossing(ev, sq, Q, grid[k], grid[k + 1]);
-          Evaluated e = ev.evaluate(f, &evaluated[k]);
+          Evaluated e = ev.evaluate(f, &evaluated[k], false);
           const LowerBound at = certify_direction(ev.matrix(f), structure, Q, 1e-6);
           if (at.value > e.lower.value) e.lower = at, e.point.lower = at.value, e.point.upper = std::max(e.point.upper, at.value);
           e.point.refined = true;
@@ -165,17 +166,22 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
         }
       }
     }
-    // The upper bound's grid peak: golden-section search on log f between its neighbours.
+    // The upper bound's grid peak: the full lower bound there and at its neighbours, then a golden-section
+    // search on log f between the neighbours.
     std::size_t k = 0;
     for (std::size_t i = 1; i < evaluated.size(); ++i)
       if (evaluated[i].point.upper > evaluated[k].point.upper) k = i;
+    for (std::size_t i = k > 0 ? k - 1 : 0; i <= std::min(k + 1, evaluated.size() - 1); ++i) {
+      Evaluated again = ev.evaluate(grid[i], i > 0 ? &evaluated[i - 1] : nullptr, true);
+      if (again.point.lower > evaluated[i].point.lower) evaluated[i] = std::move(again);
+    }
     if (k > 0 && k + 1 < evaluated.size() && grid[k - 1] > 0) {
       double a = std::log(grid[k - 1]), b = std::log(grid[k + 1]);
       const double r = 0.5 * (std::sqrt(5.0) - 1);
       Evaluated best = evaluated[k];
       for (int it = 0; it < 25; ++it) {
         const double x1 = b - r * (b - a), x2 = a + r * (b - a);
-        Evaluated e1 = ev.evaluate(std::exp(x1), &evaluated[k]), e2 = ev.evaluate(std::exp(x2), &evaluated[k]);
+        Evaluated e1 = ev.evaluate(std::exp(x1), &evaluated[k], false), e2 = ev.evaluate(std::exp(x2), &evaluated[k], false);
         if (e1.point.upper >= e2.point.upper) b = x2;
         else a = x1;
         for (auto* e : {&e1, &e2})

@@ -28,6 +28,10 @@ struct MuSweepOptions {
   bool refine = true;
   UpperBoundOptions upper;
   LowerBoundOptions lower;
+  /// The full multi-start lower bound at every this many grid points, at the upper bound's grid peak and
+  /// its neighbours; the points between continue the neighbour's worst perturbation (one local search).
+  /// Every point's lower bound is certified either way. 1: multi-start everywhere.
+  int full_lower_bound_every = 10;
   /// The relative gap (upper − lower)/upper at the peak above which the result carries a warning.
   double gap_warning = 0.1;
   jobs::CancellationToken cancel;
