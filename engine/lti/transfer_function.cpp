@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "lti/analysis.hpp"
 #include "lti/frequency_response.hpp"
+#include "lti/interconnect.hpp"
 
 namespace ambstudio::lti {
 namespace {
@@ -21,6 +23,74 @@ std::complex<double> polyval(const std::vector<double>& c, std::complex<double> 
 std::vector<double> trim_leading_zeros(std::vector<double> c, double tol) {
   while (c.size() > 1 && std::abs(c.front()) <= tol) c.erase(c.begin());
   return c;
+}
+
+// A real factor of a polynomial: s + c0 (degree 1) or s² + c1 s + c0 (degree 2).
+struct RealFactor {
+  int degree = 1;
+  double c1 = 0.0, c0 = 0.0;
+};
+
+// The real factors of the monic polynomial with these roots: a conjugate pair gives one quadratic, and the
+// real roots are paired into quadratics too (in ascending order), leaving at most one linear factor.
+std::vector<RealFactor> real_factors(const std::vector<std::complex<double>>& roots, const std::string& what) {
+  std::vector<double> real;
+  std::vector<std::complex<double>> upper, lower;
+  for (const auto r : roots) {
+    require(std::isfinite(r.real()) && std::isfinite(r.imag()), "zero-pole-gain", what + " must be finite");
+    if (r.imag() == 0.0) real.push_back(r.real());
+    else (r.imag() > 0 ? upper : lower).push_back(r);
+  }
+  std::vector<RealFactor> factors;
+  for (const auto r : upper) {
+    const auto partner = std::find_if(lower.begin(), lower.end(), [r](std::complex<double> q) {
+      return std::abs(q - std::conj(r)) <= 1e-9 * std::max(1.0, std::abs(r));
+    });
+    require(partner != lower.end(), "zero-pole-gain",
+            what + " " + format_number(r.real()) + "+" + format_number(r.imag()) +
+                "j has no complex conjugate (a real system needs both)");
+    lower.erase(partner);
+    factors.push_back({2, -2 * r.real(), std::norm(r)});
+  }
+  require(lower.empty(), "zero-pole-gain", what + " with negative imaginary part have no complex conjugate");
+  std::sort(real.begin(), real.end());
+  for (std::size_t k = 0; k + 1 < real.size(); k += 2) factors.push_back({2, -(real[k] + real[k + 1]), real[k] * real[k + 1]});
+  if (real.size() % 2 == 1) factors.push_back({1, 0.0, -real.back()});
+  return factors;
+}
+
+// √|c0| (second order) or |c0| (first order); 1 for a root at 0.
+double natural_frequency(const RealFactor& f) {
+  return f.c0 == 0.0 ? 1.0 : f.degree == 1 ? std::abs(f.c0) : std::sqrt(std::abs(f.c0));
+}
+
+// The section num(s)/den(s) / scale with a monic den of degree 1 or 2 and a monic num of lower or equal
+// degree (none: num = 1), where scale = |num/den| at the natural frequency w of den (√|a0|, or |a0| for
+// first order; 1 for a root at 0): every section has unit gain there, so that the signals between sections
+// stay of the order of the input whatever the spread of the roots (the gain takes the product of the
+// scales). Second order: x1' = w x2, x2' = −(a0/w) x1 − a1 x2 + w u, whose entries scale with w rather than
+// with a0 = w², as in the controllable canonical form; first order x' = −a0 x + w u. Below w the states are
+// of the order of the input.
+StateSpace section(const RealFactor& den, const RealFactor* num, double& scale) {
+  const double b2 = num && num->degree == 2 ? 1.0 : 0.0;
+  const double b1 = !num ? 0.0 : num->degree == 2 ? num->c1 : 1.0, b0 = num ? num->c0 : 1.0;
+  const double w = natural_frequency(den);
+  const std::complex<double> s(0.0, w);
+  const std::complex<double> den_at = den.degree == 1 ? s + den.c0 : s * s + den.c1 * s + den.c0;
+  scale = std::abs((b2 * s * s + b1 * s + b0) / den_at);
+  if (!(scale > 0.0 && std::isfinite(scale))) scale = 1.0;  // a zero at w (a notch): no normalization
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(den.degree, 1), D(1, 1);
+  B(den.degree - 1, 0) = w;
+  if (den.degree == 1) {
+    D(0, 0) = b1 / scale;
+    return StateSpace(Eigen::MatrixXd::Constant(1, 1, -den.c0), B,
+                      Eigen::MatrixXd::Constant(1, 1, (b0 - b1 * den.c0) / w / scale), D);
+  }
+  Eigen::MatrixXd A(2, 2), C(1, 2);
+  A << 0.0, w, -den.c0 / w, -den.c1;
+  C << (b0 - b2 * den.c0) / (w * w) / scale, (b1 - b2 * den.c1) / w / scale;
+  D(0, 0) = b2 / scale;
+  return StateSpace(A, B, C, D);
 }
 
 bool stable_point(std::complex<double> p, bool discrete) { return discrete ? std::abs(p) < 1.0 : p.real() < 0.0; }
@@ -144,6 +214,43 @@ Converted<ZeroPoleGain> to_zero_pole_gain(const StateSpace& sys, int output, int
   Converted<ZeroPoleGain> r{z, {}};
   r.quality = assess(ch, [&](std::complex<double> x) { return r.value(x); }, z.poles);
   return r;
+}
+
+StateSpace to_state_space(const ZeroPoleGain& zpk) {
+  require(zpk.Ts == 0.0, "zero-pole-gain", "only continuous models are realized as sections (Ts = 0)");
+  std::string counts = "improper: ";
+  counts += std::to_string(zpk.zeros.size());
+  counts += " zeros and ";
+  counts += std::to_string(zpk.poles.size());
+  require(zpk.zeros.size() <= zpk.poles.size(), "zero-pole-gain", counts + " poles");
+  require(std::isfinite(zpk.gain), "zero-pole-gain", "the gain must be finite");
+  std::vector<RealFactor> dens = real_factors(zpk.poles, "poles"), nums = real_factors(zpk.zeros, "zeros");
+  // Each numerator factor goes with the free denominator factor nearest to it in natural frequency (as
+  // scipy's zpk2sos pairs roots), so that a section's own zeros and poles largely compensate and no section
+  // attenuates what the next must restore. Quadratic numerators first, with quadratic denominators (there are
+  // never fewer of those: the zeros are at most as many as the poles and at most one factor of each is
+  // linear), then the linear one, with any free denominator.
+  std::stable_sort(nums.begin(), nums.end(), [](const RealFactor& a, const RealFactor& b) { return a.degree > b.degree; });
+  std::vector<const RealFactor*> num_of(dens.size(), nullptr);
+  for (const RealFactor& n : nums) {
+    std::size_t best = dens.size();
+    for (std::size_t d = 0; d < dens.size(); ++d) {
+      if (num_of[d] != nullptr || dens[d].degree < n.degree) continue;
+      if (best == dens.size() || std::abs(std::log(natural_frequency(dens[d]) / natural_frequency(n))) <
+                                     std::abs(std::log(natural_frequency(dens[best]) / natural_frequency(n))))
+        best = d;
+    }
+    num_of[best] = &n;
+  }
+  double gain = zpk.gain;
+  StateSpace sys = StateSpace::gain(Eigen::MatrixXd::Constant(1, 1, 1.0));
+  for (std::size_t d = 0; d < dens.size(); ++d) {
+    double scale = 1.0;
+    sys = series(sys, section(dens[d], num_of[d], scale));
+    gain *= scale;
+  }
+  require(std::isfinite(gain), "zero-pole-gain", "the gain of the normalized sections overflows");
+  return series(sys, StateSpace::gain(Eigen::MatrixXd::Constant(1, 1, gain)));
 }
 
 StateSpace to_state_space(const TransferFunction& tf) {

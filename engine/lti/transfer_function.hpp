@@ -48,6 +48,11 @@ Converted<ZeroPoleGain> to_zero_pole_gain(const StateSpace& sys, int output = 0,
 
 /// Observable canonical realization of a proper SISO transfer function. Throws InvalidInput if improper.
 StateSpace to_state_space(const TransferFunction& tf);
+/// Realization of a proper real zero-pole-gain model as a cascade of first- and second-order sections
+/// (conjugate pairs and pairs of real roots as quadratics), without expanding the polynomials: well
+/// conditioned for dozens of poles spread over decades (section 3.7.2, footnote 14 of section 4.4.3).
+/// Continuous only. Throws InvalidInput if improper, discrete, or a complex root lacks its conjugate.
+StateSpace to_state_space(const ZeroPoleGain& zpk);
 
 /// Monic polynomial with the given roots (complex-conjugate pairs give real coefficients).
 std::vector<double> poly_from_roots(const std::vector<std::complex<double>>& roots);

@@ -480,6 +480,39 @@ TEST(TransferFunction, WellConditionedAndIllConditionedConversions) {
   EXPECT_FALSE(bad.quality.warning.empty());
 }
 
+// Reference: the zero-pole-gain product itself, k·Π(jω − zᵢ)/Π(jω − pᵢ), evaluated directly.
+TEST(TransferFunction, SectionCascadeOfZeroPoleGainReproducesItsResponse) {
+  const auto error_of = [](const ZeroPoleGain& zpk, const StateSpace& sys) {
+    const TransferMatrixEvaluator eval(sys);
+    double worst = 0;
+    for (double f : logspace_hz(1e-2, 1e5, 200)) {
+      const cd expected = zpk(cd(0, 2 * std::numbers::pi * f));
+      worst = std::max(worst, std::abs(eval.at_frequency(f)(0, 0) - expected) / std::abs(expected));
+    }
+    return worst;
+  };
+  const auto matches = [&](const ZeroPoleGain& zpk) {
+    const StateSpace sys = to_state_space(zpk);
+    EXPECT_EQ(sys.num_states(), static_cast<int>(zpk.poles.size()));
+    return error_of(zpk, sys);
+  };
+  // Mixed: a complex zero pair against real poles, a real zero against a complex pole pair, odd counts.
+  EXPECT_LT(matches({{cd(-3, 40), cd(-3, -40), -7.0}, {-1.0, -20.0, cd(-5, 300), cd(-5, -300), -900.0}, 2.5}), 1e-10);
+  EXPECT_LT(matches({{-2.0, -50.0}, {-10.0, -10.0}, 4.0}), 1e-10);  // biproper, repeated pole
+  EXPECT_LT(matches({{}, {}, -3.0}), 1e-14);                        // a gain
+  // 40 real poles and 30 real zeros spread over six decades, as the thesis fitter of section 4.4.3 gives:
+  // the expanded polynomials would lose the response (section 3.7.2); the cascade keeps it.
+  ZeroPoleGain many{{}, {}, 1.0};
+  for (int k = 0; k < 40; ++k) many.poles.push_back(-std::pow(10.0, -1.0 + 6.0 * k / 39));
+  for (int k = 0; k < 30; ++k) many.zeros.push_back(-1.1 * std::pow(10.0, -1.0 + 6.0 * k / 39));
+  EXPECT_LT(matches(many), 1e-7);
+  EXPECT_GT(error_of(many, to_state_space(TransferFunction{poly_from_roots(many.zeros), poly_from_roots(many.poles)})), 1e-2);
+
+  EXPECT_THROW(to_state_space(ZeroPoleGain{{-1.0, -2.0}, {-3.0}, 1.0}), InvalidInput);      // improper
+  EXPECT_THROW(to_state_space(ZeroPoleGain{{}, {cd(-1, 2)}, 1.0}), InvalidInput);           // no conjugate
+  EXPECT_THROW(to_state_space(ZeroPoleGain{{}, {-1.0}, 1.0, 0.01}), InvalidInput);          // discrete
+}
+
 TEST(FrequencyResponse, HessenbergEvaluationMatchesDirectSolve) {
   const StateSpace s = random_stable(30, 4, 3, 5);
   TransferMatrixEvaluator G(s);
