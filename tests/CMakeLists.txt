@@ -41,6 +41,8 @@ ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
 ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp)
 ambstudio_engine_test(ident SOURCES engine/test_ident.cpp)
+ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
+target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 
