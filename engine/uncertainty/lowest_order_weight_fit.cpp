@@ -13,7 +13,8 @@ namespace ambstudio::uncertainty {
 namespace {
 
 constexpr double kDbPerLn = 10.0 / std::numbers::ln10;  // 10·log10(x) = kDbPerLn·ln(x)
-const double kLnRange = std::log(1000.0);                // corners and ζ within 10^±3 of their range
+const double kCornerMargin = std::log(10.0);  // corners within a decade below and above the data
+const double kLnZetaMin = std::log(1e-3), kLnZetaMax = std::log(10.0);  // ζ: a sharp mode … roots 400 times apart
 constexpr double kTemperatures[] = {2.0, 0.5, 0.1, 0.02};  // soft-max smoothing τ [dB]
 constexpr int kBins = 256;  // log-frequency bins of the reduced problem
 constexpr int kIterationsPerTemperature = 200;
@@ -43,7 +44,7 @@ struct Group {
     }
     const double a = first->omega0, w0 = std::sqrt(a * omega);
     sections.erase(first);
-    sections.insert(sections.begin(), Section{w0, std::min((a + omega) / (2 * w0), 999.0)});
+    sections.insert(sections.begin(), Section{w0, std::min((a + omega) / (2 * w0), 9.99)});
   }
 };
 
@@ -54,7 +55,7 @@ struct Candidate {
 };
 
 // The fitting problem on the samples: ln ω, the ETFE m and the upper envelope U in dB, and the maps between the
-// unconstrained parameters θ and the sections (ln ω₀ = centre + half·tanh θ, ln ζ = ln 1000·tanh θ).
+// unconstrained parameters θ and the sections (ln ω₀ = centre + half·tanh θ, ln ζ likewise within its bounds).
 struct Problem {
   Eigen::VectorXd log_omega, m, U;
   double centre = 0, half = 0;
@@ -62,7 +63,15 @@ struct Problem {
   double corner_parameter(double omega0) const {
     return std::atanh(std::clamp((std::log(omega0) - centre) / half, -1 + 1e-12, 1 - 1e-12));
   }
-  static double damping_parameter(double zeta) { return std::atanh(std::clamp(std::log(zeta) / kLnRange, -1 + 1e-12, 1 - 1e-12)); }
+  static double damping_parameter(double zeta) {
+    const double mid = (kLnZetaMin + kLnZetaMax) / 2, span = (kLnZetaMax - kLnZetaMin) / 2;
+    return std::atanh(std::clamp((std::log(zeta) - mid) / span, -1 + 1e-12, 1 - 1e-12));
+  }
+  static double damping(double parameter, double* dlog_dparameter) {
+    const double mid = (kLnZetaMin + kLnZetaMax) / 2, span = (kLnZetaMax - kLnZetaMin) / 2, u = std::tanh(parameter);
+    if (dlog_dparameter) *dlog_dparameter = span * (1 - u * u);
+    return std::exp(mid + span * u);
+  }
 
   Eigen::VectorXd parameters(const Candidate& c) const {
     std::vector<double> theta;
@@ -81,7 +90,7 @@ struct Problem {
     for (Group* g : {&c.poles, &c.zeros})
       for (Section& s : g->sections) {
         s.omega0 = std::exp(centre + half * std::tanh(theta(p++)));
-        if (s.second_order()) s.zeta = std::exp(kLnRange * std::tanh(theta(p++)));
+        if (s.second_order()) s.zeta = damping(theta(p++), nullptr);
       }
     return c;
   }
@@ -105,7 +114,8 @@ struct Problem {
           p += 1;
           continue;
         }
-        const double u = std::tanh(theta(p + 1)), zeta = std::exp(kLnRange * u), dlogzeta = kLnRange * (1 - u * u);
+        double dlogzeta = 0;
+        const double zeta = damping(theta(p + 1), &dlogzeta);
         const double z2 = zeta * zeta;
         for (Eigen::Index k = 0; k < n; ++k) {
           const double r = std::exp(2 * (log_omega(k) - log_w0));
@@ -283,7 +293,7 @@ WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWe
   problem.U = upper_envelope(data, options.peaks);
   const double lo = problem.log_omega(0), hi = problem.log_omega(problem.log_omega.size() - 1);
   problem.centre = (lo + hi) / 2;
-  problem.half = (hi - lo) / 2 + kLnRange;
+  problem.half = (hi - lo) / 2 + kCornerMargin;
   const Problem fast = reduced(problem);
 
   // best[z]: the best fit with the current number of poles and z zeros.
@@ -308,9 +318,9 @@ WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWe
           if (under == over) break;
         }
       }
-      if (zeros < static_cast<int>(previous.size())) {  // one more pole, a decade above the data
+      if (zeros < static_cast<int>(previous.size())) {  // one more pole, at the top of the data
         Candidate s = previous[zeros];
-        s.poles.insert_real_root(10 * std::exp(hi));
+        s.poles.insert_real_root(std::exp(hi));
         starts.push_back(s);
       }
       if (starts.empty()) starts.push_back(spread_start(problem, order, zeros));  // order 1

@@ -12,11 +12,12 @@
 //   For a shape F (W in dB without its gain), the smallest gain that covers every sample is g = max_k(m_k − F_k),
 //   and the over-bound is then J = max_k(m_k − F_k) + max_k(F_k − U_k): the band [m, U + J] that F fits. J is
 //   minimized over the corners and dampings by quasi-Newton (BFGS) on its soft-max smoothing
-//   τ·ln Σ exp(·/τ), with τ lowered from 3 dB to 0.01 dB; corners are kept within 10⁻³ … 10³ times the data's
-//   frequency range and ζ within 10⁻³ … 10³ by tanh maps.
+//   τ·ln Σ exp(·/τ), with τ lowered from 2 dB to 0.02 dB, on the samples that can bind (in each of 256
+//   log-frequency bins the highest sample and the one with the lowest U); corners are kept within a decade below
+//   and above the data and ζ within 10⁻³ … 10 by tanh maps, so that W does not run off beyond the data.
 //   Starting points at n poles: the best fit of n − 1 poles with one more pole–zero pair that cancels exactly
-//   (inserted where the fit binds: so n never does worse than n − 1) and with one more pole above the data, and
-//   corners spread evenly over the data (the only start at n = 1).
+//   (inserted where the fit binds: so n never does worse than n − 1) and with one more pole at the top of the
+//   data; at n = 1, the corners spread evenly over the data.
 #include "uncertainty/weight_fit.hpp"
 
 namespace ambstudio::uncertainty {
