@@ -9,7 +9,7 @@ packages=(
   qtbase5-dev libqt5svg5-dev libqwt-qt5-dev
   libeigen3-dev libsundials-dev libosmesa6-dev
   libgtest-dev googletest libbenchmark-dev
-  nlohmann-json3-dev libmatio-dev libfftw3-dev libcli11-dev libtbb-dev
+  nlohmann-json3-dev libmatio-dev libfftw3-dev libcli11-dev libtbb-dev libboost-dev
 )
 
 missing=()

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "core/errors.hpp"
+#include "stats/binomial_interval.hpp"
 #include "stats/fit_measures.hpp"
 #include "stats/moments.hpp"
 #include "stats/run_test.hpp"
@@ -122,4 +124,79 @@ TEST(FitMeasures, RSquaredGainAndHyperplane) {
   EXPECT_NEAR((gw.array() - 3.0).abs().maxCoeff(), 0.0, 1e-12);
   EXPECT_THROW(fit_hyperplane(U.topRows(3), U.topRows(3)), InvalidInput);
   EXPECT_THROW(r_squared(y, yh.topRows(2)), InvalidInput);
+}
+
+// The binomial tail P(X ≥ k) or P(X ≤ k) for X ~ Binomial(n, p), summed term by term in logarithms: the
+// definition the Clopper–Pearson bounds solve, independent of the beta quantiles that compute them.
+namespace {
+double binomial_tail(long long k, long long n, double p, bool upper_tail) {
+  double sum = 0;
+  for (long long j = upper_tail ? k : 0; j <= (upper_tail ? n : k); ++j)
+    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) + j * std::log(p) +
+                    (n - j) * std::log1p(-p));
+  return sum;
+}
+}  // namespace
+
+TEST(ClopperPearson, ClosedFormsAtTheEdges) {
+  // Beta(1, n) and Beta(n, 1) have closed-form quantiles: for k = 0, 1, n − 1, n the bounds are roots.
+  for (long long n : {1, 2, 10, 100, 1000}) {
+    EXPECT_DOUBLE_EQ(clopper_pearson(0, n).lower, 0.0);
+    EXPECT_NEAR(clopper_pearson(0, n).upper, 1 - std::pow(0.025, 1.0 / n), 1e-13) << n;
+    EXPECT_NEAR(clopper_pearson(n, n).lower, std::pow(0.025, 1.0 / n), 1e-13) << n;
+    EXPECT_DOUBLE_EQ(clopper_pearson(n, n).upper, 1.0);
+    if (n < 2) continue;
+    EXPECT_NEAR(clopper_pearson(1, n).lower, 1 - std::pow(0.975, 1.0 / n), 1e-13) << n;
+    EXPECT_NEAR(clopper_pearson(n - 1, n).upper, std::pow(0.975, 1.0 / n), 1e-13) << n;
+  }
+  // 90 %: α/2 = 0.05.
+  EXPECT_NEAR(clopper_pearson(0, 20, 0.9).upper, 1 - std::pow(0.05, 1.0 / 20), 1e-13);
+}
+
+TEST(ClopperPearson, PublishedValues) {
+  // R 4.x, binom.test(5, 10)$conf.int: 0.1870860 0.8129140 (symmetric, as k = n/2 must give).
+  const BinomialInterval half = clopper_pearson(5, 10);
+  EXPECT_NEAR(half.lower, 0.1870860, 5e-8);
+  EXPECT_NEAR(half.upper, 0.8129140, 5e-8);
+  EXPECT_NEAR(half.lower + half.upper, 1.0, 1e-14);
+  // The rule of three: for k = 0 of large n the 95 % upper bound (one-sided α = 0.025 here) → −ln(0.025)/n.
+  EXPECT_NEAR(clopper_pearson(0, 100000).upper * 100000, -std::log(0.025), 1e-3);
+}
+
+TEST(ClopperPearson, BoundsSolveTheBinomialTails) {
+  for (const auto& [k, n] : {std::pair<long long, long long>{1, 7}, {3, 10}, {17, 50}, {51, 100}, {85, 100},
+                            {12, 100}, {333, 1000}, {999, 1000}}) {
+    const BinomialInterval b = clopper_pearson(k, n);
+    EXPECT_LT(b.lower, double(k) / n);
+    EXPECT_GT(b.upper, double(k) / n);
+    EXPECT_NEAR(binomial_tail(k, n, b.lower, true), 0.025, 1e-10) << k << "/" << n;
+    EXPECT_NEAR(binomial_tail(k, n, b.upper, false), 0.025, 1e-10) << k << "/" << n;
+  }
+}
+
+TEST(ClopperPearson, CoversEveryProportionWithAtLeastTheConfidence) {
+  // Exact coverage for n = 30: Σ_k P(X = k | p) over the k whose interval holds p, on a grid of p. The
+  // interval is conservative: never below 95 %.
+  const long long n = 30;
+  std::vector<BinomialInterval> intervals;
+  for (long long k = 0; k <= n; ++k) intervals.push_back(clopper_pearson(k, n));
+  double lowest = 1;
+  for (int i = 1; i < 1000; ++i) {
+    const double p = i / 1000.0;
+    double coverage = 0;
+    for (long long k = 0; k <= n; ++k)
+      if (intervals[k].lower <= p && p <= intervals[k].upper)
+        coverage += binomial_tail(k, n, p, true) - (k < n ? binomial_tail(k + 1, n, p, true) : 0.0);
+    lowest = std::min(lowest, coverage);
+  }
+  EXPECT_GE(lowest, 0.95);
+  EXPECT_LT(lowest, 0.96);  // and not absurdly wide: the minimum comes close to the nominal level
+}
+
+TEST(ClopperPearson, RefusesImpossibleCounts) {
+  EXPECT_THROW(clopper_pearson(0, 0), InvalidInput);
+  EXPECT_THROW(clopper_pearson(-1, 10), InvalidInput);
+  EXPECT_THROW(clopper_pearson(11, 10), InvalidInput);
+  EXPECT_THROW(clopper_pearson(1, 10, 1.0), InvalidInput);
+  EXPECT_THROW(clopper_pearson(1, 10, std::nan("")), InvalidInput);
 }
