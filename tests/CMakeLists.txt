@@ -41,6 +41,7 @@ ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
 ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp)
 ambstudio_engine_test(ident SOURCES engine/test_ident.cpp)
+ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 

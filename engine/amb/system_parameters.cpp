@@ -193,6 +193,12 @@ double number_value(const SystemParameters& p, const std::string& key) {
   throw InvalidInput("system: '" + key + "' is not a number key");
 }
 
+void set_number_value(SystemParameters& p, const std::string& key, double value) {
+  for (const auto& k : number_keys())
+    if (key == k.key) return void(p.*k.member = value);
+  throw InvalidInput("system: '" + key + "' is not a number key");
+}
+
 const std::vector<ParameterInfo>& parameter_catalogue() {
   static const std::vector<ParameterInfo> c = [] {
     std::vector<ParameterInfo> v;

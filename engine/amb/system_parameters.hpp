@@ -87,6 +87,9 @@ bool switch_value(const SystemParameters& p, const std::string& key);
 /// The value of number key `key` in p (SI units, as parameter_catalogue). Throws InvalidInput for a key
 /// that is not a number key.
 double number_value(const SystemParameters& p, const std::string& key);
+/// Sets number key `key` of p to `value` (not validated: call validate). Throws InvalidInput for a key that
+/// is not a number key.
+void set_number_value(SystemParameters& p, const std::string& key, double value);
 
 /// Names of the bundled systems ("sensed", "self_sensing").
 std::vector<std::string> bundled_system_names();

@@ -181,6 +181,18 @@ TEST(SystemParameters, NumberValueReadsEveryNumberKeyAndRefusesOthers) {
   EXPECT_THROW(number_value(p, "no_such_key"), InvalidInput);
 }
 
+TEST(SystemParameters, SetNumberValueWritesTheKeyNumberValueReads) {
+  SystemParameters p = load_system("sensed");
+  for (const auto& info : parameter_catalogue()) {
+    if (info.is_switch) continue;
+    set_number_value(p, info.key, number_value(p, info.key) + 0.5);
+    EXPECT_EQ(number_value(p, info.key), number_value(load_system("sensed"), info.key) + 0.5) << info.key;
+  }
+  EXPECT_EQ(p.kd, 38.5);  // sensed.json: kd = 38
+  EXPECT_THROW(set_number_value(p, "saturation", 1), InvalidInput);
+  EXPECT_THROW(set_number_value(p, "no_such_key", 1), InvalidInput);
+}
+
 // Every number key has a range; values outside it are refused before a run, with the range and unit in
 // the message (1e308 printed as 1e+308, not as 309 digits). The coils' L/R must exceed the fixed step:
 // one turn per pole gives L = N²·P(0,0) about 1.3e-5 s at 0.2 ohm, below the 25 us step.
