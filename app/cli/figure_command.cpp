@@ -1,7 +1,8 @@
 // `ambstudio-cli figure KIND --from RESULT.json --out FILE.png|svg|pdf [--width --height --dpi]`.
 // Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat);
 // force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
-// fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum).
+// fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum);
+// montecarlo (from a result file of `ambstudio-cli montecarlo --out`).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
@@ -13,6 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
 #include "signals/excitation_spec.hpp"
+#include "validate/monte_carlo_json.hpp"
 #include "io/model_file.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/display_units.hpp"
@@ -20,6 +22,7 @@
 #include "widgets/force_surface_view.hpp"
 #include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/headless_application.hpp"
+#include "widgets/monte_carlo_plot.hpp"
 #include "widgets/time_series_plot.hpp"
 #include "io/time_series.hpp"
 
@@ -112,6 +115,20 @@ CommandResult fagraph_figure(const FigureArgs& a) {
   return r;
 }
 
+CommandResult montecarlo_figure(const FigureArgs& a) {
+  const validate::MonteCarloResult result =
+      validate::result_from_json(io::parse_json_text(io::read_text_file(a.from), a.from), a.from);
+  widgets::MonteCarloPlot plot;
+  plot.resize(a.size.width, a.size.height);
+  plot.set_result(result);
+  widgets::export_figure(plot.plots(), a.out, a.size);
+  CommandResult r;
+  r.summary = validate::estimate_to_json(result.estimate);
+  r.summary.update({{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", "montecarlo"}});
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
   auto [fmin, fmax] = widgets::default_frequency_range(model);
@@ -168,8 +185,9 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph"}));
-  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON")
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo"}));
+  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
+                                "montecarlo a result JSON")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -218,6 +236,7 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       widgets::ensure_gui_application();
       if (args->kind == "force-surface") return force_surface_figure(*args);
       if (args->kind == "fagraph") return fagraph_figure(*args);
+      if (args->kind == "montecarlo") return montecarlo_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

@@ -6,6 +6,7 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
@@ -59,13 +60,19 @@ TEST(Cli, UsageErrorsKeepTheJsonContractAndNameTheOption) {
     std::vector<std::string> args;
     std::string message;
   } cases[] = {
-      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, benchmark, simulate, lti, fagraph, identify)"},
+      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, benchmark, simulate, lti, fagraph, identify, montecarlo)"},
       {{"simulate", "--duration", "nan", "--json"}, "--duration: 'nan' is not a finite number > 0"},
       {{"--json", "simulate", "--duration"}, "--duration"},
       {{"--json", "simulate", "--seed", "-1"}, "'-1' is not a whole number"},
       {{"--json", "simulate", "--seed", "18446744073709551616"}, "is not a whole number"},
       {{"--json", "simulate", "--excitation", ""}, "--excitation: must not be empty"},
       {{"--json", "figure", "bode", "--from", "m.json", "--out", "o.png", "--fmin", "-1"}, "--fmin"},
+      {{"--json", "montecarlo", "--trials", "10"}, "--model (LTI form) or --system (nonlinear form) is required"},
+      {{"--json", "montecarlo", "--model", "m.json", "--system", "sensed"}, "excludes"},
+      {{"--json", "montecarlo", "--model", "m.json", "--vary", "kd=±5%", "--blocks", "r1"}, "--vary: only for the nonlinear form"},
+      {{"--json", "montecarlo", "--system", "sensed"}, "--vary is required"},
+      {{"--json", "montecarlo", "--model", "m.json", "--blocks", "r1", "--scale", "nan"}, "--scale"},
+      {{"--json", "montecarlo", "merge"}, "files is required"},
   };
   for (const auto& c : cases) {
     const CliRun r = run_cli_args(c.args);
@@ -378,5 +385,90 @@ TEST(CliLti, BadModelFilesExitWithThree) {
   std::ofstream(d / "sizes.json") << R"({"kind":"state_space","Ts":0,"A":[[-1]],"B":[[1]],"C":[[1, 2]],"D":[[0]]})";
   expect_invalid((d / "sizes.json").string(), "'C'");
   EXPECT_EQ(run_cli_args({"lti"}).code, 2);  // --model is required
+  fs::remove_all(d);
+}
+
+// A first-order loop with one uncertain feedback gain: M = (A, B, C, D) = (−1, 1, 2, 0) closed by δ gives
+// ẋ = (−1 + 2δ) x, unstable for δ ≥ 1/2: for δ ~ U[−1, 1] the exact unstable fraction is 1/4.
+TEST(MonteCarloCli, LtiShardsMergeIntoTheWholeStudyByteForByteAndDrawAFigure) {
+  const fs::path d = temp_dir();
+  const std::string model = (d / "m.json").string();
+  io::write_model(model, lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -1), Eigen::MatrixXd::Ones(1, 1),
+                                         Eigen::MatrixXd::Constant(1, 1, 2), Eigen::MatrixXd::Zero(1, 1)));
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--json", "montecarlo", "--model", model, "--blocks", "r1", "--trials", "400", "--seed", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = run_cli_args(args);
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const nlohmann::json whole = run({"--out", (d / "whole.json").string()});
+  EXPECT_EQ(whole["trials"], 400);
+  EXPECT_EQ(whole["shard"], nullptr);
+  EXPECT_LE(whole["ci95"][0].get<double>(), 0.25);
+  EXPECT_GE(whole["ci95"][1].get<double>(), 0.25);
+  EXPECT_EQ(whole["outcomes"]["stable"].get<int>() + whole["outcomes"]["unstable"].get<int>(), 400);
+  std::vector<std::string> merge = {"--json", "montecarlo", "merge"};
+  for (const char* k : {"2", "1", "3"}) {
+    const std::string shard = (d / (std::string("shard") + k + ".json")).string();
+    const nlohmann::json part = run({"--shard", std::string(k) + "/3", "--out", shard});
+    EXPECT_EQ(part["shard"]["count"], 3);
+    merge.push_back(shard);
+  }
+  merge.insert(merge.end(), {"--out", (d / "merged.json").string()});
+  const CliRun merged = run_cli_args(merge);
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  EXPECT_EQ(nlohmann::json::parse(merged.out)["p_unstable"], whole["p_unstable"]);
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(d / "merged.json"), bytes(d / "whole.json"));
+
+  const std::string png = (d / "mc.png").string();
+  const CliRun figure = run_cli_args({"--json", "figure", "montecarlo", "--from", (d / "merged.json").string(), "--out", png,
+                                      "--width", "640", "--height", "480"});
+  ASSERT_EQ(figure.code, 0) << figure.out;
+  EXPECT_EQ(nlohmann::json::parse(figure.out)["p_unstable"], whole["p_unstable"]);
+  EXPECT_EQ(QImage(QString::fromStdString(png)).size(), QSize(640, 480));
+  fs::remove_all(d);
+}
+
+TEST(MonteCarloCli, BadInputExitsWithThreeNamingWhatIsWrong) {
+  const fs::path d = temp_dir();
+  const std::string model = (d / "m.json").string();
+  io::write_model(model, lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -1), Eigen::MatrixXd::Ones(1, 1),
+                                         Eigen::MatrixXd::Constant(1, 1, 2), Eigen::MatrixXd::Zero(1, 1)));
+  const std::string a = (d / "a.json").string(), b = (d / "b.json").string();
+  ASSERT_EQ(run_cli_args({"montecarlo", "--model", model, "--blocks", "r1", "--trials", "10", "--shard", "1/2", "--out", a}).code, 0);
+  ASSERT_EQ(run_cli_args({"montecarlo", "--model", model, "--blocks", "r1", "--trials", "10", "--seed", "2", "--shard", "2/2",
+                          "--out", b}).code, 0);
+  const struct {
+    std::vector<std::string> args;
+    std::string message;
+  } cases[] = {
+      {{"montecarlo", "--system", "sensed", "--vary", "kx=±5%"}, "--vary item 1 'kx=±5%': unknown parameter 'kx'"},
+      {{"montecarlo", "--system", "sensed", "--vary", "kd=±0%"}, "strictly between 0 and 100 %"},
+      {{"montecarlo", "--system", "sensed", "--vary", "kd=±100%"}, "strictly between 0 and 100 %"},
+      {{"montecarlo", "--system", "sensed", "--vary", "kd=5%"}, "expected ±P% or +-P%"},
+      {{"montecarlo", "--model", model, "--blocks", "r1", "--trials", "0"}, "--trials: must lie in 1"},
+      {{"montecarlo", "--model", model, "--blocks", "r1", "--trials", "-3"}, "--trials: must lie in 1"},
+      {{"montecarlo", "--model", model, "--blocks", "r1", "--shard", "0/2"}, "--shard '0/2'"},
+      {{"montecarlo", "--model", model, "--blocks", "r1", "--shard", "two/3"}, "expected K/N"},
+      {{"montecarlo", "--model", model, "--blocks", "r2"}, model + ": the blocks r2 close the first 2 inputs"},
+      {{"montecarlo", "--model", model, "--blocks", "c1"}, "--blocks item 1 'c1'"},
+      {{"montecarlo", "merge", a, b}, b + ": not a shard of the study in " + a + " ('seed' is 2 here and 1 there)"},
+      {{"montecarlo", "merge", a}, "shards missing: 2/2"},
+      {{"figure", "montecarlo", "--from", model, "--out", (d / "x.png").string()}, model + ": format"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.begin(), "--json");
+    const CliRun r = run_cli_args(args);
+    EXPECT_EQ(r.code, 3) << c.message << ": " << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_NE(j["message"].get<std::string>().find(c.message), std::string::npos) << j["message"] << " vs " << c.message;
+  }
+  EXPECT_FALSE(fs::exists(d / "x.png"));
   fs::remove_all(d);
 }

@@ -30,8 +30,10 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "lti/transfer_function.hpp"
+#include "validate/monte_carlo.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/figure_export.hpp"
+#include "widgets/monte_carlo_plot.hpp"
 #include "widgets/offscreen_gl.hpp"
 #include "widgets/plot_interaction.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -484,4 +486,35 @@ TEST(PlotView, ExportsTheCurvesSamplesAsCsvThatReadsBack) {
   EXPECT_NE(text.find("# curve 2 \"y\": x = Time [s], y = Position [\u00b5m]\n"), std::string::npos) << text.substr(0, 300);
   EXPECT_THROW(ts.export_data((d / "data.txt").string()), InvalidInput);
   fs::remove_all(d);
+}
+
+// The Monte Carlo figure draws each trial once, in the colour of its outcome, and its running estimate ends at
+// the study's p̂ within its interval; two drawn parameters go against each other. M: ẋ = (−1 + 2δ₁ + δ₂) x.
+TEST(MonteCarloPlot, DrawsEveryTrialByOutcomeAndTheEstimateEndsAtTheStudysValue) {
+  validate::LtiStudy study;
+  study.model = lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -1), Eigen::MatrixXd::Ones(1, 2),
+                                (Eigen::MatrixXd(2, 1) << 2, 1).finished(), Eigen::MatrixXd::Zero(2, 2));
+  study.blocks = mu::BlockStructure::parse("r1,r1");
+  validate::MonteCarloOptions options;
+  options.trials = 300;
+  jobs::ThreadPool pool(1);
+  const validate::MonteCarloResult r = validate::run_lti_monte_carlo(study, options, pool);
+  widgets::MonteCarloPlot plot;
+  plot.resize(800, 600);
+  plot.set_result(r);
+  EXPECT_EQ(plot.point_counts()[1], int(r.estimate.unstable));
+  EXPECT_EQ(plot.point_counts()[0] + plot.point_counts()[1], 300);
+  const QwtPlotItemList curves = plot.estimate_plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
+  ASSERT_EQ(curves.size(), 1);
+  const auto* estimate = static_cast<const QwtPlotCurve*>(curves[0]);
+  EXPECT_DOUBLE_EQ(estimate->sample(int(estimate->dataSize()) - 1).y(), r.estimate.p);
+  EXPECT_DOUBLE_EQ(estimate->sample(int(estimate->dataSize()) - 1).x(), 300.0);
+  EXPECT_EQ(plot.draws_plot()->axisTitle(QwtPlot::xBottom).text(), "delta1");
+  EXPECT_EQ(plot.draws_plot()->axisTitle(QwtPlot::yLeft).text(), "delta2");
+  // Every drawn point lies where the closed form puts it: unstable iff −1 + 2δ₁ + δ₂ ≥ 0.
+  for (const QwtPlotItem* item : plot.draws_plot()->itemList(QwtPlotItem::Rtti_PlotCurve)) {
+    const auto* c = static_cast<const QwtPlotCurve*>(item);
+    const bool unstable = c->title().text().startsWith("unstable");
+    for (size_t k = 0; k < c->dataSize(); ++k) EXPECT_EQ(-1 + 2 * c->sample(int(k)).x() + c->sample(int(k)).y() >= 0, unstable);
+  }
 }
