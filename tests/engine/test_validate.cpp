@@ -292,6 +292,27 @@ TEST(MonteCarloNonlinear, ShardsMergeIntoTheWholeStudy) {
   EXPECT_TRUE(contains(invalid_input_message([&] { merge_shards({a, c}, {"a", "c"}); }), "'inputs_digest' is"));
 }
 
+TEST(MonteCarloNonlinear, CancelledBetweenTrialsAndReportsProgress) {
+  NonlinearStudy s;
+  s.trial.system = "sensed";
+  s.trial.duration_s = 0.02;
+  s.vary = parse_variations("kd=±10%");
+  jobs::ThreadPool pool(1);
+  MonteCarloOptions o = options(4, 1);
+  std::vector<double> fractions;
+  o.progress = [&](double f, const std::string&) { fractions.push_back(f); };
+  run_nonlinear_monte_carlo(s, o, pool);
+  EXPECT_EQ(fractions, (std::vector<double>{0.25, 0.5, 0.75, 1.0}));
+  // Cancelled at the first trial's end: the running simulations stop, the study throws.
+  fractions.clear();
+  o.progress = [&](double f, const std::string&) {
+    fractions.push_back(f);
+    o.cancel.cancel();
+  };
+  EXPECT_THROW(run_nonlinear_monte_carlo(s, o, pool), Cancelled);
+  EXPECT_EQ(fractions.size(), 1u);
+}
+
 TEST(MonteCarloInput, VaryParsesKeysAndRangesAndNamesWhatIsWrong) {
   const std::vector<ParameterVariation> v = parse_variations("K_D=±80%, kp=+-19%,mass=±0.1%");
   ASSERT_EQ(v.size(), 3u);
