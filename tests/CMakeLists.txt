@@ -44,6 +44,7 @@ ambstudio_engine_test(ident SOURCES engine/test_ident.cpp)
 ambstudio_engine_test(mu SOURCES engine/test_mu.cpp)
 ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
 target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
+ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 
