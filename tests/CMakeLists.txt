@@ -64,7 +64,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
   find_package(OSMesa REQUIRED)
   target_link_libraries(qt_tests PRIVATE ambstudio_gui ambstudio_cli_commands ambstudio_reports ambwidgets ambstudio::core
                         ambstudio::io ambstudio::lti OSMesa::OSMesa GTest::gtest)
-  target_compile_definitions(qt_tests PRIVATE AMBSTUDIO_SHARED_DATA="${AMBSTUDIO_SHARED_DATA}")
+  target_compile_definitions(qt_tests PRIVATE AMBSTUDIO_SHARED_DATA="${AMBSTUDIO_SHARED_DATA}" AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(qt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "qt/qt_test_support.hpp"
   gtest_discover_tests(qt_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
   add_test(NAME cli_headless

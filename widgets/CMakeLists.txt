@@ -7,6 +7,7 @@ add_library(ambwidgets
   bode_plot.cpp
   time_series_plot.cpp
   frequency_amplitude_plot.cpp
+  weight_plot.cpp
   figure_export.cpp
   offscreen_gl.cpp
   force_surface_view.cpp

@@ -1,7 +1,8 @@
 // `ambstudio-cli figure KIND --from RESULT.json --out FILE.png|svg|pdf [--width --height --dpi]`.
 // Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat);
 // force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
-// fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum).
+// fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum);
+// weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
@@ -14,6 +15,8 @@
 #include "io/json_text.hpp"
 #include "signals/excitation_spec.hpp"
 #include "io/model_file.hpp"
+#include "lti/frequency_response.hpp"
+#include "uncertainty/weight_fit.hpp"
 #include "widgets/bode_plot.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/figure_export.hpp"
@@ -21,6 +24,7 @@
 #include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/headless_application.hpp"
 #include "widgets/time_series_plot.hpp"
+#include "widgets/weight_plot.hpp"
 #include "io/time_series.hpp"
 
 namespace ambstudio::cli {
@@ -43,6 +47,9 @@ struct FigureArgs {
   amb::ForceSurfaceOptions surface;
   // fagraph
   std::string excitation;
+  // weights
+  uncertainty::WeightFitOptions weights;
+  double weight_scale = 0;  // 0: no scaled weight
 };
 
 std::vector<double> column_of(const io::TimeSeries& ts, const std::string& name) {
@@ -112,6 +119,53 @@ CommandResult fagraph_figure(const FigureArgs& a) {
   return r;
 }
 
+std::vector<double> std_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// Figures 4.6(b)–4.8: the ETFE, the peak curve of section 4.4.3's preprocessing, the weights of both fitters
+// (and the lowest-order one scaled by --weight-scale), on a log grid over the ETFE's range.
+CommandResult weights_figure(const FigureArgs& a) {
+  const uncertainty::MagnitudeData data = uncertainty::read_magnitude_data(a.from);
+  const Eigen::VectorXd& f = data.frequency_hz;
+  const std::vector<double> grid = lti::logspace_hz(f(0), f(f.size() - 1), a.points);
+  const Eigen::VectorXd grid_hz = Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size()));
+  widgets::WeightPlot plot;
+  plot.resize(a.size.width, a.size.height);
+  plot.add_curve("ETFE", std_vector(f), std_vector(uncertainty::magnitude_db(data)), widgets::WeightPlot::Style::Measured);
+  plot.add_curve("peak curve", std_vector(f), std_vector(uncertainty::peak_envelope(data, a.weights.peaks).db),
+                 widgets::WeightPlot::Style::Envelope);
+  CommandResult r;
+  r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", "weights"}, {"samples", f.size()}};
+  uncertainty::WeightFitOptions options = a.weights;
+  lti::ZeroPoleGain lowest;
+  for (const auto method : {uncertainty::WeightFitMethod::Thesis, uncertainty::WeightFitMethod::LowestOrder}) {
+    options.method = method;
+    const uncertainty::WeightFit fit = uncertainty::fit_weight(data, options);
+    std::string name = uncertainty::to_string(method);
+    name += ": ";
+    name += std::to_string(fit.order_num);
+    name += " zeros, ";
+    name += std::to_string(fit.order_den);
+    name += " poles";
+    plot.add_curve(QString::fromStdString(name), grid, std_vector(uncertainty::weight_magnitude_db(fit.weight, grid_hz)),
+                   widgets::WeightPlot::Style::Weight);
+    r.summary[uncertainty::to_string(method)] = {{"order_num", fit.order_num},
+                                                 {"order_den", fit.order_den},
+                                                 {"max_under_db", fit.deviation.max_under_db},
+                                                 {"max_over_db", fit.deviation.max_over_db},
+                                                 {"within_tolerance", fit.within_tolerance}};
+    lowest = fit.weight;
+  }
+  if (a.weight_scale > 0) {
+    lowest.gain *= a.weight_scale;
+    plot.add_curve(QString("lowest-order \u00d7 %1").arg(a.weight_scale), grid,
+                   std_vector(uncertainty::weight_magnitude_db(lowest, grid_hz)), widgets::WeightPlot::Style::Scaled);
+    r.summary["weight_scale"] = a.weight_scale;
+  }
+  widgets::export_figure({plot.plot()}, a.out, a.size);
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
   auto [fmin, fmax] = widgets::default_frequency_range(model);
@@ -168,8 +222,9 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph"}));
-  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON")
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "weights"}));
+  auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
+                                      "weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -204,7 +259,13 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
                                      "fagraph: overlay this excitation's spectrum (JSON file or TYPE:key=value,…) and report "
                                      "the share of its power per region")
                          ->check(non_empty());
-  cmd->callback([args, set_action, from, system, excitation] {
+  cmd->add_option("--tol-db", args->weights.tol_db, "weights: the fitters' tolerance [dB] (ambstudio-cli weights --tol-db)")
+      ->capture_default_str();
+  cmd->add_option("--peaks", args->weights.peaks, "weights: log-spaced intervals of the peak curve")->capture_default_str();
+  auto* weight_scale = cmd->add_option("--weight-scale", args->weight_scale,
+                                       "weights: also draw the lowest-order weight times this factor (dashed)")
+                           ->check(finite_positive());
+  cmd->callback([args, set_action, from, system, excitation, weight_scale] {
     // Which input a kind takes: --from, or --system for force-surface (usage errors, exit 2).
     const bool surface = args->kind == "force-surface";
     if (!surface && from->count() == 0) throw CLI::RequiredError("--from");
@@ -212,12 +273,14 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
     if (surface && from->count() > 0) throw CLI::ValidationError("--from", "not for force-surface, which takes --system");
     if (!surface && system->count() > 0) throw CLI::ValidationError("--system", "only for force-surface");
     if (args->kind != "fagraph" && excitation->count() > 0) throw CLI::ValidationError("--excitation", "only for fagraph");
+    if (args->kind != "weights" && weight_scale->count() > 0) throw CLI::ValidationError("--weight-scale", "only for weights");
     if (surface && (args->size.width > 4096 || args->size.height > 4096))
       throw CLI::ValidationError("--width/--height", "force-surface renders at most 4096 pixels a side");
     set_action([args] {
       widgets::ensure_gui_application();
       if (args->kind == "force-surface") return force_surface_figure(*args);
       if (args->kind == "fagraph") return fagraph_figure(*args);
+      if (args->kind == "weights") return weights_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

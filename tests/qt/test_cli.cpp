@@ -101,6 +101,26 @@ TEST(Cli, NonFiniteNumbersInASummaryAreANumericalFailureNamingTheKey) {
   }
 }
 
+// `weights` and `figure weights` on the bundled synthetic ETFE (engine/uncertainty/README.md): the summary's
+// contract keys, the model file `lti` reads back, and the figure at the asked size.
+TEST(Cli, WeightsSummaryModelFileAndFigure) {
+  const fs::path d = temp_dir();
+  const std::string etfe = std::string(AMBSTUDIO_SOURCE_DIR) + "/resources/examples/additive_weight_etfe.csv";
+  const std::string model = (d / "w.json").string(), png = (d / "w.png").string();
+  const CliRun r = run_cli_args({"--json", "weights", "--etfe", etfe, "--out", model});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "lowest-order");
+  EXPECT_LE(j["order_den"].get<int>(), 8);
+  EXPECT_LE(j["max_over_db"].get<double>(), 3.0);
+  EXPECT_LE(j["max_under_db"].get<double>(), 1e-9);
+  EXPECT_EQ(io::read_model(model).num_states(), j["order_den"].get<int>());
+  const CliRun f = run_cli_args({"--json", "figure", "weights", "--from", etfe, "--out", png, "--width", "800", "--height", "500"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_GT(nlohmann::json::parse(f.out)["thesis"]["order_den"].get<int>(), 10);
+  EXPECT_EQ(QImage(QString::fromStdString(png)).size(), QSize(800, 500));
+}
+
 TEST(Cli, FigureBodeWritesFilesAndBadInputExitsWithThree) {
   const fs::path d = temp_dir();
   const std::string model = (d / "g.json").string();
