@@ -8,6 +8,7 @@ add_library(ambwidgets
   time_series_plot.cpp
   frequency_amplitude_plot.cpp
   monte_carlo_plot.cpp
+  weight_plot.cpp
   figure_export.cpp
   offscreen_gl.cpp
   force_surface_view.cpp
