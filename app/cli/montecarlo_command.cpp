@@ -9,7 +9,6 @@
 #include "amb/simulation_request.hpp"
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
-#include "core/errors.hpp"
 #include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"

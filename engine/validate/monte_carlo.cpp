@@ -332,7 +332,7 @@ MonteCarloResult run_nonlinear_monte_carlo(const NonlinearStudy& study, const Mo
   const auto started = Clock::now();
   require_trials(options);
   amb::SimulationRequest request = study.trial;
-  request.signals = {"x", "y"};
+  request.signals = {"y"};
   amb::PreparedSimulation nominal = amb::prepare(request);
   StudyDescription description;
   description.form = StudyForm::Nonlinear;

@@ -113,9 +113,9 @@ MonteCarloResult run_lti_monte_carlo(const LtiStudy& study, const MonteCarloOpti
 
 struct NonlinearStudy {
   /// One trial at the nominal parameters: system, --set overrides, excitation, duration, injection point and
-  /// axis, … (its `signals` are replaced by x, y: the trial needs only the summary, and fewer recorded
-  /// signals cost less). Its seed seeds the excitation, the same for every trial; each trial's simulator
-  /// (sensor noise) takes the trial's seed.
+  /// axis, … (its `signals` are replaced by y alone: the trial needs only the summary, whose largest radial
+  /// excursion the simulator takes from the state, and fewer recorded signals cost less). Its seed seeds the
+  /// excitation, the same for every trial; each trial's simulator (sensor noise) takes the trial's seed.
   amb::SimulationRequest trial;
   std::vector<ParameterVariation> vary;  ///< at least one
 };

@@ -389,12 +389,19 @@ TEST(CliLti, BadModelFilesExitWithThree) {
 }
 
 // A first-order loop with one uncertain feedback gain: M = (A, B, C, D) = (−1, 1, 2, 0) closed by δ gives
-// ẋ = (−1 + 2δ) x, unstable for δ ≥ 1/2: for δ ~ U[−1, 1] the exact unstable fraction is 1/4.
-TEST(MonteCarloCli, LtiShardsMergeIntoTheWholeStudyByteForByteAndDrawAFigure) {
-  const fs::path d = temp_dir();
+// ẋ = (−1 + 2δ) x, unstable for δ ≥ 1/2: for δ ~ U[−1, 1] the exact unstable fraction is 1/4. Written to d/m.json.
+namespace {
+std::string first_order_loop(const fs::path& d) {
   const std::string model = (d / "m.json").string();
   io::write_model(model, lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -1), Eigen::MatrixXd::Ones(1, 1),
                                          Eigen::MatrixXd::Constant(1, 1, 2), Eigen::MatrixXd::Zero(1, 1)));
+  return model;
+}
+}  // namespace
+
+TEST(MonteCarloCli, LtiShardsMergeIntoTheWholeStudyByteForByteAndDrawAFigure) {
+  const fs::path d = temp_dir();
+  const std::string model = first_order_loop(d);
   const auto run = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = {"--json", "montecarlo", "--model", model, "--blocks", "r1", "--trials", "400", "--seed", "5"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -436,9 +443,7 @@ TEST(MonteCarloCli, LtiShardsMergeIntoTheWholeStudyByteForByteAndDrawAFigure) {
 
 TEST(MonteCarloCli, BadInputExitsWithThreeNamingWhatIsWrong) {
   const fs::path d = temp_dir();
-  const std::string model = (d / "m.json").string();
-  io::write_model(model, lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, -1), Eigen::MatrixXd::Ones(1, 1),
-                                         Eigen::MatrixXd::Constant(1, 1, 2), Eigen::MatrixXd::Zero(1, 1)));
+  const std::string model = first_order_loop(d);
   const std::string a = (d / "a.json").string(), b = (d / "b.json").string();
   ASSERT_EQ(run_cli_args({"montecarlo", "--model", model, "--blocks", "r1", "--trials", "10", "--shard", "1/2", "--out", a}).code, 0);
   ASSERT_EQ(run_cli_args({"montecarlo", "--model", model, "--blocks", "r1", "--trials", "10", "--seed", "2", "--shard", "2/2",
