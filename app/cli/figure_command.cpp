@@ -2,7 +2,7 @@
 // Kinds: bode (from a state-space model file), timeseries and orbit (from a simulation record, .csv/.mat);
 // force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
 // fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum);
-// montecarlo (from a result file of `ambstudio-cli montecarlo --out`);
+// montecarlo (from a result file of `ambstudio-cli montecarlo --out`); mu (from `ambstudio-cli mu --out`);
 // weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8).
 #include <CLI/CLI.hpp>
 
@@ -15,6 +15,7 @@
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
 #include "signals/excitation_spec.hpp"
+#include "mu/mu_json.hpp"
 #include "validate/monte_carlo_json.hpp"
 #include "io/model_file.hpp"
 #include "lti/frequency_response.hpp"
@@ -26,6 +27,7 @@
 #include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/headless_application.hpp"
 #include "widgets/monte_carlo_plot.hpp"
+#include "widgets/mu_plot.hpp"
 #include "widgets/time_series_plot.hpp"
 #include "widgets/weight_plot.hpp"
 #include "io/time_series.hpp"
@@ -118,6 +120,20 @@ CommandResult fagraph_figure(const FigureArgs& a) {
     r.summary["excitation"] = evaluation_json(v);
   }
   widgets::export_figure({plot.plot()}, a.out, a.size);
+  r.text = "wrote " + a.out;
+  return r;
+}
+
+// μ bounds over frequency from a result file of `ambstudio-cli mu --out` (figure C.5).
+CommandResult mu_figure(const FigureArgs& a) {
+  const mu::MuCurves curves = mu::read_mu_curves(io::parse_json_text(io::read_text_file(a.from), a.from), a.from);
+  widgets::MuPlot plot;
+  plot.resize(a.size.width, a.size.height);
+  plot.set_curves(curves);
+  widgets::export_figure(plot.plots(), a.out, a.size);
+  CommandResult r;
+  r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", "mu"},
+               {"points", curves.frequency_hz.size()}, {"mu_upper_peak", curves.peak_upper}};
   r.text = "wrote " + a.out;
   return r;
 }
@@ -239,9 +255,9 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "weights"}));
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights"}));
   auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
-                                "montecarlo a result JSON; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
+                                "montecarlo, mu a result JSON; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -298,6 +314,7 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       if (args->kind == "force-surface") return force_surface_figure(*args);
       if (args->kind == "fagraph") return fagraph_figure(*args);
       if (args->kind == "montecarlo") return montecarlo_figure(*args);
+      if (args->kind == "mu") return mu_figure(*args);
       if (args->kind == "weights") return weights_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });

@@ -1,0 +1,99 @@
+#include "widgets/mu_plot.hpp"
+
+#include <qwt_legend.h>
+#include <qwt_plot.h>
+#include <qwt_plot_curve.h>
+#include <qwt_plot_marker.h>
+#include <qwt_scale_engine.h>
+#include <qwt_symbol.h>
+#include <qwt_text.h>
+
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "widgets/plot_style.hpp"
+
+namespace ambstudio::widgets {
+namespace {
+
+QwtPlotMarker* level(QwtPlot* plot, double y, const QString& label, const QPen& pen) {
+  auto* m = new QwtPlotMarker;
+  m->setLineStyle(QwtPlotMarker::HLine);
+  m->setYValue(y);
+  m->setLinePen(pen);
+  QwtText t(label);
+  t.setColor(pen.color());
+  m->setLabel(t);
+  m->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
+  m->attach(plot);
+  return m;
+}
+
+}  // namespace
+
+MuPlot::MuPlot(QWidget* parent) : PlotView(parent), plot_(new QwtPlot(this)) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(plot_);
+  apply_plot_style(plot_);
+  plot_->setTitle("Structured singular value \u03bc");
+  plot_->setAxisScaleEngine(QwtPlot::xBottom, new QwtLogScaleEngine);
+  plot_->setAxisTitle(QwtPlot::xBottom, "Frequency [Hz]");
+  plot_->setAxisTitle(QwtPlot::yLeft, "\u03bc");
+  plot_->insertLegend(new QwtLegend, QwtPlot::TopLegend);
+  interaction_ = install_interaction(plot_, {"f", "Hz"}, {"\u03bc", ""});
+}
+
+void MuPlot::set_curves(const mu::MuCurves& c) {
+  plot_->detachItems(QwtPlotItem::Rtti_PlotItem, true);
+  apply_plot_style(plot_);
+  // A log axis has no 0 Hz: DC is drawn at the lowest positive frequency of the sweep.
+  double fpos = 0;
+  for (double f : c.frequency_hz)
+    if (f > 0) fpos = fpos > 0 ? std::min(fpos, f) : f;
+  if (!(fpos > 0)) fpos = 1e-3;
+  std::vector<double> f;
+  for (double x : c.frequency_hz) f.push_back(x > 0 ? x : fpos);
+  auto* upper = new QwtPlotCurve("upper bound");
+  upper->setPen(QPen(curve_colour(0), 2.0));
+  upper->setSamples(f.data(), c.upper.data(), int(f.size()));
+  upper->setRenderHint(QwtPlotItem::RenderAntialiased);
+  upper->attach(plot_);
+  auto* lower = new QwtPlotCurve("lower bound");
+  lower->setPen(QPen(curve_colour(1), 1.6, Qt::DashLine));
+  lower->setSamples(f.data(), c.lower.data(), int(f.size()));
+  lower->setRenderHint(QwtPlotItem::RenderAntialiased);
+  lower->attach(plot_);
+
+  // The exact margin's level hides μ = 1's label where the two (nearly) coincide, as they should.
+  const bool exact_at_one = c.exact_margin && *c.exact_margin > 0 && std::abs(1.0 / *c.exact_margin - 1.0) < 0.03;
+  level(plot_, 1.0, exact_at_one ? "" : "\u03bc = 1", QPen(QColor(120, 120, 120), 1.0, Qt::DotLine));
+  if (c.exact_margin && *c.exact_margin > 0)
+    level(plot_, 1.0 / *c.exact_margin, QString("1 / exact margin = %1").arg(1.0 / *c.exact_margin, 0, 'g', 4),
+          QPen(QColor(0, 130, 60), 1.4, Qt::DashDotLine));
+
+  auto* peak = new QwtPlotMarker;
+  peak->setValue(c.peak_frequency_hz > 0 ? c.peak_frequency_hz : fpos, c.peak_upper);
+  peak->setSymbol(new QwtSymbol(QwtSymbol::Diamond, QBrush(curve_colour(0)), QPen(Qt::black), QSize(10, 10)));
+  QString text = QString("peak %1 at %2\nmargin 1/\u03bc = %3")
+                     .arg(c.peak_upper, 0, 'g', 4)
+                     .arg(c.peak_frequency_hz > 0 ? QString::number(c.peak_frequency_hz, 'g', 4) + " Hz" : QString("DC"))
+                     .arg(c.margin, 0, 'g', 4);
+  if (c.exact_margin) text += QString("\nexact margin %1").arg(*c.exact_margin, 0, 'g', 4);
+  QwtText label(text);
+  label.setBackgroundBrush(QBrush(QColor(255, 255, 255, 220)));
+  peak->setLabel(label);
+  peak->setLabelAlignment(c.peak_frequency_hz > f[f.size() / 2] ? Qt::AlignLeft | Qt::AlignBottom : Qt::AlignRight | Qt::AlignBottom);
+  peak->attach(plot_);
+
+  double top = 1.0;
+  for (double u : c.upper) top = std::max(top, u);
+  plot_->setAxisScale(QwtPlot::yLeft, 0.0, 1.15 * top);
+  interaction_->set_home(QwtPlot::xBottom, f.front(), f.back());
+  interaction_->set_home(QwtPlot::yLeft, 0.0, 1.15 * top);
+  plot_->setTitle(QString("Structured singular value \u03bc (blocks %1)").arg(QString::fromStdString(c.blocks)));
+  plot_->replot();
+}
+
+}  // namespace ambstudio::widgets
