@@ -42,6 +42,12 @@ ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
 ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp)
 ambstudio_engine_test(ident SOURCES engine/test_ident.cpp)
 ambstudio_engine_test(mu SOURCES engine/test_mu.cpp)
+# SLICOT's AB13MD as an oracle for μ upper bounds (libslicot-dev, installed by scripts/install-deps.sh).
+find_library(SLICOT_LIBRARY slicot REQUIRED)
+find_package(LAPACK REQUIRED)
+add_executable(test_mu_slicot engine/test_main.cpp engine/test_mu_slicot.cpp)
+target_link_libraries(test_mu_slicot PRIVATE ambstudio::mu ${SLICOT_LIBRARY} LAPACK::LAPACK gfortran GTest::gtest)
+gtest_discover_tests(test_mu_slicot DISCOVERY_TIMEOUT 60)
 ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
 target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
 ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)

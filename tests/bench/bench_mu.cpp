@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "../engine/slicot_ab13md.hpp"
+#include "lti/frequency_response.hpp"
 #include "mu/appendix_c.hpp"
 #include "mu/mu_sweep.hpp"
 
@@ -43,6 +45,40 @@ void BM_MuSweep30States3Real(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MuSweep30States3Real)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same 1,000 frequencies through SLICOT's AB13MD (upper bound only, no lower bound or refinement), and
+// through our upper bound alone, for a like-for-like comparison.
+void BM_Ab13mdSameGrid(benchmark::State& state) {
+  const lti::StateSpace M = random_loop(30, 3, 2026);
+  const auto blocks = mu::BlockStructure::parse("r1,r1,r1");
+  const lti::TransferMatrixEvaluator tf(M);
+  const auto grid = lti::logspace_hz(1e-3, 1e2, 1000);
+  for (auto _ : state) {
+    double peak = 0;
+    int info = 0;
+    for (double f : grid) peak = std::max(peak, testing::ab13md_bound(tf.at_frequency(f), blocks, info));
+    state.counters["peak_upper"] = peak;
+  }
+}
+BENCHMARK(BM_Ab13mdSameGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_UpperBoundSameGrid(benchmark::State& state) {
+  const lti::StateSpace M = random_loop(30, 3, 2026);
+  const auto blocks = mu::BlockStructure::parse("r1,r1,r1");
+  const lti::TransferMatrixEvaluator tf(M);
+  const auto grid = lti::logspace_hz(1e-3, 1e2, 1000);
+  for (auto _ : state) {
+    double peak = 0;
+    std::vector<double> warm;
+    for (double f : grid) {
+      const mu::UpperBound ub = mu::mu_upper_bound(tf.at_frequency(f), blocks, {}, warm);
+      warm = ub.scaling_parameters;
+      peak = std::max(peak, ub.value);
+    }
+    state.counters["peak_upper"] = peak;
+  }
+}
+BENCHMARK(BM_UpperBoundSameGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_MuSweepAppendixC(benchmark::State& state) {
   const mu::ParametricStudy study = mu::appendix_c_study();
