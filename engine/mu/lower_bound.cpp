@@ -342,7 +342,8 @@ LowerBound mu_lower_bound_from(const MatrixXcd& M, const BlockStructure& structu
   const MatrixXcd Ms = s.pad(M);
   LowerBound best = certify_direction(M, structure, Q, options.real_tolerance);
   if (structure.has_real_blocks()) {
-    const LowerBound c = singular_set_projection(M, structure, s, Ms, Q, options.real_tolerance, 60);
+    // The neighbour's point was shrunk already: a few steps follow it.
+    const LowerBound c = singular_set_projection(M, structure, s, Ms, Q, options.real_tolerance, 8);
     if (c.value > best.value) best = c;
   } else {
     // The power iteration from the right vector of Q's top eigenvalue.
