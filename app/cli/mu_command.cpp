@@ -23,12 +23,14 @@
 #include "lti/transfer_function.hpp"
 #include "mu/appendix_c.hpp"
 #include "mu/mu_json.hpp"
+#include "mu/sensitivity.hpp"
 
 namespace ambstudio::cli {
 namespace {
 
 struct MuArgs {
-  std::string benchmark, model, controller, blocks, out;
+  std::string benchmark, model, controller, blocks, out, loop;
+  std::vector<double> iso_limits{8.0, 12.0, 14.0};
   int grid = 1000;
   double fmin = 0, fmax = 0, frequency = 0;
   bool no_refine = false;
@@ -198,6 +200,38 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   return r;
 }
 
+// The sensitivity yardstick of an open loop L (engine/mu/sensitivity.hpp), as JSON and text.
+nlohmann::json sensitivity_json(const MuArgs& a, std::string& text) {
+  const mu::SensitivityReport r =
+      mu::sensitivity_report(io::read_model(a.loop), {a.iso_limits[0], a.iso_limits[1], a.iso_limits[2]});
+  auto peak = [](const mu::SensitivityPeak& p) {
+    return nlohmann::json{{"peak_db", p.peak_db}, {"frequency_hz", p.frequency_hz}, {"zone", std::string(1, p.zone)}};
+  };
+  nlohmann::json j = peak(r.mimo);
+  j["loop"] = a.loop;
+  j["axes"] = nlohmann::json::array();
+  for (const auto& p : r.axes) j["axes"].push_back(peak(p));
+  j["iso_limits_db"] = a.iso_limits;
+  std::ostringstream t;
+  t << "  sensitivity of " << a.loop << ": peak " << r.mimo.peak_db << " dB at " << r.mimo.frequency_hz
+    << " Hz, ISO 14839-3 zone " << r.mimo.zone << " (limits " << a.iso_limits[0] << "/" << a.iso_limits[1] << "/"
+    << a.iso_limits[2] << " dB)\n";
+  text += t.str();
+  return j;
+}
+
+CommandResult run(const MuArgs& a, bool one) {
+  if (a.benchmark.empty() && a.model.empty()) {  // --loop alone: the sensitivity yardstick only
+    CommandResult r;
+    r.summary["sensitivity"] = sensitivity_json(a, r.text);
+    return r;
+  }
+  const Problem p = problem_of(a);
+  CommandResult r = one ? one_frequency(p, a) : sweep(p, a);
+  if (!a.loop.empty()) r.summary["sensitivity"] = sensitivity_json(a, r.text);
+  return r;
+}
+
 }  // namespace
 
 void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
@@ -218,15 +252,17 @@ void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResul
                    ->check(finite_in(0, 1e300));
   cmd->add_flag("--no-refine", a->no_refine, "Grid only: no search for real-μ spikes or the peak between grid points");
   cmd->add_option("--out", a->out, "Write the μ result (JSON, format ambstudio.mu/1) here")->check(non_empty())->excludes(freq);
+  auto* loop = cmd->add_option("--loop", a->loop,
+                               "Open loop L (model file): its sensitivity peak, per axis and σ̄, and the ISO 14839-3 zone")
+                   ->check(non_empty());
+  cmd->add_option("--iso-limits", a->iso_limits, "Zone limits A/B,B/C,C/D in dB (default 8,12,14: the draft quoted in footnote 11)")
+      ->delimiter(',')->expected(3)->check(finite_in(-1e3, 1e3));
   bench->excludes(model);
-  cmd->callback([a, set_action, bench, model, freq] {
-    if (bench->count() == 0 && model->count() == 0) throw CLI::RequiredError("--benchmark or --model");
+  cmd->callback([a, set_action, bench, model, freq, loop] {
+    if (bench->count() == 0 && model->count() == 0 && loop->count() == 0) throw CLI::RequiredError("--benchmark, --model or --loop");
     if (model->count() > 0 && a->blocks.empty()) throw CLI::RequiredError("--blocks (with --model)");
     const bool one = freq->count() > 0;
-    set_action([a, one] {
-      const Problem p = problem_of(*a);
-      return one ? one_frequency(p, *a) : sweep(p, *a);
-    });
+    set_action([a, one] { return run(*a, one); });
   });
 }
 

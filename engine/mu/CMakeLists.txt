@@ -9,6 +9,7 @@ ambstudio_module(NAME mu
     exact_margin.cpp
     appendix_c.cpp
     mu_json.cpp
+    sensitivity.cpp
   DEPENDS core lti jobs
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   NEVER amb)

@@ -12,6 +12,7 @@
 #include "mu/appendix_c.hpp"
 #include "mu/exact_margin.hpp"
 #include "mu/mu_sweep.hpp"
+#include "mu/sensitivity.hpp"
 #include "mu/square_structure.hpp"
 
 namespace ambstudio::mu {
@@ -199,6 +200,44 @@ TEST(MuSweep, ContinuousExactMarginClosedForm) {
   const MuSweep s = mu_sweep(M, BlockStructure::parse("r1"), o);
   EXPECT_NEAR(s.peak_upper, k / (b + k), 1e-9);  // at DC, |M(0)| = k/(b + k)
   EXPECT_NEAR(1 / s.peak_upper, e.value, 1e-8);
+}
+
+}  // namespace
+}  // namespace ambstudio::mu
+
+namespace ambstudio::mu {
+namespace {
+
+// PD control of a double integrator, L = k(s + z)/s²: S = s²/(s² + ks + kz), |S(jω)|² = ω⁴/((kz − ω²)² + k²ω²),
+// whose peak is found here on a dense grid (an independent second method) and must match the H∞ route.
+TEST(Sensitivity, PeakAndZoneOfAPdLoop) {
+  const double k = 1.2, z = 2.0;
+  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2), D = Eigen::MatrixXd::Zero(1, 1);
+  A << 0, 1, 0, 0;
+  B << 0, 1;
+  C << k * z, k;
+  const lti::StateSpace L(A, B, C, D);
+  double peak = 0, at = 0;
+  for (int i = 1; i <= 2000000; ++i) {
+    const double w = 1e-3 * i * 0.01;  // 1e-5 … 20 rad/s
+    const double s2 = w * w * w * w / ((k * z - w * w) * (k * z - w * w) + k * k * w * w);
+    if (s2 > peak) peak = s2, at = w;
+  }
+  const SensitivityReport r = sensitivity_report(L);
+  EXPECT_NEAR(r.mimo.peak_db, 10 * std::log10(peak), 1e-6);
+  EXPECT_NEAR(2 * M_PI * r.mimo.frequency_hz, at, 1e-3);
+  ASSERT_EQ(r.axes.size(), 1u);
+  EXPECT_NEAR(r.axes[0].peak_db, r.mimo.peak_db, 1e-9);
+  EXPECT_EQ(r.mimo.zone, iso_zone(r.mimo.peak_db, {}));
+  EXPECT_EQ(iso_zone(7.9, {}), 'A');
+  EXPECT_EQ(iso_zone(9.0, {}), 'B');
+  EXPECT_EQ(iso_zone(9.0, {9.5, 12, 14}), 'A');  // the published standard's A/B limit
+  EXPECT_EQ(iso_zone(13.0, {}), 'C');
+  EXPECT_EQ(iso_zone(14.5, {}), 'D');
+  using testing::invalid_input_message;
+  EXPECT_NE(invalid_input_message([&] { sensitivity_report(L, {12, 8, 14}); }).find("A/B < B/C"), std::string::npos);
+  const lti::StateSpace unstable_loop(A, B, -C, D);  // positive feedback: unstable closed loop
+  EXPECT_THROW(sensitivity_report(unstable_loop), NumericalFailure);
 }
 
 }  // namespace
