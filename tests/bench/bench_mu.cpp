@@ -48,30 +48,31 @@ BENCHMARK(BM_MuSweep30States3Real)->Unit(benchmark::kMillisecond)->Iterations(3)
 
 // The same 1,000 frequencies through SLICOT's AB13MD (upper bound only, no lower bound or refinement), and
 // through our upper bound alone, for a like-for-like comparison.
+struct SameGrid {
+  lti::StateSpace M = random_loop(30, 3, 2026);
+  mu::BlockStructure blocks = mu::BlockStructure::parse("r1,r1,r1");
+  lti::TransferMatrixEvaluator tf{M};
+  std::vector<double> grid = lti::logspace_hz(1e-3, 1e2, 1000);
+};
+
 void BM_Ab13mdSameGrid(benchmark::State& state) {
-  const lti::StateSpace M = random_loop(30, 3, 2026);
-  const auto blocks = mu::BlockStructure::parse("r1,r1,r1");
-  const lti::TransferMatrixEvaluator tf(M);
-  const auto grid = lti::logspace_hz(1e-3, 1e2, 1000);
+  const SameGrid g;
   for (auto _ : state) {
     double peak = 0;
     int info = 0;
-    for (double f : grid) peak = std::max(peak, testing::ab13md_bound(tf.at_frequency(f), blocks, info));
+    for (double f : g.grid) peak = std::max(peak, testing::ab13md_bound(g.tf.at_frequency(f), g.blocks, info));
     state.counters["peak_upper"] = peak;
   }
 }
 BENCHMARK(BM_Ab13mdSameGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_UpperBoundSameGrid(benchmark::State& state) {
-  const lti::StateSpace M = random_loop(30, 3, 2026);
-  const auto blocks = mu::BlockStructure::parse("r1,r1,r1");
-  const lti::TransferMatrixEvaluator tf(M);
-  const auto grid = lti::logspace_hz(1e-3, 1e2, 1000);
+  const SameGrid g;
   for (auto _ : state) {
     double peak = 0;
     std::vector<double> warm;
-    for (double f : grid) {
-      const mu::UpperBound ub = mu::mu_upper_bound(tf.at_frequency(f), blocks, {}, warm);
+    for (double f : g.grid) {
+      const mu::UpperBound ub = mu::mu_upper_bound(g.tf.at_frequency(f), g.blocks, {}, warm);
       warm = ub.scaling_parameters;
       peak = std::max(peak, ub.value);
     }
