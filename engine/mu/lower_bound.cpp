@@ -55,10 +55,7 @@ Eigenpair target_eigenpair(const MatrixXcd& MQ, bool has_real) {
   }
   const MatrixXcd V = eig.eigenvectors();
   Eigenpair p{eig.eigenvalues()(best), V.col(best), VectorXcd()};
-  // The left eigenvector is the corresponding row of V⁻¹ (y* M Q = λ y*).
-  VectorXcd e = VectorXcd::Zero(V.rows());
-  e(best) = 1.0;
-  p.left = Eigen::PartialPivLU<MatrixXcd>(V.transpose()).solve(e).conjugate();  // y* = row `best` of V⁻¹
+  p.left = detail::left_eigenvector(V, best);
   return p;
 }
 
@@ -98,21 +95,13 @@ MatrixXcd rotate_complex_blocks(const detail::SquareStructure& s, const MatrixXc
   return R;
 }
 
-cd top_eigenvalue(const MatrixXcd& A) {
-  Eigen::ComplexEigenSolver<MatrixXcd> eig(A, false);
-  cd top(0, 0);
-  for (Eigen::Index i = 0; i < A.rows(); ++i)
-    if (std::abs(eig.eigenvalues()(i)) > std::abs(top)) top = eig.eigenvalues()(i);
-  return top;
-}
-
 // Mixed structures: the common phase θ of the complex blocks at which the top eigenvalue of M Q(θ) turns
 // real (a sign change of its imaginary part over a 48-point circle, then bisection), certified there.
 LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
                         const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance) {
   LowerBound best;
   const int samples = 48;
-  auto im = [&](double theta) { return top_eigenvalue(Ms * rotate_complex_blocks(s, Q, theta)).imag(); };
+  auto im = [&](double theta) { return detail::top_eigenvalue(Ms * rotate_complex_blocks(s, Q, theta)).imag(); };
   double prev = im(0);
   for (int k = 1; k <= samples; ++k) {
     double lo = 2 * M_PI * (k - 1) / samples, hi = 2 * M_PI * k / samples;
@@ -168,9 +157,7 @@ LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& str
       const cd residual = 1.0 - eig.eigenvalues()(near);
       if (std::abs(residual) < 1e-13) return true;
       const MatrixXcd V = eig.eigenvectors();
-      VectorXcd e = VectorXcd::Zero(s.n);
-      e(near) = 1.0;
-      const VectorXcd x = V.col(near), y = Eigen::PartialPivLU<MatrixXcd>(V.transpose()).solve(e).conjugate();
+      const VectorXcd x = V.col(near), y = detail::left_eigenvector(V, near);
       const cd yx = y.dot(x);
       Eigen::MatrixXd J(2, columns);
       for (int i = 0; i < k; ++i) {
@@ -190,7 +177,7 @@ LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& str
   };
   LowerBound best;
   // Scaled so that the top eigenvalue has modulus 1: Newton starts near the set.
-  const double top = std::abs(top_eigenvalue(Ms * delta_of(d)));
+  const double top = std::abs(detail::top_eigenvalue(Ms * delta_of(d)));
   if (!(top > 0)) return best;
   d /= top;
   if (!project(d)) return best;

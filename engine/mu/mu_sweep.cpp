@@ -55,13 +55,7 @@ class PointEvaluator {
 
 // The eigenvalue of M(f) Q with the largest modulus: its imaginary part changes sign where a real
 // perturbation along Q makes I − M Δ singular.
-cd top_eigenvalue(const MatrixXcd& Ms, const MatrixXcd& Q) {
-  Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * Q, false);
-  cd top(0, 0);
-  for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i)
-    if (std::abs(eig.eigenvalues()(i)) > std::abs(top)) top = eig.eigenvalues()(i);
-  return top;
-}
+cd top_eigenvalue(const MatrixXcd& Ms, const MatrixXcd& Q) { return detail::top_eigenvalue(Ms * Q); }
 
 // Between two grid frequencies, the frequency at which Im λ_top(M(f) Q) = 0, by bisection on log f.
 double real_crossing(const PointEvaluator& ev, const detail::SquareStructure& sq, const MatrixXcd& Q, double f_lo,

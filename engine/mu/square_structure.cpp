@@ -1,5 +1,6 @@
 #include "mu/square_structure.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 
 namespace ambstudio::mu::detail {
@@ -40,6 +41,20 @@ double SquareStructure::block_norm(const Eigen::MatrixXcd& square_delta) const {
     largest = std::max(largest, Eigen::JacobiSVD<Eigen::MatrixXcd>(block).singularValues()(0));
   }
   return largest;
+}
+
+std::complex<double> top_eigenvalue(const Eigen::MatrixXcd& A) {
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(A, false);
+  std::complex<double> top(0, 0);
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    if (std::abs(eig.eigenvalues()(i)) > std::abs(top)) top = eig.eigenvalues()(i);
+  return top;
+}
+
+Eigen::VectorXcd left_eigenvector(const Eigen::MatrixXcd& V, Eigen::Index k) {
+  Eigen::VectorXcd e = Eigen::VectorXcd::Zero(V.rows());
+  e(k) = 1.0;
+  return Eigen::PartialPivLU<Eigen::MatrixXcd>(V.transpose()).solve(e).conjugate();
 }
 
 }  // namespace ambstudio::mu::detail

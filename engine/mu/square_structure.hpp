@@ -3,6 +3,7 @@
 // the rows and columns this adds to M are zero, which leaves μ unchanged (they meet nothing), and makes
 // the D and G scalings of the bounds act on one space (Young, Newlin & Doyle's square formulation).
 #include <Eigen/Dense>
+#include <complex>
 #include <vector>
 
 #include "mu/block_structure.hpp"
@@ -31,5 +32,11 @@ struct SquareStructure {
   // Row (Δ input, M output) and column (Δ output, M input) of the original for each square index, −1 for a pad.
   std::vector<int> z_of, w_of;
 };
+
+/// The eigenvalue of A of largest modulus.
+std::complex<double> top_eigenvalue(const Eigen::MatrixXcd& A);
+
+/// The left eigenvector y (y* A = λ_k y*) for column k of the right eigenvector matrix V: row k of V⁻¹.
+Eigen::VectorXcd left_eigenvector(const Eigen::MatrixXcd& V, Eigen::Index k);
 
 }  // namespace ambstudio::mu::detail
