@@ -59,10 +59,17 @@ add_library(ambstudio_gui
   gui/fagraph_panel.cpp
   gui/identify_panel.cpp
   gui/model_properties.cpp
+  gui/analysis_tasks.cpp
+  gui/analysis_views.cpp
+  gui/main_window_analysis.cpp
+  gui/mu_panel.cpp
+  gui/weights_panel.cpp
+  gui/montecarlo_panel.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
-  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs Qt5::Widgets
+  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs ambstudio::mu
+         ambstudio::uncertainty ambstudio::validate Qt5::Widgets
   PRIVATE ambstudio_reports ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
 
 add_executable(ambstudio gui/gui_main.cpp)

@@ -21,6 +21,7 @@
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "app/gui/analysis_views.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/fagraph_panel.hpp"
@@ -103,6 +104,7 @@ void MainWindow::build_panels() {
   identify_dock_ = add_panel("Identification", "identify_panel", identify_panel_, Qt::RightDockWidgetArea);
   identify_dock_->hide();  // Analysis → Identification… shows it
   connect(identify_panel_, &IdentifyPanel::run_requested, this, &MainWindow::run_identification);
+  build_analysis_panels();
   QDockWidget* jobs = add_panel("Jobs", "jobs_panel", jobs_panel_, Qt::BottomDockWidgetArea);
   QDockWidget* log_dock = add_panel("Log", "log_panel", log_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(jobs, log_dock);
@@ -136,6 +138,10 @@ void MainWindow::connect_project() {
   });
   connect(project_, &ProjectModel::entry_changed, this, [this](int id) {
     if (const ProjectEntry* e = project_->entry(id)) workspace_->set_title(view_key(id), e->name);
+    if (auto* analysis = qobject_cast<AnalysisView*>(workspace_->view(view_key(id)))) {
+      analysis->set_result(project_->entry(id)->summary);  // a re-fit redraws the open view
+      if (properties_id_ == id) show_properties(id);
+    }
     if (workspace_->view(force_key(id))) {
       workspace_->close_view(force_key(id));
       open_force_surface(id);
@@ -239,6 +245,7 @@ void MainWindow::show_properties(int id) {
   else if (e->kind == EntryKind::System) widget = new SystemEditor(project_, id, undo_);
   else if (e->kind == EntryKind::Model) widget = new ModelPropertiesView(*e->model);
   else if (e->kind == EntryKind::DataSet) widget = record_properties(*e);
+  else if (e->kind == EntryKind::Analysis) widget = json_tree(analysis_properties(e->summary), "result");
   else widget = json_tree(e->summary, "summary");
   delete properties_dock_->widget();
   properties_dock_->setWidget(widget);
@@ -258,6 +265,7 @@ void MainWindow::open_entry(int id) {
     if (e->kind == EntryKind::Model) return new BodeView({{e->name, e->model}});
     if (e->kind == EntryKind::DataSet) return new RecordView(e->record);
     if (e->kind == EntryKind::Graph) return graph_view(GraphView::of_graph(e->summary), e->source);
+    if (e->kind == EntryKind::Analysis) return AnalysisView::of(e->summary, e->name.toStdString());
     return new SimulationView(*e);
   });
   show_properties(id);

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "amb/simulation_request.hpp"
+#include "app/gui/analysis_tasks.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/project_model.hpp"
 #include "fagraph/frequency_amplitude_graph.hpp"
@@ -28,6 +29,9 @@ class JobsPanel;
 class Workspace;
 class FagraphPanel;
 class IdentifyPanel;
+class MuPanel;
+class WeightsPanel;
+class MonteCarloPanel;
 struct IdentificationTask;
 class GraphView;
 
@@ -86,6 +90,20 @@ class MainWindow : public QMainWindow {
   /// job id (0 if the data has no record).
   int run_identification(const IdentificationTask& task);
   IdentifyPanel* identify_panel() const { return identify_panel_; }
+  /// The robustness analyses (issue 13) as jobs with progress and cancel, each delivering an Analysis entry
+  /// under Results whose view opens: μ bounds and margins (engine/mu), uncertainty weights of an ETFE
+  /// (engine/uncertainty), a Monte Carlo study whose progress message is the running estimate with its
+  /// interval (engine/validate). Each returns the job id.
+  int run_mu(const MuTask& task);
+  int run_weights(const WeightsTask& task);
+  int run_montecarlo(const MonteCarloTask& task);
+  /// Re-fits the last weights result of run_weights with `task` (another tolerance), replacing its result
+  /// and redrawing its view; a re-fit still running is cancelled first. Returns the job id (0 when there is
+  /// no such result to re-fit).
+  int retune_weights(const WeightsTask& task);
+  MuPanel* mu_panel() const { return mu_panel_; }
+  WeightsPanel* weights_panel() const { return weights_panel_; }
+  MonteCarloPanel* montecarlo_panel() const { return montecarlo_panel_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -141,6 +159,7 @@ class MainWindow : public QMainWindow {
   JobRunner::Completion result_completion(const QString& message, std::shared_ptr<ProjectEntry> entry,
                                           const QString& live_key);
   GraphView* graph_view(GraphView* view, const QString& system);
+  void build_analysis_panels();
 
   ProjectModel* project_;
   QTreeView* tree_;
@@ -162,6 +181,13 @@ class MainWindow : public QMainWindow {
   IdentifyPanel* identify_panel_ = nullptr;
   QDockWidget* identify_dock_ = nullptr;
   QDockWidget* fagraph_dock_ = nullptr;
+  MuPanel* mu_panel_ = nullptr;
+  WeightsPanel* weights_panel_ = nullptr;
+  MonteCarloPanel* montecarlo_panel_ = nullptr;
+  QDockWidget *mu_dock_ = nullptr, *weights_dock_ = nullptr, *montecarlo_dock_ = nullptr;
+  int analyses_ = 0;
+  int weights_entry_ = 0;  ///< the last weights result, which a tolerance change re-fits
+  int retune_job_ = 0;     ///< the re-fit running, if any
   std::map<int, QString> live_views_;  ///< running simulation job → the key of its live view
 };
 

@@ -19,6 +19,8 @@
 #include <QTreeView>
 #include <QUndoCommand>
 #include <QUndoStack>
+#include <tuple>
+#include <vector>
 
 #include "app/gui/data_import_dialog.hpp"
 #include "app/gui/job_runner.hpp"
@@ -167,6 +169,21 @@ void MainWindow::build_menus() {
     identify_dock_->show();
     identify_dock_->raise();
   });
+  analysis->addSeparator();
+  const std::vector<std::tuple<const char*, const char*, QDockWidget*>> robustness = {
+      {"&\u03bc analysis\u2026", "Mixed \u03bc bounds, stability margin and exact real-parameter margin of an uncertain loop "
+                               "(appendix C, chapter 5)", mu_dock_},
+      {"Uncertainty &weights\u2026", "Weights over-bounding an ETFE's magnitude, both fitters (section 4.4.3)", weights_dock_},
+      {"&Monte Carlo\u2026", "Probability of instability or delevitation under drawn perturbations (section 4.5)",
+       montecarlo_dock_}};
+  for (const auto& [title, tip, dock] : robustness) {
+    auto* action = analysis->addAction(QString::fromUtf8(title));
+    action->setToolTip(tip);
+    connect(action, &QAction::triggered, this, [dock = dock] {
+      dock->show();
+      dock->raise();
+    });
+  }
   auto* jobs_menu = menuBar()->addMenu("&Jobs");
   connect(jobs_menu->addAction("&Cancel all"), &QAction::triggered, jobs_, &JobRunner::cancel_all);
 
@@ -279,9 +296,11 @@ bool MainWindow::export_entry(int id, const QString& path) {
   const ProjectEntry* e = project_->entry(id);
   if (!e || e->kind == EntryKind::System) return false;
   try {
-    // A model as a model file, a graph as the `fagraph --out` file (figure fagraph reads it), a record as data.
+    // A model as a model file, a graph or analysis as its result file (the CLI's `--out`, which `figure`
+    // reads), a record as data.
     if (e->kind == EntryKind::Model) io::write_model(path.toStdString(), *e->model);
-    else if (e->kind == EntryKind::Graph) io::write_text_atomically(path.toStdString(), e->summary.dump(2) + "\n");
+    else if (e->kind == EntryKind::Graph || e->kind == EntryKind::Analysis)
+      io::write_text_atomically(path.toStdString(), e->summary.dump(1) + "\n");
     else io::write_time_series(path.toStdString(), *e->record);
   } catch (const std::exception& error) {
     log("Export failed: " + QString::fromUtf8(error.what()));

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "amb/system_parameters.hpp"
+#include "app/gui/analysis_tasks.hpp"
 #include "core/errors.hpp"
 #include "fagraph/graph_json.hpp"
 #include "io/atomic_file.hpp"
@@ -23,12 +24,15 @@ const char* kind_key(EntryKind kind) {
     case EntryKind::DataSet: return "data";
     case EntryKind::Model: return "models";
     case EntryKind::Simulation:
-    case EntryKind::Graph: return "results";
+    case EntryKind::Graph:
+    case EntryKind::Analysis: return "results";
   }
   return "results";
 }
-// The kind field of a result ("results" holds simulations and frequency-amplitude graphs).
-const char* result_kind(EntryKind kind) { return kind == EntryKind::Graph ? "fagraph" : "simulation"; }
+// The kind field of a result ("results" holds simulations, frequency-amplitude graphs and analyses).
+const char* result_kind(EntryKind kind) {
+  return kind == EntryKind::Graph ? "fagraph" : kind == EntryKind::Analysis ? "analysis" : "simulation";
+}
 
 fs::path records_folder(const std::string& project) {
   const fs::path p(project);
@@ -59,6 +63,7 @@ json entry_json(const ProjectEntry& e, bool open, const fs::path& folder, int& r
     j["retainer_clearance_m"] = e.retainer_clearance_m;
   }
   if (e.kind == EntryKind::Graph) j["kind"] = result_kind(e.kind), j["graph"] = e.summary;
+  if (e.kind == EntryKind::Analysis) j["kind"] = result_kind(e.kind), j["analysis"] = e.summary;
   if (e.record) j["record"] = folder.filename().string() + "/" + write_record(folder, ++records, *e.record);
   return j;
 }
@@ -91,6 +96,11 @@ ProjectEntry entry_from_json(EntryKind kind, const json& j, const fs::path& base
     fagraph::graph_rows_from_json(j["graph"], where + ": graph");  // the rows a view draws must read
     e.summary = j["graph"];
   }
+  if (kind == EntryKind::Analysis) {
+    require(j.contains("analysis") && j["analysis"].is_object(), where, "expected an object \"analysis\"");
+    check_analysis_result(j["analysis"], where + ": analysis");  // the result its view draws must read
+    e.summary = j["analysis"];
+  }
   if (kind == EntryKind::Simulation) {
     require(j.contains("summary") && j["summary"].is_object(), where, "expected an object \"summary\"");
     e.request = j.value("request", json::object());
@@ -111,7 +121,9 @@ ProjectEntry entry_from_json(EntryKind kind, const json& j, const fs::path& base
     const fs::path record = base / text_of(j, "record", where);
     e.record = std::make_shared<io::TimeSeries>(io::read_time_series(record.string()));
   }
-  require(kind == EntryKind::System || kind == EntryKind::Model || kind == EntryKind::Graph || e.record, where,
+  require(kind == EntryKind::System || kind == EntryKind::Model || kind == EntryKind::Graph ||
+              kind == EntryKind::Analysis || e.record,
+          where,
           "expected a \"record\"");
   for (const auto* names : {&e.inputs, &e.outputs})
     for (const std::string& n : *names) e.record->column(n);  // each role names a signal of the record
@@ -161,7 +173,8 @@ ProjectContents load_project(const std::string& path) {
       const std::string where = path + ": " + kind_key(kind) + "[" + std::to_string(k) + "]";
       if (std::string(kind_key(kind)) == "results") {
         const std::string result = list[k].is_object() ? list[k].value("kind", "") : "";
-        require(result == "simulation" || result == "fagraph", where, "expected \"kind\": \"simulation\" or \"fagraph\"");
+        require(result == "simulation" || result == "fagraph" || result == "analysis", where,
+                "expected \"kind\": \"simulation\", \"fagraph\" or \"analysis\"");
         if (result != result_kind(kind)) continue;  // read with its own kind
       }
       contents.entries.push_back(entry_from_json(kind, list[k], base, where));

@@ -10,7 +10,8 @@ ProjectModel::Category category_of(EntryKind kind) {
     case EntryKind::DataSet: return ProjectModel::Category::Data;
     case EntryKind::Model: return ProjectModel::Category::Models;
     case EntryKind::Simulation:
-    case EntryKind::Graph: return ProjectModel::Category::Results;
+    case EntryKind::Graph:
+    case EntryKind::Analysis: return ProjectModel::Category::Results;
   }
   return ProjectModel::Category::Results;
 }
@@ -72,6 +73,13 @@ void ProjectModel::set_overrides(int id, std::map<std::string, std::string> over
   const auto it = entries_.find(id);
   if (it == entries_.end()) return;
   it->second.overrides = std::move(overrides);
+  Q_EMIT entry_changed(id);
+}
+
+void ProjectModel::set_summary(int id, nlohmann::json summary) {
+  const auto it = entries_.find(id);
+  if (it == entries_.end()) return;
+  it->second.summary = std::move(summary);
   Q_EMIT entry_changed(id);
 }
 

@@ -15,10 +15,11 @@
 
 namespace ambstudio::gui {
 
-enum class EntryKind { System, DataSet, Model, Simulation, Graph };
+/// Analysis: a robustness analysis (μ, uncertainty weights, Monte Carlo) whose result is JSON with a "format".
+enum class EntryKind { System, DataSet, Model, Simulation, Graph, Analysis };
 /// Every kind, in the order the project tree and file list them.
 inline constexpr EntryKind kAllEntryKinds[] = {EntryKind::System, EntryKind::DataSet, EntryKind::Model,
-                                               EntryKind::Simulation, EntryKind::Graph};
+                                               EntryKind::Simulation, EntryKind::Graph, EntryKind::Analysis};
 
 /// What an identification run leaves beside its model, for its diagnostics view (not saved in the project
 /// file: a reopened model shows its Bode view).
@@ -38,7 +39,9 @@ struct ProjectEntry {
   std::shared_ptr<const io::TimeSeries> record;      ///< DataSet, Simulation: the samples
   std::vector<std::string> inputs, outputs;          ///< DataSet: the signals' roles, as chosen on import
   nlohmann::json request;                            ///< Simulation: amb::to_json of the request that made it
-  nlohmann::json summary;                            ///< Simulation: amb::summary_to_json; Graph: fagraph::graph_to_json
+  /// Simulation: amb::summary_to_json; Graph: fagraph::graph_to_json; Analysis: the result, with its "format"
+  /// (ambstudio.mu/1, ambstudio.weight-study/1, ambstudio.montecarlo/1; analysis_tasks.hpp).
+  nlohmann::json summary;
   double retainer_clearance_m = 0;                   ///< Simulation: radius of the retainer circle in the orbit
   std::shared_ptr<const IdentificationOutcome> identification;  ///< Model: how it was identified, if it was
 };
@@ -58,6 +61,8 @@ class ProjectModel : public QStandardItemModel {
   const ProjectEntry* entry(int id) const;
   /// Replaces the overrides of system `id`.
   void set_overrides(int id, std::map<std::string, std::string> overrides);
+  /// Replaces the summary of entry `id` (an analysis re-run with other settings).
+  void set_summary(int id, nlohmann::json summary);
   void rename(int id, const QString& name);
   /// Deletes the entry and its data.
   void remove(int id);

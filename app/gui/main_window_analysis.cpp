@@ -1,0 +1,122 @@
+// MainWindow's robustness analyses (issue 13): the μ, uncertainty-weights and Monte Carlo docks, and their
+// runs as jobs that deliver Analysis entries (analysis_tasks.hpp computes, analysis_views.hpp draws).
+#include <QDockWidget>
+#include <QFileInfo>
+
+#include "app/gui/analysis_tasks.hpp"
+#include "app/gui/main_window.hpp"
+#include "app/gui/montecarlo_panel.hpp"
+#include "app/gui/mu_panel.hpp"
+#include "app/gui/weights_panel.hpp"
+#include "core/message_text.hpp"
+
+namespace ambstudio::gui {
+namespace {
+
+std::shared_ptr<ProjectEntry> analysis_entry(const QString& name, const QString& source, nlohmann::json result) {
+  auto entry = std::make_shared<ProjectEntry>();
+  entry->kind = EntryKind::Analysis;
+  entry->name = name;
+  entry->source = source;
+  entry->summary = std::move(result);
+  return entry;
+}
+
+QString mu_message(const QString& name, const nlohmann::json& r) {
+  QString m = QString("%1: \u03bc peak %2 at %3 Hz, margin %4")
+                  .arg(name)
+                  .arg(r.value("mu_upper_peak", 0.0), 0, 'g', 4)
+                  .arg(r.value("peak_frequency_hz", 0.0), 0, 'g', 4)
+                  .arg(r["margin"].is_number() ? QString::number(r["margin"].get<double>(), 'g', 4) : QString("\u221e"));
+  if (r["exact_margin"].is_number()) m += QString(", exact margin %1").arg(r["exact_margin"].get<double>(), 0, 'g', 4);
+  return m;
+}
+
+QString weights_message(const QString& name, const nlohmann::json& r) {
+  QStringList fits;
+  for (const auto& f : r["fits"])
+    fits << QString("%1 %2/%3").arg(QString::fromStdString(f["method"].get<std::string>())).arg(f["order_num"].get<int>())
+                .arg(f["order_den"].get<int>());
+  return QString("%1 at %2 dB: %3 (zeros/poles)").arg(name).arg(r["tol_db"].get<double>()).arg(fits.join(", "));
+}
+
+}  // namespace
+
+void MainWindow::build_analysis_panels() {
+  mu_panel_ = new MuPanel(project_);
+  mu_dock_ = add_panel("\u03bc analysis", "mu_panel", mu_panel_, Qt::RightDockWidgetArea);
+  connect(mu_panel_, &MuPanel::run_requested, this, &MainWindow::run_mu);
+  weights_panel_ = new WeightsPanel;
+  weights_dock_ = add_panel("Uncertainty weights", "weights_panel", weights_panel_, Qt::RightDockWidgetArea);
+  connect(weights_panel_, &WeightsPanel::run_requested, this, &MainWindow::run_weights);
+  connect(weights_panel_, &WeightsPanel::retune_requested, this, &MainWindow::retune_weights);
+  montecarlo_panel_ = new MonteCarloPanel(project_);
+  montecarlo_dock_ = add_panel("Monte Carlo", "montecarlo_panel", montecarlo_panel_, Qt::RightDockWidgetArea);
+  connect(montecarlo_panel_, &MonteCarloPanel::run_requested, this, &MainWindow::run_montecarlo);
+  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_}) dock->hide();  // the Analysis menu shows them
+}
+
+int MainWindow::run_mu(const MuTask& task) {
+  const QString what = task.appendix_c ? QString("appendix C") : QString::fromStdString(task.source);
+  const QString name = QString("\u03bc %1 %2").arg(what).arg(++analyses_);
+  return jobs_->start("\u03bc analysis of " + what, [this, task, name, what](const jobs::ProgressCallback& progress,
+                                                                             const jobs::CancellationToken& cancel) {
+    nlohmann::json result = gui::run_mu(task, progress, cancel);
+    const QString message = mu_message(name, result);
+    return result_completion(message, analysis_entry(name, what, std::move(result)), {});
+  });
+}
+
+int MainWindow::run_weights(const WeightsTask& task) {
+  const QString etfe = QString::fromStdString(task.etfe);
+  const QString name = QString("weights %1 %2").arg(QFileInfo(etfe).completeBaseName()).arg(++analyses_);
+  return jobs_->start("weights of " + etfe, [this, task, name, etfe](const jobs::ProgressCallback&,
+                                                                     const jobs::CancellationToken& cancel) {
+    auto entry = analysis_entry(name, etfe, gui::run_weights(task, cancel));
+    const QString message = weights_message(name, entry->summary);
+    return JobRunner::Completion{message, [this, entry] {
+                                   const int id = project_->add(std::move(*entry));
+                                   weights_entry_ = id;  // what a later tolerance change re-fits
+                                   set_modified(true);
+                                   open_entry(id);
+                                 }};
+  });
+}
+
+int MainWindow::retune_weights(const WeightsTask& task) {
+  const ProjectEntry* e = project_->entry(weights_entry_);
+  if (!e || e->kind != EntryKind::Analysis || e->summary.value("etfe", "") != task.etfe) return 0;
+  jobs_->cancel(retune_job_);  // only the latest settings matter
+  const int target = weights_entry_;
+  const QString name = e->name;
+  retune_job_ = jobs_->start("re-fit of " + name, [this, task, target, name](const jobs::ProgressCallback&,
+                                                                            const jobs::CancellationToken& cancel) {
+    nlohmann::json result = gui::run_weights(task, cancel);
+    const QString message = weights_message(name, result);
+    return JobRunner::Completion{message, [this, target, result = std::move(result)] {
+                                   project_->set_summary(target, result);  // redraws its open view
+                                 }};
+  });
+  return retune_job_;
+}
+
+int MainWindow::run_montecarlo(const MonteCarloTask& task) {
+  const QString what = QString::fromStdString(task.lti ? task.lti_study.model_file : task.nonlinear.trial.system);
+  const QString name = QString("Monte Carlo %1 %2").arg(QFileInfo(what).completeBaseName()).arg(++analyses_);
+  return jobs_->start("Monte Carlo of " + what, [this, task, name, what](const jobs::ProgressCallback& progress,
+                                                                         const jobs::CancellationToken& cancel) {
+    jobs::ThreadPool pool;  // the trials on every core, beside the job's own thread
+    nlohmann::json result = gui::run_montecarlo(task, pool, progress, cancel);
+    const nlohmann::json& e = result["summary"];
+    const QString message = QString("%1: p = %2 (%3 of %4), 95 % [%5, %6]")
+                                .arg(name)
+                                .arg(e.value("p_unstable", 0.0), 0, 'g', 3)
+                                .arg(e.value("unstable", 0))
+                                .arg(e.value("trials", 0))
+                                .arg(e["ci95"][0].get<double>(), 0, 'g', 3)
+                                .arg(e["ci95"][1].get<double>(), 0, 'g', 3);
+    return result_completion(message, analysis_entry(name, what, std::move(result)), {});
+  });
+}
+
+}  // namespace ambstudio::gui
