@@ -1,0 +1,297 @@
+// The robustness docks (issue 13): μ, uncertainty weights and Monte Carlo run as jobs from their docks and
+// give the engine's numbers when it is called directly; their results are Analysis entries whose views
+// follow re-fits and which save and reopen with the project; bad input disables Run with a named problem.
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <filesystem>
+#include <unistd.h>
+
+#include "app/gui/analysis_tasks.hpp"
+#include "app/gui/analysis_views.hpp"
+#include "app/gui/jobs_panel.hpp"
+#include "app/gui/main_window.hpp"
+#include "app/gui/montecarlo_panel.hpp"
+#include "app/gui/mu_panel.hpp"
+#include "app/gui/weights_panel.hpp"
+#include "app/gui/workspace.hpp"
+#include "io/atomic_file.hpp"
+#include "io/model_file.hpp"
+#include "mu/appendix_c.hpp"
+#include "mu/exact_margin.hpp"
+#include "mu/mu_sweep.hpp"
+#include "qt/qt_test_support.hpp"
+#include "uncertainty/weight_fit.hpp"
+#include "validate/monte_carlo.hpp"
+#include "validate/monte_carlo_json.hpp"
+#include "widgets/mu_plot.hpp"
+
+using namespace ambstudio;
+using qt_tests::process_events_until;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExamples = std::string(AMBSTUDIO_SOURCE_DIR) + "/resources/examples/";
+
+struct Folder {
+  fs::path path;
+  explicit Folder(const std::string& name) : path(fs::temp_directory_path() / ("ambstudio_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~Folder() { fs::remove_all(path); }
+  QString file(const std::string& name) const { return QString::fromStdString((path / name).string()); }
+};
+
+// Waits for every job, then returns the Analysis entries.
+std::vector<int> analyses_after_jobs(gui::MainWindow& w, int timeout_ms = 120000) {
+  process_events_until([&] { return w.jobs()->running() == 0; }, timeout_ms);
+  QCoreApplication::processEvents();
+  return w.project()->ids(gui::EntryKind::Analysis);
+}
+
+}  // namespace
+
+// Appendix C from the dock: μ's peak 1 and the exact margin 1 (K may vary ±100 % about 1.195), the numbers of
+// mu_sweep and exact_real_margin called directly with the same grid.
+TEST(MuPanel, RunsTheAppendixCStudyAsAJobWithTheEnginesNumbers) {
+  gui::MainWindow w;
+  gui::MuPanel* panel = w.mu_panel();
+  EXPECT_EQ(panel->source_box()->currentText(), "Appendix C study");
+  panel->grid_box()->setValue(200);
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->run_button()->click();
+  const auto ids = analyses_after_jobs(w);
+  ASSERT_EQ(ids.size(), 1u) << w.log_text().toStdString();
+  const nlohmann::json& r = w.project()->entry(ids[0])->summary;
+  EXPECT_EQ(r["format"], "ambstudio.mu/1");
+
+  const mu::ParametricStudy study = mu::appendix_c_study();
+  mu::MuSweepOptions o;
+  o.points = 200;
+  o.fmin_hz = 1e-4, o.fmax_hz = 0.5;
+  const mu::MuSweep direct = mu::mu_sweep(study.M, study.blocks, o);
+  const mu::ExactMargin exact = mu::exact_real_margin(study.M, study.blocks);
+  EXPECT_EQ(r["mu_upper_peak"].get<double>(), direct.peak_upper);
+  EXPECT_EQ(r["margin"].get<double>(), direct.margin);
+  EXPECT_EQ(r["exact_margin"].get<double>(), exact.value);
+  EXPECT_NEAR(direct.peak_upper, 1.0, 1e-3);
+  EXPECT_NEAR(exact.value, 1.0, 1e-6);
+
+  auto* view = qobject_cast<gui::MuView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_TRUE(view->text().contains("exact real-parameter margin")) << view->text().toStdString();
+  EXPECT_TRUE(view->text().contains("K may vary")) << view->text().toStdString();
+  EXPECT_EQ(view->figure_plots().size(), 1u);
+}
+
+// The model must read and the blocks must parse and fit it; each problem is named and Run is off.
+TEST(MuPanel, BadInputDisablesRunWithANamedProblem) {
+  gui::MainWindow w;
+  gui::MuPanel* panel = w.mu_panel();
+  panel->source_box()->setCurrentIndex(panel->source_box()->findText("Model file"));
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Model file")) << panel->problems_text().toStdString();
+  panel->file_edit()->setText("/nonexistent/model.json");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Model file")) << panel->problems_text().toStdString();
+
+  // The appendix C loop with its reference channel is 2 × 2: one real block does not fit it as an N11 system.
+  ASSERT_TRUE(w.open_model(QString::fromStdString(kExamples + "appendix_c_gain_uncertainty.json")));
+  panel->source_box()->setCurrentIndex(panel->source_box()->findText("appendix_c_gain_uncertainty"));
+  panel->blocks_edit()->setText("r1");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Blocks")) << panel->problems_text().toStdString();
+  panel->blocks_edit()->setText("r1,q2");
+  EXPECT_TRUE(panel->problems_text().startsWith("Blocks")) << panel->problems_text().toStdString();
+  panel->blocks_edit()->setText("r2");
+  EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->fmin_edit()->setText("abc");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Lowest frequency")) << panel->problems_text().toStdString();
+}
+
+// Both fitters on the example ETFE from the dock: the orders and bounds of fit_weight; a new tolerance re-fits
+// the same entry live and its open view redraws.
+TEST(WeightsPanel, FitsBothWeightsAsAJobAndReFitsWhenTheToleranceChanges) {
+  gui::MainWindow w;
+  gui::WeightsPanel* panel = w.weights_panel();
+  const std::string etfe = kExamples + "additive_weight_etfe.csv";
+  panel->etfe_edit()->setText(QString::fromStdString(etfe));
+  EXPECT_EQ(panel->method_box()->currentText(), "both");
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->run_button()->click();
+  const auto ids = analyses_after_jobs(w);
+  ASSERT_EQ(ids.size(), 1u) << w.log_text().toStdString();
+
+  const uncertainty::MagnitudeData data = uncertainty::read_magnitude_data(etfe);
+  auto expect_fits = [&](const nlohmann::json& r, double tol_db) {
+    ASSERT_EQ(r["fits"].size(), 2u);
+    EXPECT_EQ(r["tol_db"].get<double>(), tol_db);
+    uncertainty::WeightFitOptions o;
+    o.tol_db = tol_db;
+    int k = 0;
+    for (const auto method : {uncertainty::WeightFitMethod::Thesis, uncertainty::WeightFitMethod::LowestOrder}) {
+      o.method = method;
+      const uncertainty::WeightFit fit = uncertainty::fit_weight(data, o);
+      const nlohmann::json& f = r["fits"][k++];
+      EXPECT_EQ(f["method"], uncertainty::to_string(method));
+      EXPECT_EQ(f["order_num"].get<int>(), fit.order_num);
+      EXPECT_EQ(f["order_den"].get<int>(), fit.order_den);
+      EXPECT_EQ(f["max_over_db"].get<double>(), fit.deviation.max_over_db);
+    }
+  };
+  expect_fits(w.project()->entry(ids[0])->summary, 3.0);
+  auto* view = qobject_cast<gui::WeightsView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_TRUE(view->text().contains("tolerance 3 dB")) << view->text().toStdString();
+  EXPECT_TRUE(view->text().contains("lowest-order:")) << view->text().toStdString();
+
+  panel->tolerance_box()->setValue(6.0);
+  process_events_until([&] { return w.project()->entry(ids[0])->summary["tol_db"] == 6.0; }, 60000);
+  analyses_after_jobs(w);
+  EXPECT_EQ(w.project()->ids(gui::EntryKind::Analysis).size(), 1u);  // the same entry, re-fitted
+  expect_fits(w.project()->entry(ids[0])->summary, 6.0);
+  EXPECT_TRUE(view->text().contains("tolerance 6 dB")) << view->text().toStdString();
+}
+
+TEST(WeightsPanel, AnEtfeThatDoesNotReadDisablesRun) {
+  gui::WeightsPanel panel;
+  EXPECT_FALSE(panel.run_button()->isEnabled());
+  EXPECT_TRUE(panel.problems_text().startsWith("ETFE")) << panel.problems_text().toStdString();
+  panel.etfe_edit()->setText("/nonexistent/etfe.csv");
+  EXPECT_FALSE(panel.run_button()->isEnabled());
+  EXPECT_TRUE(panel.problems_text().startsWith("ETFE: ")) << panel.problems_text().toStdString();
+  panel.etfe_edit()->setText(QString::fromStdString(kExamples + "additive_weight_etfe.csv"));
+  EXPECT_TRUE(panel.run_button()->isEnabled()) << panel.problems_text().toStdString();
+}
+
+// The LTI study of the appendix C loop with K = 2 + δ from the dock: the job's progress carries the running
+// estimate, and the result is validate's for the same seed (every trial's outcome, p̂ and its interval).
+TEST(MonteCarloPanel, RunsAnLtiStudyAsAJobWithTheRunningEstimateAndValidatesNumbers) {
+  gui::MainWindow w;
+  const std::string model = kExamples + "appendix_c_gain_uncertainty.json";
+  ASSERT_TRUE(w.open_model(QString::fromStdString(model)));
+  gui::MonteCarloPanel* panel = w.montecarlo_panel();
+  panel->blocks_edit()->setText("r1");
+  panel->trials_box()->setValue(400);
+  panel->seed_box()->setValue(5);
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  QStringList messages;
+  QObject::connect(w.jobs(), &gui::JobRunner::progress, [&](int, double, const QString& m) { messages << m; });
+  panel->run_button()->click();
+  const auto ids = analyses_after_jobs(w);
+  ASSERT_EQ(ids.size(), 1u) << w.log_text().toStdString();
+  ASSERT_FALSE(messages.isEmpty());
+  EXPECT_TRUE(messages.last().startsWith("p = ")) << messages.last().toStdString();
+  EXPECT_TRUE(messages.last().contains("of 400 trials), 95 % [")) << messages.last().toStdString();
+
+  validate::LtiStudy study;
+  study.model_file = model;
+  study.model = io::read_model(model);
+  study.blocks = mu::BlockStructure::parse("r1");
+  validate::MonteCarloOptions o;
+  o.trials = 400;
+  o.seed = 5;
+  jobs::ThreadPool pool(1);
+  const validate::MonteCarloResult direct = validate::run_lti_monte_carlo(study, o, pool);
+  const validate::MonteCarloResult gui_result = validate::result_from_json(w.project()->entry(ids[0])->summary, "entry");
+  EXPECT_GT(direct.estimate.unstable, 0u);
+  EXPECT_EQ(gui_result.estimate.unstable, direct.estimate.unstable);
+  EXPECT_EQ(gui_result.estimate.ci95.lower, direct.estimate.ci95.lower);
+  EXPECT_EQ(gui_result.estimate.ci95.upper, direct.estimate.ci95.upper);
+  ASSERT_EQ(gui_result.trials.size(), direct.trials.size());
+  for (std::size_t k = 0; k < direct.trials.size(); ++k) {
+    EXPECT_EQ(gui_result.trials[k].draw, direct.trials[k].draw);
+    EXPECT_EQ(gui_result.trials[k].outcome, direct.trials[k].outcome);
+  }
+  EXPECT_EQ(messages.last().toStdString(), gui::estimate_text(direct.estimate));
+  auto* view = qobject_cast<gui::MonteCarloView*>(w.workspace()->current_view());
+  ASSERT_NE(view, nullptr);
+  EXPECT_TRUE(view->text().contains(QString::fromStdString(gui::estimate_text(direct.estimate)))) << view->text().toStdString();
+}
+
+TEST(MonteCarloPanel, BadInputDisablesRunWithANamedProblem) {
+  gui::MainWindow w;
+  gui::MonteCarloPanel* panel = w.montecarlo_panel();
+  EXPECT_FALSE(panel->run_button()->isEnabled());  // no model in a new project
+  EXPECT_TRUE(panel->problems_text().startsWith("Model")) << panel->problems_text().toStdString();
+  ASSERT_TRUE(w.open_model(QString::fromStdString(kExamples + "appendix_c_gain_uncertainty.json")));
+  panel->blocks_edit()->setText("c1");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Blocks: ")) << panel->problems_text().toStdString();
+  panel->blocks_edit()->setText("r3");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Blocks: ")) << panel->problems_text().toStdString();
+  panel->blocks_edit()->setText("r1");
+  EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+
+  panel->form_box()->setCurrentIndex(1);  // nonlinear, on a bundled system
+  EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->vary_edit()->setText("kx=\u00b15%");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Vary: ")) << panel->problems_text().toStdString();
+}
+
+// One result of each kind saves with the project and reopens with the same JSON and its view; a result whose
+// format no view draws is refused, naming the entry.
+TEST(MainWindow, SavesAndReopensAnalysisResults) {
+  Folder dir("analyses");
+  gui::MuTask mu_task;
+  mu_task.grid = 50;
+  gui::WeightsTask weights_task;
+  weights_task.etfe = kExamples + "additive_weight_etfe.csv";
+  weights_task.data = std::make_shared<const uncertainty::MagnitudeData>(uncertainty::read_magnitude_data(weights_task.etfe));
+  weights_task.methods = {uncertainty::WeightFitMethod::LowestOrder};
+  gui::MonteCarloTask mc_task;
+  mc_task.lti_study.model = io::read_model(kExamples + "appendix_c_gain_uncertainty.json");
+  mc_task.lti_study.blocks = mu::BlockStructure::parse("r1");
+  mc_task.trials = 50;
+  jobs::ThreadPool pool(1);
+  const std::vector<nlohmann::json> results = {gui::run_mu(mu_task, {}, {}), gui::run_weights(weights_task, {}),
+                                               gui::run_montecarlo(mc_task, pool, {}, {})};
+  const QString project = dir.file("analyses.ambproj");
+  {
+    gui::MainWindow w;
+    for (const auto& r : results) {
+      gui::ProjectEntry e;
+      e.kind = gui::EntryKind::Analysis;
+      e.name = QString::fromStdString(r["format"].get<std::string>());
+      e.summary = r;
+      w.open_entry(w.project()->add(std::move(e)));
+    }
+    ASSERT_TRUE(w.save_project(project)) << w.log_text().toStdString();
+  }
+  gui::MainWindow again;
+  ASSERT_TRUE(again.open_project(project)) << again.log_text().toStdString();
+  const auto ids = again.project()->ids(gui::EntryKind::Analysis);
+  ASSERT_EQ(ids.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(again.project()->entry(ids[k])->summary, results[k]);
+  EXPECT_NE(qobject_cast<gui::MuView*>(again.workspace()->view(gui::view_key(ids[0]))), nullptr);
+  EXPECT_NE(qobject_cast<gui::WeightsView*>(again.workspace()->view(gui::view_key(ids[1]))), nullptr);
+  EXPECT_NE(qobject_cast<gui::MonteCarloView*>(again.workspace()->view(gui::view_key(ids[2]))), nullptr);
+
+  // Each view writes its data and its figure.
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto* view = qobject_cast<gui::AnalysisView*>(again.workspace()->view(gui::view_key(ids[k])));
+    ASSERT_NE(view, nullptr);
+    const QString csv = dir.file("view" + std::to_string(k) + ".csv"), png = dir.file("view" + std::to_string(k) + ".png");
+    view->export_data(csv.toStdString());
+    view->export_image(png.toStdString(), {});
+    EXPECT_GT(fs::file_size(csv.toStdString()), 30u);
+    EXPECT_GT(fs::file_size(png.toStdString()), 1000u);
+  }
+
+  nlohmann::json doc = nlohmann::json::parse(io::read_text_file(project.toStdString()));
+  for (auto& r : doc["results"])
+    if (r["kind"] == "analysis") r["analysis"]["format"] = "ambstudio.unknown/1";
+  io::write_text_atomically(project.toStdString(), doc.dump());
+  gui::MainWindow refused;
+  EXPECT_FALSE(refused.open_project(project));
+  EXPECT_TRUE(refused.log_text().contains("results[0]: analysis: format")) << refused.log_text().toStdString();
+}
