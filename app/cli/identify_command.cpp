@@ -41,7 +41,6 @@ ident::IdentificationData prepared(ident::IdentificationData d, const IdentifyAr
   return d;
 }
 
-std::string range_text(const ident::SampleRange& r) { return std::to_string(r.begin) + ":" + std::to_string(r.end); }
 
 std::string fits_text(const Eigen::VectorXd& f) {
   std::string t;
@@ -67,7 +66,7 @@ CommandResult run_identify(const IdentifyArgs& a) {
                                               ident::parse_sample_range(a.validate, "--validate")};
     ident::check_split(s, all.samples());
     est = all.slice(s.estimation.begin, s.estimation.end), val = all.slice(s.validation.begin, s.validation.end);
-    est_text = range_text(s.estimation), val_text = range_text(s.validation);
+    est_text = ident::sample_range_text(s.estimation), val_text = ident::sample_range_text(s.validation);
   }
   ident::IdentificationRequest r;
   r.method = ident::method_from_string(a.method);

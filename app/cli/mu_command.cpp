@@ -119,17 +119,6 @@ Problem problem_of(const MuArgs& a) {
   return p;
 }
 
-// "K may vary by ±100 % about 1.195, i.e. 0 < K < 2.39" for each parameter of a study.
-std::string margin_in_units(const mu::ParametricStudy& s, double margin) {
-  std::ostringstream t;
-  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
-    const double p0 = s.nominal[i];
-    t << (i ? "; " : "") << s.parameters[i] << " may vary by ±" << 100 * margin << " % about " << p0 << " ("
-      << p0 * (1 - margin) << " < " << s.parameters[i] << " < " << p0 * (1 + margin) << ")";
-  }
-  return t.str();
-}
-
 CommandResult one_frequency(const Problem& p, const MuArgs& a) {
   if (p.M.is_discrete()) require(a.frequency <= 0.5 / p.M.Ts(), "--frequency", "expected at most the Nyquist frequency of the discrete model");
   const Eigen::MatrixXcd Mf = lti::TransferMatrixEvaluator(p.M).at_frequency(a.frequency);
@@ -152,15 +141,13 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   mu::MuSweepOptions o;
   o.points = a.grid;
   o.refine = !a.no_refine;
-  if (p.study) o.fmin_hz = 1e-4, o.fmax_hz = 0.5;  // appendix C: T = 1 s, up to Nyquist
+  if (p.study) o.fmin_hz = p.study->fmin_hz, o.fmax_hz = p.study->fmax_hz;
   if (a.fmin > 0) o.fmin_hz = a.fmin;
   if (a.fmax > 0) o.fmax_hz = a.fmax;
   o.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   o.cancel = polled_interrupt_token();
-  const mu::MuSweep s = mu::mu_sweep(p.M, p.blocks, o);
-  std::optional<mu::ExactMargin> exact;
-  if (p.blocks.all_real() && p.blocks.size() <= 2) exact = mu::exact_real_margin(p.M, p.blocks);
-  nlohmann::json file = mu::sweep_json(s, p.blocks, exact);
+  mu::MuSweep s;
+  nlohmann::json file = mu::mu_study_json(p.M, p.blocks, o, &s);
   CommandResult r;
   r.summary = {{"blocks", p.blocks.text()},
                {"points", s.points.size()},
@@ -178,14 +165,15 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   t << "μ over " << s.points.size() << " frequencies (" << s.refined_points << " refined), blocks " << p.blocks.text()
     << ": peak " << s.peak_lower << " ≤ μ ≤ " << s.peak_upper << " at " << s.peak_upper_frequency_hz << " Hz; margin 1/μ = "
     << s.margin << "\n";
-  if (exact && exact->found)
-    t << "  exact real-parameter margin " << exact->value << " (pole on the boundary at " << exact->crossing_frequency_hz << " Hz)\n";
+  if (file["exact_margin"].is_number())
+    t << "  exact real-parameter margin " << file["exact_margin"].get<double>() << " (pole on the boundary at "
+      << file["exact_crossing_frequency_hz"].get<double>() << " Hz)\n";
   t << "  worst perturbation at " << s.verification.frequency_hz << " Hz puts a pole "
     << (s.verification.verified ? "on the stability boundary" : "off the boundary (not verified)") << "\n";
   for (const auto& w : s.warnings) t << "  warning: " << w << "\n";
   if (p.study) {
     r.summary["benchmark"] = p.study->name;
-    r.summary["margin_text"] = margin_in_units(*p.study, s.margin);
+    r.summary["margin_text"] = mu::margin_in_units(*p.study, s.margin);
     file["benchmark"] = p.study->name;
     t << "  " << r.summary["margin_text"].get<std::string>() << "\n";
     std::string classical;

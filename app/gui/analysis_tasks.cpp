@@ -6,7 +6,6 @@
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
 #include "lti/interconnect.hpp"
-#include "mu/exact_margin.hpp"
 #include "mu/mu_json.hpp"
 #include "mu/mu_sweep.hpp"
 #include "stats/binomial_interval.hpp"
@@ -18,16 +17,6 @@ namespace {
 using nlohmann::json;
 
 // "K may vary by ±100 % about 1.195 (0 < K < 2.39)" for each parameter of a study (as `mu --benchmark`).
-std::string margin_in_units(const mu::ParametricStudy& s, double margin) {
-  std::ostringstream t;
-  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
-    const double p0 = s.nominal[i];
-    t << (i ? "; " : "") << s.parameters[i] << " may vary by \u00b1" << 100 * margin << " % about " << p0 << " ("
-      << p0 * (1 - margin) << " < " << s.parameters[i] << " < " << p0 * (1 + margin) << ")";
-  }
-  return t.str();
-}
-
 const json& member(const json& j, const char* key, const std::string& where) {
   require(j.is_object() && j.contains(key), where, std::string("expected \"") + key + "\"");
   return j[key];
@@ -85,19 +74,17 @@ json run_mu(const MuTask& task, const jobs::ProgressCallback& progress, const jo
   mu::MuSweepOptions o;
   o.points = task.grid;
   o.refine = task.refine;
-  if (p.study) o.fmin_hz = 1e-4, o.fmax_hz = 0.5;  // appendix C: T = 1 s, up to Nyquist
+  if (p.study) o.fmin_hz = p.study->fmin_hz, o.fmax_hz = p.study->fmax_hz;
   if (task.fmin_hz > 0) o.fmin_hz = task.fmin_hz;
   if (task.fmax_hz > 0) o.fmax_hz = task.fmax_hz;
   o.progress = progress;
   o.cancel = cancel;
-  const mu::MuSweep s = mu::mu_sweep(p.M, p.blocks, o);
-  std::optional<mu::ExactMargin> exact;
-  if (p.blocks.all_real() && p.blocks.size() <= 2) exact = mu::exact_real_margin(p.M, p.blocks);
-  json j = mu::sweep_json(s, p.blocks, exact);
+  mu::MuSweep s;
+  json j = mu::mu_study_json(p.M, p.blocks, o, &s);
   j["source"] = p.study ? p.study->name : task.source;
   if (p.study) {
     j["benchmark"] = p.study->name;
-    j["margin_text"] = margin_in_units(*p.study, s.margin);
+    j["margin_text"] = mu::margin_in_units(*p.study, s.margin);
   }
   return j;
 }

@@ -506,8 +506,6 @@ ident::IdentificationData identification_data(const io::TimeSeries& record, cons
   return d;
 }
 
-QString range_text(const ident::SampleRange& r) { return QString("%1:%2").arg(r.begin).arg(r.end); }
-
 }  // namespace
 
 int MainWindow::run_identification(const IdentificationTask& task) {
@@ -535,13 +533,13 @@ int MainWindow::run_identification(const IdentificationTask& task) {
     lti::StateSpace model = outcome->result.model.plant;
     model.set_input_names(task.inputs);
     model.set_output_names(task.outputs);
-    model.meta = {{"data", data_name.toStdString()}, {"estimation", range_text(split.estimation).toStdString()},
-                  {"validation", range_text(split.validation).toStdString()}, {"method", outcome->result.method},
+    model.meta = {{"data", data_name.toStdString()}, {"estimation", ident::sample_range_text(split.estimation)},
+                  {"validation", ident::sample_range_text(split.validation)}, {"method", outcome->result.method},
                   {"order", std::to_string(outcome->result.order)}, {"description", outcome->result.description}};
     entry->model = std::make_shared<lti::StateSpace>(std::move(model));
     entry->summary = ident::summary_to_json(outcome->result);
-    entry->summary["estimation"] = range_text(split.estimation).toStdString();
-    entry->summary["validation"] = range_text(split.validation).toStdString();
+    entry->summary["estimation"] = ident::sample_range_text(split.estimation);
+    entry->summary["validation"] = ident::sample_range_text(split.validation);
     entry->identification = outcome;
     const QString message = QString("%1: %2").arg(entry->name, outcome->result.stable ? "stable" : "unstable");
     return result_completion(message, entry, {});

@@ -116,4 +116,11 @@ double samples_per_switching_period(double switching_frequency_hz, double sample
   return sample_rate_hz / factor / switching_frequency_hz;
 }
 
+std::string sample_range_text(const SampleRange& r) {
+  std::string text = std::to_string(r.begin);
+  text += ':';
+  text += std::to_string(r.end);
+  return text;
+}
+
 }  // namespace ambstudio::ident

@@ -30,6 +30,8 @@ struct SampleRange {
 
 /// "A:B" (0-based, end exclusive, as the CLI's --estimate/--validate). Throws InvalidInput naming `where`.
 SampleRange parse_sample_range(const std::string& text, const std::string& where);
+/// "begin:end", the form parse_sample_range reads.
+std::string sample_range_text(const SampleRange& range);
 
 struct DataSplit {
   SampleRange estimation, validation;

@@ -1,5 +1,7 @@
 #include "mu/appendix_c.hpp"
 
+#include <sstream>
+
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 
@@ -25,7 +27,18 @@ ParametricStudy appendix_c_study() {
   s.parameters = {"K"};
   s.nominal = {K0};
   s.description = "G_P(z) = (0.368 z + 0.264)/(z^2 - 1.368 z + 0.368), T = 1 s (C.1); K = 1.195 (1 + delta)";
+  s.fmin_hz = 1e-4, s.fmax_hz = 0.5;  // T = 1 s: up to Nyquist
   return s;
+}
+
+std::string margin_in_units(const ParametricStudy& s, double margin) {
+  std::ostringstream t;
+  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+    const double p0 = s.nominal[i];
+    t << (i ? "; " : "") << s.parameters[i] << " may vary by \u00b1" << 100 * margin << " % about " << p0 << " ("
+      << p0 * (1 - margin) << " < " << s.parameters[i] << " < " << p0 * (1 + margin) << ")";
+  }
+  return t.str();
 }
 
 }  // namespace ambstudio::mu

@@ -20,7 +20,11 @@ struct ParametricStudy {
   std::vector<std::string> parameters;  ///< one per block
   std::vector<double> nominal;          ///< p_i at δ = 0
   std::string description;
+  double fmin_hz = 1e-3, fmax_hz = 1e3;  ///< the study's frequency grid
 };
+
+/// "K may vary by ±100 % about 1.195 (0 < K < 2.39)" for each parameter: the margin in the user's units.
+std::string margin_in_units(const ParametricStudy& study, double margin);
 
 ParametricStudy appendix_c_study();
 

@@ -6,6 +6,7 @@
 // on the unit square's boundary. 1/μ_peak of a purely real structure should equal it; where it does not,
 // μ is optimistic (the grid missed a spike) or conservative (the bound's gap).
 #include <complex>
+#include <optional>
 #include <vector>
 
 #include "lti/state_space.hpp"
@@ -32,5 +33,8 @@ struct ExactMargin {
 /// if M is unstable at δ = 0.
 ExactMargin exact_real_margin(const lti::StateSpace& M, const BlockStructure& structure,
                               const ExactMarginOptions& options = {});
+
+/// Whether exact_real_margin takes this structure (one or two real blocks).
+inline bool has_exact_margin(const BlockStructure& s) { return s.all_real() && s.size() <= 2; }
 
 }  // namespace ambstudio::mu

@@ -67,6 +67,16 @@ nlohmann::json sweep_json(const MuSweep& s, const BlockStructure& blocks, const 
   return j;
 }
 
+nlohmann::json mu_study_json(const lti::StateSpace& M, const BlockStructure& blocks, const MuSweepOptions& options,
+                             MuSweep* sweep) {
+  MuSweep s = mu_sweep(M, blocks, options);
+  std::optional<ExactMargin> exact;
+  if (has_exact_margin(blocks)) exact = exact_real_margin(M, blocks);
+  nlohmann::json j = sweep_json(s, blocks, exact);
+  if (sweep) *sweep = std::move(s);
+  return j;
+}
+
 MuCurves read_mu_curves(const nlohmann::json& j, const std::string& where) {
   require(j.is_object() && j.value("format", "") == "ambstudio.mu/1", where, "expected a μ result (format ambstudio.mu/1)");
   MuCurves c;

@@ -15,6 +15,11 @@ nlohmann::json complex_matrix_json(const Eigen::MatrixXcd& m);
 
 nlohmann::json sweep_json(const MuSweep& sweep, const BlockStructure& blocks, const std::optional<ExactMargin>& exact);
 
+/// What `mu` and the GUI's μ dock compute for a loop: the sweep and, where the structure allows
+/// (has_exact_margin), the exact margin, as the result file's JSON.
+nlohmann::json mu_study_json(const lti::StateSpace& M, const BlockStructure& blocks, const MuSweepOptions& options,
+                             MuSweep* sweep = nullptr);
+
 /// The parts a figure needs, read back with checks (InvalidInput naming the field).
 struct MuCurves {
   std::vector<double> frequency_hz, upper, lower;
