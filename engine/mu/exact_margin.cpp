@@ -41,7 +41,7 @@ Closed closed(const lti::StateSpace& M, const BlockStructure& s, const std::vect
 
 ExactMargin exact_real_margin(const lti::StateSpace& M, const BlockStructure& s, const ExactMarginOptions& o) {
   s.require_fits(M.num_outputs(), M.num_inputs(), "exact margin: the system M");
-  require(s.all_real() && s.size() <= 2, "exact margin: blocks " + s.text(),
+  require(has_exact_margin(s), "exact margin: blocks " + s.text(),
           "expected one or two real blocks (rK); use μ for larger or complex structures");
   if (!lti::is_stable(M)) throw NumericalFailure("exact margin: the nominal loop M is unstable");
   std::vector<std::vector<double>> rays;
