@@ -19,6 +19,7 @@ add_library(ambstudio_cli_commands
   cli/lti_command.cpp
   cli/fagraph_command.cpp
   cli/identify_command.cpp
+  cli/identify_amb_command.cpp
   cli/weights_command.cpp
   cli/montecarlo_command.cpp
 )
@@ -26,7 +27,7 @@ target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(ambstudio_cli_commands
   PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
   PRIVATE ambstudio_reports ambstudio::amb ambstudio::fagraph ambstudio::core ambstudio::ident ambstudio::io ambstudio::lti ambstudio::mu
-          ambstudio::signals ambstudio::uncertainty ambstudio::validate CLI11::CLI11)
+          ambstudio::pipeline ambstudio::signals ambstudio::uncertainty ambstudio::validate CLI11::CLI11)
 add_executable(ambstudio-cli cli/cli_main.cpp)
 target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)
 set_target_properties(ambstudio_reports ambstudio_cli_commands ambstudio-cli PROPERTIES CXX_STANDARD 17)

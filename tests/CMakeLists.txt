@@ -51,6 +51,7 @@ gtest_discover_tests(test_mu_slicot DISCOVERY_TIMEOUT 60)
 ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
 target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
 ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)
+ambstudio_engine_test(pipeline SOURCES engine/test_pipeline.cpp)
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 

@@ -28,6 +28,32 @@ std::string PidController::description() const {
          " A/(m s), kd=" + std::to_string(kd_) + " A s/m";
 }
 
+lti::StateSpace pid_state_space(double kp, double ki, double kd, double T) {
+  // Per axis the states [integral, previous e], or [previous e] alone for a PD (ki = 0), whose integral
+  // would be a pole at z = 1 that nothing observes.
+  const bool integral = ki != 0;
+  const int per_axis = integral ? 2 : 1;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * per_axis, 2 * per_axis), B = Eigen::MatrixXd::Zero(2 * per_axis, 2),
+                  C = Eigen::MatrixXd::Zero(2, 2 * per_axis), D = Eigen::MatrixXd::Zero(2, 2);
+  std::vector<lti::Signal> states;
+  for (int a = 0; a < 2; ++a) {
+    const int previous = per_axis * a + per_axis - 1;
+    const std::string axis = a == 0 ? "x" : "y";
+    if (integral) {
+      A(previous - 1, previous - 1) = 1, B(previous - 1, a) = T, C(a, previous - 1) = ki;
+      states.push_back({"integral_" + axis, "m s"});
+    }
+    B(previous, a) = 1, C(a, previous) = -kd / T;
+    D(a, a) = kp + ki * T + kd / T;
+    states.push_back({"previous_e_" + axis, "m"});
+  }
+  lti::StateSpace s(A, B, C, D, T);
+  s.set_inputs({{"e_x", "m"}, {"e_y", "m"}});
+  s.set_outputs({{"u_x", "A"}, {"u_y", "A"}});
+  s.set_states(states);
+  return s;
+}
+
 StateSpaceController::StateSpaceController(const lti::StateSpace& model, double T, const std::string& where)
     : model_(model), x_(Eigen::VectorXd::Zero(model.num_states())), v_(model.num_inputs()) {
   require(model.is_discrete() && std::abs(model.Ts() - T) <= 1e-9 * T, where,

@@ -44,6 +44,12 @@ class PidController : public PositionController {
   Axis x_, y_;
 };
 
+/// PidController as a discrete state space with inputs e_x, e_y and outputs u_x, u_y (for LTI loops: the
+/// closed loop of figure 3.14, μ and Monte Carlo models): x = [T Σ_{j<k} e_j, e_{k−1}] per axis,
+/// u = ki x1 − (kd/T) x2 + (kp + ki T + kd/T) e, x⁺ = [x1 + T e, e] (no x1 for a PD, ki = 0). It equals PidController from its second
+/// sample on (PidController's first derivative term is 0, a start-up the LTI form does not have).
+lti::StateSpace pid_state_space(double kp, double ki, double kd, double sample_period_s);
+
 /// A discrete state-space controller x[k+1] = A x + B v, u = C x + D v (zero initial state), v stacking
 /// the inputs the model names (any of r_x, r_y, y_x, y_y, e_x, e_y), outputs named u_x and u_y.
 class StateSpaceController : public PositionController {

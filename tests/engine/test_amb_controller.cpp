@@ -17,23 +17,6 @@ using namespace ambstudio::amb;
 
 namespace {
 
-// The bundled PID of one axis as a state space (second method, a realization written out by hand): with
-// x = [Σ_{j<k} e_j T, e_{k−1}], u = ki x1 − (kd/T) x2 + (kp + ki T + kd/T) e, x⁺ = [x1 + T e, e].
-lti::StateSpace pid_as_state_space(double kp, double ki, double kd, double T) {
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4), B = Eigen::MatrixXd::Zero(4, 2), C = Eigen::MatrixXd::Zero(2, 4),
-                  D = Eigen::MatrixXd::Zero(2, 2);
-  for (int a = 0; a < 2; ++a) {
-    A(2 * a, 2 * a) = 1;
-    B(2 * a, a) = T, B(2 * a + 1, a) = 1;
-    C(a, 2 * a) = ki, C(a, 2 * a + 1) = -kd / T;
-    D(a, a) = kp + ki * T + kd / T;
-  }
-  lti::StateSpace s(A, B, C, D, T);
-  s.set_input_names({"e_x", "e_y"});
-  s.set_output_names({"u_x", "u_y"});
-  return s;
-}
-
 io::TimeSeries record_of(const SystemParameters& p, const SimulationOptions& o, SimulationSummary* summary = nullptr) {
   TimeSeriesSink sink;
   const SimulationSummary s = simulate(p, o, sink);
@@ -58,8 +41,9 @@ TEST(PositionController, PidFollowsItsDifferenceEquation) {
   }
 }
 
-// A state-space realization of the system's own PID in the nonlinear loop gives the same run to
-// round-off (the sums are ordered differently): the controller is a part that can be swapped.
+// pid_state_space (the realization the LTI loops use) in the nonlinear loop gives the bundled PidController's
+// run (second method: the difference equation) to round-off (the sums are ordered differently): the
+// controller is a part that can be swapped, and its LTI form is the controller the simulator runs.
 TEST(PositionController, StateSpacePidGivesThePidRun) {
   const SystemParameters p = load_system("sensed", {{"ki", "700000"}});  // table 2.2's PID on the sensed AMB
   SimulationOptions o;
@@ -69,7 +53,7 @@ TEST(PositionController, StateSpacePidGivesThePidRun) {
   o.injection_rate_hz = 2.0 / o.duration;   // sample, where the bundled PID's derivative starts at 0)
   SimulationSummary bundled, swapped;
   const io::TimeSeries a = record_of(p, o, &bundled);
-  o.controller = std::make_shared<lti::StateSpace>(pid_as_state_space(p.kp, p.ki, p.kd, 1.0 / p.control_frequency));
+  o.controller = std::make_shared<lti::StateSpace>(pid_state_space(p.kp, p.ki, p.kd, 1.0 / p.control_frequency));
   const io::TimeSeries b = record_of(p, o, &swapped);
   ASSERT_EQ(a.samples(), b.samples());
   EXPECT_LT((a.signal("y") - b.signal("y")).cwiseAbs().maxCoeff(), 1e-12);    // m, of a 20 µm step
@@ -94,15 +78,15 @@ TEST(PositionController, PortsAreWiredByName) {
 
 TEST(PositionController, BadModelsAreRefusedWithTheReason) {
   const auto message = ambstudio::testing::invalid_input_message;
-  lti::StateSpace continuous = pid_as_state_space(1, 0, 0, 1e-4);
+  lti::StateSpace continuous = pid_state_space(1, 0, 0, 1e-4);
   continuous = lti::StateSpace(continuous.A(), continuous.B(), continuous.C(), continuous.D(), 0.0);
   EXPECT_NE(message([&] { StateSpaceController(continuous, 1e-4, "c.json"); }).find("must be discrete"), std::string::npos);
-  EXPECT_NE(message([&] { StateSpaceController(pid_as_state_space(1, 0, 0, 2e-4), 1e-4, "c.json"); }).find("Ts = 1/control_frequency"),
+  EXPECT_NE(message([&] { StateSpaceController(pid_state_space(1, 0, 0, 2e-4), 1e-4, "c.json"); }).find("Ts = 1/control_frequency"),
             std::string::npos);
-  lti::StateSpace wrong_port = pid_as_state_space(1, 0, 0, 1e-4);
+  lti::StateSpace wrong_port = pid_state_space(1, 0, 0, 1e-4);
   wrong_port.set_input_names({"e_x", "current"});
   EXPECT_NE(message([&] { StateSpaceController(wrong_port, 1e-4, "c.json"); }).find("'current' is not a port"), std::string::npos);
-  lti::StateSpace wrong_output = pid_as_state_space(1, 0, 0, 1e-4);
+  lti::StateSpace wrong_output = pid_state_space(1, 0, 0, 1e-4);
   wrong_output.set_output_names({"u_x", "force"});
   EXPECT_THROW(StateSpaceController(wrong_output, 1e-4, "c.json"), InvalidInput);
 }
@@ -134,7 +118,7 @@ TEST(PositionController, SystemFileChoosesTheController) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ambstudio_ctrl_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const SystemParameters base = load_system("sensed");
-  io::write_model((dir / "pd.json").string(), pid_as_state_space(base.kp, 0, base.kd, 1.0 / base.control_frequency));
+  io::write_model((dir / "pd.json").string(), pid_state_space(base.kp, 0, base.kd, 1.0 / base.control_frequency));
   std::ofstream(dir / "system.json") << R"({"format": 1, "base": "sensed", "controller": "pd.json"})";
   const SystemParameters p = load_system((dir / "system.json").string());
   EXPECT_EQ(std::filesystem::path(p.controller), dir / "pd.json");

@@ -1,0 +1,124 @@
+// `ambstudio-cli identify-amb --system NAME|FILE --out DIR`: the AMB subsystem chain of reference sections
+// 3.4 and 5.1 (engine/pipeline): the subsystem models, their closed loop with the system's PID, and its R²
+// against the simulator on three validation signals (DESIGN.md command-line contract; keys in app/README.md).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "amb/system_parameters.hpp"
+#include "app/cli/cli_app.hpp"
+#include "app/cli/option_checks.hpp"
+#include "core/errors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/model_file.hpp"
+#include "pipeline/subsystem_identification.hpp"
+
+namespace ambstudio::cli {
+namespace {
+
+struct IdentifyAmbArgs {
+  std::string system = "self_sensing", out, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y";
+  std::vector<std::string> sets;
+  pipeline::AmbIdentificationOptions options;
+};
+
+std::string percent(const std::optional<double>& v) {
+  if (!v) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f %%", *v);
+  return b;
+}
+
+/// The models and each check's record go into `dir` (created if absent); every file is written atomically,
+/// and only after the whole chain has run, so a failure leaves nothing.
+nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, nlohmann::json summary) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  require(!ec && fs::is_directory(dir), "--out '" + dir + "'", "expected a directory that can be created (" + ec.message() + ")");
+  nlohmann::json paths = nlohmann::json::object();
+  const auto path = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
+  for (const auto& s : r.subsystems) {
+    io::write_model(path(s.name + ".json"), s.result.model.plant);
+    paths[s.name] = path(s.name + ".json");
+  }
+  io::write_model(path("closed_loop.json"), r.closed_loop);
+  paths["closed_loop"] = path("closed_loop.json");
+  for (const auto& c : r.checks) {
+    if (c.record.samples() == 0) continue;
+    io::write_time_series(path("check_" + c.name + ".csv"), c.record);
+    paths["check_" + c.name] = path("check_" + c.name + ".csv");
+  }
+  summary["models"] = paths;
+  io::write_text_atomically(path("summary.json"), summary.dump(2) + "\n");
+  summary["out"] = dir;
+  return summary;
+}
+
+CommandResult run_identify_amb(IdentifyAmbArgs a) {
+  std::error_code ec;  // refused before the chain runs, not after
+  require(a.out.empty() || !std::filesystem::exists(a.out, ec) || std::filesystem::is_directory(a.out, ec),
+          "--out '" + a.out + "'", "expected a directory (it is a file)");
+  std::map<std::string, std::string> overrides;
+  apply_set_options(a.sets, overrides);
+  const amb::SystemParameters system = amb::load_system(a.system, overrides);
+  a.options.self_sensing_position_input = a.dcm_inputs == "i1,y";
+  a.options.amplifier_position_inputs = a.amplifier_inputs == "u_x,u_y,x,y";
+  if (!a.options.self_sensing_position_input) a.options.self_sensing.focus = ident::PemFocus::Prediction;  // section 5.1.2
+  a.options.experiment.rate_hz = system.control_frequency;
+  a.options.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
+  a.options.cancel = polled_interrupt_token();
+  const pipeline::AmbIdentificationResult r = pipeline::identify_amb(system, a.options);
+  CommandResult out;
+  out.summary = pipeline::summary_to_json(r);
+  out.summary["system"] = a.system;
+  require_finite_summary(out.summary);
+  if (!a.out.empty()) out.summary = write_results(a.out, r, out.summary);
+  out.text = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB, closed loop " + (r.stable ? "stable" : "UNSTABLE") + "\n";
+  for (const auto& s : r.subsystems)
+    out.text += "  " + s.name + ": " + s.result.method + " order " + std::to_string(s.result.order) +
+                (s.result.stable ? ", stable" : ", unstable") + "\n";
+  for (const auto& c : r.checks)
+    out.text += "  (" + c.name + ") " + c.description + ": R² x " + percent(c.r2_x) + ", y " + percent(c.r2_y) +
+                (c.levitated ? "" : " (delevitated)") + "\n";
+  if (!a.out.empty()) out.text += "wrote " + a.out;
+  return out;
+}
+
+}  // namespace
+
+void add_identify_amb_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
+  auto a = std::make_shared<IdentifyAmbArgs>();
+  pipeline::AmbIdentificationOptions& o = a->options;
+  auto* cmd = app.add_subcommand(
+      "identify-amb", "Identify the AMB's subsystems in closed loop, close their loop and validate it (sections 3.4, 5.1)");
+  cmd->add_option("--system", a->system, "Bundled system (sensed, self_sensing) or system file")->capture_default_str()->check(non_empty());
+  cmd->add_option("--set", a->sets, "Override a system key: key=value (repeatable)");
+  cmd->add_option("--out", a->out, "Directory for the models (JSON), the checks' records (CSV) and summary.json")->check(non_empty());
+  cmd->add_option("--square-amplitude", o.square_amplitude_a, "Estimation square orbit at point 2 [A]")->check(finite_positive())->capture_default_str();
+  cmd->add_option("--square-frequency", o.square_frequency_hz, "Its frequency [Hz]")->check(finite_positive())->capture_default_str();
+  cmd->add_option("--multisine-amplitude", o.multisine_amplitude_a, "Region-A multisine added at point 2 [A] (0 = none)")
+      ->check(finite_in(0, 1e3))->capture_default_str();
+  cmd->add_option("--duration", o.estimation_duration_s, "Estimation experiment [s]")->check(finite_in(0.05, 100))->capture_default_str();
+  cmd->add_option("--validation-duration", o.validation_duration_s, "Each validation experiment [s]")
+      ->check(finite_in(0.05, 100))->capture_default_str();
+  const auto orders = [&](const char* name, std::vector<int>& v, const char* what) {
+    cmd->add_option(name, v, std::string("Candidate orders of the ") + what + " (comma-separated; the closed loop picks)")
+        ->delimiter(',')->check(CLI::Range(1, 50))->capture_default_str();
+  };
+  orders("--amplifier-orders", o.amplifier.orders, "amplifier model");
+  orders("--plant-orders", o.plant.orders, "plant model");
+  orders("--self-sensing-orders", o.self_sensing.orders, "DCM model");
+  cmd->add_option("--amplifier-inputs", a->amplifier_inputs,
+                  "Amplifier inputs: u_x,u_y,x,y (the position as implicit inputs, section 3.4) or u_x,u_y")
+      ->check(CLI::IsMember({"u_x,u_y,x,y", "u_x,u_y"}))->capture_default_str();
+  cmd->add_option("--dcm-inputs", a->dcm_inputs,
+                  "DCM module inputs: i1,y (the position as an implicit input, simulation focus) or i1 (the reference's, "
+                  "prediction focus)")
+      ->check(CLI::IsMember({"i1,y", "i1"}))->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
+  cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
+}
+
+}  // namespace ambstudio::cli

@@ -1,0 +1,42 @@
+#include "pipeline/amb_experiment.hpp"
+
+#include <cmath>
+
+#include "core/errors.hpp"
+
+namespace ambstudio::pipeline {
+
+ExperimentRecord run_experiment(const amb::SystemParameters& system, const AmbExperiment& e, const ExperimentOptions& o) {
+  const std::string where = "experiment '" + e.name + "'";
+  require(e.excitation.cols() == 2 && e.excitation.rows() > 0 && e.excitation.allFinite(), where,
+          "expected a two-channel (x, y) excitation of finite values");
+  require(e.excitation_rate_hz > 0 && o.rate_hz > 0, where, "rates must be positive");
+  const auto lead_in = static_cast<Eigen::Index>(std::lround(o.settle_s * e.excitation_rate_hz));
+  const auto quiet = static_cast<Eigen::Index>(std::lround(o.settle_s * o.rate_hz));
+  require(quiet >= 2, where, "the settling lead-in must hold at least two recorded samples");
+
+  amb::SimulationOptions s;
+  s.injection = Eigen::MatrixXd::Zero(lead_in + e.excitation.rows(), 2);
+  s.injection.bottomRows(e.excitation.rows()) = e.excitation;
+  s.injection_rate_hz = e.excitation_rate_hz;
+  s.point = e.point;
+  s.axis = amb::InjectionAxis::XY;
+  s.duration = static_cast<double>(s.injection.rows()) / e.excitation_rate_hz;
+  s.output_rate_hz = o.rate_hz;
+  s.signals = o.signals;
+  s.dcm = o.dcm;
+  s.cancel = o.cancel;
+  amb::TimeSeriesSink sink;
+  ExperimentRecord r;
+  r.summary = amb::simulate(system, s, sink);
+  io::TimeSeries record = sink.take_record();
+  require(record.samples() > quiet, where, "the run ended before the excitation started");
+  // The lead-in's second half: the loop has settled from the simulator's start at the centre.
+  r.operating_point = record.values.middleRows(quiet / 2, quiet - quiet / 2).colwise().mean().transpose();
+  r.deviations = record;
+  r.deviations.values = record.values.bottomRows(record.samples() - quiet).rowwise() - r.operating_point.transpose();
+  r.deviations.start_time = record.start_time + static_cast<double>(quiet) / o.rate_hz;
+  return r;
+}
+
+}  // namespace ambstudio::pipeline
