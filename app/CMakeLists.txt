@@ -66,10 +66,11 @@ add_library(ambstudio_gui
   gui/mu_panel.cpp
   gui/weights_panel.cpp
   gui/montecarlo_panel.cpp
+  gui/identify_amb_panel.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
-  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs ambstudio::mu
+  PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs ambstudio::mu ambstudio::pipeline
          ambstudio::uncertainty ambstudio::validate Qt5::Widgets
   PRIVATE ambstudio_reports ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
 

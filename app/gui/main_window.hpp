@@ -32,6 +32,8 @@ class IdentifyPanel;
 class MuPanel;
 class WeightsPanel;
 class MonteCarloPanel;
+class AmbChainPanel;
+struct AmbChainTask;
 struct IdentificationTask;
 class GraphView;
 
@@ -90,6 +92,11 @@ class MainWindow : public QMainWindow {
   /// job id (0 if the data has no record).
   int run_identification(const IdentificationTask& task);
   IdentifyPanel* identify_panel() const { return identify_panel_; }
+  /// The AMB subsystem chain (`identify-amb`, engine/pipeline) as a job: its subsystem models and closed loop
+  /// join Models (the closed loop's properties hold the chain's summary), its validation records Data, and
+  /// the record of check (a) opens. Returns the job id (0 if the system does not load).
+  int run_amb_chain(const AmbChainTask& task);
+  AmbChainPanel* amb_chain_panel() const { return amb_chain_panel_; }
   /// The robustness analyses (issue 13) as jobs with progress and cancel, each delivering an Analysis entry
   /// under Results whose view opens: μ bounds and margins (engine/mu), uncertainty weights of an ETFE
   /// (engine/uncertainty), a Monte Carlo study whose progress message is the running estimate with its
@@ -184,6 +191,8 @@ class MainWindow : public QMainWindow {
   MuPanel* mu_panel_ = nullptr;
   WeightsPanel* weights_panel_ = nullptr;
   MonteCarloPanel* montecarlo_panel_ = nullptr;
+  AmbChainPanel* amb_chain_panel_ = nullptr;
+  QDockWidget* amb_chain_dock_ = nullptr;
   QDockWidget *mu_dock_ = nullptr, *weights_dock_ = nullptr, *montecarlo_dock_ = nullptr;
   int analyses_ = 0;
   int weights_entry_ = 0;  ///< the last weights result, which a tolerance change re-fits

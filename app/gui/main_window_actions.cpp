@@ -169,6 +169,13 @@ void MainWindow::build_menus() {
     identify_dock_->show();
     identify_dock_->raise();
   });
+  auto* chain = analysis->addAction("AMB subsystem &chain\u2026");
+  chain->setToolTip("Amplifier, plant and DCM models from one closed-loop experiment, their loop with the PID, and its R\u00b2 "
+                    "against the simulator (sections 3.4, 5.1)");
+  connect(chain, &QAction::triggered, this, [this] {
+    amb_chain_dock_->show();
+    amb_chain_dock_->raise();
+  });
   analysis->addSeparator();
   const std::vector<std::tuple<const char*, const char*, QDockWidget*>> robustness = {
       {"&\u03bc analysis\u2026", "Mixed \u03bc bounds, stability margin and exact real-parameter margin of an uncertain loop "

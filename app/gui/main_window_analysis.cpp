@@ -3,7 +3,9 @@
 #include <QDockWidget>
 #include <QFileInfo>
 
+#include "amb/system_parameters.hpp"
 #include "app/gui/analysis_tasks.hpp"
+#include "app/gui/identify_amb_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
 #include "app/gui/mu_panel.hpp"
@@ -40,6 +42,25 @@ QString weights_message(const QString& name, const nlohmann::json& r) {
   return QString("%1 at %2 dB: %3 (zeros/poles)").arg(name).arg(r["tol_db"].get<double>()).arg(fits.join(", "));
 }
 
+QString percent(const nlohmann::json& v) { return v.is_number() ? QString::number(v.get<double>(), 'f', 2) + " %" : QString("-"); }
+
+QString chain_message(const QString& name, const nlohmann::json& s) {
+  QString m = QString("%1: closed loop %2").arg(name, s["stable"].get<bool>() ? "stable" : "unstable");
+  for (const char* check : {"a", "b", "c"})
+    m += QString(", (%1) R\u00b2 x %2 y %3").arg(check, percent(s["closed_loop_r2"][check]["x"]), percent(s["closed_loop_r2"][check]["y"]));
+  return m;
+}
+
+std::shared_ptr<ProjectEntry> model_entry(const QString& name, const QString& source, const lti::StateSpace& model,
+                                          nlohmann::json summary) {
+  auto e = std::make_shared<ProjectEntry>();
+  e->kind = EntryKind::Model;
+  e->name = name, e->source = source;
+  e->model = std::make_shared<const lti::StateSpace>(model);
+  e->summary = std::move(summary);
+  return e;
+}
+
 }  // namespace
 
 void MainWindow::build_analysis_panels() {
@@ -53,7 +74,10 @@ void MainWindow::build_analysis_panels() {
   montecarlo_panel_ = new MonteCarloPanel(project_);
   montecarlo_dock_ = add_panel("Monte Carlo", "montecarlo_panel", montecarlo_panel_, Qt::RightDockWidgetArea);
   connect(montecarlo_panel_, &MonteCarloPanel::run_requested, this, &MainWindow::run_montecarlo);
-  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_}) dock->hide();  // the Analysis menu shows them
+  amb_chain_panel_ = new AmbChainPanel;
+  amb_chain_dock_ = add_panel("AMB subsystem chain", "amb_chain_panel", amb_chain_panel_, Qt::RightDockWidgetArea);
+  connect(amb_chain_panel_, &AmbChainPanel::run_requested, this, &MainWindow::run_amb_chain);
+  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, amb_chain_dock_}) dock->hide();  // the Analysis menu shows them
 }
 
 int MainWindow::run_mu(const MuTask& task) {
@@ -116,6 +140,51 @@ int MainWindow::run_montecarlo(const MonteCarloTask& task) {
                                 .arg(e["ci95"][0].get<double>(), 0, 'g', 3)
                                 .arg(e["ci95"][1].get<double>(), 0, 'g', 3);
     return result_completion(message, analysis_entry(name, what, std::move(result)), {});
+  });
+}
+
+int MainWindow::run_amb_chain(const AmbChainTask& task) {
+  amb::SystemParameters system;
+  try {
+    system = amb::load_system(task.system);
+  } catch (const std::exception&) {
+    return 0;  // the panel shows why
+  }
+  const QString what = QString::fromStdString(task.system);
+  const QString name = QString("chain %1 %2").arg(QFileInfo(what).completeBaseName()).arg(++analyses_);
+  return jobs_->start("AMB subsystem chain of " + what, [this, task, system, name, what](const jobs::ProgressCallback& progress,
+                                                                                        const jobs::CancellationToken& cancel) {
+    pipeline::AmbIdentificationOptions o = task.options;
+    o.experiment.rate_hz = system.control_frequency;
+    o.progress = progress;
+    o.cancel = cancel;
+    const pipeline::AmbIdentificationResult r = pipeline::identify_amb(system, o);
+    nlohmann::json summary = pipeline::summary_to_json(r);
+    summary["system"] = task.system;
+    std::vector<std::shared_ptr<ProjectEntry>> entries;
+    for (const auto& s : r.subsystems)
+      entries.push_back(model_entry(name + " " + QString::fromStdString(s.name), what, s.result.model.plant, ident::summary_to_json(s.result)));
+    entries.push_back(model_entry(name + " closed loop", what, r.closed_loop, summary));
+    for (const auto& c : r.checks) {
+      if (c.record.samples() == 0) continue;
+      auto d = std::make_shared<ProjectEntry>();
+      d->kind = EntryKind::DataSet;
+      d->name = name + " check " + QString::fromStdString(c.name);
+      d->source = QString::fromStdString(c.description);
+      d->record = std::make_shared<const io::TimeSeries>(c.record);
+      d->inputs = {"ref_x", "ref_y"}, d->outputs = {"x", "y", "x_model", "y_model"};
+      entries.push_back(d);
+    }
+    return JobRunner::Completion{chain_message(name, summary), [this, entries] {
+                                   int last = 0, first_check = 0;
+                                   for (const auto& e : entries) {
+                                     const bool check = e->kind == EntryKind::DataSet;
+                                     last = project_->add(std::move(*e));
+                                     if (check && !first_check) first_check = last;
+                                   }
+                                   set_modified(true);
+                                   open_entry(first_check ? first_check : last);
+                                 }};
   });
 }
 

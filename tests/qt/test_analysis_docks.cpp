@@ -13,6 +13,7 @@
 
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/analysis_views.hpp"
+#include "app/gui/identify_amb_panel.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
@@ -24,6 +25,7 @@
 #include "mu/appendix_c.hpp"
 #include "mu/exact_margin.hpp"
 #include "mu/mu_sweep.hpp"
+#include "pipeline/subsystem_identification.hpp"
 #include "qt/qt_test_support.hpp"
 #include "uncertainty/weight_fit.hpp"
 #include "validate/monte_carlo.hpp"
@@ -294,4 +296,43 @@ TEST(MainWindow, SavesAndReopensAnalysisResults) {
   gui::MainWindow refused;
   EXPECT_FALSE(refused.open_project(project));
   EXPECT_TRUE(refused.log_text().contains("results[0]: analysis: format")) << refused.log_text().toStdString();
+}
+
+// The AMB subsystem chain from its dock on the sensed bearing: the job adds the plant and the closed loop under
+// Models and the three validation records under Data, with the numbers of pipeline::identify_amb called
+// directly with the same options (the chain is deterministic).
+TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
+  gui::MainWindow w;
+  gui::AmbChainPanel* panel = w.amb_chain_panel();
+  panel->system_box()->setCurrentText("sensed");
+  panel->duration_box()->setValue(0.5);
+  panel->validation_duration_box()->setValue(0.3);
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  const gui::AmbChainTask task = panel->task();
+  panel->run_button()->click();
+  process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
+  QCoreApplication::processEvents();
+  const auto models = w.project()->ids(gui::EntryKind::Model);
+  const auto data = w.project()->ids(gui::EntryKind::DataSet);
+  ASSERT_EQ(models.size(), 2u) << w.log_text().toStdString();  // plant, closed loop
+  ASSERT_EQ(data.size(), 3u);
+  const nlohmann::json& summary = w.project()->entry(models[1])->summary;
+
+  pipeline::AmbIdentificationOptions o = task.options;
+  o.experiment.rate_hz = 10000;
+  const pipeline::AmbIdentificationResult direct = pipeline::identify_amb(amb::load_system("sensed"), o);
+  ASSERT_TRUE(direct.stable);
+  EXPECT_EQ(summary["stable"], true);
+  EXPECT_EQ(summary["closed_loop_r2"]["a"]["x"].get<double>(), *direct.checks[0].r2_x);
+  EXPECT_EQ(summary["closed_loop_r2"]["c"]["y"].get<double>(), *direct.checks[2].r2_y);
+  EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_model");
+}
+
+TEST(AmbChainPanel, ASystemThatDoesNotLoadDisablesRun) {
+  gui::MainWindow w;
+  gui::AmbChainPanel* panel = w.amb_chain_panel();
+  EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->system_box()->setCurrentText("/nonexistent/system.json");
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("System")) << panel->problems_text().toStdString();
 }

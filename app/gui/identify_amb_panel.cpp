@@ -1,0 +1,86 @@
+#include "app/gui/identify_amb_panel.hpp"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+
+#include "amb/system_parameters.hpp"
+#include "app/gui/form_problems.hpp"
+
+namespace ambstudio::gui {
+namespace {
+
+QDoubleSpinBox* spin(double lo, double hi, double value, const QString& suffix, int decimals, const QString& tip) {
+  auto* s = new QDoubleSpinBox;
+  s->setRange(lo, hi), s->setDecimals(decimals), s->setValue(value), s->setSuffix(suffix), s->setToolTip(tip);
+  return s;
+}
+
+}  // namespace
+
+AmbChainPanel::AmbChainPanel(QWidget* parent)
+    : QWidget(parent), system_(new QComboBox), amplifier_inputs_(new QComboBox), dcm_inputs_(new QComboBox),
+      problems_(new_problem_label()), run_(new QPushButton("Run")) {
+  const pipeline::AmbIdentificationOptions d;
+  system_->setEditable(true);
+  for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
+  system_->setCurrentText("self_sensing");
+  system_->setToolTip("A bundled system or the path of a system file; its controller must be the PID");
+  square_ = spin(0.001, 100, d.square_amplitude_a, " A", 3, "Square orbit at point 2 (the controller output), section 5.1.1");
+  multisine_ = spin(0, 100, d.multisine_amplitude_a, " A", 3, "Random-phase multisine, 5–46 Hz, added on x and y (0 = none)");
+  duration_ = spin(0.05, 100, d.estimation_duration_s, " s", 2, "The estimation experiment");
+  validation_duration_ = spin(0.05, 100, d.validation_duration_s, " s", 2, "Each of the three validation experiments");
+  amplifier_inputs_->addItems({"u_x, u_y, x, y", "u_x, u_y"});
+  amplifier_inputs_->setToolTip("Self-sensing: the amplifier model's implicit position inputs (section 3.4)");
+  dcm_inputs_->addItems({"i1, y", "i1"});
+  dcm_inputs_->setToolTip("Self-sensing: the DCM model reads i1 and the position (simulation focus), or i1 alone as in the "
+                          "reference (prediction focus; it learns an unstable copy of the plant)");
+  run_->setToolTip("Run the chain as a job: the models, their closed loop and the validation records join the project");
+  auto* form = new QFormLayout(this);
+  form->addRow("System", system_);
+  form->addRow("Square orbit", square_);
+  form->addRow("Multisine", multisine_);
+  form->addRow("Estimation", duration_);
+  form->addRow("Validation", validation_duration_);
+  form->addRow("Amplifier inputs", amplifier_inputs_);
+  form->addRow("DCM inputs", dcm_inputs_);
+  form->addRow(problems_);
+  form->addRow(run_);
+  connect(system_, &QComboBox::currentTextChanged, this, &AmbChainPanel::check);
+  connect(run_, &QPushButton::clicked, this, [this] { Q_EMIT run_requested(task()); });
+  check();
+}
+
+AmbChainTask AmbChainPanel::task() const {
+  AmbChainTask t;
+  t.system = system_->currentText().trimmed().toStdString();
+  pipeline::AmbIdentificationOptions& o = t.options;
+  o.square_amplitude_a = square_->value();
+  o.multisine_amplitude_a = multisine_->value();
+  o.estimation_duration_s = duration_->value();
+  o.validation_duration_s = validation_duration_->value();
+  o.amplifier_position_inputs = amplifier_inputs_->currentIndex() == 0;
+  o.self_sensing_position_input = dcm_inputs_->currentIndex() == 0;
+  if (!o.self_sensing_position_input) o.self_sensing.focus = ident::PemFocus::Prediction;  // section 5.1.2
+  return t;
+}
+
+// The system must load and use the PID; the spin boxes hold only valid values.
+void AmbChainPanel::check() {
+  QString problem;
+  try {
+    const amb::SystemParameters p = amb::load_system(task().system);
+    if (p.controller != "pid") problem = "System: the chain closes the loop with the PID; this system uses " + QString::fromStdString(p.controller);
+  } catch (const std::exception& e) {
+    problem = "System: " + QString::fromUtf8(e.what());
+  }
+  show_problem(problems_, problem);
+  mark_field(system_, !problem.isEmpty());
+  run_->setEnabled(problem.isEmpty());
+}
+
+QString AmbChainPanel::problems_text() const { return problems_->isHidden() ? QString() : problems_->text(); }
+
+}  // namespace ambstudio::gui

@@ -1,0 +1,47 @@
+#pragma once
+// AmbChainPanel (Analysis → AMB subsystem chain…): what `ambstudio-cli identify-amb` is given — the system
+// (a bundled name or a system file), the estimation experiment at point 2 (square orbit and multisine
+// amplitudes, duration), the validation duration and the structures of the amplifier and DCM models. Run
+// hands the task to the window, which runs the chain as a job (engine/pipeline, reference sections 3.4, 5.1)
+// and adds the subsystem models, their closed loop and the three validation records to the project.
+#include <QWidget>
+
+#include "pipeline/subsystem_identification.hpp"
+
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+
+namespace ambstudio::gui {
+
+struct AmbChainTask {
+  std::string system = "self_sensing";
+  pipeline::AmbIdentificationOptions options;
+};
+
+class AmbChainPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit AmbChainPanel(QWidget* parent = nullptr);
+
+  AmbChainTask task() const;
+  void check();
+  QComboBox* system_box() const { return system_; }
+  QComboBox* dcm_inputs_box() const { return dcm_inputs_; }
+  QDoubleSpinBox* duration_box() const { return duration_; }
+  QDoubleSpinBox* validation_duration_box() const { return validation_duration_; }
+  QPushButton* run_button() const { return run_; }
+  QString problems_text() const;
+
+ Q_SIGNALS:
+  void run_requested(const AmbChainTask& task);
+
+ private:
+  QComboBox *system_, *amplifier_inputs_, *dcm_inputs_;
+  QDoubleSpinBox *square_, *multisine_, *duration_, *validation_duration_;
+  QLabel* problems_;
+  QPushButton* run_;
+};
+
+}  // namespace ambstudio::gui
