@@ -112,6 +112,12 @@ SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const
   m.meta["estimation_samples"] = ident::sample_range_text(split.estimation);
   m.meta["validation_samples"] = ident::sample_range_text(split.validation);
   m.meta["description"] = f.result.description;
+  m.meta["order"] = std::to_string(f.result.order);
+  std::string fits;
+  for (Eigen::Index k = 0; k < f.result.validation.fit_percent.size(); ++k)
+    fits += (k ? ", " : "") + number(f.result.validation.fit_percent(k)) + " %";
+  m.meta["fit_percent"] = fits;  // on the held-out part, x0 estimated (simulation, or one-step prediction if unstable)
+  m.meta["data"] = "identify-amb estimation experiment (simulated)";
   return f;
 }
 

@@ -20,3 +20,5 @@ target_link_libraries(bench_validate PRIVATE ambstudio::validate benchmark::benc
 add_executable(bench_uncertainty bench_uncertainty.cpp)
 target_link_libraries(bench_uncertainty PRIVATE ambstudio::uncertainty benchmark::benchmark)
 target_compile_definitions(bench_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE ambstudio::pipeline benchmark::benchmark)
