@@ -12,13 +12,16 @@
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
+#include "mu/block_structure.hpp"
+#include "mu/mu_json.hpp"
+#include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
 namespace ambstudio::cli {
 namespace {
 
 struct IdentifyAmbArgs {
-  std::string system = "self_sensing", out, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y";
+  std::string system = "self_sensing", out, vary, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y";
   std::vector<std::string> sets;
   pipeline::AmbIdentificationOptions options;
 };
@@ -30,9 +33,36 @@ std::string percent(const std::optional<double>& v) {
   return b;
 }
 
+/// Section 5.2's parametric study on the identified loop: the PID gains of `vary` pulled out as real blocks,
+/// μ over 1,000 frequencies up to Nyquist with the exact margin (mu_study_json), as the `mu` command computes.
+struct UncertaintyStudy {
+  pipeline::UncertainLoop loop;
+  nlohmann::json mu;  ///< format ambstudio.mu/1
+};
+
+UncertaintyStudy uncertainty_study(const pipeline::AmbIdentificationResult& r, const amb::SystemParameters& system,
+                                   const pipeline::PidGains& gains, const std::string& vary) {
+  require(r.stable, "--vary", "the identified loop is not stable: there is no margin to compute");
+  UncertaintyStudy u{pipeline::controller_uncertainty_loop(pipeline::loop_models(r, system), gains, validate::parse_variations(vary)), {}};
+  mu::MuSweepOptions o;
+  o.fmin_hz = 0.1, o.fmax_hz = 0.5 * system.control_frequency;
+  o.cancel = polled_interrupt_token();
+  u.mu = mu::mu_study_json(u.loop.n11(), mu::BlockStructure::parse(u.loop.blocks), o);
+  u.mu["source"] = "identify-amb --vary " + vary;
+  return u;
+}
+
+nlohmann::json uncertainty_summary(const UncertaintyStudy& u, const std::string& vary) {
+  nlohmann::json j = {{"vary", vary}, {"blocks", u.loop.blocks}};
+  for (const char* key : {"mu_upper_peak", "mu_lower_peak", "peak_frequency_hz", "margin", "exact_margin"})
+    j[key] = u.mu.contains(key) ? u.mu[key] : nlohmann::json(nullptr);
+  return j;
+}
+
 /// The models and each check's record go into `dir` (created if absent); every file is written atomically,
 /// and only after the whole chain has run, so a failure leaves nothing.
-nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, nlohmann::json summary) {
+nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<UncertaintyStudy>& u,
+                             nlohmann::json summary) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -49,6 +79,14 @@ nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentifi
     if (c.record.samples() == 0) continue;
     io::write_time_series(path("check_" + c.name + ".csv"), c.record);
     paths["check_" + c.name] = path("check_" + c.name + ".csv");
+  }
+  if (u) {
+    io::write_model(path("uncertain_loop.json"), u->loop.M);
+    io::write_model(path("uncertain_loop_n11.json"), u->loop.n11());
+    io::write_text_atomically(path("mu.json"), u->mu.dump() + "\n");
+    paths["uncertain_loop"] = path("uncertain_loop.json");
+    paths["uncertain_loop_n11"] = path("uncertain_loop_n11.json");
+    paths["mu"] = path("mu.json");
   }
   summary["models"] = paths;
   io::write_text_atomically(path("summary.json"), summary.dump(2) + "\n");
@@ -69,12 +107,19 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   a.options.experiment.rate_hz = system.control_frequency;
   a.options.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   a.options.cancel = polled_interrupt_token();
+  const pipeline::PidGains gains{system.kp, system.ki, system.kd, 1.0 / system.control_frequency};
+  if (!a.vary.empty()) pipeline::check_pid_variations(validate::parse_variations(a.vary), gains);  // before the chain runs
   const pipeline::AmbIdentificationResult r = pipeline::identify_amb(system, a.options);
   CommandResult out;
   out.summary = pipeline::summary_to_json(r);
   out.summary["system"] = a.system;
+  std::optional<UncertaintyStudy> u;
+  if (!a.vary.empty()) {
+    u = uncertainty_study(r, system, gains, a.vary);
+    out.summary["controller_uncertainty"] = uncertainty_summary(*u, a.vary);
+  }
   require_finite_summary(out.summary);
-  if (!a.out.empty()) out.summary = write_results(a.out, r, out.summary);
+  if (!a.out.empty()) out.summary = write_results(a.out, r, u, out.summary);
   out.text = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB, closed loop " + (r.stable ? "stable" : "UNSTABLE") + "\n";
   for (const auto& s : r.subsystems)
     out.text += "  " + s.name + ": " + s.result.method + " order " + std::to_string(s.result.order) +
@@ -82,6 +127,14 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   for (const auto& c : r.checks)
     out.text += "  (" + c.name + ") " + c.description + ": R² x " + percent(c.r2_x) + ", y " + percent(c.r2_y) +
                 (c.levitated ? "" : " (delevitated)") + "\n";
+  if (u) {
+    const nlohmann::json& c = out.summary["controller_uncertainty"];
+    char b[160];
+    std::snprintf(b, sizeof b, "  %s (blocks %s): mu peak %.4g at %.4g Hz, margin %.4g\n", a.vary.c_str(), u->loop.blocks.c_str(),
+                  c["mu_upper_peak"].get<double>(), c["peak_frequency_hz"].get<double>(),
+                  c["margin"].is_number() ? c["margin"].get<double>() : INFINITY);
+    out.text += b;
+  }
   if (!a.out.empty()) out.text += "wrote " + a.out;
   return out;
 }
@@ -117,6 +170,10 @@ void add_identify_amb_command(CLI::App& app, std::function<void(std::function<Co
                   "DCM module inputs: i1,y (the position as an implicit input, simulation focus) or i1 (the reference's, "
                   "prediction focus)")
       ->check(CLI::IsMember({"i1,y", "i1"}))->capture_default_str();
+  cmd->add_option("--vary", a->vary,
+                  "PID gains varied on the identified loop, e.g. K_P=±80% (section 5.2): μ, margin, exact margin; with --out "
+                  "also uncertain_loop.json for montecarlo --model")
+      ->check(non_empty());
   cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
   cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
 }

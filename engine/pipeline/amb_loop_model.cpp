@@ -23,6 +23,12 @@ lti::StateSpace close_amb_loop(const AmbLoopModels& m) {
   lti::Diagram d;
   d.add("K", m.controller);
   d.add("G", m.plant);
+  // The controller's other ports (an uncertainty's w and z) come first, as an upper LFT's channels do.
+  std::vector<lti::Signal> inputs, outputs;
+  for (const auto& s : m.controller.inputs())
+    if (s.name != "e_x" && s.name != "e_y") d.expose_input(s.name, {"K." + s.name}), inputs.push_back(s);
+  for (const auto& s : m.controller.outputs())
+    if (s.name != "u_x" && s.name != "u_y") d.expose_output(s.name, "K." + s.name), outputs.push_back(s);
   for (const char* axis : {"x", "y"}) {
     const std::string a = axis;
     d.add("e_" + a, lti::sum_block("+-", Ts));  // e = r1 − measured
@@ -53,8 +59,10 @@ lti::StateSpace close_amb_loop(const AmbLoopModels& m) {
     d.connect("S.y_dcm", "e_y.in2");
   }
   lti::StateSpace loop = d.build();
-  loop.set_inputs({{"r1_x", "m"}, {"r1_y", "m"}, {"r2_x", "A"}, {"r2_y", "A"}});
-  loop.set_outputs({{"x", "m"}, {"y", "m"}});
+  inputs.insert(inputs.end(), {{"r1_x", "m"}, {"r1_y", "m"}, {"r2_x", "A"}, {"r2_y", "A"}});
+  outputs.insert(outputs.end(), {{"x", "m"}, {"y", "m"}});
+  loop.set_inputs(inputs);
+  loop.set_outputs(outputs);
   return loop;
 }
 

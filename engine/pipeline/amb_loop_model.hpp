@@ -21,7 +21,8 @@ struct AmbLoopModels {
 };
 
 /// The closed loop with inputs r1_x, r1_y (injection point 1, m), r2_x, r2_y (point 2, A) and outputs x, y
-/// [m]. Every model must be discrete with the controller's Ts. InvalidInput for missing ports or a
+/// [m], after any other controller inputs and outputs (beside e_x, e_y, u_x, u_y), which become the loop's first
+/// inputs and outputs (controller_uncertainty.hpp's w and z). Every model must be discrete with the controller's Ts. InvalidInput for missing ports or a
 /// self-sensing set without both amplifier and DCM model; NumericalFailure for a singular algebraic loop.
 lti::StateSpace close_amb_loop(const AmbLoopModels& models);
 

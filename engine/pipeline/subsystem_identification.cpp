@@ -196,6 +196,18 @@ Eigen::MatrixXd loop_inputs_of_estimation(const lti::StateSpace& pid, const io::
   return u;
 }
 
+std::vector<const SubsystemFit*> selected_fits(const AmbIdentificationResult& r) {
+  std::vector<const SubsystemFit*> f;
+  for (const auto& s : r.subsystems) f.push_back(&s);
+  return f;
+}
+
+/// The loop's models from one fit per subsystem (amplifier, plant, DCM; or the sensed bearing's plant).
+AmbLoopModels models_of(const lti::StateSpace& pid, const std::vector<const SubsystemFit*>& fits) {
+  if (fits.size() == 1) return {pid, std::nullopt, fits[0]->result.model.plant, std::nullopt};
+  return {pid, fits[0]->result.model.plant, fits[1]->result.model.plant, fits[2]->result.model.plant};
+}
+
 /// Closes the loop for every combination of candidates and keeps the stable one with the highest R² (3.7) of
 /// x and y on the estimation experiment (section 5.1.2: the combination is chosen by the closed loop's
 /// simulation performance; the validation signals a, b, c stay unseen).
@@ -207,11 +219,10 @@ void select_loop(const lti::StateSpace& pid, const std::vector<std::vector<Subsy
   double best_r2 = -std::numeric_limits<double>::infinity();
   for (;;) {
     CandidateLoop c;
-    AmbLoopModels m{pid, std::nullopt, fits[r.self_sensing ? 1 : 0][pick[r.self_sensing ? 1 : 0]].result.model.plant, std::nullopt};
-    if (r.self_sensing) m.amplifier = fits[0][pick[0]].result.model.plant, m.self_sensing = fits[2][pick[2]].result.model.plant;
-    for (std::size_t k = 0; k < fits.size(); ++k) c.orders.push_back(fits[k][pick[k]].result.order);
+    std::vector<const SubsystemFit*> picked;
+    for (std::size_t k = 0; k < fits.size(); ++k) picked.push_back(&fits[k][pick[k]]), c.orders.push_back(picked[k]->result.order);
     try {
-      const lti::StateSpace loop = close_amb_loop(m);
+      const lti::StateSpace loop = close_amb_loop(models_of(pid, picked));
       c.stable = lti::is_stable(loop);
       if (c.stable) {
         c.r2 = 100 * stats::r_squared(measured, lti::lsim(loop, u).y);
@@ -228,11 +239,7 @@ void select_loop(const lti::StateSpace& pid, const std::vector<std::vector<Subsy
   r.stable = !best.empty();
   if (!r.stable) best.assign(fits.size(), 0);  // no stable loop: report the first candidates' (unstable) loop
   for (std::size_t k = 0; k < fits.size(); ++k) r.subsystems.push_back(fits[k][best[k]]);
-  if (!r.stable) {
-    AmbLoopModels m{pid, std::nullopt, r.subsystems[r.self_sensing ? 1 : 0].result.model.plant, std::nullopt};
-    if (r.self_sensing) m.amplifier = r.subsystems[0].result.model.plant, m.self_sensing = r.subsystems[2].result.model.plant;
-    r.closed_loop = close_amb_loop(m);
-  }
+  if (!r.stable) r.closed_loop = close_amb_loop(models_of(pid, selected_fits(r)));
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -307,6 +314,11 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
                   ", " + number(o.estimation_duration_s) + " s at " + number(rate) + " Hz; subsystems on the first " +
                   number(100 * o.estimation_fraction) + " % of the record; the loop closed with the system's PID";
   return r;
+}
+
+AmbLoopModels loop_models(const AmbIdentificationResult& r, const amb::SystemParameters& system) {
+  require(r.subsystems.size() == (r.self_sensing ? 3u : 1u), "loop models", "expected the chain's selected subsystems");
+  return models_of(amb::pid_state_space(system.kp, system.ki, system.kd, 1.0 / system.control_frequency), selected_fits(r));
 }
 
 nlohmann::json summary_to_json(const AmbIdentificationResult& r) {

@@ -18,6 +18,7 @@
 #include "jobs/cancellation.hpp"
 #include "lti/state_space.hpp"
 #include "pipeline/amb_experiment.hpp"
+#include "pipeline/amb_loop_model.hpp"
 
 namespace ambstudio::pipeline {
 
@@ -112,6 +113,9 @@ struct AmbIdentificationResult {
 /// controller (the chain needs the PID's LTI form), bad options, or an estimation run that delevitates;
 /// NumericalFailure from the estimators or a singular algebraic loop; Cancelled.
 AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const AmbIdentificationOptions& options);
+
+/// The selected models with the system's PID, as close_amb_loop takes them (for controller_uncertainty_loop).
+AmbLoopModels loop_models(const AmbIdentificationResult& r, const amb::SystemParameters& system);
 
 /// `self_sensing`, `stable`, `selected_orders` {subsystem: order}, `estimation_r2` (the selected loop's, %),
 /// `candidates` [{`orders`, `stable`, `r2`}], `rejected_fits`, `closed_loop_poles` ([re, im], z-plane), `closed_loop_r2` {`a`,`b`,`c`: {`x`,`y`}

@@ -11,7 +11,9 @@
 #include "lti/analysis.hpp"
 #include "lti/conversions.hpp"
 #include "lti/frequency_response.hpp"
+#include "lti/interconnect.hpp"
 #include "pipeline/amb_loop_model.hpp"
+#include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
 using namespace ambstudio;
@@ -199,4 +201,37 @@ TEST(AmbSubsystemChain, BadOptionsAreRefusedWithTheField) {
   EXPECT_NE(refused([](auto& o) { o.experiment.rate_hz = 20000; }).find("control frequency"), std::string::npos);
   const std::string delevitated = refused([](auto& o) { o.square_amplitude_a = 20; });
   EXPECT_NE(delevitated.find("delevitated"), std::string::npos) << delevitated;
+}
+
+// The uncertain loop closed with δ (lti::lft_upper) is the loop of the PID with the varied gain
+// k0 (1 + P δ) built directly (second method), for each gain and δ at both ends and inside.
+TEST(ControllerUncertainty, LftClosedWithDeltaIsTheLoopWithTheVariedGain) {
+  const PidGains g{20000, 700000, 38, kTs};
+  const lti::StateSpace G = bearing_plant({"u_x", "u_y"});
+  const AmbLoopModels models{amb::pid_state_space(g.kp, g.ki, g.kd, kTs), std::nullopt, G, std::nullopt};
+  const std::vector<validate::ParameterVariation> all = {{"kp", 0.8}, {"ki", 0.1}, {"kd", 0.5}};
+  const UncertainLoop u = controller_uncertainty_loop(models, g, all);
+  EXPECT_EQ(u.blocks, "r2,r2,r2");
+  EXPECT_EQ(u.uncertainty_channels, 6);
+  EXPECT_EQ(u.n11().num_inputs(), 6);
+  for (const Eigen::Vector3d& delta : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 0.7),
+                                      Eigen::Vector3d(-0.4, 0.6, -0.9)}) {
+    Eigen::MatrixXd Delta = Eigen::MatrixXd::Zero(6, 6);
+    for (int k = 0; k < 3; ++k) Delta.block(2 * k, 2 * k, 2, 2) = delta(k) * Eigen::Matrix2d::Identity();
+    const lti::StateSpace closed = lti::lft_upper(u.M, lti::StateSpace::gain(Delta, kTs));
+    const lti::StateSpace direct = close_amb_loop({amb::pid_state_space(g.kp * (1 + 0.8 * delta(0)), g.ki * (1 + 0.1 * delta(1)),
+                                                                        g.kd * (1 + 0.5 * delta(2)), kTs),
+                                                   std::nullopt, G, std::nullopt});
+    // Round-off of gains from 1e-5 m to 4e5 A/m (kd/T) in both forms: ~5e-9; a wrong channel would be O(1).
+    EXPECT_LT(response_gap(closed, direct), 1e-7) << delta.transpose();
+  }
+  EXPECT_NE(invalid_input_message([&] {
+              controller_uncertainty_loop({amb::pid_state_space(g.kp, 0, g.kd, kTs), std::nullopt, G, std::nullopt},
+                                          {g.kp, 0, g.kd, kTs}, {{"ki", 0.1}});
+            }).find("PD"),
+            std::string::npos);
+  EXPECT_NE(invalid_input_message([&] { controller_uncertainty_loop(models, g, {{"mass", 0.1}}); }).find("expected a PID gain"),
+            std::string::npos);
+  EXPECT_NE(invalid_input_message([&] { controller_uncertainty_loop(models, g, {{"kp", 0.1}, {"kp", 0.2}}); }).find("twice"),
+            std::string::npos);
 }
