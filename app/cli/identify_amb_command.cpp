@@ -12,8 +12,6 @@
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
-#include "mu/block_structure.hpp"
-#include "mu/mu_json.hpp"
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
@@ -33,35 +31,9 @@ std::string percent(const std::optional<double>& v) {
   return b;
 }
 
-/// Section 5.2's parametric study on the identified loop: the PID gains of `vary` pulled out as real blocks,
-/// μ over 1,000 frequencies up to Nyquist with the exact margin (mu_study_json), as the `mu` command computes.
-struct UncertaintyStudy {
-  pipeline::UncertainLoop loop;
-  nlohmann::json mu;  ///< format ambstudio.mu/1
-};
-
-UncertaintyStudy uncertainty_study(const pipeline::AmbIdentificationResult& r, const amb::SystemParameters& system,
-                                   const pipeline::PidGains& gains, const std::string& vary) {
-  require(r.stable, "--vary", "the identified loop is not stable: there is no margin to compute");
-  UncertaintyStudy u{pipeline::controller_uncertainty_loop(pipeline::loop_models(r, system), gains, validate::parse_variations(vary)), {}};
-  mu::MuSweepOptions o;
-  o.fmin_hz = 0.1, o.fmax_hz = 0.5 * system.control_frequency;
-  o.cancel = polled_interrupt_token();
-  u.mu = mu::mu_study_json(u.loop.n11(), mu::BlockStructure::parse(u.loop.blocks), o);
-  u.mu["source"] = "identify-amb --vary " + vary;
-  return u;
-}
-
-nlohmann::json uncertainty_summary(const UncertaintyStudy& u, const std::string& vary) {
-  nlohmann::json j = {{"vary", vary}, {"blocks", u.loop.blocks}};
-  for (const char* key : {"mu_upper_peak", "mu_lower_peak", "peak_frequency_hz", "margin", "exact_margin"})
-    j[key] = u.mu.contains(key) ? u.mu[key] : nlohmann::json(nullptr);
-  return j;
-}
-
 /// The models and each check's record go into `dir` (created if absent); every file is written atomically,
 /// and only after the whole chain has run, so a failure leaves nothing.
-nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<UncertaintyStudy>& u,
+nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<pipeline::ControllerUncertaintyStudy>& u,
                              nlohmann::json summary) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -113,10 +85,13 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   CommandResult out;
   out.summary = pipeline::summary_to_json(r);
   out.summary["system"] = a.system;
-  std::optional<UncertaintyStudy> u;
+  std::optional<pipeline::ControllerUncertaintyStudy> u;
   if (!a.vary.empty()) {
-    u = uncertainty_study(r, system, gains, a.vary);
-    out.summary["controller_uncertainty"] = uncertainty_summary(*u, a.vary);
+    require(r.stable, "--vary", "the identified loop is not stable: there is no margin to compute");
+    u = pipeline::controller_uncertainty_study(pipeline::loop_models(r, system), gains, validate::parse_variations(a.vary),
+                                               "identify-amb --vary " + a.vary, polled_interrupt_token());
+    out.summary["controller_uncertainty"] = pipeline::study_summary(*u);
+    out.summary["controller_uncertainty"]["vary"] = a.vary;
   }
   require_finite_summary(out.summary);
   if (!a.out.empty()) out.summary = write_results(a.out, r, u, out.summary);

@@ -4,10 +4,13 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 
 #include "amb/system_parameters.hpp"
 #include "app/gui/form_problems.hpp"
+#include "pipeline/controller_uncertainty.hpp"
+#include "validate/parameter_variation.hpp"
 
 namespace ambstudio::gui {
 namespace {
@@ -22,7 +25,7 @@ QDoubleSpinBox* spin(double lo, double hi, double value, const QString& suffix, 
 
 AmbChainPanel::AmbChainPanel(QWidget* parent)
     : QWidget(parent), system_(new QComboBox), amplifier_inputs_(new QComboBox), dcm_inputs_(new QComboBox),
-      problems_(new_problem_label()), run_(new QPushButton("Run")) {
+      vary_(new QLineEdit), problems_(new_problem_label()), run_(new QPushButton("Run")) {
   const pipeline::AmbIdentificationOptions d;
   system_->setEditable(true);
   for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
@@ -37,6 +40,9 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   dcm_inputs_->addItems({"i1, y", "i1"});
   dcm_inputs_->setToolTip("Self-sensing: the DCM model reads i1 and the position (simulation focus), or i1 alone as in the "
                           "reference (prediction focus; it learns an unstable copy of the plant)");
+  vary_->setPlaceholderText("e.g. K_D=±80% (optional)");
+  vary_->setToolTip("PID gains varied on the identified loop (section 5.2): μ, margin and exact margin, and the uncertain loop "
+                    "for the Monte Carlo dock");
   run_->setToolTip("Run the chain as a job: the models, their closed loop and the validation records join the project");
   auto* form = new QFormLayout(this);
   form->addRow("System", system_);
@@ -46,9 +52,11 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   form->addRow("Validation", validation_duration_);
   form->addRow("Amplifier inputs", amplifier_inputs_);
   form->addRow("DCM inputs", dcm_inputs_);
+  form->addRow("Vary", vary_);
   form->addRow(problems_);
   form->addRow(run_);
   connect(system_, &QComboBox::currentTextChanged, this, &AmbChainPanel::check);
+  connect(vary_, &QLineEdit::textChanged, this, &AmbChainPanel::check);
   connect(run_, &QPushButton::clicked, this, [this] { Q_EMIT run_requested(task()); });
   check();
 }
@@ -56,6 +64,7 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
 AmbChainTask AmbChainPanel::task() const {
   AmbChainTask t;
   t.system = system_->currentText().trimmed().toStdString();
+  t.vary = vary_->text().trimmed().toStdString();
   pipeline::AmbIdentificationOptions& o = t.options;
   o.square_amplitude_a = square_->value();
   o.multisine_amplitude_a = multisine_->value();
@@ -67,17 +76,29 @@ AmbChainTask AmbChainPanel::task() const {
   return t;
 }
 
-// The system must load and use the PID; the spin boxes hold only valid values.
+// The system must load and use the PID, and the varied gains must be its gains; the spin boxes hold only
+// valid values.
 void AmbChainPanel::check() {
   QString problem;
+  QWidget* field = system_;
   try {
-    const amb::SystemParameters p = amb::load_system(task().system);
+    const AmbChainTask t = task();
+    const amb::SystemParameters p = amb::load_system(t.system);
     if (p.controller != "pid") problem = "System: the chain closes the loop with the PID; this system uses " + QString::fromStdString(p.controller);
+    else if (!t.vary.empty()) {
+      field = vary_;
+      try {
+        pipeline::check_pid_variations(validate::parse_variations(t.vary), {p.kp, p.ki, p.kd, 1.0 / p.control_frequency});
+      } catch (const std::exception& e) {
+        problem = "Vary: " + QString::fromUtf8(e.what());
+      }
+    }
   } catch (const std::exception& e) {
     problem = "System: " + QString::fromUtf8(e.what());
   }
   show_problem(problems_, problem);
-  mark_field(system_, !problem.isEmpty());
+  mark_field(system_, !problem.isEmpty() && field == system_);
+  mark_field(vary_, !problem.isEmpty() && field == vary_);
   run_->setEnabled(problem.isEmpty());
 }
 

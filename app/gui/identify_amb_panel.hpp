@@ -3,7 +3,8 @@
 // (a bundled name or a system file), the estimation experiment at point 2 (square orbit and multisine
 // amplitudes, duration), the validation duration and the structures of the amplifier and DCM models. Run
 // hands the task to the window, which runs the chain as a job (engine/pipeline, reference sections 3.4, 5.1)
-// and adds the subsystem models, their closed loop and the three validation records to the project.
+// and adds the subsystem models, their closed loop and the three validation records to the project; with PID
+// gains to vary, also the uncertain loop and its μ study (section 5.2).
 #include <QWidget>
 
 #include "pipeline/subsystem_identification.hpp"
@@ -11,12 +12,14 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QPushButton;
 
 namespace ambstudio::gui {
 
 struct AmbChainTask {
   std::string system = "self_sensing";
+  std::string vary;  ///< PID gains varied on the identified loop ("K_D=±80%"; section 5.2); empty = none
   pipeline::AmbIdentificationOptions options;
 };
 
@@ -29,6 +32,7 @@ class AmbChainPanel : public QWidget {
   void check();
   QComboBox* system_box() const { return system_; }
   QComboBox* dcm_inputs_box() const { return dcm_inputs_; }
+  QLineEdit* vary_edit() const { return vary_; }
   QDoubleSpinBox* duration_box() const { return duration_; }
   QDoubleSpinBox* validation_duration_box() const { return validation_duration_; }
   QPushButton* run_button() const { return run_; }
@@ -40,6 +44,7 @@ class AmbChainPanel : public QWidget {
  private:
   QComboBox *system_, *amplifier_inputs_, *dcm_inputs_;
   QDoubleSpinBox *square_, *multisine_, *duration_, *validation_duration_;
+  QLineEdit* vary_;
   QLabel* problems_;
   QPushButton* run_;
 };

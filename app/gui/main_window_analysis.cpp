@@ -6,6 +6,7 @@
 #include "amb/system_parameters.hpp"
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/identify_amb_panel.hpp"
+#include "pipeline/controller_uncertainty.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
 #include "app/gui/mu_panel.hpp"
@@ -164,6 +165,16 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
     std::vector<std::shared_ptr<ProjectEntry>> entries;
     for (const auto& s : r.subsystems)
       entries.push_back(model_entry(name + " " + QString::fromStdString(s.name), what, s.result.model.plant, ident::summary_to_json(s.result)));
+    if (!task.vary.empty() && r.stable) {
+      const pipeline::PidGains gains{system.kp, system.ki, system.kd, 1.0 / system.control_frequency};
+      const pipeline::ControllerUncertaintyStudy u = pipeline::controller_uncertainty_study(
+          pipeline::loop_models(r, system), gains, validate::parse_variations(task.vary), name.toStdString() + " " + task.vary, cancel);
+      summary["controller_uncertainty"] = pipeline::study_summary(u);
+      summary["controller_uncertainty"]["vary"] = task.vary;
+      entries.push_back(model_entry(name + " uncertain loop", what, u.loop.M, summary["controller_uncertainty"]));
+      entries.push_back(model_entry(name + " uncertain loop N11", what, u.loop.n11(), summary["controller_uncertainty"]));
+      entries.push_back(analysis_entry("\u03bc " + name + " " + QString::fromStdString(task.vary), what, u.mu));
+    }
     entries.push_back(model_entry(name + " closed loop", what, r.closed_loop, summary));
     for (const auto& c : r.checks) {
       if (c.record.samples() == 0) continue;
@@ -176,14 +187,14 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       entries.push_back(d);
     }
     return JobRunner::Completion{chain_message(name, summary), [this, entries] {
-                                   int last = 0, first_check = 0;
+                                   int last = 0, shown = 0;  // the μ study if there is one, else check (a)
                                    for (const auto& e : entries) {
-                                     const bool check = e->kind == EntryKind::DataSet;
+                                     const EntryKind kind = e->kind;
                                      last = project_->add(std::move(*e));
-                                     if (check && !first_check) first_check = last;
+                                     if (kind == EntryKind::Analysis || (kind == EntryKind::DataSet && !shown)) shown = last;
                                    }
                                    set_modified(true);
-                                   open_entry(first_check ? first_check : last);
+                                   open_entry(shown ? shown : last);
                                  }};
   });
 }

@@ -2,8 +2,12 @@
 
 #include <numeric>
 
+#include "lti/analysis.hpp"
+
 #include "amb/position_controller.hpp"
 #include "core/errors.hpp"
+#include "mu/block_structure.hpp"
+#include "mu/mu_json.hpp"
 
 namespace ambstudio::pipeline {
 
@@ -60,6 +64,26 @@ UncertainLoop controller_uncertainty_loop(AmbLoopModels models, const PidGains& 
   r.M = close_amb_loop(models);
   r.uncertainty_channels = 2 * v;
   return r;
+}
+
+ControllerUncertaintyStudy controller_uncertainty_study(const AmbLoopModels& models, const PidGains& gains,
+                                                        const std::vector<validate::ParameterVariation>& variations,
+                                                        const std::string& source, const jobs::CancellationToken& cancel) {
+  ControllerUncertaintyStudy s{controller_uncertainty_loop(models, gains, variations), {}};
+  require(lti::is_stable(close_amb_loop(models)), "controller uncertainty", "the nominal loop is not stable: there is no margin");
+  mu::MuSweepOptions o;
+  o.fmin_hz = 0.1, o.fmax_hz = 0.5 / gains.sample_period_s;
+  o.cancel = cancel;
+  s.mu = mu::mu_study_json(s.loop.n11(), mu::BlockStructure::parse(s.loop.blocks), o);
+  s.mu["source"] = source;
+  return s;
+}
+
+nlohmann::json study_summary(const ControllerUncertaintyStudy& s) {
+  nlohmann::json j = {{"blocks", s.loop.blocks}};
+  for (const char* key : {"mu_upper_peak", "mu_lower_peak", "peak_frequency_hz", "margin", "exact_margin"})
+    j[key] = s.mu.contains(key) ? s.mu[key] : nlohmann::json(nullptr);
+  return j;
 }
 
 }  // namespace ambstudio::pipeline

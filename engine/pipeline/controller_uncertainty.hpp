@@ -3,9 +3,11 @@
 // k = k0 (1 + P δ), |δ| ≤ 1, one δ per varied gain shared by both axes (the decoupled PID has one kp, ki, kd),
 // pulled out of the loop as an upper LFT: M has the uncertainty channels first, w = Δ z with Δ = diag(δ_k I2),
 // so that `mu` (the N11 part, blocks r2,…) and `montecarlo --model` (the whole M) take it as it is.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "jobs/cancellation.hpp"
 #include "lti/state_space.hpp"
 #include "pipeline/amb_loop_model.hpp"
 #include "validate/parameter_variation.hpp"
@@ -37,5 +39,19 @@ void check_pid_variations(const std::vector<validate::ParameterVariation>& varia
 /// InvalidInput as check_pid_variations.
 UncertainLoop controller_uncertainty_loop(AmbLoopModels models, const PidGains& gains,
                                           const std::vector<validate::ParameterVariation>& variations);
+
+/// The uncertain loop and its μ study as `mu` computes it (mu::mu_study_json: 1,000 log points from 0.1 Hz
+/// to Nyquist plus DC, the exact margin for one or two gains), format ambstudio.mu/1 with "source".
+struct ControllerUncertaintyStudy {
+  UncertainLoop loop;
+  nlohmann::json mu;
+};
+ControllerUncertaintyStudy controller_uncertainty_study(const AmbLoopModels& models, const PidGains& gains,
+                                                        const std::vector<validate::ParameterVariation>& variations,
+                                                        const std::string& source, const jobs::CancellationToken& cancel);
+
+/// What a summary shows of a study: {`blocks`, `mu_upper_peak`, `mu_lower_peak`, `peak_frequency_hz`, `margin`,
+/// `exact_margin`} (null where absent).
+nlohmann::json study_summary(const ControllerUncertaintyStudy& study);
 
 }  // namespace ambstudio::pipeline

@@ -25,6 +25,7 @@
 #include "mu/appendix_c.hpp"
 #include "mu/exact_margin.hpp"
 #include "mu/mu_sweep.hpp"
+#include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 #include "qt/qt_test_support.hpp"
 #include "uncertainty/weight_fit.hpp"
@@ -307,6 +308,7 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   panel->system_box()->setCurrentText("sensed");
   panel->duration_box()->setValue(0.5);
   panel->validation_duration_box()->setValue(0.3);
+  panel->vary_edit()->setText("K_D=\u00b180%");
   ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   const gui::AmbChainTask task = panel->task();
   panel->run_button()->click();
@@ -314,9 +316,13 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   QCoreApplication::processEvents();
   const auto models = w.project()->ids(gui::EntryKind::Model);
   const auto data = w.project()->ids(gui::EntryKind::DataSet);
-  ASSERT_EQ(models.size(), 2u) << w.log_text().toStdString();  // plant, closed loop
+  ASSERT_EQ(models.size(), 4u) << w.log_text().toStdString();  // plant, uncertain loop and its N11, closed loop
   ASSERT_EQ(data.size(), 3u);
-  const nlohmann::json& summary = w.project()->entry(models[1])->summary;
+  const nlohmann::json& summary = w.project()->entry(models[3])->summary;
+  const auto analyses = w.project()->ids(gui::EntryKind::Analysis);
+  ASSERT_EQ(analyses.size(), 1u);
+  EXPECT_EQ(w.project()->entry(analyses[0])->summary["format"], "ambstudio.mu/1");
+  EXPECT_NE(qobject_cast<gui::MuView*>(w.workspace()->current_view()), nullptr);  // the μ study opens
 
   pipeline::AmbIdentificationOptions o = task.options;
   o.experiment.rate_hz = 10000;
@@ -325,14 +331,24 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   EXPECT_EQ(summary["stable"], true);
   EXPECT_EQ(summary["closed_loop_r2"]["a"]["x"].get<double>(), *direct.checks[0].r2_x);
   EXPECT_EQ(summary["closed_loop_r2"]["c"]["y"].get<double>(), *direct.checks[2].r2_y);
+  // μ of the varied K_D, as pipeline::controller_uncertainty_study gives it for the direct run's loop.
+  const pipeline::ControllerUncertaintyStudy study = pipeline::controller_uncertainty_study(
+      pipeline::loop_models(direct, amb::load_system("sensed")), {20000, 0, 38, 1e-4}, {{"kd", 0.8}}, "test", {});
+  EXPECT_EQ(summary["controller_uncertainty"]["mu_upper_peak"].get<double>(), study.mu["mu_upper_peak"].get<double>());
   EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_model");
 }
 
-TEST(AmbChainPanel, ASystemThatDoesNotLoadDisablesRun) {
+TEST(AmbChainPanel, ASystemThatDoesNotLoadOrGainsThatAreNotItsDisableRun) {
   gui::MainWindow w;
   gui::AmbChainPanel* panel = w.amb_chain_panel();
   EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   panel->system_box()->setCurrentText("/nonexistent/system.json");
   EXPECT_FALSE(panel->run_button()->isEnabled());
   EXPECT_TRUE(panel->problems_text().startsWith("System")) << panel->problems_text().toStdString();
+  panel->system_box()->setCurrentText("sensed");
+  panel->vary_edit()->setText("K_I=\u00b110%");  // the sensed bearing's PD has no integral gain
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().contains("PD")) << panel->problems_text().toStdString();
+  panel->vary_edit()->setText("K_D=\u00b180%");
+  EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
 }
