@@ -34,7 +34,8 @@ endfunction()
 
 find_package(Matio REQUIRED)
 ambstudio_engine_test(io SOURCES engine/test_io.cpp LIBRARIES Matio::Matio)
-ambstudio_engine_test(lti SOURCES engine/test_lti.cpp)
+ambstudio_engine_test(lti SOURCES engine/test_lti.cpp LIBRARIES ambstudio::io)  # io: the fixtures' model files
+target_compile_definitions(test_lti PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ambstudio_engine_test(signals SOURCES engine/test_signals.cpp)
 ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstudio::lti ambstudio::signals)
 ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)

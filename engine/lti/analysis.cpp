@@ -36,9 +36,38 @@ std::vector<std::complex<double>> square_zeros(const Eigen::MatrixXd& A, const E
 
 }  // namespace
 
+StateSpace balanced_realization(const StateSpace& sys) {
+  Eigen::MatrixXd A = sys.A();
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd t = Eigen::VectorXd::Ones(n);  // T = diag(t)
+  for (bool done = false; !done;) {
+    done = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i)), r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      if (c == 0 || r == 0) continue;
+      const double s = c + r;
+      double f = 1;
+      while (c < r / 2) f *= 2, c *= 4;
+      while (c > r * 2) f /= 2, c /= 4;
+      if ((c + r) / f < 0.95 * s) {
+        done = false;
+        A.row(i) /= f;
+        A.col(i) *= f;
+        t(i) *= f;
+      }
+    }
+  }
+  StateSpace b(A, t.cwiseInverse().asDiagonal() * sys.B(), sys.C() * t.asDiagonal(), sys.D(), sys.Ts());
+  b.set_inputs(sys.inputs());
+  b.set_outputs(sys.outputs());
+  b.set_states(sys.states());
+  b.meta = sys.meta;
+  return b;
+}
+
 std::vector<std::complex<double>> poles(const StateSpace& sys) {
   if (sys.num_states() == 0) return {};
-  Eigen::EigenSolver<Eigen::MatrixXd> es(sys.A(), false);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(balanced_realization(sys).A(), false);
   if (es.info() != Eigen::Success) throw NumericalFailure("poles: eigenvalue iteration did not converge");
   std::vector<std::complex<double>> p(es.eigenvalues().begin(), es.eigenvalues().end());
   sort_complex(p);
@@ -77,13 +106,17 @@ std::vector<std::complex<double>> transmission_zeros(const StateSpace& sys) {
 Eigen::MatrixXd dc_gain(const StateSpace& sys) {
   if (sys.num_states() == 0) return sys.D();
   const Eigen::Index n = sys.num_states();
-  const Eigen::MatrixXd M = sys.is_discrete() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n) - sys.A())
-                                              : Eigen::MatrixXd(-sys.A());
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-  if (!lu.isInvertible())
-    throw NumericalFailure(std::string("dc_gain: the system has a pole at ") + (sys.is_discrete() ? "z = 1" : "s = 0") +
-                           " (integrator); its steady-state gain is infinite");
-  return sys.D() + sys.C() * lu.solve(sys.B());
+  const std::vector<std::complex<double>> p = poles(sys);
+  double size = 1;
+  for (const auto& z : p) size = std::max(size, std::abs(z));
+  for (const auto& z : p)  // the singularity judged on the poles, not on pivots of a badly scaled I − A
+    if (sys.is_discrete() ? std::abs(z - 1.0) < 1e-10 : std::abs(z) < 1e-10 * size)
+      throw NumericalFailure(std::string("dc_gain: the system has a pole at ") + (sys.is_discrete() ? "z = 1" : "s = 0") +
+                             " (integrator); its steady-state gain is infinite");
+  const StateSpace b = balanced_realization(sys);
+  const Eigen::MatrixXd M = sys.is_discrete() ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n) - b.A())
+                                              : Eigen::MatrixXd(-b.A());
+  return sys.D() + b.C() * M.partialPivLu().solve(b.B());
 }
 
 double spectral_abscissa(const StateSpace& sys) {

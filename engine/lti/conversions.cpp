@@ -49,9 +49,12 @@ StateSpace bilinear(const StateSpace& sys, double c, double Ts_out) {
 StateSpace inverse_bilinear(const StateSpace& sys, double c) {
   const Eigen::Index n = sys.num_states();
   const MatrixXd I = MatrixXd::Identity(n, n);
-  Eigen::FullPivLU<MatrixXd> lu(I + sys.A());
-  if (n > 0 && !lu.isInvertible())
-    throw NumericalFailure("inverse Tustin: the system has a pole at z = -1; it has no continuous equivalent");
+  // Singular when a pole sits at z = −1, judged on the (balanced) poles: a rank test of I + Ad by its pivots
+  // calls a badly scaled but regular matrix singular (a loop of metres and gains of 1e5 A/m).
+  for (const auto& p : poles(sys))
+    if (std::abs(p + 1.0) < 1e-10)
+      throw NumericalFailure("inverse Tustin: the system has a pole at z = -1; it has no continuous equivalent");
+  Eigen::PartialPivLU<MatrixXd> lu(I + sys.A());
   const double r = std::sqrt(2.0 * c);
   const MatrixXd N = lu.inverse();
   const MatrixXd NB = N * sys.B();

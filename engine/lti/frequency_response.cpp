@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/errors.hpp"
+#include "lti/analysis.hpp"
 
 namespace ambstudio::lti {
 namespace {
@@ -38,11 +39,14 @@ TransferMatrixEvaluator::TransferMatrixEvaluator(const StateSpace& sys) : D_(sys
     CQ_.resize(sys.num_outputs(), 0);
     return;
   }
-  Eigen::HessenbergDecomposition<Eigen::MatrixXd> hess(sys.A());
+  // Balanced first: the orthogonal Hessenberg reduction of a badly scaled A (metres beside 1e5 A/m) spreads
+  // its round-off over every channel and loses the small cross-couplings (analysis.hpp).
+  const StateSpace b = balanced_realization(sys);
+  Eigen::HessenbergDecomposition<Eigen::MatrixXd> hess(b.A());
   H_ = hess.matrixH();
   const Eigen::MatrixXd Q = hess.matrixQ();
-  QtB_ = Q.transpose() * sys.B();
-  CQ_ = sys.C() * Q;
+  QtB_ = Q.transpose() * b.B();
+  CQ_ = b.C() * Q;
 }
 
 Eigen::MatrixXcd TransferMatrixEvaluator::at(std::complex<double> point) const {

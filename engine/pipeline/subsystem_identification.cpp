@@ -121,7 +121,7 @@ SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const
   return f;
 }
 
-ClosedLoopCheck check_loop(const amb::SystemParameters& system, const lti::StateSpace& loop, bool stable, AmbExperiment e,
+ClosedLoopCheck check_loop(const amb::SystemParameters& system, const lti::StateSpace& loop, bool stable, const AmbExperiment& e,
                            const ExperimentOptions& eo) {
   ClosedLoopCheck c;
   c.name = e.name, c.description = e.description;

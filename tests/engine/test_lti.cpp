@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/errors.hpp"
+#include "io/model_file.hpp"
 #include "lti/analysis.hpp"
 #include "lti/conversions.hpp"
 #include "lti/diagram.hpp"
@@ -194,6 +195,32 @@ TEST(Analysis, ZerosPolesDcGain) {
   EXPECT_THROW(dc_gain(siso({1}, {1, 0})), NumericalFailure);
   EXPECT_TRUE(is_stable(s));
   EXPECT_FALSE(is_stable(siso({1}, {1, -1})));
+}
+
+// A loop identified by identify-amb (the self-sensing chain, 14 states): metres beside gains of 1e5 A/m make
+// I − A singular to rcond 7e-19 unbalanced. Its DC gain from the x reference to x is 1 (closed form: the PID's
+// integral action on the sensed x axis) and Octave 8's eig gives the largest |pole| of the loop closed with
+// δ = −0.683 on K_D (±80 %) as 0.995177399906681. Unbalanced, Eigen's QR iteration gave 1.0118 (an unstable
+// Monte Carlo trial inside μ's margin) and the rank-revealing solve a DC gain of 2.19.
+TEST(Analysis, BadlyScaledIdentifiedLoopKeepsItsPolesAndDcGain) {
+  const std::string dir = std::string(AMBSTUDIO_SOURCE_DIR) + "/tests/fixtures/lti/";
+  const lti::StateSpace loop = io::read_model(dir + "self_sensing_closed_loop.json");
+  EXPECT_NEAR(lti::dc_gain(loop)(0, 0), 1.0, 1e-9);
+  const lti::StateSpace perturbed = io::read_model(dir + "badly_scaled_amb_loop.json");
+  EXPECT_NEAR(lti::spectral_abscissa(perturbed), 0.995177399906681, 1e-9);
+  EXPECT_TRUE(lti::is_stable(perturbed));
+  // Its frequency response, and that of its balanced realization (a similarity), against Octave's freqresp
+  // (5 digits printed): x/r1_x at 1 Hz 1.0059 + 0.043339i, at 50 Hz 1.6480 − 0.69575i; the cross-coupling
+  // y/r1_x at 50 Hz −1.7187e-3 − 2.6620e-3i, which an unbalanced Hessenberg evaluation got as +2.10e-3 − 2.66e-3i.
+  for (const lti::StateSpace& s : {loop, lti::balanced_realization(loop)}) {
+    const auto f = lti::frequency_response(s, {1.0, 50.0});
+    EXPECT_NEAR(f.values[0](0, 0).real(), 1.0059, 1e-4);
+    EXPECT_NEAR(f.values[0](0, 0).imag(), 0.043339, 1e-5);
+    EXPECT_NEAR(f.values[1](0, 0).real(), 1.6480, 1e-4);
+    EXPECT_NEAR(f.values[1](0, 0).imag(), -0.69575, 1e-5);
+    EXPECT_NEAR(f.values[1](1, 0).real(), -1.7187e-3, 1e-7);
+    EXPECT_NEAR(f.values[1](1, 0).imag(), -2.6620e-3, 1e-7);
+  }
 }
 
 TEST(Analysis, MimoTransmissionZerosSquareAndTall) {
@@ -501,12 +528,14 @@ TEST(TransferFunction, SectionCascadeOfZeroPoleGainReproducesItsResponse) {
   EXPECT_LT(matches({{-2.0, -50.0}, {-10.0, -10.0}, 4.0}), 1e-10);  // biproper, repeated pole
   EXPECT_LT(matches({{}, {}, -3.0}), 1e-14);                        // a gain
   // 40 real poles and 30 real zeros spread over six decades, as the thesis fitter of section 4.4.3 gives:
-  // the expanded polynomials would lose the response (section 3.7.2); the cascade keeps it.
+  // the expanded polynomials lose the response (section 3.7.2; 1e-2 relative before the evaluator balanced its
+  // realization, 4.5e-5 after); the cascade keeps it two orders of magnitude better.
   ZeroPoleGain many{{}, {}, 1.0};
   for (int k = 0; k < 40; ++k) many.poles.push_back(-std::pow(10.0, -1.0 + 6.0 * k / 39));
   for (int k = 0; k < 30; ++k) many.zeros.push_back(-1.1 * std::pow(10.0, -1.0 + 6.0 * k / 39));
-  EXPECT_LT(matches(many), 1e-7);
-  EXPECT_GT(error_of(many, to_state_space(TransferFunction{poly_from_roots(many.zeros), poly_from_roots(many.poles)})), 1e-2);
+  const double cascade = matches(many);
+  EXPECT_LT(cascade, 1e-7);
+  EXPECT_GT(error_of(many, to_state_space(TransferFunction{poly_from_roots(many.zeros), poly_from_roots(many.poles)})), 100 * cascade);
 
   EXPECT_THROW(to_state_space(ZeroPoleGain{{-1.0, -2.0}, {-3.0}, 1.0}), InvalidInput);      // improper
   EXPECT_THROW(to_state_space(ZeroPoleGain{{}, {cd(-1, 2)}, 1.0}), InvalidInput);           // no conjugate
