@@ -19,6 +19,7 @@ add_library(ambstudio_cli_commands
   cli/lti_command.cpp
   cli/fagraph_command.cpp
   cli/identify_command.cpp
+  cli/diagnose_command.cpp
   cli/weights_command.cpp
   cli/montecarlo_command.cpp
 )

@@ -55,6 +55,7 @@ void add_simulate_command(CLI::App& app, std::function<void(std::function<Comman
 void add_lti_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_fagraph_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_identify_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
+void add_diagnose_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_weights_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_montecarlo_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "ident/identify.hpp"
 #include "ident/validation.hpp"
 #include "lti/analysis.hpp"
@@ -151,9 +152,9 @@ LinearityMeasures given_model(const IdentificationData& d, const lti::StateSpace
   lti::StateSpace g = model;
   if (model.is_discrete()) {
     std::string what = "is sampled every ";
-    what += std::to_string(model.Ts());
+    what += format_number(model.Ts());
     what += " s, the data every ";
-    what += std::to_string(d.Ts);
+    what += format_number(d.Ts);
     what += " s; resample one of them";
     require(std::abs(model.Ts() - d.Ts) <= 1e-9 * d.Ts, "model", what);
     m.description = "given (discrete)";
