@@ -66,6 +66,7 @@ add_library(ambstudio_gui
   gui/mu_panel.cpp
   gui/weights_panel.cpp
   gui/montecarlo_panel.cpp
+  gui/diagnosis_panel.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui

@@ -3,7 +3,8 @@
 // force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
 // fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum);
 // montecarlo (from a result file of `ambstudio-cli montecarlo --out`); mu (from `ambstudio-cli mu --out`);
-// weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8).
+// weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8);
+// diagnose (from a report of `ambstudio-cli diagnose --out`: windowed gain (3.9) and run test, section 3.1).
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_app.hpp"
@@ -17,10 +18,12 @@
 #include "signals/excitation_spec.hpp"
 #include "mu/mu_json.hpp"
 #include "validate/monte_carlo_json.hpp"
+#include "ident/data_diagnosis.hpp"
 #include "io/model_file.hpp"
 #include "lti/frequency_response.hpp"
 #include "uncertainty/weight_fit.hpp"
 #include "widgets/bode_plot.hpp"
+#include "widgets/diagnosis_plot.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/figure_export.hpp"
 #include "widgets/force_surface_view.hpp"
@@ -199,6 +202,21 @@ CommandResult weights_figure(const FigureArgs& a) {
   return r;
 }
 
+// Section 3.1: the windowed gain over time with the verdicts, and the run test of every signal.
+CommandResult diagnose_figure(const FigureArgs& a) {
+  const ident::DataDiagnosis d = ident::diagnosis_from_json(io::parse_json_text(io::read_text_file(a.from), a.from), a.from);
+  widgets::DiagnosisPlot plot;
+  plot.resize(a.size.width, a.size.height);
+  plot.set_diagnosis(d);
+  widgets::export_figure(plot.plots(), a.out, a.size, plot.plot_weights());
+  CommandResult r;
+  r.summary = {{"out", a.out},           {"width", a.size.width},          {"height", a.size.height},
+               {"kind", "diagnose"},      {"stationary", d.stationary},     {"linear", d.linear},
+               {"tracks", d.gains.size()}, {"rejected_moments", plot.rejected_moments()}};
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
   auto [fmin, fmax] = widgets::default_frequency_range(model);
@@ -255,9 +273,9 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights"}));
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights", "diagnose"}));
   auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
-                                "montecarlo, mu a result JSON; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
+                                "montecarlo, mu a result JSON; diagnose a report of diagnose --out; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -316,6 +334,7 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       if (args->kind == "montecarlo") return montecarlo_figure(*args);
       if (args->kind == "mu") return mu_figure(*args);
       if (args->kind == "weights") return weights_figure(*args);
+      if (args->kind == "diagnose") return diagnose_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

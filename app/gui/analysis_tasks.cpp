@@ -185,14 +185,30 @@ json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jo
   return validate::result_to_json(whole);
 }
 
+json run_diagnosis(const DiagnosisTask& task, const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
+  require(task.record != nullptr, "Data", "choose a data set or a simulation with a record");
+  const io::TimeSeries& r = *task.record;
+  const ident::IdentificationData data{r.columns(task.inputs), r.columns(task.outputs), 1.0 / r.sample_rate_hz,
+                                       task.inputs, task.outputs};
+  ident::DiagnosisOptions o = task.options;
+  o.progress = progress;
+  o.cancel = cancel;
+  const std::optional<lti::StateSpace> model = task.model ? std::optional<lti::StateSpace>(*task.model) : std::nullopt;
+  json j = ident::diagnosis_to_json(ident::diagnose(data, model, o));
+  j["data"] = task.data_name;
+  j["model_file"] = task.model ? json(task.model_name) : json();
+  return j;
+}
+
 void check_analysis_result(const json& result, const std::string& where) {
   const std::string format = result.is_object() ? result.value("format", "") : "";
   if (format == "ambstudio.mu/1") mu::read_mu_curves(result, where);
   else if (format == kWeightStudyFormat) read_weight_study(result, where);
   else if (format == validate::kMonteCarloFormat) validate::result_from_json(result, where);
+  else if (format == ident::kDiagnosisFormat) ident::diagnosis_from_json(result, where);
   else
-    throw InvalidInput(where + ": format: expected \"ambstudio.mu/1\", \"" + kWeightStudyFormat + "\" or \"" +
-                       validate::kMonteCarloFormat + "\", got \"" + format + "\"");
+    throw InvalidInput(where + ": format: expected \"ambstudio.mu/1\", \"" + kWeightStudyFormat + "\", \"" +
+                       validate::kMonteCarloFormat + "\" or \"" + ident::kDiagnosisFormat + "\", got \"" + format + "\"");
 }
 
 json analysis_properties(const json& result) {

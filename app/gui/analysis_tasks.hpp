@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "ident/data_diagnosis.hpp"
+#include "io/time_series.hpp"
 #include "jobs/cancellation.hpp"
 #include "jobs/thread_pool.hpp"
 #include "lti/state_space.hpp"
@@ -99,7 +101,23 @@ nlohmann::json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool
 /// The running-estimate text of `progress` for an estimate.
 std::string estimate_text(const validate::ProbabilityEstimate& e);
 
-// ---- all three ----
+// ---- "Is this data LTI?" (`ambstudio-cli diagnose`, section 3.1) ----
+
+struct DiagnosisTask {
+  std::shared_ptr<const io::TimeSeries> record;  ///< a data set's or a simulation's record
+  std::string data_name;
+  std::vector<std::string> inputs, outputs;
+  std::shared_ptr<const lti::StateSpace> model;  ///< null: an N4SID model is fitted to the first part
+  std::string model_name;
+  ident::DiagnosisOptions options;               ///< its progress and cancel are the job's
+};
+
+/// ident::diagnosis_to_json (format ambstudio.diagnosis/1) plus "data" and "model_file" (the model's name, or
+/// null), as `ambstudio-cli diagnose` prints it. InvalidInput naming the signal or option, as the command.
+nlohmann::json run_diagnosis(const DiagnosisTask& task, const jobs::ProgressCallback& progress,
+                             const jobs::CancellationToken& cancel);
+
+// ---- all of them ----
 
 /// Checks that `result` is one of the formats above and reads as its view needs (what a project file's
 /// Analysis entry must pass); InvalidInput naming `where` and the field.

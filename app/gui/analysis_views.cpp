@@ -11,6 +11,8 @@
 #include "mu/mu_json.hpp"
 #include "uncertainty/peak_envelope.hpp"
 #include "validate/monte_carlo_json.hpp"
+#include "ident/data_diagnosis.hpp"
+#include "widgets/diagnosis_plot.hpp"
 #include "widgets/monte_carlo_plot.hpp"
 #include "widgets/mu_plot.hpp"
 #include "widgets/weight_plot.hpp"
@@ -82,6 +84,7 @@ AnalysisView* AnalysisView::of(const json& result, const std::string& where) {
   const std::string format = format_of(result);
   if (format == kWeightStudyFormat) return new WeightsView(result);
   if (format == validate::kMonteCarloFormat) return new MonteCarloView(result);
+  if (format == ident::kDiagnosisFormat) return new DiagnosisView(result);
   return new MuView(result);
 }
 
@@ -194,6 +197,48 @@ void MonteCarloView::export_data(const std::string& path) const {
     text += ",";
     text += validate::outcome_name(t.outcome);
     text += validate::counts_as_unstable(t.outcome) ? ",1\n" : ",0\n";
+  }
+  io::write_text_atomically(path, text);
+}
+
+// ---- DiagnosisView ----
+
+DiagnosisView::DiagnosisView(const json& result, QWidget* parent) : AnalysisView(parent), plot_(new widgets::DiagnosisPlot) {
+  layout_->addWidget(plot_, 1);
+  set_result(result);
+}
+
+void DiagnosisView::set_result(const json& result) {
+  const ident::DataDiagnosis d = ident::diagnosis_from_json(result, "diagnosis");
+  plot_->set_diagnosis(d);
+  QStringList lines{widgets::DiagnosisPlot::verdict_text(d)};
+  lines << QString("%1: %2 samples at %3 Hz; model %4, measured on samples %5")
+               .arg(QString::fromStdString(result.value("data", std::string("data"))))
+               .arg(d.samples)
+               .arg(number(1 / d.Ts))
+               .arg(QString::fromStdString(d.linearity.description),
+                    QString::fromStdString(ident::sample_range_text(d.linearity.evaluated)));
+  lines << QString("Thresholds: R\u00b2 \u2265 %1, \u03b3 within 1 \u00b1 %2; run test at %3 % on %4 segments, gain window %5 samples")
+               .arg(number(d.min_r2), number(d.gain_tolerance), number(100 * d.run_test.significance))
+               .arg(d.run_test.segments)
+               .arg(d.window);
+  text_->setText(lines.join("\n"));
+  result_ = result;
+}
+
+std::vector<QwtPlot*> DiagnosisView::figure_plots() const { return plot_->plots(); }
+
+void DiagnosisView::export_data(const std::string& path) const {
+  require(io::extension_of(path) == "csv", path, "windowed gains are exported as .csv (the JSON with Export entry)");
+  const ident::DataDiagnosis d = ident::diagnosis_from_json(result_, path);
+  std::string text = "time_s";
+  for (const auto& t : d.gains) text += ",\"gain " + t.output + "/" + t.input + "\"";
+  text += "\n";
+  const Eigen::Index windows = d.gains.empty() ? 0 : d.gains.front().gain.size();
+  for (Eigen::Index k = 0; k < windows; ++k) {
+    text += io::format_lossless((double(k) + 0.5) * double(d.window) * d.Ts);
+    for (const auto& t : d.gains) text += "," + io::format_lossless(t.gain(k));
+    text += "\n";
   }
   io::write_text_atomically(path, text);
 }

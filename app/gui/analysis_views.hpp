@@ -6,6 +6,8 @@
 //    each fitter (widgets::WeightPlot), with their orders and worst under- and over-bound.
 //  - MonteCarloView (ambstudio.montecarlo/1): the running estimate with its band and the draws by outcome
 //    (widgets::MonteCarloPlot), under the estimate and its 95 % Clopper–Pearson interval.
+//  - DiagnosisView (ambstudio.diagnosis/1): "Is this data LTI?" — the verdicts and the numbers behind them
+//    over the windowed gain and the run test (widgets::DiagnosisPlot).
 // Each can be shown a new result of its format (a re-fit at another tolerance redraws the open view).
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,7 @@ namespace ambstudio::widgets {
 class MuPlot;
 class WeightPlot;
 class MonteCarloPlot;
+class DiagnosisPlot;
 }
 
 namespace ambstudio::gui {
@@ -83,6 +86,22 @@ class MonteCarloView : public AnalysisView {
  private:
   nlohmann::json result_;
   widgets::MonteCarloPlot* plot_;
+};
+
+class DiagnosisView : public AnalysisView {
+  Q_OBJECT
+ public:
+  explicit DiagnosisView(const nlohmann::json& result, QWidget* parent = nullptr);
+  void set_result(const nlohmann::json& result) override;
+  std::vector<QwtPlot*> figure_plots() const override;
+  std::vector<int> figure_weights() const override { return {3, 2}; }
+  /// CSV: time_s (window centres), then the windowed gain of each output/input pair.
+  void export_data(const std::string& path) const override;
+  widgets::DiagnosisPlot* plot() const { return plot_; }
+
+ private:
+  nlohmann::json result_;
+  widgets::DiagnosisPlot* plot_;
 };
 
 }  // namespace ambstudio::gui

@@ -32,6 +32,7 @@ class IdentifyPanel;
 class MuPanel;
 class WeightsPanel;
 class MonteCarloPanel;
+class DiagnosisPanel;
 struct IdentificationTask;
 class GraphView;
 
@@ -104,6 +105,11 @@ class MainWindow : public QMainWindow {
   MuPanel* mu_panel() const { return mu_panel_; }
   WeightsPanel* weights_panel() const { return weights_panel_; }
   MonteCarloPanel* montecarlo_panel() const { return montecarlo_panel_; }
+  /// "Is this data LTI?" (section 3.1) as a job with progress and cancel: an Analysis entry under Results whose
+  /// view opens, and the dock shows the verdicts. Returns the job id.
+  int run_diagnosis(const DiagnosisTask& task);
+  DiagnosisPanel* diagnosis_panel() const { return diagnosis_panel_; }
+  QDockWidget* diagnosis_dock() const { return diagnosis_dock_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -185,6 +191,8 @@ class MainWindow : public QMainWindow {
   WeightsPanel* weights_panel_ = nullptr;
   MonteCarloPanel* montecarlo_panel_ = nullptr;
   QDockWidget *mu_dock_ = nullptr, *weights_dock_ = nullptr, *montecarlo_dock_ = nullptr;
+  DiagnosisPanel* diagnosis_panel_ = nullptr;
+  QDockWidget* diagnosis_dock_ = nullptr;
   int analyses_ = 0;
   int weights_entry_ = 0;  ///< the last weights result, which a tolerance change re-fits
   int retune_job_ = 0;     ///< the re-fit running, if any

@@ -169,6 +169,13 @@ void MainWindow::build_menus() {
     identify_dock_->show();
     identify_dock_->raise();
   });
+  auto* diagnosis = analysis->addAction("Is this data &LTI?\u2026");
+  diagnosis->setToolTip("Run test (stationarity), R\u00b2 and gain measures (linearity) of a data set, before "
+                        "identifying anything (section 3.1)");
+  connect(diagnosis, &QAction::triggered, this, [this] {
+    diagnosis_dock_->show();
+    diagnosis_dock_->raise();
+  });
   analysis->addSeparator();
   const std::vector<std::tuple<const char*, const char*, QDockWidget*>> robustness = {
       {"&\u03bc analysis\u2026", "Mixed \u03bc bounds, stability margin and exact real-parameter margin of an uncertain loop "

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 
 #include "app/gui/analysis_tasks.hpp"
+#include "app/gui/diagnosis_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
 #include "app/gui/mu_panel.hpp"
@@ -53,7 +54,10 @@ void MainWindow::build_analysis_panels() {
   montecarlo_panel_ = new MonteCarloPanel(project_);
   montecarlo_dock_ = add_panel("Monte Carlo", "montecarlo_panel", montecarlo_panel_, Qt::RightDockWidgetArea);
   connect(montecarlo_panel_, &MonteCarloPanel::run_requested, this, &MainWindow::run_montecarlo);
-  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_}) dock->hide();  // the Analysis menu shows them
+  diagnosis_panel_ = new DiagnosisPanel(project_);
+  diagnosis_dock_ = add_panel("Is this data LTI?", "diagnosis_panel", diagnosis_panel_, Qt::RightDockWidgetArea);
+  connect(diagnosis_panel_, &DiagnosisPanel::run_requested, this, &MainWindow::run_diagnosis);
+  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, diagnosis_dock_}) dock->hide();  // the Analysis menu shows them
 }
 
 int MainWindow::run_mu(const MuTask& task) {
@@ -116,6 +120,26 @@ int MainWindow::run_montecarlo(const MonteCarloTask& task) {
                                 .arg(e["ci95"][0].get<double>(), 0, 'g', 3)
                                 .arg(e["ci95"][1].get<double>(), 0, 'g', 3);
     return result_completion(message, analysis_entry(name, what, std::move(result)), {});
+  });
+}
+
+int MainWindow::run_diagnosis(const DiagnosisTask& task) {
+  const QString data = QString::fromStdString(task.data_name);
+  const QString name = QString("LTI diagnosis %1 %2").arg(data).arg(++analyses_);
+  return jobs_->start("diagnosis of " + data, [this, task, name, data](const jobs::ProgressCallback& progress,
+                                                                      const jobs::CancellationToken& cancel) {
+    nlohmann::json result = gui::run_diagnosis(task, progress, cancel);
+    const QString message = QString("%1: stationary %2, linear %3 (R\u00b2 %4)")
+                                .arg(name, result["stationary"].get<bool>() ? "yes" : "no",
+                                     result["linear"].get<bool>() ? "yes" : "no")
+                                .arg(result["linearity"]["r2_all"].get<double>(), 0, 'g', 4);
+    auto entry = analysis_entry(name, data, result);
+    return JobRunner::Completion{message, [this, entry, result] {
+                                   diagnosis_panel_->show_result(result);
+                                   const int id = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(id);
+                                 }};
   });
 }
 
