@@ -48,7 +48,7 @@ DiagnosisPlot::DiagnosisPlot(QWidget* parent) : PlotView(parent), gain_(styled_p
   layout->addWidget(gain_, 3);
   layout->addWidget(runs_, 2);
   gain_->setAxisTitle(QwtPlot::xBottom, "Time [s]");
-  gain_->setAxisTitle(QwtPlot::yLeft, "Windowed gain \u03c3{y}/\u03c3{u} (3.9)");
+  gain_->setAxisTitle(QwtPlot::yLeft, "\u03c3{y}/\u03c3{u} (3.9)");
   runs_->setAxisTitle(QwtPlot::yLeft, "Runs");
   gain_interaction_ = install_interaction(gain_, {"t", "s"}, {"\u03b3", ""});
   runs_interaction_ = install_interaction(runs_, {"signal", ""}, {"runs", ""});
@@ -66,11 +66,14 @@ QString DiagnosisPlot::verdict_text(const ident::DataDiagnosis& d) {
   if (!d.gain_steady) reasons << "gain not steady";
   QString stationary = yes_no(d.stationary);
   if (!reasons.isEmpty()) stationary += " (" + reasons.join("; ") + ")";
-  return QString("stationary: %1 \u00b7 linear: %2 (R\u00b2 %3, \u03b3 %4; model %5)")
+  const QString model = d.linearity.source == ident::ModelSource::Given ? "given" : "fitted";
+  if (!d.linearity.measured)
+    return QString("stationary: %1 \u00b7 linear: not measured (%2 model unstable)").arg(stationary, model);
+  return QString("stationary: %1 \u00b7 linear: %2 (R\u00b2 %3, \u03b3 %4, %5 model)")
       .arg(stationary, yes_no(d.linear))
       .arg(d.linearity.r2_all, 0, 'f', 3)
       .arg(gammas.join(", "))
-      .arg(d.linearity.source == ident::ModelSource::Given ? "given" : "fitted");
+      .arg(model);
 }
 
 void DiagnosisPlot::set_diagnosis(const ident::DataDiagnosis& d) {
@@ -78,7 +81,12 @@ void DiagnosisPlot::set_diagnosis(const ident::DataDiagnosis& d) {
     p->detachItems(QwtPlotItem::Rtti_PlotCurve);
     p->detachItems(QwtPlotItem::Rtti_PlotIntervalCurve);
   }
-  gain_->setTitle(verdict_text(d));
+  QwtText title(verdict_text(d));
+  QFont font = title.font();
+  font.setPointSize(11);  // the verdict line is long: keep it on one line at the default export width
+  font.setBold(true);
+  title.setFont(font);
+  gain_->setTitle(title);
 
   // Top: the gain tracks over the window centres, and each whole-record gain dashed.
   const double window_s = double(d.window) * d.Ts;
@@ -93,13 +101,15 @@ void DiagnosisPlot::set_diagnosis(const ident::DataDiagnosis& d) {
     curve->setRenderHint(QwtPlotItem::RenderAntialiased);
     curve->setPen(QPen(c, 1.6));
     curve->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(c), QPen(c), QSize(4, 4)));
+    curve->setLegendAttribute(QwtPlotCurve::LegendShowLine);
+    curve->setLegendAttribute(QwtPlotCurve::LegendShowSymbol);
     curve->setSamples(points);
     curve->attach(gain_);
     const double end = double(t.gain.size()) * window_s;
     auto* whole = new QwtPlotCurve(QString("%1/%2 whole record").arg(QString::fromStdString(t.output), QString::fromStdString(t.input)));
     whole->setPen(QPen(c, 1.2, Qt::DashLine));
+    whole->setLegendAttribute(QwtPlotCurve::LegendShowLine);
     whole->setSamples(QVector<QPointF>{{0.0, t.whole_record}, {end, t.whole_record}});
-    whole->setItemAttribute(QwtPlotItem::Legend, false);
     whole->attach(gain_);
     t_end = std::max(t_end, end);
     g_lo = std::min({g_lo, t.gain.minCoeff(), t.whole_record});
@@ -116,10 +126,12 @@ void DiagnosisPlot::set_diagnosis(const ident::DataDiagnosis& d) {
   for (const auto& s : d.signals) names << QString::fromStdString(s.name) + (s.test.verdict == stats::StationarityVerdict::Stationary ? "" : " \u2717");
   runs_->setAxisScaleDraw(QwtPlot::xBottom, new SignalScaleDraw(names));
   runs_->setAxisMaxMinor(QwtPlot::xBottom, 0);
-  runs_->setTitle(QString("Run test: %1 segments of %2 samples, \u03b1 = %3 %")
-                      .arg(d.run_test.segments)
-                      .arg(d.segment_samples)
-                      .arg(100 * d.run_test.significance, 0, 'g', 3));
+  QwtText runs_title(QString("Run test: %1 segments of %2 samples, \u03b1 = %3 %")
+                         .arg(d.run_test.segments)
+                         .arg(d.segment_samples)
+                         .arg(100 * d.run_test.significance, 0, 'g', 3));
+  runs_title.setFont(font);
+  runs_->setTitle(runs_title);
   const QwtSymbol::Style shapes[4] = {QwtSymbol::Ellipse, QwtSymbol::Rect, QwtSymbol::Triangle, QwtSymbol::Diamond};
   QVector<QwtIntervalSample> bars;
   QVector<QPointF> per_moment[4], rejected;

@@ -24,7 +24,7 @@ class DiagnosisPlot : public PlotView {
   QwtPlot* runs_plot() const { return runs_; }
   std::vector<QwtPlot*> plots() const override { return {gain_, runs_}; }
   std::vector<int> plot_weights() const override { return {3, 2}; }
-  /// The verdict line of the title: "stationary: no (run test rejects y; gain not steady) · linear: no (R² 0.62, γ 1.41; model given)".
+  /// The verdict line of the title: "stationary: no (run test rejects y; gain not steady) · linear: no (R² 0.62, γ 1.41, given model)".
   static QString verdict_text(const ident::DataDiagnosis& d);
   /// Moments the run test rejected, over all signals (red markers).
   int rejected_moments() const { return rejected_; }

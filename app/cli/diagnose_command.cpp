@@ -42,6 +42,12 @@ std::string text_of(const ident::DataDiagnosis& d) {
   t += ", windowed gain ";
   t += d.gain_steady ? "steady" : "not steady";
   t += ")\nlinear: ";
+  if (!d.linearity.measured) {
+    t += "not measured (";
+    t += d.linearity.reason;
+    t += ")";
+    return t;
+  }
   t += yes_no(d.linear);
   t += " (R2 ";
   t += number(d.linearity.r2_all);

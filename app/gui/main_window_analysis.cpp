@@ -129,10 +129,14 @@ int MainWindow::run_diagnosis(const DiagnosisTask& task) {
   return jobs_->start("diagnosis of " + data, [this, task, name, data](const jobs::ProgressCallback& progress,
                                                                       const jobs::CancellationToken& cancel) {
     nlohmann::json result = gui::run_diagnosis(task, progress, cancel);
-    const QString message = QString("%1: stationary %2, linear %3 (R\u00b2 %4)")
-                                .arg(name, result["stationary"].get<bool>() ? "yes" : "no",
-                                     result["linear"].get<bool>() ? "yes" : "no")
-                                .arg(result["linearity"]["r2_all"].get<double>(), 0, 'g', 4);
+    const nlohmann::json& linear = result["linear"];
+    const QString message =
+        QString("%1: stationary %2, linear %3")
+            .arg(name, result["stationary"].get<bool>() ? "yes" : "no",
+                 linear.is_null() ? QString("not measured")
+                                  : QString("%1 (R\u00b2 %2)")
+                                        .arg(linear.get<bool>() ? "yes" : "no")
+                                        .arg(result["linearity"]["r2_all"].get<double>(), 0, 'g', 4));
     auto entry = analysis_entry(name, data, result);
     return JobRunner::Completion{message, [this, entry, result] {
                                    diagnosis_panel_->show_result(result);

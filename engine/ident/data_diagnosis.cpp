@@ -173,13 +173,16 @@ LinearityMeasures given_model(const IdentificationData& d, const lti::StateSpace
     what += count_text(d.y.cols());
     throw InvalidInput("model: " + what);
   }
-  // Section 3.1.3: R² (3.6) is for stable models; an unstable one's simulation diverges from any data.
-  if (!lti::is_stable(g))
-    throw NumericalFailure("diagnose: the model is unstable, so its simulation cannot measure (3.7)/(3.8); give a stable model");
-  InnovationsModel im{g, MatrixXd::Zero(g.num_states(), g.num_outputs()), MatrixXd::Identity(g.num_outputs(), g.num_outputs())};
-  const CompareResult c = compare(im, d.u, d.y);
   m.order = g.num_states();
   m.evaluated = {0, d.samples()};
+  // Section 3.1.3: R² (3.6) is for stable models; an unstable one's simulation diverges from any data.
+  if (!lti::is_stable(g)) {
+    m.measured = false;
+    m.reason = "the given model is unstable: its simulation cannot measure R2 (3.7) or the gain measure (3.8)";
+    return m;
+  }
+  InnovationsModel im{g, MatrixXd::Zero(g.num_states(), g.num_outputs()), MatrixXd::Identity(g.num_outputs(), g.num_outputs())};
+  const CompareResult c = compare(im, d.u, d.y);
   m.x0 = c.x0;
   m.y_model = c.y_model;
   m.r2_all = c.r2_all;
@@ -194,20 +197,34 @@ LinearityMeasures fitted_model(const IdentificationData& d, const DiagnosisOptio
   r.order = 0;  // proposed at the largest singular-value gap
   r.cancel = o.cancel;
   if (o.progress) r.progress = [&](double f, const std::string& m) { o.progress(0.2 + 0.7 * f, m); };
-  const IdentificationResult res = identify(d.slice(s.estimation.begin, s.estimation.end),
-                                            d.slice(s.validation.begin, s.validation.end), r);
-  std::string fitted = "n4sid order ";
+  LinearityMeasures m;
+  m.source = ModelSource::Fitted;
+  m.evaluated = s.validation;
+  // The identification validates an unstable model by its one-step prediction, which measures nothing of
+  // (3.7)/(3.8); a closed-loop AMB's current-to-position plant is unstable (section 3.6).
+  const char* unstable =
+      ": unstable, so its simulation cannot measure R2 (3.7) or the gain measure (3.8); give a stable model of the "
+      "data (e.g. the closed loop from its excitation)";
+  std::optional<IdentificationResult> fit;
+  std::string fitted = "n4sid on samples ";
+  fitted += range_text(s.estimation);
+  try {
+    fit = identify(d.slice(s.estimation.begin, s.estimation.end), d.slice(s.validation.begin, s.validation.end), r);
+  } catch (const NumericalFailure&) {  // a model judged stable whose simulation still diverges over the record
+    m.measured = false, m.description = fitted, m.reason = "the model fitted to the data" + std::string(unstable);
+    return m;
+  }
+  const IdentificationResult& res = *fit;
+  fitted = "n4sid order ";
   fitted += std::to_string(res.order);
   fitted += " on samples ";
   fitted += range_text(s.estimation);
-  if (!res.stable)
-    throw NumericalFailure("diagnose: the LTI model fitted to the data (" + fitted +
-                           ") is unstable, so its simulation cannot measure (3.7)/(3.8); give a model");
-  LinearityMeasures m;
-  m.source = ModelSource::Fitted;
   m.description = fitted;
   m.order = res.order;
-  m.evaluated = s.validation;
+  if (!res.stable) {
+    m.measured = false, m.reason = "the model fitted to the data" + std::string(unstable);
+    return m;
+  }
   m.x0 = res.validation.x0;
   m.y_model = res.validation.y_model;
   m.r2_all = res.validation.r2_all;
@@ -272,10 +289,10 @@ DataDiagnosis diagnose(const IdentificationData& data, const std::optional<lti::
   progress(o, 0.2, model ? "simulating the model" : "fitting an LTI model");
   d.linearity = model ? given_model(data, *model) : fitted_model(data, o);
   const MatrixXd y = data.y.middleRows(d.linearity.evaluated.begin, d.linearity.evaluated.size());
-  d.linearity.gain_measure.resize(y.cols());
   const double high = 1 + o.gain_tolerance, low = 1 / high;
-  d.linear = d.linearity.r2_all >= o.min_r2;
-  for (Index i = 0; i < y.cols(); ++i) {
+  d.linear = d.linearity.measured && d.linearity.r2_all >= o.min_r2;
+  if (d.linearity.measured) d.linearity.gain_measure.resize(y.cols());
+  for (Index i = 0; i < d.linearity.gain_measure.size(); ++i) {
     const double g = stats::gain_measure(y.col(i), d.linearity.y_model.col(i));  // (3.8)
     d.linearity.gain_measure(i) = g;
     d.linear = d.linear && g >= low && g <= high;
@@ -350,7 +367,7 @@ nlohmann::json diagnosis_to_json(const DataDiagnosis& d) {
   const LinearityMeasures& l = d.linearity;
   return {{"format", kDiagnosisFormat},
           {"stationary", d.stationary},
-          {"linear", d.linear},
+          {"linear", l.measured ? json(d.linear) : json()},
           {"signals_stationary", d.signals_stationary},
           {"gain_steady", d.gain_steady},
           {"samples", d.samples},
@@ -370,11 +387,13 @@ nlohmann::json diagnosis_to_json(const DataDiagnosis& d) {
           {"windowed_gain",
            {{"window", d.window}, {"window_s", double(d.window) * d.Ts}, {"time_s", centres}, {"tracks", tracks}}},
           {"linearity",
-           {{"model", l.source == ModelSource::Given ? "given" : "fitted"},
+           {{"measured", l.measured},
+            {"reason", l.measured ? json() : json(l.reason)},
+            {"model", l.source == ModelSource::Given ? "given" : "fitted"},
             {"description", l.description},
             {"order", l.order},
             {"evaluated", sample_range_text(l.evaluated)},
-            {"r2_all", l.r2_all},
+            {"r2_all", l.measured ? json(l.r2_all) : json()},
             {"r2", std_vector(l.r2)},
             {"gain_measure", std_vector(l.gain_measure)}}}};
 }
@@ -384,7 +403,7 @@ DataDiagnosis diagnosis_from_json(const nlohmann::json& j, const std::string& wh
           std::string("expected \"") + kDiagnosisFormat + "\" (a report of ambstudio-cli diagnose)");
   DataDiagnosis d;
   d.stationary = field<bool>(j, "stationary", where);
-  d.linear = field<bool>(j, "linear", where);
+  d.linear = j.contains("linear") && j["linear"].is_boolean() && j["linear"].get<bool>();
   d.signals_stationary = field<bool>(j, "signals_stationary", where);
   d.gain_steady = field<bool>(j, "gain_steady", where);
   d.samples = field<Index>(j, "samples", where);
@@ -440,11 +459,13 @@ DataDiagnosis diagnosis_from_json(const nlohmann::json& j, const std::string& wh
   }
   const std::string lw = where + ".linearity";
   const nlohmann::json& l = field<nlohmann::json>(j, "linearity", where);
+  d.linearity.measured = field<bool>(l, "measured", lw);
+  if (!d.linearity.measured) d.linearity.reason = field<std::string>(l, "reason", lw);
   d.linearity.source = field<std::string>(l, "model", lw) == "given" ? ModelSource::Given : ModelSource::Fitted;
   d.linearity.description = field<std::string>(l, "description", lw);
   d.linearity.order = field<int>(l, "order", lw);
   d.linearity.evaluated = parse_sample_range(field<std::string>(l, "evaluated", lw), lw + ".evaluated");
-  d.linearity.r2_all = field<double>(l, "r2_all", lw);
+  if (d.linearity.measured) d.linearity.r2_all = field<double>(l, "r2_all", lw);
   d.linearity.r2 = vector_field(l, "r2", lw);
   d.linearity.gain_measure = vector_field(l, "gain_measure", lw);
   return d;

@@ -63,6 +63,11 @@ enum class ModelSource { Given, Fitted };
 
 /// R² (3.7) and γ (3.8) of an LTI model's simulated output against the measured one.
 struct LinearityMeasures {
+  /// False when the model cannot be simulated on the data: it is unstable (section 3.1.3 defines R² for
+  /// stable models) — e.g. the open-loop AMB plant fitted from closed-loop current-to-position data. The
+  /// other measures stand; `reason` says why and what to do.
+  bool measured = true;
+  std::string reason;
   ModelSource source = ModelSource::Given;
   /// How the model was obtained: "given (continuous, ZOH-discretised at Ts)" or "n4sid order 4 on samples 0:5000".
   std::string description;
@@ -94,15 +99,16 @@ struct DataDiagnosis {
   /// alone can miss a gain that steps (only the variance moment sees it; engine/ident/README.md).
   bool stationary = false;
   LinearityMeasures linearity;
-  /// R² ≥ min_r2 and every γ within the gain tolerance.
+  /// R² ≥ min_r2 and every γ within the gain tolerance (false when linearity.measured is false; the JSON
+  /// says null then).
   bool linear = false;
 };
 
 /// Diagnoses `data`. With a `model` (discrete at the data's Ts, or continuous: discretised with a zero-order
 /// hold) R² and γ are measured on the whole record; without one, an N4SID model is fitted on the first
-/// `estimation_fraction` and measured on the rest. Throws InvalidInput naming the signal, sample or option
-/// (NaN or Inf, a constant signal, too few samples for the segments or the window, a model of other sizes or
-/// another Ts), NumericalFailure for an unstable model (its simulation diverges), Cancelled.
+/// `estimation_fraction` and measured on the rest; an unstable model leaves them unmeasured (with the reason).
+/// Throws InvalidInput naming the signal, sample or option (NaN or Inf, a constant signal, too few samples for
+/// the segments or the window, a model of other sizes or another Ts), Cancelled.
 DataDiagnosis diagnose(const IdentificationData& data, const std::optional<lti::StateSpace>& model,
                        const DiagnosisOptions& options = {});
 

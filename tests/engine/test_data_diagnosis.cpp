@@ -257,8 +257,14 @@ TEST(DataDiagnosis, BadDataAreRefusedNamingTheSignalSampleOrOption) {
   o.window = 0;
   o.gain_tolerance = 0;
   EXPECT_NE(invalid_input_message([&] { diagnose(siso(u, y, 1e-3), m, o); }).find("gain_tolerance"), std::string::npos);
-  // An unstable model's simulation diverges: a numerical failure, not a verdict.
-  EXPECT_THROW(diagnose(siso(u, y, 1e-3), first_order_model(1.5, 1.0, 1e-3)), NumericalFailure);
+  // An unstable model's simulation diverges: R² and γ are not measured (section 3.1.3: R² is for stable
+  // models), the run test and the windowed gain still are.
+  const DataDiagnosis unstable = diagnose(siso(u, y, 1e-3), first_order_model(1.5, 1.0, 1e-3));
+  EXPECT_FALSE(unstable.linearity.measured);
+  EXPECT_NE(unstable.linearity.reason.find("unstable"), std::string::npos);
+  EXPECT_FALSE(unstable.linear);
+  EXPECT_TRUE(diagnosis_to_json(unstable)["linear"].is_null());
+  EXPECT_EQ(unstable.gains.size(), 1u);
 }
 
 TEST(DataDiagnosis, CancellationStopsTheRun) {
