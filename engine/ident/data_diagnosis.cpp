@@ -399,7 +399,8 @@ nlohmann::json diagnosis_to_json(const DataDiagnosis& d) {
 }
 
 DataDiagnosis diagnosis_from_json(const nlohmann::json& j, const std::string& where) {
-  require(j.is_object() && j.value("format", "") == kDiagnosisFormat, where + ": format",
+  require(j.is_object() && j.contains("format") && j["format"].is_string() && j["format"] == kDiagnosisFormat,
+          where + ": format",
           std::string("expected \"") + kDiagnosisFormat + "\" (a report of ambstudio-cli diagnose)");
   DataDiagnosis d;
   d.stationary = field<bool>(j, "stationary", where);
