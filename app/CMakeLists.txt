@@ -20,6 +20,7 @@ add_library(ambstudio_cli_commands
   cli/fagraph_command.cpp
   cli/identify_command.cpp
   cli/identify_amb_command.cpp
+  cli/diagnose_command.cpp
   cli/weights_command.cpp
   cli/montecarlo_command.cpp
 )
@@ -67,6 +68,7 @@ add_library(ambstudio_gui
   gui/weights_panel.cpp
   gui/montecarlo_panel.cpp
   gui/identify_amb_panel.cpp
+  gui/diagnosis_panel.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui

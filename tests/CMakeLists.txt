@@ -40,8 +40,8 @@ ambstudio_engine_test(signals SOURCES engine/test_signals.cpp)
 ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstudio::lti ambstudio::signals)
 ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
-ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp)
-ambstudio_engine_test(ident SOURCES engine/test_ident.cpp)
+ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp engine/test_fagraph_diagnosis.cpp LIBRARIES ambstudio::ident)
+ambstudio_engine_test(ident SOURCES engine/test_ident.cpp engine/test_data_diagnosis.cpp)
 ambstudio_engine_test(mu SOURCES engine/test_mu.cpp)
 # SLICOT's AB13MD as an oracle for μ upper bounds (libslicot-dev, installed by scripts/install-deps.sh).
 find_library(SLICOT_LIBRARY slicot REQUIRED)
@@ -70,6 +70,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
     qt/test_gui.cpp
     qt/test_main_window.cpp
     qt/test_analysis_docks.cpp
+    qt/test_diagnosis_dock.cpp
   )
   set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
   find_package(OSMesa REQUIRED)

@@ -34,6 +34,7 @@ class WeightsPanel;
 class MonteCarloPanel;
 class AmbChainPanel;
 struct AmbChainTask;
+class DiagnosisPanel;
 struct IdentificationTask;
 class GraphView;
 
@@ -111,6 +112,11 @@ class MainWindow : public QMainWindow {
   MuPanel* mu_panel() const { return mu_panel_; }
   WeightsPanel* weights_panel() const { return weights_panel_; }
   MonteCarloPanel* montecarlo_panel() const { return montecarlo_panel_; }
+  /// "Is this data LTI?" (section 3.1) as a job with progress and cancel: an Analysis entry under Results whose
+  /// view opens, and the dock shows the verdicts. Returns the job id.
+  int run_diagnosis(const DiagnosisTask& task);
+  DiagnosisPanel* diagnosis_panel() const { return diagnosis_panel_; }
+  QDockWidget* diagnosis_dock() const { return diagnosis_dock_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -194,6 +200,8 @@ class MainWindow : public QMainWindow {
   AmbChainPanel* amb_chain_panel_ = nullptr;
   QDockWidget* amb_chain_dock_ = nullptr;
   QDockWidget *mu_dock_ = nullptr, *weights_dock_ = nullptr, *montecarlo_dock_ = nullptr;
+  DiagnosisPanel* diagnosis_panel_ = nullptr;
+  QDockWidget* diagnosis_dock_ = nullptr;
   int analyses_ = 0;
   int weights_entry_ = 0;  ///< the last weights result, which a tolerance change re-fits
   int retune_job_ = 0;     ///< the re-fit running, if any

@@ -5,13 +5,14 @@
 
 #include "amb/system_parameters.hpp"
 #include "app/gui/analysis_tasks.hpp"
+#include "app/gui/diagnosis_panel.hpp"
 #include "app/gui/identify_amb_panel.hpp"
-#include "pipeline/controller_uncertainty.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
 #include "app/gui/mu_panel.hpp"
 #include "app/gui/weights_panel.hpp"
 #include "core/message_text.hpp"
+#include "pipeline/controller_uncertainty.hpp"
 
 namespace ambstudio::gui {
 namespace {
@@ -78,7 +79,11 @@ void MainWindow::build_analysis_panels() {
   amb_chain_panel_ = new AmbChainPanel;
   amb_chain_dock_ = add_panel("AMB subsystem chain", "amb_chain_panel", amb_chain_panel_, Qt::RightDockWidgetArea);
   connect(amb_chain_panel_, &AmbChainPanel::run_requested, this, &MainWindow::run_amb_chain);
-  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, amb_chain_dock_}) dock->hide();  // the Analysis menu shows them
+  diagnosis_panel_ = new DiagnosisPanel(project_);
+  diagnosis_dock_ = add_panel("Is this data LTI?", "diagnosis_panel", diagnosis_panel_, Qt::RightDockWidgetArea);
+  connect(diagnosis_panel_, &DiagnosisPanel::run_requested, this, &MainWindow::run_diagnosis);
+  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, amb_chain_dock_, diagnosis_dock_})
+    dock->hide();  // the Analysis menu shows them
 }
 
 int MainWindow::run_mu(const MuTask& task) {
@@ -195,6 +200,30 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
                                    }
                                    set_modified(true);
                                    open_entry(shown ? shown : last);
+                                 }};
+  });
+}
+
+int MainWindow::run_diagnosis(const DiagnosisTask& task) {
+  const QString data = QString::fromStdString(task.data_name);
+  const QString name = QString("LTI diagnosis %1 %2").arg(data).arg(++analyses_);
+  return jobs_->start("diagnosis of " + data, [this, task, name, data](const jobs::ProgressCallback& progress,
+                                                                      const jobs::CancellationToken& cancel) {
+    nlohmann::json result = gui::run_diagnosis(task, progress, cancel);
+    const nlohmann::json& linear = result["linear"];
+    const QString message =
+        QString("%1: stationary %2, linear %3")
+            .arg(name, result["stationary"].get<bool>() ? "yes" : "no",
+                 linear.is_null() ? QString("not measured")
+                                  : QString("%1 (R\u00b2 %2)")
+                                        .arg(linear.get<bool>() ? "yes" : "no")
+                                        .arg(result["linearity"]["r2_all"].get<double>(), 0, 'g', 4));
+    auto entry = analysis_entry(name, data, result);
+    return JobRunner::Completion{message, [this, entry, result] {
+                                   diagnosis_panel_->show_result(result);
+                                   const int id = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(id);
                                  }};
   });
 }
