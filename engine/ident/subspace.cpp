@@ -24,12 +24,21 @@ struct HankelLayout {
   Index width() const { return 2 * s * (m + p); }
 };
 
-// Time-major copies (column k = sample k), so that a window of consecutive samples is one contiguous segment.
+// The signals sample-major (u, y: samples × signals) and time-major (column k = sample k, for the
+// per-sample recursions).
 struct TimeMajor {
+  const MatrixXd &u, &y;
   MatrixXd ut, yt;
-  Eigen::Map<const Eigen::RowVectorXd> u(Index k, Index len) const { return {ut.data() + k * ut.rows(), len * ut.rows()}; }
-  Eigen::Map<const Eigen::RowVectorXd> y(Index k, Index len) const { return {yt.data() + k * yt.rows(), len * yt.rows()}; }
 };
+
+// Columns first … first + len·q − 1 of `block`'s top `rows` rows get the windows x(start + r + j, i) for
+// row r, j < len, i < q = x.cols() (time-major along the row, as the Hankel rows). Filled column by column,
+// each a contiguous segment of x's column i: row by row, a column-major block is written with a stride of
+// its height, which cost as much as the QR factorisation itself.
+void fill_windows(MatrixXd& block, Index first, const MatrixXd& x, Index start, Index len, Index rows) {
+  for (Index j = 0; j < len; ++j)
+    for (Index i = 0; i < x.cols(); ++i) block.col(first + j * x.cols() + i).head(rows) = x.col(i).segment(start + j, rows);
+}
 
 void report(const SubspaceOptions& o, double fraction, const char* what) {
   o.cancel.throw_if_cancelled();
@@ -38,15 +47,15 @@ void report(const SubspaceOptions& o, double fraction, const char* what) {
 
 // R of the QR factorisation of the Hankel matrix's transpose (its LQ factor L = Rᵀ), row chunk by row chunk.
 MatrixXd hankel_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
-  const Index columns = data.ut.cols() - 2 * h.s + 1;
+  const Index columns = data.u.rows() - 2 * h.s + 1;
   CompressedData acc(h.width());
   MatrixXd block(std::min(o.chunk_rows, columns), h.width());
   for (Index t0 = 0; t0 < columns; t0 += block.rows()) {
     const Index rows = std::min<Index>(block.rows(), columns - t0);
-    for (Index r = 0; r < rows; ++r) {
-      const Index t = t0 + r;
-      block.row(r) << data.u(t + h.s, h.s), data.u(t, h.s), data.y(t, h.s), data.y(t + h.s, h.s);
-    }
+    fill_windows(block, h.uf(), data.u, t0 + h.s, h.s, rows);
+    fill_windows(block, h.wp(), data.u, t0, h.s, rows);
+    fill_windows(block, h.wp() + h.s * h.m, data.y, t0, h.s, rows);
+    fill_windows(block, h.yf(), data.y, t0 + h.s, h.s, rows);
     acc.add_rows(block.topRows(rows));
     report(o, 0.8 * double(t0 + rows) / double(columns), "subspace: factorising the Hankel matrix");
   }
@@ -124,19 +133,20 @@ Projection weighted_projection(const MatrixXd& R, const HankelLayout& h, Subspac
 // regression consistent where one window length for both would bias A by the predictor's decay over s).
 CompressedData state_regression_data(const TimeMajor& data, const HankelLayout& h, const MatrixXd& map_now,
                                      const MatrixXd& map_next, const SubspaceOptions& o) {
-  const Index N = data.ut.cols(), n = map_now.rows();
+  const Index N = data.u.rows(), n = map_now.rows();
   CompressedData acc(2 * n + h.m + h.p);
   const Index chunk = std::min<Index>(o.chunk_rows, N - h.s);
   MatrixXd past(chunk, h.past()), past_next(chunk, h.past() + h.m + h.p), rows(chunk, acc.columns());
   for (Index k0 = h.s; k0 < N; k0 += chunk) {
     const Index c = std::min(chunk, N - k0);
-    for (Index r = 0; r < c; ++r) {
-      const Index k = k0 + r;
-      past.row(r) << data.u(k - h.s, h.s), data.y(k - h.s, h.s);
-      past_next.row(r) << data.u(k - h.s, h.s + 1), data.y(k - h.s, h.s + 1);
-    }
-    const MatrixXd X = past.topRows(c) * map_now.transpose(), Xn = past_next.topRows(c) * map_next.transpose();
-    for (Index r = 0; r < c; ++r) rows.row(r) << X.row(r), data.u(k0 + r, 1), data.y(k0 + r, 1), Xn.row(r);
+    fill_windows(past, 0, data.u, k0 - h.s, h.s, c);
+    fill_windows(past, h.s * h.m, data.y, k0 - h.s, h.s, c);
+    fill_windows(past_next, 0, data.u, k0 - h.s, h.s + 1, c);
+    fill_windows(past_next, (h.s + 1) * h.m, data.y, k0 - h.s, h.s + 1, c);
+    rows.block(0, 0, c, n).noalias() = past.topRows(c) * map_now.transpose();
+    fill_windows(rows, n, data.u, k0, 1, c);
+    fill_windows(rows, n + h.m, data.y, k0, 1, c);
+    rows.block(0, n + h.m + h.p, c, n).noalias() = past_next.topRows(c) * map_next.transpose();
     acc.add_rows(rows.topRows(c));
     report(o, 0.8 + 0.15 * double(k0 + c - h.s) / double(N - h.s), "subspace: regressing the state sequence");
   }
@@ -154,17 +164,20 @@ void output_error_input_matrices(const TimeMajor& data, Matrices& s, bool feedth
   const Index q = n * m + n + (feedthrough ? p * m : 0);
   CompressedData acc(q + 1);
   const Index chunk = 1024;
-  MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n);
+  MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n), W_next(n, n * m + n);
   W.rightCols(n).setIdentity();
   for (Index k0 = 0; k0 < N; k0 += chunk) {
     const Index c = std::min(chunk, N - k0);
     for (Index r = 0; r < c; ++r) {
       const auto uk = data.ut.col(k0 + r);
-      rows.block(r * p, 0, p, n * m + n) = s.C * W;
+      // lazyProduct: for these small operands the general (packing, blocked) product cost more per sample
+      // than the arithmetic itself.
+      rows.block(r * p, 0, p, n * m + n).noalias() = s.C.lazyProduct(W);
       if (feedthrough)
         for (Index j = 0; j < m; ++j) rows.block(r * p, n * m + n + j * p, p, p) = uk(j) * MatrixXd::Identity(p, p);
       rows.block(r * p, q, p, 1) = data.yt.col(k0 + r);
-      W = (s.A * W).eval();
+      W_next.noalias() = s.A.lazyProduct(W);
+      W.swap(W_next);
       for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
     }
     acc.add_rows(rows.topRows(c * p));
@@ -245,9 +258,10 @@ SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd
   const HankelLayout h{s, u.cols(), y.cols()};
   IdentificationData d{u, y, Ts, {}, {}};
   check_identification_data(d, h.width() + 2 * s - 1, "subspace identification");
-  const TimeMajor data{u.transpose(), y.transpose()};
+  const TimeMajor data{u, y, u.transpose(), y.transpose()};
 
   const MatrixXd R = hankel_factor(data, h, o);
+
   require_persistent_excitation(R, h);
   const SubspaceWeighting weighting = resolved(o);
   const Projection pr = weighted_projection(R, h, weighting);
@@ -267,6 +281,7 @@ SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd
   const MatrixXd map_next = solve_least_squares(gamma.topRows((s - 1) * h.p), pr.next, "subspace state sequence");
 
   const CompressedData acc = state_regression_data(data, h, map_now, map_next, o);
+
   const Matrices sys = regress_system(acc, gamma, h, n, data, o);
   // Residual covariances of the two equations (their compressed rows), for the Kalman gain.
   const MatrixXd& Rs = acc.R();
