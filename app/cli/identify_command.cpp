@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
+#include "ident/diagnostics.hpp"
 #include "ident/identify.hpp"
+#include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "io/time_series.hpp"
 
@@ -16,7 +19,8 @@ namespace ambstudio::cli {
 namespace {
 
 struct IdentifyArgs {
-  std::string data, validation_file, out, method = "n4sid", order = "auto", focus = "prediction", detrend = "none";
+  std::string data, validation_file, out, diagnostics, method = "n4sid", order = "auto", focus = "prediction",
+      detrend = "none";
   std::vector<std::string> inputs, outputs;
   double split = 0.7, rate = 0;
   std::string estimate, validate;
@@ -24,10 +28,14 @@ struct IdentifyArgs {
   bool feedthrough = false;
 };
 
-ident::IdentificationData read_data(const std::string& path, const IdentifyArgs& a) {
+// output_units: the outputs' units in the record ("" where not known), if wanted.
+ident::IdentificationData read_data(const std::string& path, const IdentifyArgs& a,
+                                    std::vector<std::string>* output_units = nullptr) {
   io::ReadOptions ro;
   ro.rate_hz = a.rate;
   const io::TimeSeries ts = io::read_time_series(path, ro);
+  if (output_units)
+    for (const auto& name : a.outputs) output_units->push_back(ts.unit(name));
   return {ts.columns(a.inputs), ts.columns(a.outputs), 1.0 / ts.sample_rate_hz, a.inputs, a.outputs};
 }
 
@@ -53,9 +61,11 @@ std::string fits_text(const Eigen::VectorXd& f) {
 }
 
 CommandResult run_identify(const IdentifyArgs& a) {
-  const ident::IdentificationData all = read_data(a.data, a);
+  std::vector<std::string> units;
+  const ident::IdentificationData all = read_data(a.data, a, &units);
   ident::IdentificationData est, val;
   std::string est_text, val_text;
+  double val_start = 0;  // time of the validation's first sample in its record [s]
   if (!a.validation_file.empty()) {
     est = all, val = read_data(a.validation_file, a);
     est_text = "0:" + std::to_string(all.samples()), val_text = a.validation_file;
@@ -67,6 +77,7 @@ CommandResult run_identify(const IdentifyArgs& a) {
     ident::check_split(s, all.samples());
     est = all.slice(s.estimation.begin, s.estimation.end), val = all.slice(s.validation.begin, s.validation.end);
     est_text = ident::sample_range_text(s.estimation), val_text = ident::sample_range_text(s.validation);
+    val_start = double(s.validation.begin) * all.Ts;
   }
   ident::IdentificationRequest r;
   r.method = ident::method_from_string(a.method);
@@ -76,7 +87,8 @@ CommandResult run_identify(const IdentifyArgs& a) {
   r.block_rows = a.block_rows;
   r.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   r.cancel = polled_interrupt_token();
-  const ident::IdentificationResult res = ident::identify(prepared(est, a), prepared(val, a), r);
+  const ident::IdentificationData validation = prepared(val, a);
+  const ident::IdentificationResult res = ident::identify(prepared(est, a), validation, r);
 
   CommandResult out;
   out.summary = ident::summary_to_json(res);
@@ -84,8 +96,16 @@ CommandResult run_identify(const IdentifyArgs& a) {
   out.summary["estimation"] = est_text;
   out.summary["validation"] = val_text;
   require_finite_summary(out.summary);
+  std::optional<ident::IdentificationDiagnostics> diagnostics;
+  if (!a.diagnostics.empty()) {
+    diagnostics = ident::diagnose(res, validation, val_start);
+    diagnostics->output_units = units;
+    const ident::IdentificationDiagnostics& d = *diagnostics;
+    out.summary["diagnostics"] = {{"file", a.diagnostics}, {"proposed_order", d.proposed_order},
+                                  {"white", d.white}, {"independent", d.independent}};
+  }
+  lti::StateSpace model = res.model.plant;
   if (!a.out.empty()) {
-    lti::StateSpace model = res.model.plant;
     model.set_input_names(a.inputs);
     model.set_output_names(a.outputs);
     model.meta = {{"data", a.data},           {"estimation", est_text},
@@ -94,12 +114,24 @@ CommandResult run_identify(const IdentifyArgs& a) {
                   {"focus", r.method == ident::Method::Pem ? a.focus : "none"},
                   {"decimate", std::to_string(a.decimate)}, {"detrend", a.detrend},
                   {"fit_percent", fits_text(res.validation.fit_percent)}, {"description", res.description}};
-    io::write_model(a.out, model);
     out.summary["out"] = a.out;
   }
+  // Both files or neither: the diagnostics' temporary is moved into place only after the model is written,
+  // and removed if that fails.
+  const auto write_model = [&] {
+    if (!a.out.empty()) io::write_model(a.out, model);
+  };
+  if (diagnostics)
+    io::write_atomically(a.diagnostics, [&](const std::string& temporary) {
+      ident::write_diagnostics(temporary, *diagnostics);
+      write_model();
+    });
+  else
+    write_model();
   out.text = res.method + " order " + std::to_string(res.order) + (res.stable ? ", stable" : ", unstable") +
              ": validation fit " + fits_text(res.validation.fit_percent) + " (x0 estimated), " +
-             fits_text(res.validation.fit_percent_zero_state) + " (x0 = 0)" + (a.out.empty() ? "" : ", wrote " + a.out);
+             fits_text(res.validation.fit_percent_zero_state) + " (x0 = 0)" + (a.out.empty() ? "" : ", wrote " + a.out) +
+             (a.diagnostics.empty() ? "" : ", diagnostics " + a.diagnostics);
   return out;
 }
 
@@ -145,6 +177,10 @@ void add_identify_command(CLI::App& app, std::function<void(std::function<Comman
   cmd->add_flag("--feedthrough", a->feedthrough, "Estimate a direct feedthrough D (default D = 0)");
   cmd->add_option("--block-rows", a->block_rows, "Subspace block rows (default max(order + 1, 10))")->check(CLI::Range(2, 500));
   cmd->add_option("--out", a->out, "Model file (JSON, DESIGN.md \"File formats\") with provenance in meta")->check(non_empty());
+  cmd->add_option("--diagnostics", a->diagnostics,
+                  "Diagnostics file (JSON, format ambstudio.ident/1): singular values, fits, measured and model output, "
+                  "residual correlations; for figure singular-values|compare|residuals")
+      ->check(non_empty());
   cmd->callback([a, set_action] { set_action([a] { return run_identify(*a); }); });
 }
 

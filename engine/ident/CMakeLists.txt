@@ -9,6 +9,7 @@ ambstudio_module(NAME ident
     pem.cpp
     validation.cpp
     identify.cpp
+    diagnostics.cpp
   DEPENDS core io lti spectral stats jobs
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   NEVER amb)

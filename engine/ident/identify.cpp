@@ -1,5 +1,7 @@
 #include "ident/identify.hpp"
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 #include "lti/analysis.hpp"
 
@@ -47,7 +49,7 @@ IdentificationResult identify(const IdentificationData& est, const Identificatio
           "estimation and validation data must have the same inputs and outputs");
   IdentificationResult res{InnovationsModel{lti::StateSpace::gain(Eigen::MatrixXd::Zero(est.y.cols(), est.u.cols()), est.Ts),
                                             Eigen::MatrixXd(0, est.y.cols()), Eigen::MatrixXd()},
-                           to_string(r.method), 0, {}, {}, {}, {}, false, {}};
+                           to_string(r.method), 0, {}, 0, false, {}, {}, {}, false, {}};
   if (r.method == Method::Arx) {
     require(r.order >= 1, "identify", "ARX needs an order ≥ 1 (no order proposal for ARX)");
     const ArxOrders orders = ArxOrders::uniform(static_cast<int>(est.y.cols()), static_cast<int>(est.u.cols()), r.order,
@@ -59,6 +61,8 @@ IdentificationResult identify(const IdentificationData& est, const Identificatio
     const SubspaceResult s = subspace_identify(est.u, est.y, est.Ts, subspace_options(r));
     res.model = s.model;
     res.singular_values = s.singular_values;
+    res.proposed_order = order_from_singular_values(s.singular_values, std::min(SubspaceOptions{}.max_order, s.block_rows - 1));
+    res.order_proposed = s.order_proposed;
     res.description = s.description;
     if (r.method == Method::Pem) {
       PemOptions po;
@@ -94,6 +98,7 @@ nlohmann::json summary_to_json(const IdentificationResult& r) {
   j["r2_all"] = r.validation.r2_all;
   j["validation_horizon"] = r.validation.horizon;
   j["singular_values"] = vector_json(r.singular_values);
+  j["proposed_order"] = r.singular_values.size() > 0 ? nlohmann::json(r.proposed_order) : nlohmann::json(nullptr);
   j["loss"] = r.loss_before ? nlohmann::json{{"before", *r.loss_before}, {"after", *r.loss_after}} : nlohmann::json(nullptr);
   j["description"] = r.description;
   return j;

@@ -33,6 +33,8 @@ struct IdentificationResult {
   std::string method;                  ///< "n4sid", "moesp", "pem", "arx"
   int order = 0;                       ///< states of the model
   Eigen::VectorXd singular_values;     ///< subspace methods (and PEM's start); empty for ARX
+  int proposed_order = 0;              ///< the singular values' largest-gap order (0 for ARX)
+  bool order_proposed = false;         ///< the order is the proposed one (order 0 requested)
   std::optional<double> loss_before, loss_after;  ///< PEM's criterion V
   CompareResult validation;            ///< simulation (stable model) or 1-step prediction (unstable)
   bool stable = false;
@@ -46,7 +48,7 @@ IdentificationResult identify(const IdentificationData& estimation, const Identi
 
 /// `order`, `method`, `stable`, `poles` ([re, im], z-plane), `fit_percent`, `fit_percent_zero_state`, `r2`
 /// (per output), `r2_all` (3.7), `validation_horizon` (0 simulation, 1 one-step prediction),
-/// `singular_values`, `loss` {`before`, `after`} (null unless PEM ran), `description`.
+/// `singular_values`, `proposed_order` (null for ARX), `loss` {`before`, `after`} (null unless PEM ran), `description`.
 nlohmann::json summary_to_json(const IdentificationResult& r);
 
 Method method_from_string(const std::string& text);
