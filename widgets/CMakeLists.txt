@@ -10,6 +10,7 @@ add_library(ambwidgets
   monte_carlo_plot.cpp
   weight_plot.cpp
   mu_plot.cpp
+  identification_plots.cpp
   figure_export.cpp
   offscreen_gl.cpp
   force_surface_view.cpp
@@ -23,7 +24,7 @@ target_include_directories(ambwidgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Qt's signals/slots/emit macros would clash with engine names (ambstudio::signals): use Q_SIGNALS etc.
 target_compile_definitions(ambwidgets PUBLIC QT_NO_KEYWORDS)
 target_link_libraries(ambwidgets
-  PUBLIC ambstudio::lti ambstudio::amb ambstudio::fagraph ambstudio::validate ambstudio::mu Qt5::Widgets Qt5::Svg Qwt::Qwt
+  PUBLIC ambstudio::lti ambstudio::amb ambstudio::fagraph ambstudio::validate ambstudio::mu ambstudio::ident Qt5::Widgets Qt5::Svg Qwt::Qwt
   PRIVATE ambstudio::core ambstudio::io OSMesa::OSMesa)
 # The widgets include only the engine modules linked above, never app/ (module_dependencies test).
 ambstudio_check_includes(ambwidgets NAME widgets DIR widgets)

@@ -3,8 +3,10 @@
 // force-surface (from a system, `--system NAME|FILE`, not `--from`: an OpenGL render, PNG only);
 // fagraph (from a graph file of `ambstudio-cli fagraph`, optionally with an excitation's spectrum);
 // montecarlo (from a result file of `ambstudio-cli montecarlo --out`); mu (from `ambstudio-cli mu --out`);
-// weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8).
+// weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8);
+// singular-values, compare, residuals (from a diagnostics file of `ambstudio-cli identify --diagnostics`).
 #include <CLI/CLI.hpp>
+#include <memory>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
@@ -12,6 +14,7 @@
 #include "amb/force_surface.hpp"
 #include "fagraph/excitation_evaluation.hpp"
 #include "fagraph/graph_json.hpp"
+#include "ident/diagnostics.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
 #include "signals/excitation_spec.hpp"
@@ -26,6 +29,7 @@
 #include "widgets/force_surface_view.hpp"
 #include "widgets/frequency_amplitude_plot.hpp"
 #include "widgets/headless_application.hpp"
+#include "widgets/identification_plots.hpp"
 #include "widgets/monte_carlo_plot.hpp"
 #include "widgets/mu_plot.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -199,6 +203,25 @@ CommandResult weights_figure(const FigureArgs& a) {
   return r;
 }
 
+// The plots of an identification's diagnostics (widgets/identification_plots.hpp), as the GUI's view shows them.
+CommandResult identification_figure(const FigureArgs& a) {
+  const ident::IdentificationDiagnostics d = ident::read_diagnostics(a.from);
+  std::unique_ptr<widgets::PlotView> plot;
+  if (a.kind == "singular-values")
+    plot = std::make_unique<widgets::SingularValuePlot>(d);
+  else if (a.kind == "compare")
+    plot = std::make_unique<widgets::ComparePlot>(d);
+  else
+    plot = std::make_unique<widgets::ResidualPlot>(d);
+  plot->resize(a.size.width, a.size.height);
+  plot->export_image(a.out, a.size);
+  CommandResult r;
+  r.summary = {{"out", a.out}, {"width", a.size.width}, {"height", a.size.height}, {"kind", a.kind},
+               {"method", d.method}, {"order", d.order}, {"plots", plot->plots().size()}};
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
   auto [fmin, fmax] = widgets::default_frequency_range(model);
@@ -255,9 +278,11 @@ CommandResult force_surface_figure(const FigureArgs& a) {
 void add_figure_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
-  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights"}));
+  cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights",
+                                                                                 "singular-values", "compare", "residuals"}));
   auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
-                                "montecarlo, mu a result JSON; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im)")
+                                "montecarlo, mu a result JSON; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im); "
+                                "singular-values, compare, residuals a diagnostics JSON (identify --diagnostics)")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -316,6 +341,8 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       if (args->kind == "montecarlo") return montecarlo_figure(*args);
       if (args->kind == "mu") return mu_figure(*args);
       if (args->kind == "weights") return weights_figure(*args);
+      if (args->kind == "singular-values" || args->kind == "compare" || args->kind == "residuals")
+        return identification_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

@@ -523,9 +523,10 @@ int MainWindow::run_identification(const IdentificationTask& task) {
     request.cancel = cancel;
     ident::IdentificationData validation = all.slice(split.validation.begin, split.validation.end);
     ident::IdentificationResult result = ident::identify(all.slice(split.estimation.begin, split.estimation.end), validation, request);
-    ident::ResidualAnalysis residuals = ident::analyse_residuals(result.model, validation.u, validation.y);
+    ident::IdentificationDiagnostics diagnostics = ident::diagnose(result, validation, double(split.validation.begin) * all.Ts);
+    for (std::size_t i = 0; i < task.outputs.size(); ++i) diagnostics.output_units[i] = record->unit(task.outputs[i]);
     const auto outcome = std::make_shared<const IdentificationOutcome>(
-        IdentificationOutcome{std::move(result), std::move(validation), std::move(residuals)});
+        IdentificationOutcome{std::move(result), std::move(validation), std::move(diagnostics)});
     auto entry = std::make_shared<ProjectEntry>();
     entry->kind = EntryKind::Model;
     entry->name = QString("%1 %2 order %3").arg(data_name, QString::fromStdString(outcome->result.method)).arg(outcome->result.order);

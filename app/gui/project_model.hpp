@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "ident/diagnostics.hpp"
 #include "ident/identify.hpp"
 #include "ident/validation.hpp"
 #include "io/time_series.hpp"
@@ -26,7 +27,7 @@ inline constexpr EntryKind kAllEntryKinds[] = {EntryKind::System, EntryKind::Dat
 struct IdentificationOutcome {
   ident::IdentificationResult result;
   ident::IdentificationData validation;  ///< the data it was validated on
-  ident::ResidualAnalysis residuals;     ///< of the validation data
+  ident::IdentificationDiagnostics diagnostics;  ///< ident::diagnose on the validation data, as the CLI writes them
 };
 
 struct ProjectEntry {

@@ -2,8 +2,6 @@
 
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
-#include <qwt_scale_engine.h>
-#include <qwt_symbol.h>
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -31,6 +29,7 @@
 #include "widgets/bode_plot.hpp"
 #include "widgets/force_surface_view.hpp"
 #include "widgets/frequency_amplitude_plot.hpp"
+#include "widgets/identification_plots.hpp"
 #include "widgets/display_units.hpp"
 #include "widgets/plot_style.hpp"
 #include "widgets/plot_view.hpp"
@@ -253,72 +252,23 @@ void ForceSurfaceResult::export_data(const std::string& path) const {
 
 namespace {
 
-std::vector<double> std_vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-
-QTableWidget* fit_table_of(const IdentificationOutcome& o) {
-  const ident::IdentificationResult& r = o.result;
-  auto* t = new QTableWidget(int(r.validation.fit_percent.size()), 4);
-  t->setHorizontalHeaderLabels({"Output", "Fit % (x0 estimated)", "Fit % (x0 = 0)", "R² (3.6)"});
+// The fit measures of the diagnostics, one row per output.
+QTableWidget* fit_table_of(const ident::IdentificationDiagnostics& d) {
+  auto* t = new QTableWidget(int(d.fit_percent.size()), 5);
+  t->setHorizontalHeaderLabels({"Output", "Fit % (x0 estimated)", "Fit % (x0 = 0)", "R² (3.6)", "Residuals"});
   t->verticalHeader()->hide();
   t->setEditTriggers(QAbstractItemView::NoEditTriggers);
   for (int i = 0; i < t->rowCount(); ++i) {
-    const QString name = i < int(o.validation.output_names.size()) ? QString::fromStdString(o.validation.output_names[i])
-                                                                   : QString::number(i + 1);
-    const QStringList cells = {name, QString::number(r.validation.fit_percent(i), 'f', 2),
-                               QString::number(r.validation.fit_percent_zero_state(i), 'f', 2),
-                               QString::number(r.validation.r2(i), 'f', 4)};
-    for (int c = 0; c < 4; ++c) t->setItem(i, c, new QTableWidgetItem(cells[c]));
+    bool independent = true;
+    for (bool b : d.independent[std::size_t(i)]) independent = independent && b;
+    const QStringList cells = {QString::fromStdString(d.outputs[std::size_t(i)]), QString::number(d.fit_percent(i), 'f', 2),
+                               QString::number(d.fit_percent_zero_state(i), 'f', 2), QString::number(d.r2(i), 'f', 4),
+                               QString(d.white[std::size_t(i)] ? "white" : "not white") +
+                                   (independent ? ", independent of the inputs" : ", correlated with an input")};
+    for (int c = 0; c < 5; ++c) t->setItem(i, c, new QTableWidgetItem(cells[c]));
   }
   t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   return t;
-}
-
-// The singular values on a log scale, the chosen order marked: the gap the order is read from.
-QWidget* singular_value_plot(const ident::IdentificationResult& r) {
-  auto* plot = new widgets::TimeSeriesPlot("Singular values (order " + QString::number(r.order) + ")", "Singular value");
-  plot->plot()->setAxisTitle(QwtPlot::xBottom, "Index");
-  plot->plot()->setAxisScaleEngine(QwtPlot::yLeft, new QwtLogScaleEngine);
-  std::vector<double> k(r.singular_values.size()), sv = std_vector(r.singular_values);
-  for (std::size_t i = 0; i < k.size(); ++i) k[i] = double(i + 1);
-  auto* c = new QwtPlotCurve("singular values");
-  c->setStyle(QwtPlotCurve::Sticks);
-  c->setBaseline(sv.empty() ? 1 : *std::min_element(sv.begin(), sv.end()) / 2);
-  c->setSymbol(new QwtSymbol(QwtSymbol::Ellipse, QBrush(widgets::curve_colour(0)), QPen(widgets::curve_colour(0)), QSize(7, 7)));
-  c->setSamples(k.data(), sv.data(), int(k.size()));
-  c->attach(plot->plot());
-  plot->plot()->replot();
-  return plot;
-}
-
-// Each output measured and as the model gives it on the validation data (compare).
-QWidget* compare_plot(const IdentificationOutcome& o) {
-  auto* plot = new widgets::TimeSeriesPlot(QString("Validation: measured and model (%1)")
-                                               .arg(o.result.validation.horizon == 0 ? "simulation" : "1-step prediction"),
-                                           "Output");
-  const double rate = 1.0 / o.validation.Ts;
-  for (Eigen::Index i = 0; i < o.validation.y.cols(); ++i) {
-    const QString name = i < Eigen::Index(o.validation.output_names.size())
-                             ? QString::fromStdString(o.validation.output_names[i]) : QString::number(i + 1);
-    plot->add_series(name + " measured", std_vector(o.validation.y.col(i)), rate);
-    plot->add_series(name + " model", std_vector(o.result.validation.y_model.col(i)), rate);
-  }
-  return plot;
-}
-
-// resid: the residual autocorrelation of each output and its 99 % band.
-QWidget* residual_plot(const IdentificationOutcome& o) {
-  const ident::ResidualAnalysis& r = o.residuals;
-  auto* plot = new widgets::TimeSeriesPlot("Residual autocorrelation, 99 % band", "Correlation");
-  plot->plot()->setAxisTitle(QwtPlot::xBottom, "Lag [samples]");
-  for (std::size_t i = 0; i < r.autocorrelation.size(); ++i) {
-    const QString name = i < o.validation.output_names.size() ? QString::fromStdString(o.validation.output_names[i])
-                                                              : QString::number(i + 1);
-    plot->add_series(name + (r.white[i] ? " (white)" : " (not white)"), std_vector(r.autocorrelation[i]), 1.0);
-  }
-  const std::vector<double> band(std::size_t(r.max_lag + 1), r.band), minus(std::size_t(r.max_lag + 1), -r.band);
-  plot->add_series("+99 % band", band, 1.0);
-  plot->add_series("−99 % band", minus, 1.0);
-  return plot;
 }
 
 // The model's frequency response against the ETFE of the validation data, for the first input → output pair.
@@ -354,7 +304,7 @@ QString consistency_text(const std::vector<fagraph::BoundaryRow>& rows, bool& ok
 }  // namespace
 
 IdentificationView::IdentificationView(const ProjectEntry& model, QWidget* parent)
-    : ResultView(parent), outcome_(model.identification), tabs_(new QTabWidget), fit_(fit_table_of(*outcome_)) {
+    : ResultView(parent), outcome_(model.identification), tabs_(new QTabWidget), fit_(fit_table_of(outcome_->diagnostics)) {
   const ident::IdentificationResult& r = outcome_->result;
   auto* banner = new QLabel(QString("%1, order %2, %3. %4").arg(QString::fromStdString(r.method)).arg(r.order)
                                 .arg(r.stable ? "stable" : "unstable (validated by 1-step prediction)")
@@ -366,9 +316,11 @@ IdentificationView::IdentificationView(const ProjectEntry& model, QWidget* paren
   layout->addWidget(banner);
   layout->addWidget(tabs_);
   tabs_->addTab(fit_, "Fit");
-  if (r.singular_values.size() > 0) tabs_->addTab(singular_value_plot(r), "Singular values");
-  tabs_->addTab(compare_plot(*outcome_), "Compare");
-  tabs_->addTab(residual_plot(*outcome_), "Residuals");
+  // The plots `ambstudio-cli figure` draws from the same diagnostics (widgets/identification_plots.hpp).
+  const ident::IdentificationDiagnostics& d = outcome_->diagnostics;
+  if (d.singular_values.size() > 0) tabs_->addTab(new widgets::SingularValuePlot(d), "Singular values");
+  tabs_->addTab(new widgets::ComparePlot(d), "Compare");
+  tabs_->addTab(new widgets::ResidualPlot(d), "Residuals");
   tabs_->addTab(bode_against_etfe(*outcome_, model.model), "Bode");
 }
 
@@ -378,6 +330,7 @@ std::vector<QwtPlot*> IdentificationView::figure_plots() const {
 }
 
 void IdentificationView::export_data(const std::string& path) const {
+  if (io::extension_of(path) == "json") return ident::write_diagnostics(path, outcome_->diagnostics);
   io::TimeSeries ts;
   const auto& v = outcome_->validation;
   for (Eigen::Index i = 0; i < v.y.cols(); ++i) {
@@ -389,6 +342,7 @@ void IdentificationView::export_data(const std::string& path) const {
   for (Eigen::Index i = 0; i < v.y.cols(); ++i)
     ts.values.col(2 * i) = v.y.col(i), ts.values.col(2 * i + 1) = outcome_->result.validation.y_model.col(i);
   ts.sample_rate_hz = 1.0 / v.Ts;
+  ts.start_time = outcome_->diagnostics.time(0);
   io::write_time_series(path, ts);
 }
 

@@ -138,7 +138,8 @@ class IdentificationView : public ResultView {
  public:
   explicit IdentificationView(const ProjectEntry& model, QWidget* parent = nullptr);
   std::vector<QwtPlot*> figure_plots() const override;
-  /// CSV of the validation: time, then each output measured and as the model gives it.
+  /// CSV of the validation: time, then each output measured and as the model gives it; .json: the
+  /// diagnostics file (ident::write_diagnostics, as `ambstudio-cli identify --diagnostics` writes it).
   void export_data(const std::string& path) const override;
   QTabWidget* tabs() const { return tabs_; }
   QTableWidget* fit_table() const { return fit_; }
