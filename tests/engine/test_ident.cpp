@@ -5,14 +5,17 @@
 
 #include <algorithm>
 #include <complex>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "core/errors.hpp"
 #include "ident/arx.hpp"
+#include "ident/diagnostics.hpp"
 #include "ident/identification_data.hpp"
 #include "ident/identify.hpp"
 #include "ident/pem.hpp"
@@ -419,4 +422,126 @@ TEST(DaisyData, CdPlayerArmAndRobotArmValidationFits) {
       }
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------- diagnostics
+
+namespace {
+
+// A validated identification of a 4-state 2×2 system from noisy data, and its diagnostics.
+struct Diagnosed {
+  IdentificationData validation;
+  IdentificationResult result;
+  IdentificationDiagnostics diagnostics;
+};
+
+Diagnosed diagnosed_n4sid() {
+  const lti::StateSpace truth = random_system(kFourStatePoles, 2, 2, 7);
+  const Record r = simulate_open_loop(truth, 3000, 0.3, 8);
+  const IdentificationData all{r.u, r.y, 0.001, {"u1", "u2"}, {"x", "y"}};
+  const IdentificationData validation = all.slice(2000, 3000);
+  const IdentificationResult result = identify(all.slice(0, 2000), validation, IdentificationRequest{});  // order proposed
+  return {validation, result, diagnose(result, validation, 2000 * 0.001)};
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("ambstudio_ident_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+}  // namespace
+
+// References: the true order (4), the compare and resid results computed directly from the model, and a
+// residual autocorrelation at lag 1 computed here from the one-step prediction errors by its definition.
+TEST(Diagnostics, HoldTheOrderChoiceFitsTracesAndResidualTestsOfTheRun) {
+  const Diagnosed d = diagnosed_n4sid();
+  const IdentificationDiagnostics& g = d.diagnostics;
+  EXPECT_EQ(g.order, 4);
+  EXPECT_EQ(g.proposed_order, 4);
+  EXPECT_TRUE(g.order_proposed);
+  ASSERT_EQ(g.singular_values.size(), d.result.singular_values.size());
+  EXPECT_EQ(g.inputs, (std::vector<std::string>{"u1", "u2"}));
+  EXPECT_EQ(g.outputs, (std::vector<std::string>{"x", "y"}));
+  ASSERT_EQ(g.time.size(), 1000);
+  EXPECT_DOUBLE_EQ(g.time(0), 2.0);
+  EXPECT_NEAR(g.time(999), 2.999, 1e-12);
+  const CompareResult direct = compare(d.result.model, d.validation.u, d.validation.y);
+  EXPECT_EQ(g.horizon, 0);  // a stable model is validated by simulation
+  EXPECT_LT((g.model - direct.y_model).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((g.fit_percent - direct.fit_percent).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((g.fit_percent_zero_state - direct.fit_percent_zero_state).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(g.measured, d.validation.y);
+  const ResidualAnalysis a = analyse_residuals(d.result.model, d.validation.u, d.validation.y, 25);
+  ASSERT_EQ(g.max_lag, 25);
+  EXPECT_DOUBLE_EQ(g.band, 2.5758 / std::sqrt(1000.0));
+  for (int i = 0; i < 2; ++i) {
+    const VectorXd e = a.residuals.col(i).array() - a.residuals.col(i).mean();
+    const double r1 = e.head(999).dot(e.tail(999)) / e.squaredNorm();
+    EXPECT_NEAR(g.autocorrelation[i](1), r1, 1e-12);
+    EXPECT_DOUBLE_EQ(g.autocorrelation[i](0), 1.0);
+    ASSERT_EQ(g.cross_correlation[i].size(), 2u);
+    EXPECT_EQ(g.cross_correlation[i][1].size(), 51);
+    EXPECT_EQ(g.white[i], a.white[i]);
+    EXPECT_EQ(g.independent[i], a.independent[i]);
+  }
+}
+
+// Reference: the diagnostics in memory; the file must give every number back bit for bit.
+TEST(Diagnostics, FileRoundTripsEveryNumberAndIsWrittenAtomically) {
+  IdentificationDiagnostics g = diagnosed_n4sid().diagnostics;
+  g.output_units = {"m", ""};
+  const std::string path = temp_path("diag.json");
+  write_diagnostics(path, g);
+  const IdentificationDiagnostics b = read_diagnostics(path);
+  EXPECT_EQ(b.method, g.method);
+  EXPECT_EQ(b.description, g.description);
+  EXPECT_EQ(b.order, g.order);
+  EXPECT_EQ(b.stable, g.stable);
+  EXPECT_EQ(b.proposed_order, g.proposed_order);
+  EXPECT_EQ(b.order_proposed, g.order_proposed);
+  EXPECT_EQ(b.output_units, g.output_units);
+  EXPECT_EQ(b.singular_values, g.singular_values);
+  EXPECT_EQ(b.time, g.time);
+  EXPECT_EQ(b.measured, g.measured);
+  EXPECT_EQ(b.model, g.model);
+  EXPECT_EQ(b.fit_percent, g.fit_percent);
+  EXPECT_EQ(b.fit_percent_zero_state, g.fit_percent_zero_state);
+  EXPECT_EQ(b.r2, g.r2);
+  EXPECT_EQ(b.r2_zero_state, g.r2_zero_state);
+  EXPECT_EQ(b.r2_all, g.r2_all);
+  EXPECT_EQ(b.band, g.band);
+  for (std::size_t i = 0; i < g.autocorrelation.size(); ++i) {
+    EXPECT_EQ(b.autocorrelation[i], g.autocorrelation[i]);
+    for (std::size_t j = 0; j < g.cross_correlation[i].size(); ++j) EXPECT_EQ(b.cross_correlation[i][j], g.cross_correlation[i][j]);
+  }
+  EXPECT_EQ(b.white, g.white);
+  EXPECT_EQ(b.independent, g.independent);
+  std::filesystem::remove(path);
+
+  // A destination in a missing directory: InvalidInput naming it, and nothing written.
+  const std::string nowhere = temp_path("no_such_dir") + "/diag.json";
+  EXPECT_NE(ambstudio::testing::invalid_input_message([&] { write_diagnostics(nowhere, g); }).find("does not exist"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(nowhere).parent_path()));
+}
+
+TEST(Diagnostics, ReadingRejectsAnotherFormatAndMalformedFieldsNamingThem) {
+  const nlohmann::json good = diagnostics_to_json(diagnosed_n4sid().diagnostics);
+  const auto message = [](const nlohmann::json& j) {
+    return ambstudio::testing::invalid_input_message([&] { diagnostics_from_json(j, "d.json"); });
+  };
+  nlohmann::json other = good;
+  other["format"] = "ambstudio.mu/1";
+  EXPECT_NE(message(other).find("ambstudio.ident/1"), std::string::npos) << message(other);
+  nlohmann::json unformatted = good;
+  unformatted.erase("format");
+  EXPECT_NE(message(unformatted).find("no \"format\""), std::string::npos) << message(unformatted);
+  nlohmann::json short_trace = good;
+  short_trace["validation"]["model"][1].erase(0);
+  EXPECT_NE(message(short_trace).find("validation: model"), std::string::npos) << message(short_trace);
+  nlohmann::json no_band = good;
+  no_band["residuals"].erase("band");
+  EXPECT_NE(message(no_band).find("'band'"), std::string::npos) << message(no_band);
+  nlohmann::json verdict = good;
+  verdict["residuals"]["white"][0] = 1;
+  EXPECT_NE(message(verdict).find("white"), std::string::npos) << message(verdict);
+  EXPECT_NO_THROW(diagnostics_from_json(good, "d.json"));
 }

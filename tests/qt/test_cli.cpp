@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 
 #include "app/cli/cli_app.hpp"
@@ -502,5 +503,87 @@ TEST(MonteCarloCli, BadInputExitsWithThreeNamingWhatIsWrong) {
     EXPECT_NE(j["message"].get<std::string>().find(c.message), std::string::npos) << j["message"] << " vs " << c.message;
   }
   EXPECT_FALSE(fs::exists(d / "x.png"));
+  fs::remove_all(d);
+}
+
+// identify --diagnostics, and the figures drawn from the file. References: the identify summary's numbers
+// (the figure must show the file's fit and order), the record's unit (m, shown in µm), and the requested size.
+TEST(CliIdentify, DiagnosticsFileDrawsSingularValuesCompareAndResiduals) {
+  const fs::path d = temp_dir() / "ident_figures";
+  fs::create_directories(d);
+  const std::string data = std::string(AMBSTUDIO_SOURCE_DIR) + "/tests/contract/fixtures/ident_record.csv";
+  const std::string diag = (d / "d.json").string();
+  const CliRun r = run_cli_args({"--json", "identify", "--data", data, "--inputs", "u1,u2", "--outputs", "y", "--order", "2",
+                                 "--diagnostics", diag});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out);
+  EXPECT_EQ(s["diagnostics"]["file"], diag);
+  EXPECT_EQ(s["diagnostics"]["proposed_order"], 2);
+  const auto file = nlohmann::json::parse(std::ifstream(diag));
+  EXPECT_EQ(file["format"], "ambstudio.ident/1");
+  EXPECT_EQ(file["validation"]["fit_percent"], s["fit_percent"]);
+  EXPECT_EQ(file["order_selection"]["singular_values"], s["singular_values"]);
+  EXPECT_EQ(file["output_units"], nlohmann::json::array({"m"}));
+
+  const auto text_of = [](const std::string& f) { return (std::stringstream() << std::ifstream(f).rdbuf()).str(); };
+  char fit[32];
+  std::snprintf(fit, sizeof fit, "fit %.2f %%", s["fit_percent"][0].get<double>());
+  const std::vector<std::pair<std::string, std::vector<std::string>>> kinds = {
+      {"singular-values", {"Singular value", "Index n", "order 2", "retained (order 2)"}},
+      {"compare", {"Time [s]", "y [\u00b5m]", fit, "model (simulation)", "measured"}},
+      {"residuals", {"Residual autocorrelation", "Lag", "99 % band", "y \u2190 u2", "Correlation"}}};
+  for (const auto& [kind, texts] : kinds) {
+    const std::string svg = (d / (kind + ".svg")).string(), png = (d / (kind + ".png")).string();
+    const CliRun f = run_cli_args({"--json", "figure", kind, "--from", diag, "--out", svg});
+    ASSERT_EQ(f.code, 0) << kind << ": " << f.err;
+    EXPECT_EQ(nlohmann::json::parse(f.out)["order"], 2);
+    const std::string text = text_of(svg);
+    for (const auto& t : texts) EXPECT_NE(text.find(t), std::string::npos) << kind << " lacks \"" << t << "\"";
+    ASSERT_EQ(run_cli_args({"figure", kind, "--from", diag, "--out", png, "--width", "700", "--height", "450"}).code, 0);
+    const QImage image(QString::fromStdString(png));
+    ASSERT_EQ(image.size(), QSize(700, 450)) << kind;
+    std::set<QRgb> colours;
+    for (int y = 0; y < image.height(); y += 3)
+      for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y));
+    EXPECT_GT(colours.size(), 20u) << kind << ": a blank image";
+  }
+  const std::string pdf = (d / "compare.pdf").string();
+  ASSERT_EQ(run_cli_args({"figure", "compare", "--from", diag, "--out", pdf}).code, 0);
+  EXPECT_GT(fs::file_size(pdf), 1000u);
+  fs::remove_all(d);
+}
+
+TEST(CliIdentify, BadDiagnosticsInputsExitWithThreeAndLeaveNoFile) {
+  const fs::path d = temp_dir() / "ident_bad";
+  fs::create_directories(d);
+  const std::string data = std::string(AMBSTUDIO_SOURCE_DIR) + "/tests/contract/fixtures/ident_record.csv";
+  const auto message_of = [](const CliRun& r) { return nlohmann::json::parse(r.out)["message"].get<std::string>(); };
+  // An unwritable destination: neither the diagnostics nor the model is written.
+  const CliRun w = run_cli_args({"--json", "identify", "--data", data, "--inputs", "u1,u2", "--outputs", "y", "--order", "2",
+                                 "--out", (d / "m.json").string(), "--diagnostics", (d / "missing" / "d.json").string()});
+  EXPECT_EQ(w.code, 3);
+  EXPECT_NE(message_of(w).find("missing"), std::string::npos) << message_of(w);
+  EXPECT_FALSE(fs::exists(d / "m.json"));
+  EXPECT_FALSE(fs::exists(d / "missing"));
+  // A missing --from file, and a file of another format.
+  const CliRun missing = run_cli_args({"--json", "figure", "compare", "--from", (d / "nope.json").string(), "--out",
+                                       (d / "c.png").string()});
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_NE(message_of(missing).find("nope.json"), std::string::npos);
+  std::ofstream(d / "mu.json") << R"({"format": "ambstudio.mu/1"})";
+  const CliRun other = run_cli_args({"--json", "figure", "residuals", "--from", (d / "mu.json").string(), "--out",
+                                     (d / "r.png").string()});
+  EXPECT_EQ(other.code, 3);
+  EXPECT_NE(message_of(other).find("expected \"ambstudio.ident/1\""), std::string::npos) << message_of(other);
+  // ARX has no singular values to draw.
+  const std::string arx = (d / "arx.json").string();
+  ASSERT_EQ(run_cli_args({"identify", "--data", data, "--inputs", "u1,u2", "--outputs", "y", "--method", "arx", "--order", "2",
+                          "--diagnostics", arx}).code, 0);
+  const CliRun sv = run_cli_args({"--json", "figure", "singular-values", "--from", arx, "--out", (d / "s.png").string()});
+  EXPECT_EQ(sv.code, 3);
+  EXPECT_NE(message_of(sv).find("ARX"), std::string::npos) << message_of(sv);
+  EXPECT_EQ(run_cli_args({"figure", "compare", "--from", arx, "--out", (d / "c.png").string()}).code, 0);
+  EXPECT_FALSE(fs::exists(d / "r.png"));
+  EXPECT_FALSE(fs::exists(d / "s.png"));
   fs::remove_all(d);
 }

@@ -24,6 +24,7 @@
 #include <random>
 #include <unistd.h>
 
+#include "ident/diagnostics.hpp"
 #include "amb/system_parameters.hpp"
 #include "app/gui/data_import_dialog.hpp"
 #include "app/gui/fagraph_panel.hpp"
@@ -709,6 +710,22 @@ TEST(MainWindow, IdentifiesAModelFromADataSetAsAJob) {
                                                              all.slice(split.validation.begin, split.validation.end), task.request);
   EXPECT_NEAR(m->identification->result.validation.fit_percent(0), direct.validation.fit_percent(0), 1e-6);
   EXPECT_GT(direct.validation.fit_percent(0), 95.0);  // the noise alone limits the fit
+
+  // The view's diagnostics are the ones `identify --diagnostics` writes for the same run (ident::diagnose of
+  // the direct run), and its .json export is that file.
+  const ident::IdentificationDiagnostics& shown = m->identification->diagnostics;
+  const ident::IdentificationDiagnostics cli =
+      ident::diagnose(direct, all.slice(split.validation.begin, split.validation.end), double(split.validation.begin) * all.Ts);
+  EXPECT_DOUBLE_EQ(shown.time(0), cli.time(0));
+  EXPECT_NEAR(shown.autocorrelation[0](1), cli.autocorrelation[0](1), 1e-9);
+  EXPECT_EQ(shown.white, cli.white);
+  EXPECT_EQ(shown.output_units, std::vector<std::string>{record.unit("y")});
+  view->tabs()->setCurrentIndex(3);
+  EXPECT_EQ(view->figure_plots().size(), 2u);  // autocorrelation and cross-correlation
+  TempFolder dir("ident_diagnostics");
+  const std::string exported = dir.file("d.json").toStdString();
+  view->export_data(exported);
+  EXPECT_EQ(ident::read_diagnostics(exported).fit_percent, shown.fit_percent);
 }
 
 
