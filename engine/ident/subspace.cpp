@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <optional>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -157,33 +159,98 @@ struct Matrices {
   MatrixXd A, B, C, D;
 };
 
+// A's real modal form A = V Λ V⁻¹: Λ block diagonal with a 1×1 block λ per real eigenvalue and a 2×2 block
+// [a b; −b a] per complex pair a ± ib (V's columns Re v, Im v). Empty when V is ill-conditioned (repeated or
+// nearly defective eigenvalues): the regression would lose accuracy in that basis.
+struct ModalForm {
+  MatrixXd V;
+  std::vector<Index> start, size;  // the diagonal blocks
+  std::vector<double> a, b;        // block k: λ = a (1×1) or a ± ib (2×2)
+};
+
+std::optional<ModalForm> modal_form(const MatrixXd& A) {
+  const Index n = A.rows();
+  const Eigen::EigenSolver<MatrixXd> es(A);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  ModalForm f;
+  f.V.resize(n, n);
+  Index col = 0;
+  for (Index k = 0; k < n && col < n; ++k) {
+    const std::complex<double> lambda = es.eigenvalues()(k);
+    if (lambda.imag() < 0) continue;  // the conjugate of a pair already taken
+    const Eigen::VectorXcd v = es.eigenvectors().col(k);
+    const bool pair = lambda.imag() > 0;
+    if (col + (pair ? 2 : 1) > n) return std::nullopt;
+    f.start.push_back(col), f.size.push_back(pair ? 2 : 1), f.a.push_back(lambda.real()), f.b.push_back(lambda.imag());
+    f.V.col(col++) = v.real();
+    if (pair) f.V.col(col++) = v.imag();
+  }
+  if (col != n) return std::nullopt;
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<MatrixXd>(f.V).singularValues();
+  if (!(sv(n - 1) > 1e-6 * sv(0))) return std::nullopt;
+  return f;
+}
+
 // B and D (and x0) minimising the simulation error with A and C fixed: y[k] = C Aᵏ x0 + C Σ A^{k−1−τ} B u[τ] + D u[k]
 // is linear in (vec B, x0, vec D); W[k] = ∂x[k]/∂(vec B, x0) follows W[k+1] = A W[k] + [u[k]ᵀ ⊗ I, 0].
+// In A's modal form every n × n block of W (one per input, and x0's) stays block diagonal like Λ, so the
+// recursion costs O(n m) a sample instead of O(n² (n m + n)) (the regression's parameters are then those of
+// V⁻¹B and V⁻¹x0, an invertible change of variables with the same least-squares fit); the dense recursion is
+// kept for an ill-conditioned V.
 void output_error_input_matrices(const TimeMajor& data, Matrices& s, bool feedthrough) {
   const Index n = s.A.rows(), m = data.ut.rows(), p = data.yt.rows(), N = data.ut.cols();
   const Index q = n * m + n + (feedthrough ? p * m : 0);
+  const std::optional<ModalForm> modal = modal_form(s.A);
   CompressedData acc(q + 1);
   const Index chunk = 1024;
   MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n), W_next(n, n * m + n);
   W.rightCols(n).setIdentity();
+  // Modal: M.block(0, 2 slot, n, 2) holds, in row i, W's slot block's entries in the columns of i's diagonal block.
+  const MatrixXd Cm = modal ? MatrixXd(s.C * modal->V) : MatrixXd();
+  MatrixXd M = MatrixXd::Zero(n, 2 * (m + 1));
+  if (modal)
+    for (std::size_t b = 0; b < modal->start.size(); ++b)
+      M.block(modal->start[b], 2 * m, modal->size[b], modal->size[b]).setIdentity();
   for (Index k0 = 0; k0 < N; k0 += chunk) {
     const Index c = std::min(chunk, N - k0);
     for (Index r = 0; r < c; ++r) {
       const auto uk = data.ut.col(k0 + r);
-      // lazyProduct: for these small operands the general (packing, blocked) product cost more per sample
-      // than the arithmetic itself.
-      rows.block(r * p, 0, p, n * m + n).noalias() = s.C.lazyProduct(W);
+      if (modal) {
+        const ModalForm& f = *modal;
+        for (Index slot = 0; slot <= m; ++slot)
+          for (std::size_t b = 0; b < f.start.size(); ++b) {
+            const Index o = f.start[b], z = f.size[b];
+            for (Index col = 0; col < z; ++col)
+              rows.block(r * p, slot * n + o + col, p, 1).noalias() =
+                  Cm.middleCols(o, z).lazyProduct(M.block(o, 2 * slot + col, z, 1));
+            double* w = &M(o, 2 * slot);  // column-major: w[0] = M(o, ·), w[1] = M(o + 1, ·), w[n] = next column
+            const double input = slot < m ? uk(slot) : 0.0;
+            if (z == 1) {
+              w[0] = f.a[b] * w[0] + input;
+            } else {  // [a b; −b a] times the 2×2 block, plus input·I
+              const double a = f.a[b], bb = f.b[b];
+              const double w00 = w[0], w10 = w[1], w01 = w[n], w11 = w[n + 1];
+              w[0] = a * w00 + bb * w10 + input, w[1] = -bb * w00 + a * w10;
+              w[n] = a * w01 + bb * w11, w[n + 1] = -bb * w01 + a * w11 + input;
+            }
+          }
+      } else {
+        // lazyProduct: for these small operands the general (packing, blocked) product cost more per sample
+        // than the arithmetic itself.
+        rows.block(r * p, 0, p, n * m + n).noalias() = s.C.lazyProduct(W);
+        W_next.noalias() = s.A.lazyProduct(W);
+        W.swap(W_next);
+        for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
+      }
       if (feedthrough)
         for (Index j = 0; j < m; ++j) rows.block(r * p, n * m + n + j * p, p, p) = uk(j) * MatrixXd::Identity(p, p);
       rows.block(r * p, q, p, 1) = data.yt.col(k0 + r);
-      W_next.noalias() = s.A.lazyProduct(W);
-      W.swap(W_next);
-      for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
     }
     acc.add_rows(rows.topRows(c * p));
   }
   const Eigen::VectorXd theta = solve_least_squares(acc.R().leftCols(q), acc.R().col(q), "subspace input matrices");
   s.B = theta.head(n * m).reshaped(n, m);
+  if (modal) s.B = (modal->V * s.B).eval();
   s.D = feedthrough ? MatrixXd(theta.tail(p * m).reshaped(p, m)) : MatrixXd::Zero(p, m);
 }
 

@@ -150,6 +150,24 @@ TEST(Subspace, ProposesTheTrueOrderFromExactDataAndReproducesIt) {
   }
 }
 
+// Reference: the true system, whose A is a Jordan block (a double pole at 0.9 with one eigenvector). Its
+// eigenvectors give no usable modal basis, so B and D come from the dense recursion of the simulation-error
+// regression (subspace.cpp: output_error_input_matrices), which must reproduce the system as the modal one does.
+TEST(Subspace, ReproducesASystemWithADefectiveDoublePoleFromExactData) {
+  Eigen::MatrixXd A(3, 3);
+  A << 0.9, 1.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.0, -0.5;
+  Eigen::MatrixXd B(3, 2), C(2, 3);
+  B << 0.0, 1.0, 1.0, 0.5, 1.0, -1.0;
+  C << 1.0, 0.0, 1.0, 0.0, 1.0, -0.5;
+  const lti::StateSpace truth(A, B, C, Eigen::MatrixXd::Zero(2, 2), 1.0);
+  const Record r = simulate_open_loop(truth, 2000, 0.0, 5);
+  SubspaceOptions o;
+  o.order = 3;
+  const SubspaceResult s = subspace_identify(r.u, r.y, 1.0, o);
+  EXPECT_LT(pole_error(truth, s.model.plant), 1e-5);  // a double pole splits by about √ε
+  EXPECT_LT(response_error(truth, s.model.plant), 1e-8);
+}
+
 // Reference: the same computation on the main thread. A run on another thread (a GUI job) must give the same
 // bits: with exact data the oblique projection's system is rank-deficient, and a minimum-norm solve that read
 // uninitialised memory there proposed order 1 for this order-2 system on worker threads (found through the GUI).
