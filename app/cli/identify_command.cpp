@@ -43,8 +43,9 @@ ident::Detrend detrend_of(const std::string& s) {
   return s == "mean" ? ident::Detrend::Mean : s == "linear" ? ident::Detrend::Linear : ident::Detrend::None;
 }
 
-ident::IdentificationData prepared(ident::IdentificationData d, const IdentifyArgs& a) {
-  d = ident::decimate(d, a.decimate);
+// first_sample, if given: the sample of `d` the first prepared sample is (decimation drops filter transients).
+ident::IdentificationData prepared(ident::IdentificationData d, const IdentifyArgs& a, Eigen::Index* first_sample = nullptr) {
+  d = ident::decimate(d, a.decimate, first_sample);
   ident::detrend(d, detrend_of(a.detrend));
   return d;
 }
@@ -65,7 +66,7 @@ CommandResult run_identify(const IdentifyArgs& a) {
   const ident::IdentificationData all = read_data(a.data, a, &units);
   ident::IdentificationData est, val;
   std::string est_text, val_text;
-  double val_start = 0;  // time of the validation's first sample in its record [s]
+  double val_start = 0;  // time of the validation's first sample in its record [s] (a --validation file: 0)
   if (!a.validation_file.empty()) {
     est = all, val = read_data(a.validation_file, a);
     est_text = "0:" + std::to_string(all.samples()), val_text = a.validation_file;
@@ -87,7 +88,9 @@ CommandResult run_identify(const IdentifyArgs& a) {
   r.block_rows = a.block_rows;
   r.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   r.cancel = polled_interrupt_token();
-  const ident::IdentificationData validation = prepared(val, a);
+  Eigen::Index dropped = 0;
+  const ident::IdentificationData validation = prepared(val, a, &dropped);
+  val_start += double(dropped) * val.Ts;
   const ident::IdentificationResult res = ident::identify(prepared(est, a), validation, r);
 
   CommandResult out;

@@ -97,8 +97,9 @@ void detrend(IdentificationData& d, Detrend how) {
   remove_trend(d.y, how);
 }
 
-IdentificationData decimate(const IdentificationData& d, int factor) {
+IdentificationData decimate(const IdentificationData& d, int factor, Eigen::Index* first_sample) {
   require(factor >= 1, "decimate", "the factor must be a whole number ≥ 1");
+  if (first_sample) *first_sample = 0;
   if (factor == 1) return d;
   Eigen::MatrixXd both(d.samples(), d.u.cols() + d.y.cols());
   both << d.u, d.y;
@@ -107,6 +108,7 @@ IdentificationData decimate(const IdentificationData& d, int factor) {
   out.u = r.values.leftCols(d.u.cols());
   out.y = r.values.rightCols(d.y.cols());
   out.Ts = d.Ts * factor;
+  if (first_sample) *first_sample = r.first_sample;
   return out;
 }
 

@@ -59,7 +59,8 @@ void detrend(IdentificationData& data, Detrend how);
 
 /// Decimates inputs and outputs together by `factor` (engine/spectral: anti-alias FIR, transients dropped);
 /// Ts grows by the factor. factor 1 returns the data unchanged.
-IdentificationData decimate(const IdentificationData& data, int factor);
+/// `first_sample`, if given: the input sample the first output sample is (the filter's transients dropped).
+IdentificationData decimate(const IdentificationData& data, int factor, Eigen::Index* first_sample = nullptr);
 
 /// Table 3.2: samples per switching period at a decimated rate, (switching period) / (Ts · factor).
 double samples_per_switching_period(double switching_frequency_hz, double sample_rate_hz, int factor);

@@ -18,6 +18,7 @@
 #include "io/model_file.hpp"
 #include "lti/state_space.hpp"
 #include "lti/transfer_function.hpp"
+#include "spectral/decimate.hpp"
 
 using namespace ambstudio;
 using qt_tests::CliRun;
@@ -547,6 +548,17 @@ TEST(CliIdentify, DiagnosticsFileDrawsSingularValuesCompareAndResiduals) {
       for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y));
     EXPECT_GT(colours.size(), 20u) << kind << ": a blank image";
   }
+  // Decimated validation: its time axis starts where the decimator's first kept sample is in the record.
+  // Reference: spectral::decimate's first_sample for the same 200-sample part, and the doubled period.
+  const std::string decimated = (d / "dec.json").string();
+  ASSERT_EQ(run_cli_args({"identify", "--data", data, "--inputs", "u1,u2", "--outputs", "y", "--order", "2", "--decimate", "2",
+                          "--estimate", "0:400", "--validate", "400:600", "--diagnostics", decimated}).code, 0);
+  const auto dec = nlohmann::json::parse(std::ifstream(decimated))["validation"]["time"];
+  const Eigen::Index first = spectral::decimate(Eigen::MatrixXd::Zero(200, 3), 1000.0, 2).first_sample;
+  EXPECT_GT(first, 0);
+  EXPECT_NEAR(dec[0].get<double>(), 0.4 + 0.001 * double(first), 1e-12);
+  EXPECT_NEAR(dec[1].get<double>() - dec[0].get<double>(), 0.002, 1e-12);
+
   const std::string pdf = (d / "compare.pdf").string();
   ASSERT_EQ(run_cli_args({"figure", "compare", "--from", diag, "--out", pdf}).code, 0);
   EXPECT_GT(fs::file_size(pdf), 1000u);
