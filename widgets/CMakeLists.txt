@@ -11,6 +11,7 @@ add_library(ambwidgets
   weight_plot.cpp
   diagnosis_plot.cpp
   mu_plot.cpp
+  identification_plots.cpp
   figure_export.cpp
   offscreen_gl.cpp
   force_surface_view.cpp

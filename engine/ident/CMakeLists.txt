@@ -10,6 +10,7 @@ ambstudio_module(NAME ident
     validation.cpp
     identify.cpp
     data_diagnosis.cpp
+    diagnostics.cpp
   DEPENDS core io lti spectral stats jobs
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   NEVER amb)

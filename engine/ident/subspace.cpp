@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <optional>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -24,12 +26,21 @@ struct HankelLayout {
   Index width() const { return 2 * s * (m + p); }
 };
 
-// Time-major copies (column k = sample k), so that a window of consecutive samples is one contiguous segment.
+// The signals sample-major (u, y: samples × signals) and time-major (column k = sample k, for the
+// per-sample recursions).
 struct TimeMajor {
+  const MatrixXd &u, &y;
   MatrixXd ut, yt;
-  Eigen::Map<const Eigen::RowVectorXd> u(Index k, Index len) const { return {ut.data() + k * ut.rows(), len * ut.rows()}; }
-  Eigen::Map<const Eigen::RowVectorXd> y(Index k, Index len) const { return {yt.data() + k * yt.rows(), len * yt.rows()}; }
 };
+
+// Columns first … first + len·q − 1 of `block`'s top `rows` rows get the windows x(start + r + j, i) for
+// row r, j < len, i < q = x.cols() (time-major along the row, as the Hankel rows). Filled column by column,
+// each a contiguous segment of x's column i: row by row, a column-major block is written with a stride of
+// its height, which cost as much as the QR factorisation itself.
+void fill_windows(MatrixXd& block, Index first, const MatrixXd& x, Index start, Index len, Index rows) {
+  for (Index j = 0; j < len; ++j)
+    for (Index i = 0; i < x.cols(); ++i) block.col(first + j * x.cols() + i).head(rows) = x.col(i).segment(start + j, rows);
+}
 
 void report(const SubspaceOptions& o, double fraction, const char* what) {
   o.cancel.throw_if_cancelled();
@@ -38,15 +49,15 @@ void report(const SubspaceOptions& o, double fraction, const char* what) {
 
 // R of the QR factorisation of the Hankel matrix's transpose (its LQ factor L = Rᵀ), row chunk by row chunk.
 MatrixXd hankel_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
-  const Index columns = data.ut.cols() - 2 * h.s + 1;
+  const Index columns = data.u.rows() - 2 * h.s + 1;
   CompressedData acc(h.width());
   MatrixXd block(std::min(o.chunk_rows, columns), h.width());
   for (Index t0 = 0; t0 < columns; t0 += block.rows()) {
     const Index rows = std::min<Index>(block.rows(), columns - t0);
-    for (Index r = 0; r < rows; ++r) {
-      const Index t = t0 + r;
-      block.row(r) << data.u(t + h.s, h.s), data.u(t, h.s), data.y(t, h.s), data.y(t + h.s, h.s);
-    }
+    fill_windows(block, h.uf(), data.u, t0 + h.s, h.s, rows);
+    fill_windows(block, h.wp(), data.u, t0, h.s, rows);
+    fill_windows(block, h.wp() + h.s * h.m, data.y, t0, h.s, rows);
+    fill_windows(block, h.yf(), data.y, t0 + h.s, h.s, rows);
     acc.add_rows(block.topRows(rows));
     report(o, 0.8 * double(t0 + rows) / double(columns), "subspace: factorising the Hankel matrix");
   }
@@ -124,19 +135,20 @@ Projection weighted_projection(const MatrixXd& R, const HankelLayout& h, Subspac
 // regression consistent where one window length for both would bias A by the predictor's decay over s).
 CompressedData state_regression_data(const TimeMajor& data, const HankelLayout& h, const MatrixXd& map_now,
                                      const MatrixXd& map_next, const SubspaceOptions& o) {
-  const Index N = data.ut.cols(), n = map_now.rows();
+  const Index N = data.u.rows(), n = map_now.rows();
   CompressedData acc(2 * n + h.m + h.p);
   const Index chunk = std::min<Index>(o.chunk_rows, N - h.s);
   MatrixXd past(chunk, h.past()), past_next(chunk, h.past() + h.m + h.p), rows(chunk, acc.columns());
   for (Index k0 = h.s; k0 < N; k0 += chunk) {
     const Index c = std::min(chunk, N - k0);
-    for (Index r = 0; r < c; ++r) {
-      const Index k = k0 + r;
-      past.row(r) << data.u(k - h.s, h.s), data.y(k - h.s, h.s);
-      past_next.row(r) << data.u(k - h.s, h.s + 1), data.y(k - h.s, h.s + 1);
-    }
-    const MatrixXd X = past.topRows(c) * map_now.transpose(), Xn = past_next.topRows(c) * map_next.transpose();
-    for (Index r = 0; r < c; ++r) rows.row(r) << X.row(r), data.u(k0 + r, 1), data.y(k0 + r, 1), Xn.row(r);
+    fill_windows(past, 0, data.u, k0 - h.s, h.s, c);
+    fill_windows(past, h.s * h.m, data.y, k0 - h.s, h.s, c);
+    fill_windows(past_next, 0, data.u, k0 - h.s, h.s + 1, c);
+    fill_windows(past_next, (h.s + 1) * h.m, data.y, k0 - h.s, h.s + 1, c);
+    rows.block(0, 0, c, n).noalias() = past.topRows(c) * map_now.transpose();
+    fill_windows(rows, n, data.u, k0, 1, c);
+    fill_windows(rows, n + h.m, data.y, k0, 1, c);
+    rows.block(0, n + h.m + h.p, c, n).noalias() = past_next.topRows(c) * map_next.transpose();
     acc.add_rows(rows.topRows(c));
     report(o, 0.8 + 0.15 * double(k0 + c - h.s) / double(N - h.s), "subspace: regressing the state sequence");
   }
@@ -147,30 +159,98 @@ struct Matrices {
   MatrixXd A, B, C, D;
 };
 
+// A's real modal form A = V Λ V⁻¹: Λ block diagonal with a 1×1 block λ per real eigenvalue and a 2×2 block
+// [a b; −b a] per complex pair a ± ib (V's columns Re v, Im v). Empty when V is ill-conditioned (repeated or
+// nearly defective eigenvalues): the regression would lose accuracy in that basis.
+struct ModalForm {
+  MatrixXd V;
+  std::vector<Index> start, size;  // the diagonal blocks
+  std::vector<double> a, b;        // block k: λ = a (1×1) or a ± ib (2×2)
+};
+
+std::optional<ModalForm> modal_form(const MatrixXd& A) {
+  const Index n = A.rows();
+  const Eigen::EigenSolver<MatrixXd> es(A);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  ModalForm f;
+  f.V.resize(n, n);
+  Index col = 0;
+  for (Index k = 0; k < n && col < n; ++k) {
+    const std::complex<double> lambda = es.eigenvalues()(k);
+    if (lambda.imag() < 0) continue;  // the conjugate of a pair already taken
+    const Eigen::VectorXcd v = es.eigenvectors().col(k);
+    const bool pair = lambda.imag() > 0;
+    if (col + (pair ? 2 : 1) > n) return std::nullopt;
+    f.start.push_back(col), f.size.push_back(pair ? 2 : 1), f.a.push_back(lambda.real()), f.b.push_back(lambda.imag());
+    f.V.col(col++) = v.real();
+    if (pair) f.V.col(col++) = v.imag();
+  }
+  if (col != n) return std::nullopt;
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<MatrixXd>(f.V).singularValues();
+  if (!(sv(n - 1) > 1e-6 * sv(0))) return std::nullopt;
+  return f;
+}
+
 // B and D (and x0) minimising the simulation error with A and C fixed: y[k] = C Aᵏ x0 + C Σ A^{k−1−τ} B u[τ] + D u[k]
 // is linear in (vec B, x0, vec D); W[k] = ∂x[k]/∂(vec B, x0) follows W[k+1] = A W[k] + [u[k]ᵀ ⊗ I, 0].
+// In A's modal form every n × n block of W (one per input, and x0's) stays block diagonal like Λ, so the
+// recursion costs O(n m) a sample instead of O(n² (n m + n)) (the regression's parameters are then those of
+// V⁻¹B and V⁻¹x0, an invertible change of variables with the same least-squares fit); the dense recursion is
+// kept for an ill-conditioned V.
 void output_error_input_matrices(const TimeMajor& data, Matrices& s, bool feedthrough) {
   const Index n = s.A.rows(), m = data.ut.rows(), p = data.yt.rows(), N = data.ut.cols();
   const Index q = n * m + n + (feedthrough ? p * m : 0);
+  const std::optional<ModalForm> modal = modal_form(s.A);
   CompressedData acc(q + 1);
   const Index chunk = 1024;
-  MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n);
+  MatrixXd rows(chunk * p, q + 1), W = MatrixXd::Zero(n, n * m + n), W_next(n, n * m + n);
   W.rightCols(n).setIdentity();
+  // Modal: M.block(0, 2 slot, n, 2) holds, in row i, W's slot block's entries in the columns of i's diagonal block.
+  const MatrixXd Cm = modal ? MatrixXd(s.C * modal->V) : MatrixXd();
+  MatrixXd M = MatrixXd::Zero(n, 2 * (m + 1));
+  if (modal)
+    for (std::size_t b = 0; b < modal->start.size(); ++b)
+      M.block(modal->start[b], 2 * m, modal->size[b], modal->size[b]).setIdentity();
   for (Index k0 = 0; k0 < N; k0 += chunk) {
     const Index c = std::min(chunk, N - k0);
     for (Index r = 0; r < c; ++r) {
       const auto uk = data.ut.col(k0 + r);
-      rows.block(r * p, 0, p, n * m + n) = s.C * W;
+      if (modal) {
+        const ModalForm& f = *modal;
+        for (Index slot = 0; slot <= m; ++slot)
+          for (std::size_t b = 0; b < f.start.size(); ++b) {
+            const Index o = f.start[b], z = f.size[b];
+            for (Index col = 0; col < z; ++col)
+              rows.block(r * p, slot * n + o + col, p, 1).noalias() =
+                  Cm.middleCols(o, z).lazyProduct(M.block(o, 2 * slot + col, z, 1));
+            double* w = &M(o, 2 * slot);  // column-major: w[0] = M(o, ·), w[1] = M(o + 1, ·), w[n] = next column
+            const double input = slot < m ? uk(slot) : 0.0;
+            if (z == 1) {
+              w[0] = f.a[b] * w[0] + input;
+            } else {  // [a b; −b a] times the 2×2 block, plus input·I
+              const double a = f.a[b], bb = f.b[b];
+              const double w00 = w[0], w10 = w[1], w01 = w[n], w11 = w[n + 1];
+              w[0] = a * w00 + bb * w10 + input, w[1] = -bb * w00 + a * w10;
+              w[n] = a * w01 + bb * w11, w[n + 1] = -bb * w01 + a * w11 + input;
+            }
+          }
+      } else {
+        // lazyProduct: for these small operands the general (packing, blocked) product cost more per sample
+        // than the arithmetic itself.
+        rows.block(r * p, 0, p, n * m + n).noalias() = s.C.lazyProduct(W);
+        W_next.noalias() = s.A.lazyProduct(W);
+        W.swap(W_next);
+        for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
+      }
       if (feedthrough)
         for (Index j = 0; j < m; ++j) rows.block(r * p, n * m + n + j * p, p, p) = uk(j) * MatrixXd::Identity(p, p);
       rows.block(r * p, q, p, 1) = data.yt.col(k0 + r);
-      W = (s.A * W).eval();
-      for (Index j = 0; j < m; ++j) W.block(0, j * n, n, n).diagonal().array() += uk(j);
     }
     acc.add_rows(rows.topRows(c * p));
   }
   const Eigen::VectorXd theta = solve_least_squares(acc.R().leftCols(q), acc.R().col(q), "subspace input matrices");
   s.B = theta.head(n * m).reshaped(n, m);
+  if (modal) s.B = (modal->V * s.B).eval();
   s.D = feedthrough ? MatrixXd(theta.tail(p * m).reshaped(p, m)) : MatrixXd::Zero(p, m);
 }
 
@@ -245,9 +325,10 @@ SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd
   const HankelLayout h{s, u.cols(), y.cols()};
   IdentificationData d{u, y, Ts, {}, {}};
   check_identification_data(d, h.width() + 2 * s - 1, "subspace identification");
-  const TimeMajor data{u.transpose(), y.transpose()};
+  const TimeMajor data{u, y, u.transpose(), y.transpose()};
 
   const MatrixXd R = hankel_factor(data, h, o);
+
   require_persistent_excitation(R, h);
   const SubspaceWeighting weighting = resolved(o);
   const Projection pr = weighted_projection(R, h, weighting);
@@ -267,6 +348,7 @@ SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd
   const MatrixXd map_next = solve_least_squares(gamma.topRows((s - 1) * h.p), pr.next, "subspace state sequence");
 
   const CompressedData acc = state_regression_data(data, h, map_now, map_next, o);
+
   const Matrices sys = regress_system(acc, gamma, h, n, data, o);
   // Residual covariances of the two equations (their compressed rows), for the Kalman gain.
   const MatrixXd& Rs = acc.R();
