@@ -53,6 +53,9 @@ ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
 target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
 ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)
 ambstudio_engine_test(pipeline SOURCES engine/test_pipeline.cpp)
+if(AMBSTUDIO_SANITIZE)  # the self-sensing chain's 9 PEM fits take minutes instrumented; the release run has them
+  target_compile_definitions(test_pipeline PRIVATE AMBSTUDIO_SANITIZED_BUILD=1)
+endif()
 ambstudio_engine_test(amb SOURCES engine/test_amb_magnetics.cpp engine/test_amb_force_surface.cpp engine/test_amb_simulator.cpp
                       engine/test_amb_controller.cpp)
 

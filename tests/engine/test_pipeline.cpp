@@ -136,6 +136,9 @@ const AmbIdentificationResult& self_sensing_chain() {
 // Issue 16's acceptance: the full chain on the self-sensing bearing gives a stable loop with x-axis R² ≥ 90 % on
 // signal (a); the reference's y (50.76 % on (a), 24.00 % on (b), section 5.1.2) is the bar to beat.
 TEST(AmbSubsystemChain, SelfSensingLoopIsStableAndBeatsTheReferenceOnY) {
+#ifdef AMBSTUDIO_SANITIZED_BUILD
+  GTEST_SKIP() << "27 candidate loops from 9 PEM fits: run in the release build";
+#endif
   const AmbIdentificationResult& r = self_sensing_chain();
   ASSERT_TRUE(r.stable);
   ASSERT_EQ(r.checks.size(), 3u);
@@ -161,6 +164,9 @@ TEST(AmbSubsystemChain, SelfSensingLoopIsStableAndBeatsTheReferenceOnY) {
 // i1 → y relation, an unstable copy of the plant (its pole outside the unit circle), and no combination of
 // candidates closes a stable loop.
 TEST(AmbSubsystemChain, TheReferencesCurrentOnlyDcmModelIsUnstableAndGivesNoStableLoop) {
+#ifdef AMBSTUDIO_SANITIZED_BUILD
+  GTEST_SKIP() << "the self-sensing chain: run in the release build";
+#endif
   AmbIdentificationOptions o;
   o.self_sensing_position_input = false;
   o.self_sensing.focus = ident::PemFocus::Prediction;
