@@ -157,40 +157,27 @@ void MainWindow::build_menus() {
   quick->setToolTip("A 0.3 s sweep of 20 µm, 5 → 200 Hz, at the reference of the bundled self-sensing bearing");
   connect(quick, &QAction::triggered, this, &MainWindow::quick_start);
   auto* analysis = menuBar()->addMenu("&Analysis");
-  auto* fagraph = analysis->addAction("&Frequency-amplitude graph…");
-  fagraph->setToolTip("Where the bearing behaves linearly: sweeps over amplitudes, regions A–D (section 3.2.3)");
-  connect(fagraph, &QAction::triggered, this, [this] {
-    fagraph_dock_->show();
-    fagraph_dock_->raise();
-  });
-  auto* identification = analysis->addAction("&Identification…");
-  identification->setToolTip("MIMO state-space models from input/output data: N4SID, MOESP, PEM, ARX (sections 3.3–3.7)");
-  connect(identification, &QAction::triggered, this, [this] {
-    identify_dock_->show();
-    identify_dock_->raise();
-  });
-  auto* chain = analysis->addAction("AMB subsystem &chain\u2026");
-  chain->setToolTip("Amplifier, plant and DCM models from one closed-loop experiment, their loop with the PID, and its R\u00b2 "
-                    "against the simulator (sections 3.4, 5.1)");
-  connect(chain, &QAction::triggered, this, [this] {
-    amb_chain_dock_->show();
-    amb_chain_dock_->raise();
-  });
-  auto* diagnosis = analysis->addAction("Is this data &LTI?\u2026");
-  diagnosis->setToolTip("Run test (stationarity), R\u00b2 and gain measures (linearity) of a data set, before "
-                        "identifying anything (section 3.1)");
-  connect(diagnosis, &QAction::triggered, this, [this] {
-    diagnosis_dock_->show();
-    diagnosis_dock_->raise();
-  });
-  analysis->addSeparator();
-  const std::vector<std::tuple<const char*, const char*, QDockWidget*>> robustness = {
+  // Each item shows its dock; a null dock is the separator between the data/model tools and robustness.
+  const std::vector<std::tuple<const char*, const char*, QDockWidget*>> docks = {
+      {"&Frequency-amplitude graph\u2026", "Where the bearing behaves linearly: sweeps over amplitudes, regions A–D (section 3.2.3)",
+       fagraph_dock_},
+      {"&Identification\u2026", "MIMO state-space models from input/output data: N4SID, MOESP, PEM, ARX (sections 3.3–3.7)",
+       identify_dock_},
+      {"AMB subsystem &chain\u2026", "Amplifier, plant and DCM models from one closed-loop experiment, their loop with the PID, "
+                                     "and its R\u00b2 against the simulator (sections 3.4, 5.1)", amb_chain_dock_},
+      {"Is this data &LTI?\u2026", "Run test (stationarity), R\u00b2 and gain measures (linearity) of a data set, before "
+                                   "identifying anything (section 3.1)", diagnosis_dock_},
+      {"", "", nullptr},
       {"&\u03bc analysis\u2026", "Mixed \u03bc bounds, stability margin and exact real-parameter margin of an uncertain loop "
-                               "(appendix C, chapter 5)", mu_dock_},
+                                 "(appendix C, chapter 5)", mu_dock_},
       {"Uncertainty &weights\u2026", "Weights over-bounding an ETFE's magnitude, both fitters (section 4.4.3)", weights_dock_},
       {"&Monte Carlo\u2026", "Probability of instability or delevitation under drawn perturbations (section 4.5)",
        montecarlo_dock_}};
-  for (const auto& [title, tip, dock] : robustness) {
+  for (const auto& [title, tip, dock] : docks) {
+    if (!dock) {
+      analysis->addSeparator();
+      continue;
+    }
     auto* action = analysis->addAction(QString::fromUtf8(title));
     action->setToolTip(tip);
     connect(action, &QAction::triggered, this, [dock = dock] {
