@@ -2,10 +2,9 @@
 
 #include <numeric>
 
-#include "lti/analysis.hpp"
-
 #include "amb/position_controller.hpp"
 #include "core/errors.hpp"
+#include "lti/analysis.hpp"
 #include "mu/block_structure.hpp"
 #include "mu/mu_json.hpp"
 
