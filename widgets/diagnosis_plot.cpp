@@ -48,7 +48,7 @@ DiagnosisPlot::DiagnosisPlot(QWidget* parent) : PlotView(parent), gain_(styled_p
   layout->addWidget(gain_, 3);
   layout->addWidget(runs_, 2);
   gain_->setAxisTitle(QwtPlot::xBottom, "Time [s]");
-  gain_->setAxisTitle(QwtPlot::yLeft, "\u03c3{y}/\u03c3{u} (3.9)");
+  gain_->setAxisTitle(QwtPlot::yLeft, "Gain \u03c3(y)/\u03c3(u) (3.9)");
   runs_->setAxisTitle(QwtPlot::yLeft, "Runs");
   gain_interaction_ = install_interaction(gain_, {"t", "s"}, {"\u03b3", ""});
   runs_interaction_ = install_interaction(runs_, {"signal", ""}, {"runs", ""});
