@@ -73,8 +73,7 @@ CommandResult run_diagnose(const DiagnoseArgs& a) {
   io::ReadOptions ro;
   ro.rate_hz = a.rate;
   const io::TimeSeries ts = io::read_time_series(a.data, ro);
-  const ident::IdentificationData data{ts.columns(a.inputs), ts.columns(a.outputs), 1.0 / ts.sample_rate_hz, a.inputs,
-                                       a.outputs};
+  const ident::IdentificationData data = ident::data_from_record(ts, a.inputs, a.outputs);
   std::optional<lti::StateSpace> model;
   if (!a.model.empty()) model = io::read_model(a.model);
   ident::DiagnosisOptions o = a.options;

@@ -79,7 +79,7 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   a.options.experiment.rate_hz = system.control_frequency;
   a.options.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
   a.options.cancel = polled_interrupt_token();
-  const pipeline::PidGains gains{system.kp, system.ki, system.kd, 1.0 / system.control_frequency};
+  const pipeline::PidGains gains = pipeline::PidGains::of(system);
   if (!a.vary.empty()) pipeline::check_pid_variations(validate::parse_variations(a.vary), gains);  // before the chain runs
   const pipeline::AmbIdentificationResult r = pipeline::identify_amb(system, a.options);
   CommandResult out;

@@ -36,7 +36,7 @@ ident::IdentificationData read_data(const std::string& path, const IdentifyArgs&
   const io::TimeSeries ts = io::read_time_series(path, ro);
   if (output_units)
     for (const auto& name : a.outputs) output_units->push_back(ts.unit(name));
-  return {ts.columns(a.inputs), ts.columns(a.outputs), 1.0 / ts.sample_rate_hz, a.inputs, a.outputs};
+  return ident::data_from_record(ts, a.inputs, a.outputs);
 }
 
 ident::Detrend detrend_of(const std::string& s) {

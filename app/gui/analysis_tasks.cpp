@@ -187,9 +187,7 @@ json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jo
 
 json run_diagnosis(const DiagnosisTask& task, const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel) {
   require(task.record != nullptr, "Data", "choose a data set or a simulation with a record");
-  const io::TimeSeries& r = *task.record;
-  const ident::IdentificationData data{r.columns(task.inputs), r.columns(task.outputs), 1.0 / r.sample_rate_hz,
-                                       task.inputs, task.outputs};
+  const ident::IdentificationData data = ident::data_from_record(*task.record, task.inputs, task.outputs);
   ident::DiagnosisOptions o = task.options;
   o.progress = progress;
   o.cancel = cancel;

@@ -88,7 +88,7 @@ void AmbChainPanel::check() {
     else if (!t.vary.empty()) {
       field = vary_;
       try {
-        pipeline::check_pid_variations(validate::parse_variations(t.vary), {p.kp, p.ki, p.kd, 1.0 / p.control_frequency});
+        pipeline::check_pid_variations(validate::parse_variations(t.vary), pipeline::PidGains::of(p));
       } catch (const std::exception& e) {
         problem = "Vary: " + QString::fromUtf8(e.what());
       }

@@ -493,21 +493,6 @@ int MainWindow::run_fagraph(int system_id, fagraph::GraphOptions options) {
   return id;
 }
 
-namespace {
-
-// The task's columns of the record, sampled at its rate.
-ident::IdentificationData identification_data(const io::TimeSeries& record, const IdentificationTask& task) {
-  ident::IdentificationData d;
-  d.u = record.columns(task.inputs);
-  d.y = record.columns(task.outputs);
-  d.Ts = 1.0 / record.sample_rate_hz;
-  d.input_names = task.inputs;
-  d.output_names = task.outputs;
-  return d;
-}
-
-}  // namespace
-
 int MainWindow::run_identification(const IdentificationTask& task) {
   const ProjectEntry* data = project_->entry(task.data_id);
   if (!data || !data->record) return 0;
@@ -516,7 +501,7 @@ int MainWindow::run_identification(const IdentificationTask& task) {
   return jobs_->start("identification of " + data_name, [this, task, record, data_name](
                                                           const jobs::ProgressCallback& progress,
                                                           const jobs::CancellationToken& cancel) {
-    const ident::IdentificationData all = identification_data(*record, task);
+    const ident::IdentificationData all = ident::data_from_record(*record, task.inputs, task.outputs);
     const ident::DataSplit split = ident::split_by_fraction(all.samples(), task.estimation_fraction);
     ident::IdentificationRequest request = task.request;
     request.progress = progress;

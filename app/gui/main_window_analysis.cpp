@@ -171,7 +171,7 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
     for (const auto& s : r.subsystems)
       entries.push_back(model_entry(name + " " + QString::fromStdString(s.name), what, s.result.model.plant, ident::summary_to_json(s.result)));
     if (!task.vary.empty() && r.stable) {
-      const pipeline::PidGains gains{system.kp, system.ki, system.kd, 1.0 / system.control_frequency};
+      const pipeline::PidGains gains = pipeline::PidGains::of(system);
       const pipeline::ControllerUncertaintyStudy u = pipeline::controller_uncertainty_study(
           pipeline::loop_models(r, system), gains, validate::parse_variations(task.vary), name.toStdString() + " " + task.vary, cancel);
       summary["controller_uncertainty"] = pipeline::study_summary(u);

@@ -43,6 +43,11 @@ void remove_trend(Eigen::MatrixXd& x, Detrend how) {
 
 }  // namespace
 
+IdentificationData data_from_record(const io::TimeSeries& record, const std::vector<std::string>& inputs,
+                                    const std::vector<std::string>& outputs) {
+  return {record.columns(inputs), record.columns(outputs), 1.0 / record.sample_rate_hz, inputs, outputs};
+}
+
 IdentificationData IdentificationData::slice(Eigen::Index begin, Eigen::Index end) const {
   IdentificationData d = *this;
   d.u = u.middleRows(begin, end - begin);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/time_series.hpp"
+
 namespace ambstudio::ident {
 
 /// Uniformly sampled input and output records of one experiment.
@@ -20,6 +22,11 @@ struct IdentificationData {
   /// The rows [begin, end).
   IdentificationData slice(Eigen::Index begin, Eigen::Index end) const;
 };
+
+/// The named columns of a record as inputs and outputs, Ts from its rate (InvalidInput listing the record's names
+/// for an unknown one).
+IdentificationData data_from_record(const io::TimeSeries& record, const std::vector<std::string>& inputs,
+                                    const std::vector<std::string>& outputs);
 
 /// Samples [begin, end), 0-based, end exclusive.
 struct SampleRange {

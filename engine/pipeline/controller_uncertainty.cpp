@@ -10,6 +10,8 @@
 
 namespace ambstudio::pipeline {
 
+PidGains PidGains::of(const amb::SystemParameters& s) { return {s.kp, s.ki, s.kd, 1.0 / s.control_frequency}; }
+
 lti::StateSpace UncertainLoop::n11() const {
   std::vector<int> channels(uncertainty_channels);
   std::iota(channels.begin(), channels.end(), 0);

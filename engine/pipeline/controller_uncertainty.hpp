@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "amb/system_parameters.hpp"
 #include "jobs/cancellation.hpp"
 #include "lti/state_space.hpp"
 #include "pipeline/amb_loop_model.hpp"
@@ -17,6 +18,8 @@ namespace ambstudio::pipeline {
 struct PidGains {
   double kp = 0, ki = 0, kd = 0;  ///< A/m, A/(m s), A s/m
   double sample_period_s = 0;
+  /// The system's own PID (kp, ki, kd at 1/control_frequency).
+  static PidGains of(const amb::SystemParameters& system);
 };
 
 struct UncertainLoop {

@@ -5,6 +5,7 @@
 
 #include "amb/position_controller.hpp"
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "lti/analysis.hpp"
 #include "lti/simulate.hpp"
 #include "pipeline/amb_loop_model.hpp"
@@ -15,6 +16,9 @@ namespace ambstudio::pipeline {
 namespace {
 
 using Strings = std::vector<std::string>;
+
+/// The system's own PID as an LTI block (the loop the chain closes).
+lti::StateSpace system_pid(const amb::SystemParameters& s) { return amb::pid_state_space(s.kp, s.ki, s.kd, 1.0 / s.control_frequency); }
 
 signals::Timing timing(double duration, double rate) {
   signals::Timing t;
@@ -40,12 +44,6 @@ Eigen::MatrixXd multisine_pair(double amplitude, double f0, double f1, const sig
   return m;
 }
 
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 void check_options(const AmbIdentificationOptions& o) {
   const std::vector<std::pair<const char*, double>> positive = {
       {"square_amplitude_a", o.square_amplitude_a}, {"square_frequency_hz", o.square_frequency_hz},
@@ -53,20 +51,12 @@ void check_options(const AmbIdentificationOptions& o) {
       {"a_amplitude_m", o.a_amplitude_m},           {"b_amplitude_m", o.b_amplitude_m},
       {"b_frequency_hz", o.b_frequency_hz},         {"c_amplitude_m", o.c_amplitude_m},
       {"validation_duration_s", o.validation_duration_s}};
-  for (const auto& [name, v] : positive) require(std::isfinite(v) && v > 0, name, "expected a positive number, got " + number(v));
+  for (const auto& [name, v] : positive) require(std::isfinite(v) && v > 0, name, "expected a positive number, got " + format_number(v));
   require(std::isfinite(o.multisine_amplitude_a) && o.multisine_amplitude_a >= 0, "multisine_amplitude_a",
           "expected a number ≥ 0 (0 = the square orbit alone)");
   require(std::isfinite(o.multisine_f1_hz) && o.multisine_f1_hz > o.multisine_f0_hz, "multisine_f1_hz",
           "expected a band top above multisine_f0_hz");
   require(o.estimation_fraction > 0 && o.estimation_fraction < 1, "estimation_fraction", "expected a share in (0, 1)");
-}
-
-ident::IdentificationData data_of(const io::TimeSeries& r, const Strings& inputs, const Strings& outputs) {
-  ident::IdentificationData d;
-  d.u = r.columns(inputs), d.y = r.columns(outputs);
-  d.Ts = 1.0 / r.sample_rate_hz;
-  d.input_names = inputs, d.output_names = outputs;
-  return d;
 }
 
 /// Standard deviation of each column (1 where a column is constant).
@@ -92,7 +82,7 @@ SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const
   // Signals in metres (1e-5) beside amperes (0.1) would make the subspace rank tests see the positions as
   // zero: the estimators run on signals scaled to unit spread, and the model is scaled back (fit % and R²
   // are scale-invariant).
-  ident::IdentificationData all = data_of(record, inputs, outputs);
+  ident::IdentificationData all = ident::data_from_record(record, inputs, outputs);
   const Eigen::VectorXd su = spreads(all.u), sy = spreads(all.y);
   all.u = all.u * su.cwiseInverse().asDiagonal();
   all.y = all.y * sy.cwiseInverse().asDiagonal();
@@ -115,7 +105,7 @@ SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const
   m.meta["order"] = std::to_string(f.result.order);
   std::string fits;
   for (Eigen::Index k = 0; k < f.result.validation.fit_percent.size(); ++k)
-    fits += (k ? ", " : "") + number(f.result.validation.fit_percent(k)) + " %";
+    fits += (k ? ", " : "") + format_number(f.result.validation.fit_percent(k)) + " %";
   m.meta["fit_percent"] = fits;  // on the held-out part, x0 estimated (simulation, or one-step prediction if unstable)
   m.meta["data"] = "identify-amb estimation experiment (simulated)";
   return f;
@@ -252,8 +242,8 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
           "identify-amb closes the loop with the system's PID; this system uses the controller '" + system.controller + "'");
   const double rate = o.experiment.rate_hz;
   require(std::abs(rate * 1.0 / system.control_frequency - 1) < 1e-9, "rate",
-          "the record must be at the control frequency " + number(system.control_frequency) +
-              " Hz, where the PID is an exact LTI block (got " + number(rate) + " Hz)");
+          "the record must be at the control frequency " + format_number(system.control_frequency) +
+              " Hz, where the PID is an exact LTI block (got " + format_number(rate) + " Hz)");
   const auto report = [&](double f, const std::string& m) {
     o.cancel.throw_if_cancelled();
     if (o.progress) o.progress(f, m);
@@ -270,9 +260,9 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
   report(0.1, "estimation experiment");
   const signals::Timing est_t = timing(o.estimation_duration_s, rate);
   AmbExperiment est{"estimation",
-                    "square orbit " + number(o.square_amplitude_a) + " A at " + number(o.square_frequency_hz) +
-                        " Hz + random-phase multisine " + number(o.multisine_amplitude_a) + " A, " + number(o.multisine_f0_hz) +
-                        "–" + number(o.multisine_f1_hz) + " Hz, at point 2",
+                    "square orbit " + format_number(o.square_amplitude_a) + " A at " + format_number(o.square_frequency_hz) +
+                        " Hz + random-phase multisine " + format_number(o.multisine_amplitude_a) + " A, " + format_number(o.multisine_f0_hz) +
+                        "–" + format_number(o.multisine_f1_hz) + " Hz, at point 2",
                     amb::InjectionPoint::ControllerOutput, square_orbit(o.square_amplitude_a, o.square_frequency_hz, est_t), rate};
   if (o.multisine_amplitude_a > 0)
     est.excitation += multisine_pair(o.multisine_amplitude_a, o.multisine_f0_hz, o.multisine_f1_hz, est_t, o.seed);
@@ -280,12 +270,12 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
   if (r.self_sensing) eo.signals.insert(eo.signals.end(), {"i1", "i2", "i3", "i4", "y_dcm"});
   const ExperimentRecord run = run_experiment(system, est, eo);
   require(run.summary.levitated, "estimation experiment",
-          "the rotor delevitated at " + number(run.summary.delevitation_time - eo.settle_s) +
+          "the rotor delevitated at " + format_number(run.summary.delevitation_time - eo.settle_s) +
               " s into the excitation: lower the square orbit's or the multisine's amplitude");
   r.operating_point_names = run.deviations.names;
   r.operating_point = run.operating_point;
 
-  const lti::StateSpace pid = amb::pid_state_space(system.kp, system.ki, system.kd, 1.0 / system.control_frequency);
+  const lti::StateSpace pid = system_pid(system);
   const std::vector<Subsystem> parts = subsystems_of(r.self_sensing, o);
   std::vector<std::vector<SubsystemFit>> fits;
   for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -299,11 +289,11 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
   stroke.amplitude = o.b_amplitude_m, stroke.frequency_hz = o.b_frequency_hz, stroke.timing = val_t;
   const Eigen::VectorXd b = signals::rectangular(stroke).values.col(0);
   const std::vector<AmbExperiment> checks = {
-      {"a", "square orbit " + number(o.a_amplitude_m) + " m at " + number(o.square_frequency_hz) + " Hz at point 1",
+      {"a", "square orbit " + format_number(o.a_amplitude_m) + " m at " + format_number(o.square_frequency_hz) + " Hz at point 1",
        amb::InjectionPoint::Reference, square_orbit(o.a_amplitude_m, o.square_frequency_hz, val_t), rate},
-      {"b", "rectangular wave " + number(o.b_amplitude_m) + " m at " + number(o.b_frequency_hz) + " Hz on x and y in phase at point 1",
+      {"b", "rectangular wave " + format_number(o.b_amplitude_m) + " m at " + format_number(o.b_frequency_hz) + " Hz on x and y in phase at point 1",
        amb::InjectionPoint::Reference, (Eigen::MatrixXd(b.size(), 2) << b, b).finished(), rate},
-      {"c", "random-phase multisine " + number(o.c_amplitude_m) + " m, 5–46 Hz, at point 1", amb::InjectionPoint::Reference,
+      {"c", "random-phase multisine " + format_number(o.c_amplitude_m) + " m, 5–46 Hz, at point 1", amb::InjectionPoint::Reference,
        multisine_pair(o.c_amplitude_m, 5, 46, val_t, o.seed + 2), rate}};
   for (std::size_t k = 0; k < checks.size(); ++k) {
     report(0.7 + 0.1 * static_cast<double>(k), "closed-loop check (" + checks[k].name + ")");
@@ -311,14 +301,14 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
   }
   report(1, "done");
   r.description = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB '" + system.name + "': " + est.description +
-                  ", " + number(o.estimation_duration_s) + " s at " + number(rate) + " Hz; subsystems on the first " +
-                  number(100 * o.estimation_fraction) + " % of the record; the loop closed with the system's PID";
+                  ", " + format_number(o.estimation_duration_s) + " s at " + format_number(rate) + " Hz; subsystems on the first " +
+                  format_number(100 * o.estimation_fraction) + " % of the record; the loop closed with the system's PID";
   return r;
 }
 
 AmbLoopModels loop_models(const AmbIdentificationResult& r, const amb::SystemParameters& system) {
   require(r.subsystems.size() == (r.self_sensing ? 3u : 1u), "loop models", "expected the chain's selected subsystems");
-  return models_of(amb::pid_state_space(system.kp, system.ki, system.kd, 1.0 / system.control_frequency), selected_fits(r));
+  return models_of(system_pid(system), selected_fits(r));
 }
 
 nlohmann::json summary_to_json(const AmbIdentificationResult& r) {
