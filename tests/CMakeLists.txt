@@ -52,6 +52,10 @@ gtest_discover_tests(test_mu_slicot DISCOVERY_TIMEOUT 60)
 ambstudio_engine_test(uncertainty SOURCES engine/test_uncertainty.cpp)
 target_compile_definitions(test_uncertainty PRIVATE AMBSTUDIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the bundled example
 ambstudio_engine_test(validate SOURCES engine/test_validate.cpp)
+ambstudio_engine_test(discrepancy SOURCES engine/test_discrepancy.cpp)
+if(AMBSTUDIO_SANITIZE)  # Silverbox's 87,000 samples take minutes instrumented
+  target_compile_definitions(test_discrepancy PRIVATE AMBSTUDIO_SANITIZED_BUILD=1)
+endif()
 ambstudio_engine_test(pipeline SOURCES engine/test_pipeline.cpp)
 if(AMBSTUDIO_SANITIZE)  # the self-sensing chain's 9 PEM fits take minutes instrumented; the release run has them
   target_compile_definitions(test_pipeline PRIVATE AMBSTUDIO_SANITIZED_BUILD=1)

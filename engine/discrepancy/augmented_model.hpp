@@ -1,0 +1,86 @@
+#pragma once
+// The model the discrepancy analysis grows: an LTI core (discrete, at the data's Ts) with the effects the
+// hypotheses add around it, in signal-flow order for every sample k —
+//   input side    u_eff = sat(poly(u[k − d]))                    delay, static input nonlinearity, saturation
+//   feedback      w = ψ(½(y_lin[k] + y_lin[k+1]) − y₀)          nonlinear stiffness (e.g. a cubic spring)
+//   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0]
+// (the feedback at mid-interval is implicit: simulate() solves it per sample).
+//   output side   y = sat(poly(lag(y_lin))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
+// An augmentation with nothing set is the core alone. Every field is a plain value with its identity as
+// default, so that an effect is one change of this struct (effect.hpp).
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+#include "lti/state_space.hpp"
+
+namespace ambstudio::discrepancy {
+
+/// A static odd/even function of a signal fed back into the core through an extra core input (the
+/// spring force of a cubic stiffness k₃ (y − y₀)³, or |y − y₀|(y − y₀) for a quadratic one).
+enum class FeedbackFunction { Cube, SignedSquare };
+const char* to_string(FeedbackFunction f);
+double evaluate(FeedbackFunction f, double v);
+
+struct Feedback {
+  int output = 0;      ///< the core output whose value drives it
+  FeedbackFunction function = FeedbackFunction::Cube;
+  double offset = 0;   ///< y₀: the equilibrium the spring is centred on
+};
+
+/// y = Σₖ cₖ xᵏ (k = 1 … K); empty = identity. Also used for inputs.
+using Polynomial = Eigen::VectorXd;
+double evaluate(const Polynomial& p, double x);
+
+/// A hard clip to [lower, upper] (±∞ = none).
+struct Clip {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool active() const { return std::isfinite(lower) || std::isfinite(upper); }
+};
+
+/// One additive sinusoid a cos(2πft) + b sin(2πft), t in seconds from the record's first sample.
+struct Sinusoid {
+  double frequency_hz = 0, cosine = 0, sine = 0;
+};
+
+struct InputStage {
+  int delay = 0;        ///< samples
+  Polynomial polynomial;
+  Clip clip;
+};
+
+struct OutputStage {
+  double lag_pole = 0;  ///< first-order lag y_f[k] = a y_f[k−1] + (1 − a) y[k] (unit DC gain); 0 = none
+  Polynomial polynomial;
+  Clip clip;
+  double bias = 0;
+  double drift = 0;     ///< per second
+  std::vector<Sinusoid> sinusoids;
+};
+
+struct AugmentedModel {
+  /// Discrete; its inputs are the data's inputs, then one per feedback channel (in `feedback` order). The
+  /// feedback columns of D must be zero (the loop would be algebraic).
+  lti::StateSpace core = lti::StateSpace::gain(Eigen::MatrixXd::Zero(1, 1), 1.0);
+  std::vector<InputStage> inputs;
+  std::vector<Feedback> feedback;
+  std::vector<OutputStage> outputs;
+
+  /// A core with identity stages (its inputs and outputs are the data's).
+  static AugmentedModel of(const lti::StateSpace& core);
+  int num_inputs() const { return static_cast<int>(inputs.size()); }
+  int num_outputs() const { return static_cast<int>(outputs.size()); }
+};
+
+/// The model's response to u (samples × inputs) from x = 0, the record starting at sample `first_sample`
+/// of the data set (drift and sinusoids are functions of that absolute time; delayed inputs before the
+/// record's start are its first sample). Throws NumericalFailure for a response that becomes non-finite.
+Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0);
+
+/// Samples until the core's slowest mode has decayed to 1 % (the start-up of x = 0 that scoring skips),
+/// at most `cap`. An unstable core gives `cap`.
+Eigen::Index transient_samples(const lti::StateSpace& core, Eigen::Index cap);
+
+}  // namespace ambstudio::discrepancy

@@ -1,0 +1,274 @@
+// The residual-to-effect workflow (engine/discrepancy, issue 12) on data with an effect the model lacks.
+// References: every synthetic record is generated here, by lti::lsim of a known linear system (or a
+// Runge–Kutta integration of a known nonlinear ODE) with the effect applied by hand, so the true effect and
+// its parameter are known in closed form; Silverbox is real measured data whose README gives the published
+// linear (≈14 mV) and linear-plus-cubic (≈1.8 mV) errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "core/errors.hpp"
+#include "discrepancy/discrepancy_analysis.hpp"
+#include "io/time_series.hpp"
+#include "lti/conversions.hpp"
+#include "lti/simulate.hpp"
+
+namespace ambstudio::discrepancy {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kTs = 0.01;  // 100 Hz
+constexpr Index kN = 20000;
+
+/// A mass–spring–damper force → position, 5 Hz, ζ = 0.1, unit static gain (continuous).
+lti::StateSpace msd(double omega = 2 * M_PI * 5, double zeta = 0.1) {
+  Eigen::Matrix2d A;
+  A << 0, 1, -omega * omega, -2 * zeta * omega;
+  lti::StateSpace g(A, Eigen::Vector2d(0, omega * omega), Eigen::RowVector2d(1, 0), Eigen::MatrixXd::Zero(1, 1));
+  g.set_input_names({"u"});
+  g.set_output_names({"y"});
+  return g;
+}
+
+/// Band-limited noise: white Gaussian through a 2nd-order Butterworth-like low-pass at 15 Hz (unit s.d.).
+VectorXd band_limited_noise(Index N, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  VectorXd w(N);
+  for (Index k = 0; k < N; ++k) w[k] = n(rng);
+  const lti::StateSpace lp = lti::c2d(msd(2 * M_PI * 15, 0.7), kTs);
+  VectorXd u = lti::lsim(lp, w).y.col(0);
+  return u / std::sqrt((u.array() - u.mean()).square().mean());
+}
+
+VectorXd white(Index N, double sd, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, sd);
+  VectorXd w(N);
+  for (Index k = 0; k < N; ++k) w[k] = n(rng);
+  return w;
+}
+
+ident::IdentificationData record(const VectorXd& u, const VectorXd& y) {
+  return ident::IdentificationData{u, y, kTs, {"u"}, {"y"}};
+}
+
+const ident::DataSplit kHalves{{0, kN / 2}, {kN / 2, kN}};
+
+VectorXd linear_response(const VectorXd& u) { return lti::lsim(lti::c2d(msd(), kTs), u).y.col(0); }
+
+double sd(const VectorXd& x) { return std::sqrt((x.array() - x.mean()).square().mean()); }
+
+DiscrepancyResult run(const ident::IdentificationData& d, bool given, int order = 0) {
+  DiscrepancyOptions o;
+  o.order = order;
+  return analyse_discrepancy(d, kHalves, given ? std::optional<lti::StateSpace>(msd()) : std::nullopt, o);
+}
+
+/// The effects found, for the test log (the closing note's corpus table is read from it).
+void print(const std::string& name, const DiscrepancyResult& r) {
+  std::printf("[corpus] %s: validation NRMSE %.4f -> %.4f", name.c_str(), r.baseline.combined, r.final.combined);
+  for (const FoundEffect& e : r.effects) std::printf(" | %s %s", e.name.c_str(), e.params.dump().c_str());
+  std::printf("\n");
+}
+
+TEST(Discrepancy, CorrectModelOnLinearDataClaimsNoEffect) {
+  // The false-positive test: the data are the given model's response plus white noise (1 % of the output).
+  const VectorXd u = band_limited_noise(kN, 1), y0 = linear_response(u);
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 2)), true);
+  print("no effect, correct model", r);
+  EXPECT_TRUE(r.effects.empty());
+}
+
+TEST(Discrepancy, InputDelayIsFoundAndMeasured) {
+  const VectorXd u = band_limited_noise(kN, 3);
+  VectorXd ud = VectorXd::Zero(kN);
+  ud.tail(kN - 4) = u.head(kN - 4);  // 4 samples = 40 ms
+  const VectorXd y0 = linear_response(ud);
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 4)), true);
+  print("input delay 4 samples", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "delay");
+  EXPECT_EQ(r.effects[0].params.at("samples").get<int>(), 4);
+}
+
+TEST(Discrepancy, PeriodicDisturbanceIsFoundAndMeasured) {
+  const VectorXd u = band_limited_noise(kN, 5), y0 = linear_response(u);
+  VectorXd y = y0 + white(kN, 0.01 * sd(y0), 6);
+  for (Index k = 0; k < kN; ++k) y[k] += 0.2 * std::sin(2 * M_PI * 23.7 * k * kTs + 0.4);
+  const DiscrepancyResult r = run(record(u, y), true);
+  print("periodic disturbance 23.7 Hz", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "periodic_disturbance");
+  EXPECT_NEAR(r.effects[0].params.at("frequency_hz").get<double>(), 23.7, 1e-3);
+  EXPECT_NEAR(r.effects[0].params.at("amplitude").get<double>(), 0.2, 0.004);
+}
+
+TEST(Discrepancy, DriftIsFoundAndMeasured) {
+  const VectorXd u = band_limited_noise(kN, 7), y0 = linear_response(u);
+  VectorXd y = y0 + white(kN, 0.01 * sd(y0), 8);
+  for (Index k = 0; k < kN; ++k) y[k] += 0.002 * k * kTs;  // 2 mm/s… in units of y per second: 0.4 over 200 s
+  const DiscrepancyResult r = run(record(u, y), true);
+  print("drift 0.002/s", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "drift");
+  EXPECT_NEAR(r.effects[0].params.at("drift_per_second").get<double>(), 0.002, 1e-4);
+}
+
+TEST(Discrepancy, SaturatingWienerOutputIsFoundAndMeasured) {
+  const VectorXd u = band_limited_noise(kN, 9), y0 = linear_response(u);
+  const double level = 1.2 * sd(y0);
+  VectorXd y = y0.cwiseMax(-level).cwiseMin(level) + white(kN, 0.01 * sd(y0), 10);
+  const DiscrepancyResult r = run(record(u, y), true);
+  print("saturating Wiener output", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "saturation");
+  EXPECT_NEAR(r.effects[0].params.at("upper").get<double>(), level, 0.02 * level);
+  EXPECT_NEAR(r.effects[0].params.at("lower").get<double>(), -level, 0.02 * level);
+}
+
+constexpr double kAlpha = 0.1;  // y³ coefficient: at the record's 3σ the stiffness is 2.4× the linear one
+
+/// ÿ + 2ζω ẏ + ω² (y + α y³) = ω² u, RK4 with 10 steps per sample, u held (ZOH).
+VectorXd hardening_spring(const VectorXd& u, double alpha) {
+  const double w = 2 * M_PI * 5, z = 0.1, h = kTs / 10;
+  VectorXd y(u.size());
+  double p = 0, v = 0;
+  for (Index k = 0; k < u.size(); ++k) {
+    y[k] = p;
+    const auto acc = [&](double pp, double vv) { return w * w * (u[k] - pp - alpha * pp * pp * pp) - 2 * z * w * vv; };
+    for (int s = 0; s < 10; ++s) {
+      const double k1p = v, k1v = acc(p, v);
+      const double k2p = v + 0.5 * h * k1v, k2v = acc(p + 0.5 * h * k1p, v + 0.5 * h * k1v);
+      const double k3p = v + 0.5 * h * k2v, k3v = acc(p + 0.5 * h * k2p, v + 0.5 * h * k2v);
+      const double k4p = v + h * k3v, k4v = acc(p + h * k3p, v + h * k3v);
+      p += h / 6 * (k1p + 2 * k2p + 2 * k3p + k4p);
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  return y;
+}
+
+TEST(Discrepancy, CubicHardeningSpringIsFoundWithTheGivenLinearModel) {
+  const VectorXd u = band_limited_noise(kN, 11), y0 = hardening_spring(u, kAlpha);
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 12)), true);
+  print("cubic spring, given linear model", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "nonlinear_stiffness");
+  // 10 %: the model holds the spring force over each sample (its mid-interval value) where the ODE's varies
+  // within it; at 20 samples per period that reads α 8 % high.
+  EXPECT_NEAR(r.effects[0].params.at("coefficient").get<double>(), kAlpha, 0.1 * kAlpha);
+  EXPECT_LT(r.final.combined, r.baseline.combined / 20);
+}
+
+TEST(Discrepancy, CubicHardeningSpringIsFoundWithoutAModel) {
+  const VectorXd u = band_limited_noise(kN, 13), y0 = hardening_spring(u, kAlpha);
+  const ident::IdentificationData d = record(u, y0 + white(kN, 0.01 * sd(y0), 14));
+  // The order from the singular values (6 here): the effect and the error, not a physical coefficient.
+  const DiscrepancyResult r = run(d, false);
+  print("cubic spring, no model", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "nonlinear_stiffness");
+  EXPECT_LT(r.final.combined, r.baseline.combined / 20);
+  // With the plant's order 2 the re-estimated core is the spring's, and its coefficient is α (10 %, as above).
+  const DiscrepancyResult r2 = run(d, false, 2);
+  print("cubic spring, no model, order 2", r2);
+  ASSERT_FALSE(r2.effects.empty());
+  EXPECT_EQ(r2.effects[0].name, "nonlinear_stiffness");
+  EXPECT_NEAR(r2.effects[0].params.at("coefficient").get<double>(), kAlpha, 0.1 * kAlpha);
+}
+
+
+TEST(Discrepancy, SilverboxCubicSpringWithoutAModel) {
+#ifdef AMBSTUDIO_SANITIZED_BUILD
+  GTEST_SKIP() << "87,000 samples of PEM and re-simulation take minutes instrumented; the release run has them";
+#endif
+  const std::string path = std::string(AMBSTUDIO_SHARED_DATA) + "/silverbox/SNLS80mV.csv";
+  if (!std::ifstream(path)) GTEST_SKIP() << "Silverbox not found at " << path;
+  io::ReadOptions ro;
+  ro.rate_hz = 1e7 / 16384;
+  const ident::IdentificationData d = ident::data_from_record(io::read_time_series(path, ro), {"V1"}, {"V2"});
+  // Estimation: the multisine part; validation: the first 32,000 samples of the arrow test (README).
+  const DiscrepancyResult r = analyse_discrepancy(d, {{40650, 127400}, {100, 32100}}, std::nullopt);
+  print("Silverbox, no model", r);
+  std::printf("[corpus] Silverbox RMS error %.3f mV -> %.3f mV\n", 1e3 * r.baseline.rms[0], 1e3 * r.final.rms[0]);
+  // README: a linear model is near 14 mV on the whole arrow (less on its first 32,000 samples, which do not
+  // extrapolate in amplitude), a linear model with a cubic term 1.8 mV; the goal is under 2 mV.
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "nonlinear_stiffness");
+  EXPECT_GT(r.baseline.rms[0], 5e-3);
+  EXPECT_LT(r.final.rms[0], 2e-3);
+}
+
+// ---- bad input: each a clear InvalidInput (NumericalFailure for the unstable model), no partial result
+
+TEST(Discrepancy, RefusesDataAndModelThatDisagree) {
+  const VectorXd u = band_limited_noise(kN, 21), y = linear_response(u);
+  lti::StateSpace other = msd();
+  other.set_output_names({"position"});
+  EXPECT_THROW(analyse_discrepancy(record(u, y), kHalves, other), InvalidInput);
+  MatrixXd u2(kN, 2);
+  u2 << u, u;
+  EXPECT_THROW(analyse_discrepancy(ident::IdentificationData{u2, y, kTs, {"u", "v"}, {"y"}}, kHalves, msd()), InvalidInput);
+  lti::StateSpace wrong_ts = lti::c2d(msd(), 2 * kTs);
+  EXPECT_THROW(analyse_discrepancy(record(u, y), kHalves, wrong_ts), InvalidInput);
+}
+
+TEST(Discrepancy, RefusesBadRangesShortDataNaNAndUnknownEffects) {
+  const VectorXd u = band_limited_noise(kN, 22), y = linear_response(u);
+  const auto d = record(u, y);
+  EXPECT_THROW(analyse_discrepancy(d, {{0, 12000}, {10000, kN}}, msd()), InvalidInput);   // overlap
+  EXPECT_THROW(analyse_discrepancy(d, {{0, 10000}, {10000, kN + 1}}, msd()), InvalidInput);  // beyond the data
+  EXPECT_THROW(analyse_discrepancy(d, {{0, 500}, {500, 1000}}, msd()), InvalidInput);   // too short for the signature
+  ident::IdentificationData bad = d;
+  bad.y(15000, 0) = std::nan("");
+  EXPECT_THROW(analyse_discrepancy(bad, kHalves, msd()), InvalidInput);
+  DiscrepancyOptions o;
+  o.effects = {"delay", "gremlins"};
+  try {
+    analyse_discrepancy(d, kHalves, msd(), o);
+    ADD_FAILURE() << "an unknown effect was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("gremlins"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Discrepancy, SaysSoForAModelUnstableInSimulation) {
+  const VectorXd u = band_limited_noise(kN, 23), y = linear_response(u);
+  Eigen::Matrix2d A;
+  A << 0, 1, 4, -1;  // a pole at +1.56 rad/s
+  lti::StateSpace unstable(A, Eigen::Vector2d(0, 1), Eigen::RowVector2d(1, 0), MatrixXd::Zero(1, 1));
+  unstable.set_input_names({"u"});
+  unstable.set_output_names({"y"});
+  try {
+    analyse_discrepancy(record(u, y), kHalves, unstable);
+    ADD_FAILURE() << "an unstable model was simulated";
+  } catch (const NumericalFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Discrepancy, RestrictedLibraryAndAugmentedModelRoundTrip) {
+  // --effects restricts the library: the delay record with only bias and drift allowed finds no delay.
+  const VectorXd u = band_limited_noise(kN, 24);
+  VectorXd ud = VectorXd::Zero(kN);
+  ud.tail(kN - 4) = u.head(kN - 4);
+  const VectorXd y = linear_response(ud);
+  DiscrepancyOptions o;
+  o.effects = {"bias", "drift"};
+  const DiscrepancyResult restricted = analyse_discrepancy(record(u, y), kHalves, msd(), o);
+  for (const FoundEffect& e : restricted.effects) EXPECT_NE(e.name, "delay");
+  // The augmented model written and read back simulates the same bits.
+  const DiscrepancyResult r = run(record(u, y), true);
+  const AugmentedModel back = augmented_model_from_json(augmented_model_to_json(r.model), "test");
+  EXPECT_EQ(simulate(back, u), simulate(r.model, u));
+  EXPECT_EQ(report_to_json(r).at("format"), kReportFormat);
+}
+
+}  // namespace
+}  // namespace ambstudio::discrepancy
