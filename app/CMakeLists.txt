@@ -21,13 +21,14 @@ add_library(ambstudio_cli_commands
   cli/identify_command.cpp
   cli/identify_amb_command.cpp
   cli/diagnose_command.cpp
+  cli/discrepancy_command.cpp
   cli/weights_command.cpp
   cli/montecarlo_command.cpp
 )
 target_include_directories(ambstudio_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_cli_commands
   PUBLIC nlohmann_json::nlohmann_json ambstudio::jobs
-  PRIVATE ambstudio_reports ambstudio::amb ambstudio::fagraph ambstudio::core ambstudio::ident ambstudio::io ambstudio::lti ambstudio::mu
+  PRIVATE ambstudio_reports ambstudio::amb ambstudio::fagraph ambstudio::core ambstudio::discrepancy ambstudio::ident ambstudio::io ambstudio::lti ambstudio::mu
           ambstudio::pipeline ambstudio::signals ambstudio::uncertainty ambstudio::validate CLI11::CLI11)
 add_executable(ambstudio-cli cli/cli_main.cpp)
 target_link_libraries(ambstudio-cli PRIVATE ambstudio_cli_commands)

@@ -180,6 +180,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add_identify_command(app, set_action);
   add_identify_amb_command(app, set_action);
   add_diagnose_command(app, set_action);
+  add_discrepancy_command(app, set_action);
   add_weights_command(app, set_action);
   add_montecarlo_command(app, set_action);
   for (auto* sub : app.get_subcommands({})) sub->add_flag("--json", json, "Print one JSON object on stdout");

@@ -57,6 +57,7 @@ void add_fagraph_command(CLI::App& app, std::function<void(std::function<Command
 void add_identify_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_identify_amb_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_diagnose_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
+void add_discrepancy_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_weights_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 void add_montecarlo_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action);
 

@@ -138,17 +138,6 @@ CommandResult run_identify(const IdentifyArgs& a) {
   return out;
 }
 
-CLI::Validator order_value() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        if (text == "auto") return "";
-        int v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || v < 1 || v > 200) return "'" + text + "' is not auto or an order 1 … 200";
-        return "";
-      },
-      "N|auto");
-}
-
 }  // namespace
 
 void add_identify_command(CLI::App& app, std::function<void(std::function<CommandResult()>)> set_action) {

@@ -47,6 +47,18 @@ inline CLI::Validator unsigned_integer() {
       "UINT64");
 }
 
+/// A model order 1 … 200, or auto (identify, discrepancy).
+inline CLI::Validator order_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "auto") return "";
+        int v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || v < 1 || v > 200) return "'" + text + "' is not auto or an order 1 … 200";
+        return "";
+      },
+      "N|auto");
+}
+
 /// A value that is not empty (e.g. --excitation '').
 inline CLI::Validator non_empty() {
   return CLI::Validator([](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); },

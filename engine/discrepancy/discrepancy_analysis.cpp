@@ -50,9 +50,18 @@ lti::StateSpace given_core(const lti::StateSpace& model, const ident::Identifica
   require(g.num_inputs() == d.u.cols() && g.num_outputs() == d.y.cols(), "model",
           "it has " + count(g.num_inputs(), "inputs") + " and " + count(g.num_outputs(), "outputs") + ", the data " +
               count(d.u.cols(), "inputs") + " and " + count(d.y.cols(), "outputs"));
+  const auto index = [](const std::vector<lti::Signal>& signals, const std::string& name, const char* what) {
+    std::string names;
+    for (size_t k = 0; k < signals.size(); ++k) {
+      if (signals[k].name == name) return static_cast<int>(k);
+      names += (k ? ", " : "") + signals[k].name;
+    }
+    throw InvalidInput(std::string("model: has no ") + what + " named '" + name + "' (its " + what + "s: " + names +
+                       "); name the model's signals as the data's");
+  };
   std::vector<int> in, out;
-  for (const std::string& n : d.input_names) in.push_back(g.input_index(n));
-  for (const std::string& n : d.output_names) out.push_back(g.output_index(n));
+  for (const std::string& n : d.input_names) in.push_back(index(g.inputs(), n, "input"));
+  for (const std::string& n : d.output_names) out.push_back(index(g.outputs(), n, "output"));
   return in.empty() || out.empty() ? g : g.select(out, in);
 }
 

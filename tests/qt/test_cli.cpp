@@ -69,7 +69,7 @@ TEST(Cli, UsageErrorsKeepTheJsonContractAndNameTheOption) {
     std::vector<std::string> args;
     std::string message;
   } cases[] = {
-      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, mu, simulate, lti, fagraph, identify, identify-amb, diagnose, weights, montecarlo)"},
+      {{"--json", "frobnicate"}, "unknown command 'frobnicate' (expected one of figure, mu, simulate, lti, fagraph, identify, identify-amb, diagnose, discrepancy, weights, montecarlo)"},
       {{"simulate", "--duration", "nan", "--json"}, "--duration: 'nan' is not a finite number > 0"},
       {{"--json", "simulate", "--duration"}, "--duration"},
       {{"--json", "simulate", "--seed", "-1"}, "'-1' is not a whole number"},
