@@ -21,21 +21,6 @@ void progress(const DiscrepancyOptions& o, double f, const std::string& what) {
   if (o.progress) o.progress(f, what);
 }
 
-ErrorMeasures errors(const MatrixXd& y, const MatrixXd& y_model, Index skip) {
-  const Index n = y.rows() - skip;
-  ErrorMeasures e;
-  e.nrmse.resize(y.cols()), e.r2.resize(y.cols()), e.rms.resize(y.cols());
-  for (Index i = 0; i < y.cols(); ++i) {
-    const VectorXd yi = y.col(i).tail(n), err = yi - y_model.col(i).tail(n);
-    const double spread = (yi.array() - yi.mean()).matrix().norm();
-    e.nrmse[i] = spread > 0 ? err.norm() / spread : std::numeric_limits<double>::infinity();
-    e.r2[i] = 1 - e.nrmse[i] * e.nrmse[i];
-    e.rms[i] = err.norm() / std::sqrt(static_cast<double>(n));
-  }
-  e.combined = std::sqrt(e.nrmse.squaredNorm() / static_cast<double>(y.cols()));
-  return e;
-}
-
 /// The given model at the data's Ts, its inputs and outputs in the data's order (by name when it has the
 /// data's names, else by position when the counts agree).
 lti::StateSpace given_core(const lti::StateSpace& model, const ident::IdentificationData& d) {
@@ -99,19 +84,6 @@ std::vector<std::unique_ptr<Effect>> chosen_effects(const std::vector<std::strin
   return out;
 }
 
-double aic(const ErrorMeasures& e, Index n, int parameters) {
-  return static_cast<double>(n) * std::log(std::max(e.combined * e.combined, 1e-300)) + 2.0 * parameters;
-}
-
-/// Why a fitted hypothesis cannot be accepted ("" if it can).
-std::string rejection(const HypothesisScore& h, const ErrorMeasures& after, const DiscrepancyOptions& o) {
-  if (!(after.combined < 1)) return "rejected: explains no more of the output than its mean (NRMSE ≥ 1)";
-  if (h.criterion_change >= 0) return "rejected: the criterion does not improve (ΔAIC " + format_number(h.criterion_change, 4) + ")";
-  if (h.gain > 1 - o.min_improvement)
-    return "rejected: cuts the validation NRMSE by less than " + format_number(100 * o.min_improvement, 3) + " %";
-  return "";
-}
-
 }  // namespace
 
 DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, const ident::DataSplit& split,
@@ -160,7 +132,7 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
 
   const auto validate = [&](const AugmentedModel& m, MatrixXd& y_model) {
     y_model = simulate(m, p.validation.u, split.validation.begin);
-    return errors(p.validation.y, y_model, p.skip_v);
+    return error_measures(p.validation.y, y_model, p.skip_v);
   };
   const auto signature_of = [&](const MatrixXd& y_model) {
     return residual_signature(p.validation.u.bottomRows(p.validation.samples() - p.skip_v),
@@ -219,8 +191,8 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
         best_variant = after.combined;
         h.fitted = true, h.where = f.where, h.params = f.params, h.parameters = f.parameters;
         h.gain = after.combined / now.combined;
-        h.criterion_change = aic(after, nv, parameters + f.parameters) - aic(now, nv, parameters);
-        h.verdict = rejection(h, after, o);
+        h.criterion_change = information_criterion(after, nv, parameters + f.parameters) - information_criterion(now, nv, parameters);
+        h.verdict = rejection(now, after, nv, parameters, f.parameters, o.min_improvement);
         if (h.verdict.empty() && h.gain < best_gain) best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_model = f.model;
         if (h.verdict.empty()) h.verdict = "candidate";
       }

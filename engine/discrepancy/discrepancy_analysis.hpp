@@ -5,10 +5,9 @@
 //   2. its residual on the validation part and the baseline error (NRMSE, R², RMS per output);
 //   3. the residual's signature (residual_signature.hpp);
 //   4.–5. greedy selection: every plausible effect of the library (effect.hpp) is fitted on the estimation
-//      part and scored on the validation part; the best is kept if it lowers the criterion
-//      N_v log V + 2k (Akaike; V the mean over outputs of the squared validation NRMSE, k the parameters
-//      added) and cuts the validation NRMSE by at least `min_improvement`; then again from the augmented
-//      model, until the residual is white and input-independent, nothing helps, or `max_effects` are in;
+//      part and scored on the validation part; the best is kept if the rule of selection_rule.hpp accepts
+//      it; then again from the augmented model, until the residual is white and input-independent, nothing
+//      helps, or `max_effects` are in;
 //   6. the report: effects with evidence and parameters, errors before and after, signatures before and after.
 // The model is simulated from x = 0 and the start-up of its slowest mode (transient_samples) is not scored.
 #include <Eigen/Dense>
@@ -19,6 +18,7 @@
 #include "discrepancy/augmented_model.hpp"
 #include "discrepancy/effect.hpp"
 #include "discrepancy/residual_signature.hpp"
+#include "discrepancy/selection_rule.hpp"
 #include "ident/identification_data.hpp"
 #include "ident/identify.hpp"
 #include "jobs/cancellation.hpp"
@@ -45,13 +45,6 @@ struct DiscrepancyOptions {
   SignatureOptions signature;
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
-};
-
-struct ErrorMeasures {
-  Eigen::VectorXd nrmse;  ///< per output ‖y − ŷ‖/‖y − ȳ‖ (a fraction; fit % = 100 (1 − nrmse))
-  Eigen::VectorXd r2;     ///< (3.6) per output
-  Eigen::VectorXd rms;    ///< per output, output units
-  double combined = 0;    ///< √(mean nrmse²): what `gain` compares
 };
 
 /// One hypothesis as the selection saw it in one round.

@@ -3,5 +3,6 @@
 # excitations, stats the closed-loop R², mu the margins of the gains, validate the gain-variation syntax. nlohmann_json (through ident): the summary.
 ambstudio_module(NAME pipeline
   SOURCES amb_experiment.cpp amb_loop_model.cpp subsystem_identification.cpp controller_uncertainty.cpp
-  DEPENDS core io jobs lti signals stats ident amb mu validate
+          simulator_discrepancy.cpp
+  DEPENDS core io jobs lti signals stats ident amb mu validate discrepancy
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
