@@ -86,6 +86,17 @@ std::vector<std::unique_ptr<Effect>> chosen_effects(const std::vector<std::strin
 
 }  // namespace
 
+bool score_hypothesis(HypothesisScore& h, const ErrorMeasures& before, const ErrorMeasures& after, Index samples,
+                      int parameters, double min_improvement) {
+  h.gain = after.combined / before.combined;
+  h.criterion_change = information_criterion(after, samples, parameters + h.parameters) -
+                       information_criterion(before, samples, parameters);
+  h.verdict = rejection(before, after, samples, parameters, h.parameters, min_improvement);
+  if (!h.verdict.empty()) return false;
+  h.verdict = "candidate";
+  return true;
+}
+
 DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, const ident::DataSplit& split,
                                       const std::optional<lti::StateSpace>& model, const DiscrepancyOptions& o) {
   ident::check_split(split, data.samples());
@@ -190,11 +201,8 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
         if (!(after.combined < best_variant)) continue;
         best_variant = after.combined;
         h.fitted = true, h.where = f.where, h.params = f.params, h.parameters = f.parameters;
-        h.gain = after.combined / now.combined;
-        h.criterion_change = information_criterion(after, nv, parameters + f.parameters) - information_criterion(now, nv, parameters);
-        h.verdict = rejection(now, after, nv, parameters, f.parameters, o.min_improvement);
-        if (h.verdict.empty() && h.gain < best_gain) best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_model = f.model;
-        if (h.verdict.empty()) h.verdict = "candidate";
+        if (score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
+          best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_model = f.model;
       }
       sr.hypotheses.push_back(h);
     }

@@ -60,6 +60,12 @@ struct HypothesisScore {
   std::string verdict;          ///< why it was accepted or not
 };
 
+/// Scores a fitted hypothesis (its `parameters` on top of `parameters` already in) whose validation errors go
+/// from `before` to `after`: sets `gain`, `criterion_change` and `verdict` ("candidate", or why not, by
+/// selection_rule's rejection) and says whether it may be accepted.
+bool score_hypothesis(HypothesisScore& h, const ErrorMeasures& before, const ErrorMeasures& after, Eigen::Index samples,
+                      int parameters, double min_improvement);
+
 struct SelectionRound {
   std::vector<HypothesisScore> hypotheses;  ///< the best variant of each effect, best gain first
 };

@@ -114,57 +114,54 @@ std::string output_name(const FitContext& c, int i) { return c.model.core.output
 std::string input_name(const FitContext& c, int j) { return c.model.core.inputs()[static_cast<size_t>(j)].name; }
 
 // ---------------------------------------------------------------------------------------------------------
-class Bias : public Effect {
- public:
-  std::string name() const override { return "bias"; }
-  Evidence evidence(const ResidualSignature& s, const AugmentedModel&) const override {
-    Evidence e;
-    for (const OutputSignature& o : s.outputs) {
-      e.plausible = e.plausible || std::abs(o.mean_z) > s.significance_z;
-      e.findings.push_back(finding("mean of the residual of " + o.output + " (z)", o.mean_z, s.significance_z));
-    }
-    return e;
+/// Plausible when some output's z-score (the member `z` of its signature) passes the threshold.
+Evidence z_evidence(const ResidualSignature& s, double OutputSignature::*z, const std::string& what) {
+  Evidence e;
+  for (const OutputSignature& o : s.outputs) {
+    e.plausible = e.plausible || std::abs(o.*z) > s.significance_z;
+    e.findings.push_back(finding(what + " of the residual of " + o.output + " (z)", o.*z, s.significance_z));
   }
-  std::vector<EffectFit> fit(const FitContext& c) const override {
-    std::vector<EffectFit> fits;
-    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
-    for (int i = 0; i < c.model.num_outputs(); ++i) {
-      EffectFit f{c.model, {}, 1, "output " + output_name(c, i)};
-      const double b = r.col(i).tail(r.rows() - c.skip).mean();
-      f.model.outputs[static_cast<size_t>(i)].bias += b;
-      f.params = {{"output", output_name(c, i)}, {"bias", b}};
-      fits.push_back(f);
-    }
-    return fits;
-  }
-};
+  return e;
+}
 
-class Drift : public Effect {
+/// Per output, the least squares of the residual on time functions (columns of X over the estimation record).
+std::vector<VectorXd> residual_fit(const FitContext& c, const MatrixXd& X) {
+  const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
+  std::vector<VectorXd> th;
+  for (Index i = 0; i < r.cols(); ++i) th.push_back(least_squares(X, r.col(i), c.skip));
+  return th;
+}
+
+/// A bias b, or with `drift` b + s t (t the data set's time in seconds), added to each output in turn.
+class OutputTrend : public Effect {
  public:
-  std::string name() const override { return "drift"; }
+  explicit OutputTrend(bool drift) : drift_(drift) {}
+  std::string name() const override { return drift_ ? "drift" : "bias"; }
   Evidence evidence(const ResidualSignature& s, const AugmentedModel&) const override {
-    Evidence e;
-    for (const OutputSignature& o : s.outputs) {
-      e.plausible = e.plausible || std::abs(o.trend_z) > s.significance_z;
-      e.findings.push_back(finding("linear trend of the residual of " + o.output + " (z)", o.trend_z, s.significance_z));
-    }
-    return e;
+    return drift_ ? z_evidence(s, &OutputSignature::trend_z, "linear trend") : z_evidence(s, &OutputSignature::mean_z, "mean");
   }
   std::vector<EffectFit> fit(const FitContext& c) const override {
+    MatrixXd X(c.y.rows(), drift_ ? 2 : 1);
+    for (Index k = 0; k < X.rows(); ++k) {
+      X(k, 0) = 1;
+      if (drift_) X(k, 1) = static_cast<double>(c.first_sample + k) * c.Ts;
+    }
+    const std::vector<VectorXd> th = residual_fit(c, X);
     std::vector<EffectFit> fits;
-    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
-    MatrixXd X(r.rows(), 2);
-    for (Index k = 0; k < r.rows(); ++k) X(k, 0) = 1, X(k, 1) = static_cast<double>(c.first_sample + k) * c.Ts;
     for (int i = 0; i < c.model.num_outputs(); ++i) {
-      const VectorXd th = least_squares(X, r.col(i), c.skip);
-      EffectFit f{c.model, {}, 2, "output " + output_name(c, i)};
-      f.model.outputs[static_cast<size_t>(i)].bias += th[0];
-      f.model.outputs[static_cast<size_t>(i)].drift += th[1];
-      f.params = {{"output", output_name(c, i)}, {"offset", th[0]}, {"drift_per_second", th[1]}};
+      const VectorXd& t = th[static_cast<size_t>(i)];
+      EffectFit f{c.model, {}, static_cast<int>(X.cols()), "output " + output_name(c, i)};
+      OutputStage& s = f.model.outputs[static_cast<size_t>(i)];
+      s.bias += t[0];
+      f.params = {{"output", output_name(c, i)}, {drift_ ? "offset" : "bias", t[0]}};
+      if (drift_) s.drift += t[1], f.params["drift_per_second"] = t[1];
       fits.push_back(f);
     }
     return fits;
   }
+
+ private:
+  bool drift_;
 };
 
 class PeriodicDisturbance : public Effect {
@@ -615,8 +612,8 @@ std::vector<std::unique_ptr<Effect>> effect_library() {
   l.push_back(std::make_unique<StaticInputNonlinearity>());
   l.push_back(std::make_unique<NonlinearStiffness>());
   l.push_back(std::make_unique<Saturation>());
-  l.push_back(std::make_unique<Bias>());
-  l.push_back(std::make_unique<Drift>());
+  l.push_back(std::make_unique<OutputTrend>(false));
+  l.push_back(std::make_unique<OutputTrend>(true));
   return l;
 }
 

@@ -250,13 +250,8 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
       h.fitted = true, h.where = "system key " + fx.key, h.parameters = added;
       h.params = {{fx.key, value}, {"unit", fx.unit}};
       if (fx.name == "imbalance") h.params["rotation_speed"] = fitted.rotation_speed;
-      h.gain = after.combined / now.combined;
-      h.criterion_change = discrepancy::information_criterion(after, nv, parameters + added) -
-                           discrepancy::information_criterion(now, nv, parameters);
-      h.verdict = discrepancy::rejection(now, after, nv, parameters, added, o.min_improvement);
-      if (h.verdict.empty() && h.gain < best_gain)
+      if (discrepancy::score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
         best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_system = fitted, best_output = *m;
-      if (h.verdict.empty()) h.verdict = "candidate";
       sr.hypotheses.push_back(h);
     }
     if (best < 0) {
