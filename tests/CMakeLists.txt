@@ -41,7 +41,7 @@ ambstudio_engine_test(spectral SOURCES engine/test_spectral.cpp LIBRARIES ambstu
 ambstudio_engine_test(stats SOURCES engine/test_stats.cpp)
 ambstudio_engine_test(jobs SOURCES engine/test_jobs.cpp)
 ambstudio_engine_test(fagraph SOURCES engine/test_fagraph.cpp engine/test_fagraph_diagnosis.cpp LIBRARIES ambstudio::ident)
-ambstudio_engine_test(ident SOURCES engine/test_ident.cpp engine/test_data_diagnosis.cpp)
+ambstudio_engine_test(ident SOURCES engine/test_ident.cpp engine/test_ident_scaling.cpp engine/test_data_diagnosis.cpp)
 ambstudio_engine_test(mu SOURCES engine/test_mu.cpp)
 # SLICOT's AB13MD as an oracle for μ upper bounds (libslicot-dev, installed by scripts/install-deps.sh).
 find_library(SLICOT_LIBRARY slicot REQUIRED)

@@ -4,6 +4,7 @@ ambstudio_module(NAME ident
     compressed_data.cpp
     identification_data.cpp
     innovations_model.cpp
+    signal_scaling.cpp
     subspace.cpp
     arx.cpp
     pem.cpp

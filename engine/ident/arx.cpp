@@ -5,6 +5,7 @@
 #include "core/errors.hpp"
 #include "ident/compressed_data.hpp"
 #include "ident/identification_data.hpp"
+#include "ident/signal_scaling.hpp"
 
 namespace ambstudio::ident {
 namespace {
@@ -40,16 +41,9 @@ void regressors(const ArxOrders& o, Index i, const MatrixXd& u, const MatrixXd& 
     for (Index k = 0; k < o.nb(i, j); ++k) row(c++) = u(t - o.nk(i, j) - k, j);
 }
 
-}  // namespace
-
-ArxOrders ArxOrders::uniform(int outputs, int inputs, int na, int nb, int nk) {
-  return {Eigen::MatrixXi::Constant(outputs, outputs, na), Eigen::MatrixXi::Constant(outputs, inputs, nb),
-          Eigen::MatrixXi::Constant(outputs, inputs, nk)};
-}
-
-ArxModel arx(const MatrixXd& u, const MatrixXd& y, const ArxOrders& o, double Ts) {
+// arx on signals of unit spread (SignalScaling): the regression's rank test is relative to its largest column.
+ArxModel arx_scaled(const MatrixXd& u, const MatrixXd& y, const ArxOrders& o, double Ts) {
   const Index p = y.cols(), m = u.cols();
-  check_orders(o, p, m);
   const Index lag = max_lag(o);
   const Index widest = (o.na.rowwise().sum() + o.nb.rowwise().sum()).maxCoeff();
   check_identification_data({u, y, Ts, {}, {}}, lag + widest + 1, "ARX");
@@ -82,6 +76,25 @@ ArxModel arx(const MatrixXd& u, const MatrixXd& y, const ArxOrders& o, double Ts
     }
   }
   model.noise_covariance = errors.transpose() * errors / double(errors.rows());
+  return model;
+}
+
+}  // namespace
+
+ArxOrders ArxOrders::uniform(int outputs, int inputs, int na, int nb, int nk) {
+  return {Eigen::MatrixXi::Constant(outputs, outputs, na), Eigen::MatrixXi::Constant(outputs, inputs, nb),
+          Eigen::MatrixXi::Constant(outputs, inputs, nk)};
+}
+
+ArxModel arx(const MatrixXd& u, const MatrixXd& y, const ArxOrders& o, double Ts) {
+  check_orders(o, y.cols(), u.cols());
+  const SignalScaling sc = SignalScaling::of(u, y);
+  ArxModel model = arx_scaled(sc.scaled_inputs(u), sc.scaled_outputs(y), o, Ts);
+  // y_i/σ_i + Σ a'_ij y_j/σ_j = Σ b'_ij u_j/σu_j:  a_ij = σ_i a'_ij / σ_j, b_ij = σ_i b'_ij / σu_j.
+  const Eigen::VectorXd su_inv = sc.u.cwiseInverse(), sy_inv = sc.y.cwiseInverse();
+  for (auto& a : model.a) a = sc.y.asDiagonal() * a * sy_inv.asDiagonal();
+  for (auto& b : model.b) b = sc.y.asDiagonal() * b * su_inv.asDiagonal();
+  model.noise_covariance = sc.y.asDiagonal() * model.noise_covariance * sc.y.asDiagonal();
   return model;
 }
 

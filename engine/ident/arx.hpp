@@ -4,7 +4,9 @@
 //   y_i[t] + Σ_j Σ_{k=1}^{na_ij} a_ijk y_j[t−k] = Σ_j Σ_{k=0}^{nb_ij−1} b_ijk u_j[t − nk_ij − k] + e_i[t]
 // Each output's equation is its own regression, accumulated in chunks (CompressedData). ARX is the
 // reference's choice for direct closed-loop identification of unstable plants (section 3.6): its predictor
-// is a finite impulse response, stable whatever the plant.
+// is a finite impulse response, stable whatever the plant. The regressions run on the signals scaled to unit
+// spread (signal_scaling.hpp: the rank test is relative to the largest regressor); the coefficients are
+// returned in the signals' units.
 #include <Eigen/Dense>
 #include <vector>
 

@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "ident/compressed_data.hpp"
+#include "ident/signal_scaling.hpp"
 #include "ident/validation.hpp"
 
 namespace ambstudio::ident {
@@ -222,11 +223,12 @@ const char* termination(Eigen::LevenbergMarquardtSpace::Status s) {
 
 const char* to_string(PemFocus f) { return f == PemFocus::Prediction ? "prediction" : "simulation"; }
 
-PemResult pem_refine(const InnovationsModel& start, const MatrixXd& u, const MatrixXd& y, bool feedthrough,
-                     const PemOptions& o) {
+namespace {
+
+// pem_refine on signals of unit spread, `start` a model of them (SignalScaling).
+PemResult refine_scaled(const InnovationsModel& start, const MatrixXd& u, const MatrixXd& y, bool feedthrough,
+                        const PemOptions& o) {
   const lti::StateSpace& g = start.plant;
-  require(u.cols() == g.num_inputs() && y.cols() == g.num_outputs() && u.rows() == y.rows(), "PEM",
-          "the data's inputs and outputs do not match the start model");
   require(u.allFinite() && y.allFinite(), "PEM", "the data contain NaN or Inf");
   require(o.max_evaluations >= 1 && o.tolerance > 0 && o.chunk_rows >= 1, "PEM",
           "max_evaluations, tolerance and chunk_rows must be positive");
@@ -283,6 +285,34 @@ PemResult pem_refine(const InnovationsModel& start, const MatrixXd& u, const Mat
                     " parameters in data-driven local coordinates, Levenberg–Marquardt: " + termination(status) + ", " +
                     std::to_string(res.evaluations) + " evaluations" + (improved ? "" : ", start kept (no reduction)");
   return res;
+}
+
+}  // namespace
+
+PemResult pem_refine(const InnovationsModel& start, const MatrixXd& u, const MatrixXd& y, bool feedthrough,
+                     const PemOptions& o) {
+  const lti::StateSpace& g = start.plant;
+  require(u.cols() == g.num_inputs() && y.cols() == g.num_outputs() && u.rows() == y.rows(), "PEM",
+          "the data's inputs and outputs do not match the start model");
+  const SignalScaling sc = SignalScaling::of(u, y);
+  PemResult r = refine_scaled(sc.to_scaled_units(start), sc.scaled_inputs(u), sc.scaled_outputs(y), feedthrough, o);
+  r.model = sc.to_signal_units(r.model);  // the state is the same, so x0 is too; V is normalised by σ_y already
+  if (r.covariance.size() > 0) {
+    // Each entry's factor from the scaled model to the signals' units (as to_signal_units), in the layout's order.
+    const Index n = g.num_states(), m = g.num_inputs(), p = g.num_outputs();
+    const VectorXd su_inv = sc.u.cwiseInverse(), sy_inv = sc.y.cwiseInverse();
+    const Layout L{n, m, p, feedthrough, o.focus == PemFocus::Prediction, o.estimate_initial_state};
+    const Matrices factor{MatrixXd::Ones(n, n),
+                          MatrixXd::Ones(n, m) * su_inv.asDiagonal(),
+                          sc.y.asDiagonal() * MatrixXd::Ones(p, n),
+                          sc.y.asDiagonal() * MatrixXd::Ones(p, m) * su_inv.asDiagonal(),
+                          MatrixXd::Ones(n, p) * sy_inv.asDiagonal(),
+                          VectorXd::Ones(n)};
+    const VectorXd f = L.pack(factor);
+    r.covariance = f.asDiagonal() * r.covariance * f.asDiagonal();
+  }
+  r.description += ", on signals scaled to unit spread";
+  return r;
 }
 
 }  // namespace ambstudio::ident

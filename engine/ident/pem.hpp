@@ -13,6 +13,9 @@
 // sensitivity recursion of the predictor) and is never stored: [J ε] is compressed to its triangular
 // factor in chunks of samples (CompressedData), and the optimiser sees the equivalent problem of
 // nθ + 1 residuals — same gradient, Gauss–Newton matrix and residual norm — so memory does not grow with N.
+// The search runs on the signals scaled to unit spread (signal_scaling.hpp: the start model is taken to
+// their units, the result and its covariance back), so that the local coordinates and the optimiser's steps
+// do not depend on the units of the data.
 #include <Eigen/Dense>
 #include <string>
 
@@ -49,7 +52,8 @@ struct PemResult {
   int evaluations = 0;
   int parameters = 0;       ///< free parameters (local coordinates)
   /// Covariance of vec(A), vec(B), vec(C), [vec(D)], [vec(K)], [x0] (column-major, in that order) in the local
-  /// coordinates: σ̂² (JᵀJ)⁻¹ mapped to the entries; empty when JᵀJ is singular at the result (then see note).
+  /// coordinates: σ̂² (JᵀJ)⁻¹ mapped to the entries (in the signals' units); empty when JᵀJ is singular at the
+  /// result (then see note).
   Eigen::MatrixXd covariance;
   std::string covariance_note;
   std::string description;  ///< how it was obtained (focus, parameters, termination)

@@ -9,6 +9,7 @@
 #include "core/errors.hpp"
 #include "ident/compressed_data.hpp"
 #include "ident/identification_data.hpp"
+#include "ident/signal_scaling.hpp"
 
 namespace ambstudio::ident {
 namespace {
@@ -315,8 +316,11 @@ int order_from_singular_values(const Eigen::VectorXd& sv, int max_order) {
   return best;
 }
 
-SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, double Ts,
-                                 const SubspaceOptions& o) {
+namespace {
+
+// subspace_identify on signals of unit spread (SignalScaling): every threshold below is relative.
+SubspaceResult identify_scaled(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, double Ts,
+                               const SubspaceOptions& o) {
   require(o.order >= 0 && o.max_order >= 1 && o.block_rows >= 0 && o.chunk_rows >= 1, "subspace identification",
           "order, max_order, block_rows and chunk_rows must be positive (order 0 = proposed)");
   const int s = o.block_rows > 0 ? o.block_rows : std::max((o.order > 0 ? o.order : o.max_order) + 1, 10);
@@ -373,6 +377,17 @@ SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd
   report(o, 1.0, "subspace: done");
   return {InnovationsModel{lti::StateSpace(sys.A, sys.B, sys.C, sys.D, Ts), K, cov.bottomRightCorner(h.p, h.p)},
           sv, n, proposed, s, o.method, weighting, description};
+}
+
+}  // namespace
+
+SubspaceResult subspace_identify(const Eigen::MatrixXd& u, const Eigen::MatrixXd& y, double Ts,
+                                 const SubspaceOptions& o) {
+  const SignalScaling scaling = SignalScaling::of(u, y);
+  SubspaceResult r = identify_scaled(scaling.scaled_inputs(u), scaling.scaled_outputs(y), Ts, o);
+  r.model = scaling.to_signal_units(r.model);
+  r.description += ", on signals scaled to unit spread";
+  return r;
 }
 
 }  // namespace ambstudio::ident

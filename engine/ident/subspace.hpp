@@ -17,6 +17,8 @@
 // MOESP thus differ in the weighting of the SVD (MATLAB's N4Weight), which is selectable. The residuals
 // of the state and output equations give the noise
 // covariances and, through the Riccati equation, the innovations gain K.
+// All of it runs on the signals scaled to unit spread (signal_scaling.hpp), so that the rank decisions do not
+// depend on the units; the model is returned in the signals' units.
 #include <Eigen/Dense>
 #include <string>
 
@@ -53,7 +55,8 @@ struct SubspaceOptions {
 
 struct SubspaceResult {
   InnovationsModel model;
-  Eigen::VectorXd singular_values;  ///< of the weighted projection, all of them (for the order choice)
+  /// Of the weighted projection of the signals scaled to unit spread, all of them (for the order choice).
+  Eigen::VectorXd singular_values;
   int order = 0;
   bool order_proposed = false;      ///< chosen from the singular-value gap
   int block_rows = 0;

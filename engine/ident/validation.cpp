@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "ident/compressed_data.hpp"
+#include "ident/signal_scaling.hpp"
 #include "lti/simulate.hpp"
 #include "stats/fit_measures.hpp"
 
@@ -62,17 +63,20 @@ VectorXd estimate_initial_state(const lti::StateSpace& sys, const MatrixXd& u, c
   const Index n = sys.num_states(), p = sys.num_outputs();
   if (n == 0) return VectorXd(0);
   const MatrixXd e = y - simulate_from(sys, u, VectorXd::Zero(n));
+  // Each output's rows weighted by 1/σ of that output: x0 then fits every output alike, whatever its unit, and
+  // the fit % of one output does not depend on the units of another (SignalScaling).
+  const VectorXd w = column_spreads(y).cwiseInverse();
   CompressedData acc(n + 1);
   const Index chunk = std::max<Index>(1, 4096 / p);
   MatrixXd rows(chunk * p, n + 1);
-  MatrixXd CAk = sys.C();  // C Aᵏ
-  const double limit = 1e12 * std::max(1.0, sys.C().norm());
+  MatrixXd CAk = w.asDiagonal() * sys.C();  // W C Aᵏ
+  const double limit = 1e12 * std::max(1.0, CAk.norm());
   bool diverged = false;
   for (Index k0 = 0; k0 < y.rows() && !diverged; k0 += chunk) {
     Index c = 0;
     for (; c < chunk && k0 + c < y.rows() && !diverged; ++c) {
       rows.block(c * p, 0, p, n) = CAk;
-      rows.block(c * p, n, p, 1) = e.row(k0 + c).transpose();
+      rows.block(c * p, n, p, 1) = w.asDiagonal() * e.row(k0 + c).transpose();
       CAk = (CAk * sys.A()).eval();
       diverged = !(CAk.norm() < limit);  // later rows would only add the rounding of a diverging response
     }

@@ -13,8 +13,10 @@
 
 namespace ambstudio::ident {
 
-/// Least-squares x0 of y ≈ C Aᵏ x0 + (response to u from x0 = 0) over the whole record, accumulated in
-/// chunks (CompressedData). For a model that diverges (|λ| > 1), rows are used until ‖C Aᵏ‖ passes 1e12 ‖C‖.
+/// Least-squares x0 of y ≈ C Aᵏ x0 + (response to u from x0 = 0) over the whole record, each output weighted by
+/// 1/σ of its samples (column_spreads: the estimate, and so every output's fit, is the same in any units),
+/// accumulated in chunks (CompressedData). For a model that diverges (|λ| > 1), rows are used until ‖W C Aᵏ‖
+/// passes 1e12 ‖W C‖.
 /// Directions of x0 the output does not see (a non-minimal model) get the minimum-norm solution (zero).
 Eigen::VectorXd estimate_initial_state(const lti::StateSpace& sys, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y);
 

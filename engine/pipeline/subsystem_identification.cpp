@@ -59,40 +59,17 @@ void check_options(const AmbIdentificationOptions& o) {
   require(o.estimation_fraction > 0 && o.estimation_fraction < 1, "estimation_fraction", "expected a share in (0, 1)");
 }
 
-/// Standard deviation of each column (1 where a column is constant).
-Eigen::VectorXd spreads(const Eigen::MatrixXd& m) {
-  const Eigen::RowVectorXd mean = m.colwise().mean();
-  Eigen::VectorXd s = ((m.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(m.rows())).cwiseSqrt().transpose();
-  for (Eigen::Index k = 0; k < s.size(); ++k) s(k) = s(k) > 0 ? s(k) : 1.0;
-  return s;
-}
-
-/// The model of the scaled signals u/su, y/sy back in the signals' units: B su⁻¹, sy C, sy D su⁻¹, K sy⁻¹, sy Λ sy.
-void unscale(ident::InnovationsModel& m, const Eigen::VectorXd& su, const Eigen::VectorXd& sy) {
-  const lti::StateSpace& p = m.plant;
-  const Eigen::MatrixXd B = p.B() * su.cwiseInverse().asDiagonal(), C = sy.asDiagonal() * p.C(),
-                        D = sy.asDiagonal() * p.D() * su.cwiseInverse().asDiagonal();
-  m.plant = lti::StateSpace(p.A(), B, C, D, p.Ts());
-  if (m.K.size() > 0) m.K = m.K * sy.cwiseInverse().asDiagonal();
-  if (m.noise_covariance.size() > 0) m.noise_covariance = sy.asDiagonal() * m.noise_covariance * sy.asDiagonal();
-}
-
 SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const Strings& outputs, const SubsystemSettings& s,
                            const io::TimeSeries& record, double fraction, const jobs::CancellationToken& cancel) {
-  // Signals in metres (1e-5) beside amperes (0.1) would make the subspace rank tests see the positions as
-  // zero: the estimators run on signals scaled to unit spread, and the model is scaled back (fit % and R²
-  // are scale-invariant).
-  ident::IdentificationData all = ident::data_from_record(record, inputs, outputs);
-  const Eigen::VectorXd su = spreads(all.u), sy = spreads(all.y);
-  all.u = all.u * su.cwiseInverse().asDiagonal();
-  all.y = all.y * sy.cwiseInverse().asDiagonal();
+  // Metres (1e-5) beside amperes (0.1): the estimators scale the signals to unit spread themselves
+  // (ident/signal_scaling.hpp) and return the model in these units.
+  const ident::IdentificationData all = ident::data_from_record(record, inputs, outputs);
   const ident::DataSplit split = ident::split_by_fraction(all.samples(), fraction);
   ident::IdentificationRequest q;
   q.method = s.method, q.focus = s.focus, q.order = s.orders.at(0), q.cancel = cancel;
   SubsystemFit f{name, inputs, outputs, s,
                  ident::identify(all.slice(split.estimation.begin, split.estimation.end),
                                  all.slice(split.validation.begin, split.validation.end), q)};
-  unscale(f.result.model, su, sy);
   lti::StateSpace& m = f.result.model.plant;
   m.set_input_names(inputs);
   m.set_output_names(outputs);

@@ -109,6 +109,9 @@ const std::vector<std::pair<double, double>> kFourStatePoles = {{0.95, 0.3}, {0.
 // Reference: the generating system (poles 0.95∠±0.3, 0.8∠±1.2, 2 inputs, 2 outputs, white output noise of
 // s.d. 2, about a third of the outputs' s.d.).
 // Tolerances hold with margin at these seeds; the response error must shrink each time the data grow tenfold.
+// The estimators weight the outputs by their spread (ident/signal_scaling.hpp); with the same absolute noise
+// on outputs of s.d. 1.6 and 8.1 that is not the best weighting (the unit weighting of the raw data gave
+// 2.3·10⁻⁴ and 3.0·10⁻³ at N = 200,000; engine/ident/README.md "Signal scaling"), hence the bounds there.
 TEST(Subspace, RecoversARandomStableMimoSystemBetterWithMoreData) {
   const lti::StateSpace truth = random_system(kFourStatePoles, 2, 2, 11);
   for (SubspaceMethod method : {SubspaceMethod::N4sid, SubspaceMethod::Moesp}) {
@@ -121,8 +124,8 @@ TEST(Subspace, RecoversARandomStableMimoSystemBetterWithMoreData) {
       const SubspaceResult s = subspace_identify(r.u, r.y, 1.0, o);
       const double pe = pole_error(truth, s.model.plant), fe = response_error(truth, s.model.plant);
       SCOPED_TRACE(std::string(to_string(method)) + " N = " + std::to_string(N));
-      EXPECT_LT(pe, N == 2000 ? 5e-3 : N == 20000 ? 3e-3 : 5e-4);
-      EXPECT_LT(fe, N == 2000 ? 0.08 : N == 20000 ? 0.03 : 0.006);
+      EXPECT_LT(pe, N == 2000 ? 5e-3 : N == 20000 ? 3e-3 : 1e-3);
+      EXPECT_LT(fe, N == 2000 ? 0.08 : N == 20000 ? 0.03 : 0.015);
       if (N != 20000) {
         EXPECT_LT(pe, previous_pole);  // the pole error is noisy; over 100× the data it must fall
       }
