@@ -12,6 +12,7 @@ add_library(ambwidgets
   diagnosis_plot.cpp
   mu_plot.cpp
   identification_plots.cpp
+  discrepancy_plots.cpp
   figure_export.cpp
   offscreen_gl.cpp
   force_surface_view.cpp

@@ -67,24 +67,20 @@ void draw_stack(QPainter& painter, const std::vector<QwtPlot*>& plots, const QRe
 
 }  // namespace
 
-void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, const FigureSize& size,
-                   const std::vector<int>& weights_in) {
+std::string render_figure(const std::vector<QwtPlot*>& plots, const std::string& format, const FigureSize& size,
+                          const std::vector<int>& weights_in) {
   require(!plots.empty(), "export_figure", "nothing to draw");
   require(size.width >= 50 && size.height >= 50 && size.width <= 20000 && size.height <= 20000, "figure size",
           "width and height must lie in 50 … 20000");
   require(size.dpi >= 10 && size.dpi <= 2400, "figure dpi", "must lie in 10 … 2400");
   std::vector<int> weights = weights_in.empty() ? std::vector<int>(plots.size(), 1) : weights_in;
   require(weights.size() == plots.size(), "export_figure", "one weight per plot");
-  const std::string ext = io::extension_of(path);
-  require(ext == "png" || ext == "svg" || ext == "pdf", path,
-          (ext.empty() ? std::string("no file extension") : "unknown figure format '." + ext + "'") +
-              " (expected .png, .svg or .pdf)");
-  // Rendered into memory first: Qt's painters drop write errors silently, so the bytes are written (and every
-  // write checked) by the atomic writer.
+  require(format == "png" || format == "svg" || format == "pdf", "figure format",
+          "'" + format + "' is none of png, svg, pdf");
   QBuffer bytes;
   bytes.open(QIODevice::WriteOnly);
   const QRectF area(0, 0, size.width, size.height);
-  if (ext == "png") {
+  if (format == "png") {
     QImage image(size.width, size.height, QImage::Format_ARGB32);
     image.fill(Qt::white);
     image.setDotsPerMeterX(qRound(size.dpi / 0.0254));
@@ -93,8 +89,8 @@ void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, 
       QPainter painter(&image);
       draw_stack(painter, plots, area, weights);
     }
-    if (!image.save(&bytes, "PNG")) throw InvalidInput(path + ": encoding the PNG failed");
-  } else if (ext == "svg") {
+    if (!image.save(&bytes, "PNG")) throw InvalidInput("encoding the PNG failed");
+  } else if (format == "svg") {
     QSvgGenerator gen;
     gen.setOutputDevice(&bytes);
     gen.setSize(QSize(size.width, size.height));
@@ -113,7 +109,18 @@ void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, 
   }
   bytes.close();
   const QByteArray& data = bytes.data();
-  io::write_text_atomically(path, std::string_view(data.constData(), std::size_t(data.size())));
+  return std::string(data.constData(), std::size_t(data.size()));
+}
+
+void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, const FigureSize& size,
+                   const std::vector<int>& weights) {
+  const std::string ext = io::extension_of(path);
+  require(ext == "png" || ext == "svg" || ext == "pdf", path,
+          (ext.empty() ? std::string("no file extension") : "unknown figure format '." + ext + "'") +
+              " (expected .png, .svg or .pdf)");
+  // Rendered into memory first: Qt's painters drop write errors silently, so the bytes are written (and every
+  // write checked) by the atomic writer.
+  io::write_text_atomically(path, render_figure(plots, ext, size, weights));
 }
 
 }  // namespace ambstudio::widgets

@@ -18,6 +18,11 @@ struct FigureSize {
 /// Renders `plots` top to bottom, with heights in proportion to `weights` (equal if empty), into `path`;
 /// the format follows the extension (.png, .svg, .pdf). Throws ambstudio::InvalidInput for another
 /// extension or an unwritable path. `path` is the file system's name, byte for byte (not necessarily UTF-8).
+/// The same figure's bytes in memory, `format` one of "png", "svg", "pdf" (for pages that embed figures, e.g.
+/// the HTML report's base64 PNGs). Throws ambstudio::InvalidInput for a bad size or format.
+std::string render_figure(const std::vector<QwtPlot*>& plots, const std::string& format, const FigureSize& size,
+                          const std::vector<int>& weights = {});
+
 void export_figure(const std::vector<QwtPlot*>& plots, const std::string& path, const FigureSize& size,
                    const std::vector<int>& weights = {});
 

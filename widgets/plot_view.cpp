@@ -45,6 +45,10 @@ void PlotView::export_image(const std::string& path, const FigureSize& size) con
   export_figure(plots(), path, size, plot_weights());
 }
 
+std::string PlotView::render_image(const std::string& format, const FigureSize& size) const {
+  return render_figure(plots(), format, size, plot_weights());
+}
+
 void PlotView::export_data(const std::string& path) const {
   require(io::extension_of(path) == "csv", path, "plot data is written as CSV (expected a .csv file name)");
   const std::vector<QwtPlot*> stack = plots();

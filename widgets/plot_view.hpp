@@ -26,6 +26,8 @@ class PlotView : public QWidget {
   void reset_view();
   /// The plots as shown (zoom included), stacked, as PNG, SVG or PDF (export_figure).
   void export_image(const std::string& path, const FigureSize& size) const;
+  /// The same image's bytes in memory ("png", "svg" or "pdf"; render_figure).
+  std::string render_image(const std::string& format, const FigureSize& size) const;
   /// Every curve's samples as plotted, as CSV: one row per sample "curve,x,y", the curves numbered from 1 and
   /// named, with their axes and units, in the comment lines before the header (io::read_csv reads it back).
   /// Throws ambstudio::InvalidInput for another extension than .csv or an unwritable path.
