@@ -6,10 +6,12 @@ find_package(CLI11 REQUIRED)
 # `--version` and the window title.
 add_compile_definitions(AMBSTUDIO_VERSION="${PROJECT_VERSION}")
 
-# The LTI read-out shared by `ambstudio-cli lti` and the GUI's model properties (no Qt).
-add_library(ambstudio_reports common/lti_report.cpp)
+# What the command line and the GUI share, no Qt: the LTI read-out (`ambstudio-cli lti`, the model properties)
+# and the discrepancy task (`ambstudio-cli discrepancy`, the Residual → effect dock).
+add_library(ambstudio_reports common/lti_report.cpp common/discrepancy_task.cpp)
 target_include_directories(ambstudio_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti nlohmann_json::nlohmann_json PRIVATE ambstudio::core)
+target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti ambstudio::discrepancy ambstudio::ident ambstudio::io ambstudio::jobs
+                      nlohmann_json::nlohmann_json PRIVATE ambstudio::core)
 
 # Command-line commands, as a library so that tests can run them in-process too.
 add_library(ambstudio_cli_commands
@@ -41,8 +43,15 @@ endif()
 
 set(CMAKE_AUTOMOC ON)
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets)
+# Report pages with figures rendered headless through the widgets (the discrepancy report's HTML), shared by
+# `figure`, `discrepancy --report` and the GUI.
+add_library(ambstudio_report_pages common/discrepancy_page.cpp)
+target_include_directories(ambstudio_report_pages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ambstudio_report_pages PUBLIC ambwidgets nlohmann_json::nlohmann_json
+                      PRIVATE ambstudio::core ambstudio::discrepancy Qt5::Widgets)
+set_target_properties(ambstudio_report_pages PROPERTIES CXX_STANDARD 17)
 target_sources(ambstudio_cli_commands PRIVATE cli/figure_command.cpp)
-target_link_libraries(ambstudio_cli_commands PRIVATE ambwidgets)
+target_link_libraries(ambstudio_cli_commands PRIVATE ambwidgets ambstudio_report_pages)
 target_link_libraries(ambstudio-cli PRIVATE Qt5::Widgets)
 
 # GUI pieces shared by the executable and the GUI tests.

@@ -1,99 +1,84 @@
 // `ambstudio-cli discrepancy`: the residual between a model and measured data, traced to the effects the model
 // lacks (engine/discrepancy, issue 12; DESIGN.md command-line contract; options and keys in app/README.md).
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
+#include "app/common/discrepancy_task.hpp"
 #include "core/errors.hpp"
 #include "discrepancy/discrepancy_analysis.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "io/time_series.hpp"
+#ifndef AMBSTUDIO_NO_FIGURES
+#include "app/common/discrepancy_page.hpp"
+#include "widgets/headless_application.hpp"
+#endif
 
 namespace ambstudio::cli {
 namespace {
 
 struct DiscrepancyArgs {
-  std::string data, model, out, augmented, estimate, validate, method = "pem", order = "auto", focus = "simulation";
+  std::string data, model, out, augmented, html, estimate, validate, method = "pem", order = "auto", focus = "simulation";
   std::vector<std::string> inputs, outputs, effects;
   double rate = 0, split = 0.5;
   discrepancy::DiscrepancyOptions options;
 };
 
-std::string percent(double nrmse) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f %%", 100 * nrmse);
-  return buf;
-}
-
-std::string errors_text(const discrepancy::ErrorMeasures& e, const std::vector<std::string>& outputs) {
-  std::string t;
-  for (size_t i = 0; i < outputs.size(); ++i) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s NRMSE %s (RMS %.4g)", outputs[i].c_str(), percent(e.nrmse[Eigen::Index(i)]).c_str(),
-                  e.rms[Eigen::Index(i)]);
-    t += (i ? ", " : "") + std::string(buf);
-  }
-  return t;
-}
-
-std::string text_of(const discrepancy::DiscrepancyResult& r) {
-  std::string t = "model: " + r.model_source + "\nbaseline (validation " + ident::sample_range_text(r.split.validation) +
-                  "): " + errors_text(r.baseline, r.output_names);
-  for (const discrepancy::FoundEffect& e : r.effects) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " (NRMSE × %.3g)", e.gain);
-    t += "\n+ " + e.name + " at " + e.where + buf + ": " + e.params.dump();
-  }
-  if (r.effects.empty()) t += "\nno effect found";
-  t += "\nfinal: " + errors_text(r.final, r.output_names) + "\nstopped: " + r.stop_reason;
-  return t;
-}
-
-/// The summary on stdout: the report without its signatures and traces (the --out file has them).
-nlohmann::json summary_of(nlohmann::json report) {
-  for (const char* k : {"signature_before", "signature_after", "validation_traces", "augmented_model"}) report.erase(k);
-  return report;
+// Every destination is checked before the analysis runs and before the first file is written (its folder
+// exists, it is no directory or device), so that a bad third path does not leave the first file behind.
+void check_destinations(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths)
+    if (!p.empty()) io::discard_temporary(io::temporary_path_beside(p));
 }
 
 CommandResult run_discrepancy(const DiscrepancyArgs& a) {
+  check_destinations({a.out, a.augmented, a.html});
   io::ReadOptions ro;
   ro.rate_hz = a.rate;
-  const ident::IdentificationData data = ident::data_from_record(io::read_time_series(a.data, ro), a.inputs, a.outputs);
-  const ident::DataSplit split = a.estimate.empty()
-                                     ? ident::split_by_fraction(data.samples(), a.split)
-                                     : ident::DataSplit{ident::parse_sample_range(a.estimate, "--estimate"),
-                                                        ident::parse_sample_range(a.validate, "--validate")};
-  ident::check_split(split, data.samples());
-  std::optional<lti::StateSpace> model;
-  if (!a.model.empty()) model = io::read_model(a.model);
-  discrepancy::DiscrepancyOptions o = a.options;
-  o.effects = a.effects;
-  o.method = ident::method_from_string(a.method);
-  o.order = a.order == "auto" ? 0 : std::stoi(a.order);
-  o.focus = a.focus == "simulation" ? ident::PemFocus::Simulation : ident::PemFocus::Prediction;
-  o.progress = [](double f, const std::string& m) { show_progress(std::cerr, m, f); };
-  o.cancel = polled_interrupt_token();
-  const discrepancy::DiscrepancyResult res = discrepancy::analyse_discrepancy(data, split, model, o);
+  reports::DiscrepancyTask task;
+  task.record = std::make_shared<const io::TimeSeries>(io::read_time_series(a.data, ro));
+  task.data_name = a.data;
+  task.inputs = a.inputs;
+  task.outputs = a.outputs;
+  if (!a.estimate.empty())
+    task.split = ident::DataSplit{ident::parse_sample_range(a.estimate, "--estimate"), ident::parse_sample_range(a.validate, "--validate")};
+  task.fraction = a.split;
+  if (!a.model.empty()) task.model = std::make_shared<const lti::StateSpace>(io::read_model(a.model)), task.model_name = a.model;
+  task.options = a.options;
+  task.options.effects = a.effects;
+  task.options.method = ident::method_from_string(a.method);
+  task.options.order = a.order == "auto" ? 0 : std::stoi(a.order);
+  task.options.focus = a.focus == "simulation" ? ident::PemFocus::Simulation : ident::PemFocus::Prediction;
+  const reports::DiscrepancyRun run = reports::run_discrepancy(
+      task, [](double f, const std::string& m) { show_progress(std::cerr, m, f); }, polled_interrupt_token());
 
-  nlohmann::json report = discrepancy::report_to_json(res);
-  report["data"] = a.data;
-  report["model_file"] = a.model.empty() ? nlohmann::json() : nlohmann::json(a.model);
   CommandResult r;
-  r.summary = summary_of(report);
+  r.summary = reports::discrepancy_summary(run.report);
   require_finite_summary(r.summary);
-  r.text = text_of(res);
+  r.text = reports::discrepancy_text(run.result);
+  // Everything is formed before the first file is written: a page that fails to render leaves no report.
+  std::string html;
+#ifndef AMBSTUDIO_NO_FIGURES
+  if (!a.html.empty()) {
+    widgets::ensure_gui_application();
+    html = reports::discrepancy_html(run.report, a.html);
+  }
+#endif
   if (!a.out.empty()) {
-    io::write_text_atomically(a.out, report.dump(2) + "\n");
+    io::write_text_atomically(a.out, run.report.dump(2) + "\n");
     r.summary["out"] = a.out, r.text += "\nwrote " + a.out;
   }
   if (!a.augmented.empty()) {
-    io::write_text_atomically(a.augmented, discrepancy::augmented_model_to_json(res.model).dump(2) + "\n");
+    io::write_text_atomically(a.augmented, discrepancy::augmented_model_to_json(run.result.model).dump(2) + "\n");
     r.summary["augmented_model"] = a.augmented, r.text += "\nwrote " + a.augmented;
+  }
+  if (!a.html.empty()) {
+    io::write_text_atomically(a.html, html);
+    r.summary["report"] = a.html, r.text += "\nwrote " + a.html;
   }
   return r;
 }
@@ -137,7 +122,23 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   cmd->add_option("--augmented-model", a->augmented,
                   "Write the augmented model (JSON, format ambstudio.augmented_model/1) to FILE")
       ->check(non_empty());
-  cmd->callback([a, set_action] { set_action([a] { return run_discrepancy(*a); }); });
+  auto* report = cmd->add_option("--report", a->html,
+                                 "Write a self-contained HTML page (figures embedded) of the report to FILE.html")
+                     ->check(non_empty())
+                     ->check([](const std::string& v) {
+                       const std::string ext = io::extension_of(v);
+                       return ext == "html" || ext == "htm" ? std::string() : "expected a .html file name, got '" + v + "'";
+                     });
+  cmd->callback([a, set_action, report] {
+#ifdef AMBSTUDIO_NO_FIGURES
+    // The engine-only build has no Qt to draw the page's figures with.
+    if (report->count() > 0)
+      throw CLI::ValidationError("--report", "this build has no figures (engine-only, without Qt): HTML reports need the full build");
+#else
+    (void)report;
+#endif
+    set_action([a] { return run_discrepancy(*a); });
+  });
 }
 
 }  // namespace ambstudio::cli

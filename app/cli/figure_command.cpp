@@ -6,11 +6,14 @@
 // weights (from an ETFE file: its magnitude, the peak curve and the weights of both fitters, figures 4.6–4.8);
 // diagnose (from a report of `ambstudio-cli diagnose --out`: windowed gain (3.9) and run test, section 3.1).
 // singular-values, compare, residuals (from a diagnostics file of `ambstudio-cli identify --diagnostics`).
+// discrepancy-spectrum, discrepancy-correlations, discrepancy-traces (from a report of `ambstudio-cli
+// discrepancy --out`: the residual before and after the effects found, app/common/discrepancy_page.hpp).
 #include <CLI/CLI.hpp>
 #include <memory>
 
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
+#include "app/common/discrepancy_page.hpp"
 #include "core/errors.hpp"
 #include "amb/force_surface.hpp"
 #include "fagraph/excitation_evaluation.hpp"
@@ -240,6 +243,22 @@ CommandResult identification_figure(const FigureArgs& a) {
   return r;
 }
 
+// The residual before and after the effects of a discrepancy report (widgets/discrepancy_plots.hpp).
+CommandResult discrepancy_figure(const FigureArgs& a) {
+  const reports::DiscrepancyReport report =
+      reports::read_discrepancy_report(io::parse_json_text(io::read_text_file(a.from), a.from), a.from);
+  const std::unique_ptr<widgets::PlotView> plot =
+      reports::discrepancy_figure(reports::discrepancy_figure_kind(a.kind), report.figures);
+  plot->resize(a.size.width, a.size.height);
+  plot->export_image(a.out, a.size);
+  CommandResult r;
+  r.summary = {{"out", a.out},        {"width", a.size.width},          {"height", a.size.height},
+               {"kind", a.kind},      {"outputs", report.outputs},      {"effects", report.figures.effects},
+               {"plots", plot->plots().size()}};
+  r.text = "wrote " + a.out;
+  return r;
+}
+
 CommandResult bode_figure(const FigureArgs& a) {
   const lti::StateSpace model = io::read_model(a.from);
   auto [fmin, fmax] = widgets::default_frequency_range(model);
@@ -297,10 +316,12 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
   auto args = std::make_shared<FigureArgs>();
   auto* cmd = app.add_subcommand("figure", "Render a figure headless (PNG, SVG or PDF)");
   cmd->add_option("kind", args->kind, "Figure kind")->required()->check(CLI::IsMember({"bode", "timeseries", "orbit", "force-surface", "fagraph", "montecarlo", "mu", "weights",
-                                                                                 "diagnose", "singular-values", "compare", "residuals"}));
+                                                                                 "diagnose", "singular-values", "compare", "residuals",
+                                                                                 "discrepancy-spectrum", "discrepancy-correlations", "discrepancy-traces"}));
   auto* from = cmd->add_option("--from", args->from, "Input: bode a state-space model JSON; timeseries, orbit a record .csv/.mat; fagraph a graph JSON; "
                                 "montecarlo, mu a result JSON; diagnose a report of diagnose --out; weights an ETFE .csv/.mat (frequency_hz and magnitude, or re and im); "
-                                "singular-values, compare, residuals a diagnostics JSON (identify --diagnostics)")
+                                "singular-values, compare, residuals a diagnostics JSON (identify --diagnostics); "
+                                "discrepancy-spectrum, discrepancy-correlations, discrepancy-traces a report of discrepancy --out")
                    ->check(non_empty());
   cmd->add_option("--out", args->out, "Output file .png, .svg or .pdf (force-surface: .png)")->required()->check(non_empty());
   cmd->add_option("--width", args->size.width, "Width in pixels")->capture_default_str()->check(CLI::Range(50, 20000));
@@ -362,6 +383,7 @@ void add_figure_command(CLI::App& app, std::function<void(std::function<CommandR
       if (args->kind == "diagnose") return diagnose_figure(*args);
       if (args->kind == "singular-values" || args->kind == "compare" || args->kind == "residuals")
         return identification_figure(*args);
+      if (args->kind.rfind("discrepancy-", 0) == 0) return discrepancy_figure(*args);
       return args->kind == "bode" ? bode_figure(*args) : record_figure(*args);
     });
   });

@@ -43,6 +43,11 @@ Outcome evaluate(const Case& c, const std::map<std::string, std::string>& files,
     o.skipped = "this build's CLI has no figure command (engine-only build)";
     return o;
   }
+  // `discrepancy --report` draws its page's figures with Qt: the engine-only CLI refuses it (exit 2).
+  if (config().no_figures && std::find(c.args.begin(), c.args.end(), "--report") != c.args.end()) {
+    o.skipped = "this build's CLI draws no HTML report (engine-only build)";
+    return o;
+  }
   if (config().no_memlimit && c.memlimit_mb > 0) {
     o.skipped = "needs an address-space limit, which the sanitizer runtime cannot run under";
     return o;
