@@ -79,12 +79,13 @@ add_library(ambstudio_gui
   gui/montecarlo_panel.cpp
   gui/identify_amb_panel.cpp
   gui/diagnosis_panel.cpp
+  gui/discrepancy_panel.cpp
 )
 target_include_directories(ambstudio_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_gui
   PUBLIC ambwidgets ambstudio::amb ambstudio::fagraph ambstudio::ident ambstudio::jobs ambstudio::mu ambstudio::pipeline
-         ambstudio::uncertainty ambstudio::validate Qt5::Widgets
-  PRIVATE ambstudio_reports ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
+         ambstudio::uncertainty ambstudio::validate ambstudio::discrepancy ambstudio_reports ambstudio_report_pages Qt5::Widgets
+  PRIVATE ambstudio::core ambstudio::io ambstudio::signals ambstudio::spectral)
 
 add_executable(ambstudio gui/gui_main.cpp)
 target_link_libraries(ambstudio PRIVATE ambstudio_gui)

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <sstream>
 
+#include "app/common/discrepancy_page.hpp"
+#include "app/common/discrepancy_task.hpp"
 #include "core/errors.hpp"
+#include "discrepancy/discrepancy_analysis.hpp"
 #include "core/message_text.hpp"
 #include "lti/interconnect.hpp"
 #include "mu/mu_json.hpp"
@@ -204,14 +207,17 @@ void check_analysis_result(const json& result, const std::string& where) {
   else if (format == kWeightStudyFormat) read_weight_study(result, where);
   else if (format == validate::kMonteCarloFormat) validate::result_from_json(result, where);
   else if (format == ident::kDiagnosisFormat) ident::diagnosis_from_json(result, where);
+  else if (format == discrepancy::kReportFormat) reports::read_discrepancy_report(result, where);
   else
     throw InvalidInput(where + ": format: expected \"ambstudio.mu/1\", \"" + kWeightStudyFormat + "\", \"" +
-                       validate::kMonteCarloFormat + "\" or \"" + ident::kDiagnosisFormat + "\", got \"" + format + "\"");
+                       validate::kMonteCarloFormat + "\", \"" + ident::kDiagnosisFormat + "\" or \"" +
+                       discrepancy::kReportFormat + "\", got \"" + format + "\"");
 }
 
 json analysis_properties(const json& result) {
   if (result.value("format", "") == validate::kMonteCarloFormat)
     return validate::summary_to_json(validate::result_from_json(result, "result"));
+  if (result.value("format", "") == discrepancy::kReportFormat) return reports::discrepancy_summary(result);
   json j = result;
   for (const char* key : {"frequency_hz", "upper", "lower", "refined", "magnitude", "worst_perturbation"}) j.erase(key);
   return j;

@@ -1,9 +1,12 @@
 #include "app/gui/analysis_views.hpp"
 
 #include <QLabel>
+#include <QTabWidget>
 #include <QVBoxLayout>
 
+#include "app/common/discrepancy_page.hpp"
 #include "app/gui/analysis_tasks.hpp"
+#include "discrepancy/discrepancy_analysis.hpp"
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
@@ -85,6 +88,7 @@ AnalysisView* AnalysisView::of(const json& result, const std::string& where) {
   if (format == kWeightStudyFormat) return new WeightsView(result);
   if (format == validate::kMonteCarloFormat) return new MonteCarloView(result);
   if (format == ident::kDiagnosisFormat) return new DiagnosisView(result);
+  if (format == discrepancy::kReportFormat) return new DiscrepancyView(result);
   return new MuView(result);
 }
 
@@ -242,5 +246,57 @@ void DiagnosisView::export_data(const std::string& path) const {
   }
   io::write_text_atomically(path, text);
 }
+
+// ---- DiscrepancyView ----
+
+DiscrepancyView::DiscrepancyView(const json& result, QWidget* parent) : AnalysisView(parent), tabs_(new QTabWidget) {
+  layout_->addWidget(tabs_, 1);
+  set_result(result);
+}
+
+namespace {
+// "V2: NRMSE 19.1 % → 1.81 % (RMS 0.0086 → 0.00082 V)" per output, then the effects and the stop reason.
+QString report_text(const reports::DiscrepancyReport& r) {
+  QStringList lines;
+  lines << QString("%1, validation %2: model %3")
+               .arg(QString::fromStdString(r.data.empty() ? std::string("data") : r.data), QString::fromStdString(r.validate),
+                    QString::fromStdString(r.model));
+  for (std::size_t i = 0; i < r.outputs.size(); ++i)
+    lines << QString("%1: NRMSE %2 % \u2192 %3 % (RMS %4 \u2192 %5%6)")
+                 .arg(QString::fromStdString(r.outputs[i]))
+                 .arg(100 * r.baseline.nrmse[i], 0, 'f', 2)
+                 .arg(100 * r.final.nrmse[i], 0, 'f', 2)
+                 .arg(number(r.baseline.rms[i]), number(r.final.rms[i]))
+                 .arg(r.output_units[i].empty() ? QString() : " " + QString::fromStdString(r.output_units[i]));
+  QStringList effects;
+  for (const auto& e : r.effects)
+    effects << QString("%1 at %2 (NRMSE \u00d7 %3)").arg(QString::fromStdString(e.name), QString::fromStdString(e.where), number(e.gain, 3));
+  lines << (effects.isEmpty() ? QString("No effect found") : "Effects: " + effects.join(", "));
+  lines << "Stopped: " + QString::fromStdString(r.stop_reason);
+  return lines.join("\n");
+}
+}  // namespace
+
+void DiscrepancyView::set_result(const json& result) {
+  const reports::DiscrepancyReport r = reports::read_discrepancy_report(result, "discrepancy report");
+  const int shown = tabs_->currentIndex();
+  while (tabs_->count() > 0) {
+    QWidget* w = tabs_->widget(0);
+    tabs_->removeTab(0);
+    delete w;
+  }
+  const char* titles[3] = {"Residual spectrum", "Correlations", "Validation traces"};
+  for (int k = 0; k < 3; ++k)
+    tabs_->addTab(reports::discrepancy_figure(reports::DiscrepancyFigure(k), r.figures).release(), titles[k]);
+  tabs_->setCurrentIndex(std::max(shown, 0));
+  text_->setText(report_text(r));
+  result_ = result;
+}
+
+widgets::PlotView* DiscrepancyView::current() const { return static_cast<widgets::PlotView*>(tabs_->currentWidget()); }
+
+std::vector<QwtPlot*> DiscrepancyView::figure_plots() const { return current()->plots(); }
+std::vector<int> DiscrepancyView::figure_weights() const { return current()->plot_weights(); }
+void DiscrepancyView::export_data(const std::string& path) const { current()->export_data(path); }
 
 }  // namespace ambstudio::gui

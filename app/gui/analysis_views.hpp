@@ -8,12 +8,15 @@
 //    (widgets::MonteCarloPlot), under the estimate and its 95 % Clopper–Pearson interval.
 //  - DiagnosisView (ambstudio.diagnosis/1): "Is this data LTI?" — the verdicts and the numbers behind them
 //    over the windowed gain and the run test (widgets::DiagnosisPlot).
+//  - DiscrepancyView (ambstudio.discrepancy/1): residual → effect — the errors before and after and the effects
+//    found over tabs of the residual spectrum, correlations and validation traces (widgets/discrepancy_plots.hpp).
 // Each can be shown a new result of its format (a re-fit at another tolerance redraws the open view).
 #include <nlohmann/json.hpp>
 
 #include "app/gui/result_views.hpp"
 
 class QLabel;
+class QTabWidget;
 class QVBoxLayout;
 
 namespace ambstudio::widgets {
@@ -21,6 +24,7 @@ class MuPlot;
 class WeightPlot;
 class MonteCarloPlot;
 class DiagnosisPlot;
+class PlotView;
 }
 
 namespace ambstudio::gui {
@@ -102,6 +106,24 @@ class DiagnosisView : public AnalysisView {
  private:
   nlohmann::json result_;
   widgets::DiagnosisPlot* plot_;
+};
+
+class DiscrepancyView : public AnalysisView {
+  Q_OBJECT
+ public:
+  explicit DiscrepancyView(const nlohmann::json& result, QWidget* parent = nullptr);
+  void set_result(const nlohmann::json& result) override;
+  /// The plots of the tab shown (spectrum, correlations or traces).
+  std::vector<QwtPlot*> figure_plots() const override;
+  std::vector<int> figure_weights() const override;
+  /// CSV of the tab shown: every curve's samples (widgets::PlotView::export_data).
+  void export_data(const std::string& path) const override;
+  QTabWidget* tabs() const { return tabs_; }
+
+ private:
+  widgets::PlotView* current() const;
+  nlohmann::json result_;
+  QTabWidget* tabs_;
 };
 
 }  // namespace ambstudio::gui

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "amb/simulation_request.hpp"
+#include "app/common/discrepancy_task.hpp"
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/job_runner.hpp"
 #include "app/gui/project_model.hpp"
@@ -35,6 +36,7 @@ class MonteCarloPanel;
 class AmbChainPanel;
 struct AmbChainTask;
 class DiagnosisPanel;
+class DiscrepancyPanel;
 struct IdentificationTask;
 class GraphView;
 
@@ -117,6 +119,12 @@ class MainWindow : public QMainWindow {
   int run_diagnosis(const DiagnosisTask& task);
   DiagnosisPanel* diagnosis_panel() const { return diagnosis_panel_; }
   QDockWidget* diagnosis_dock() const { return diagnosis_dock_; }
+  /// Residual → effect (engine/discrepancy, issue 12) as a job with progress and cancel, followed in its dock:
+  /// an Analysis entry (format ambstudio.discrepancy/1) under Results whose view opens, and the dock shows
+  /// the errors, effects, hypotheses and plots. Returns the job id.
+  int run_discrepancy(const reports::DiscrepancyTask& task);
+  DiscrepancyPanel* discrepancy_panel() const { return discrepancy_panel_; }
+  QDockWidget* discrepancy_dock() const { return discrepancy_dock_; }
   /// The one-button start: a short stepped-sine sweep on the bundled self-sensing bearing.
   int quick_start();
 
@@ -202,6 +210,8 @@ class MainWindow : public QMainWindow {
   QDockWidget *mu_dock_ = nullptr, *weights_dock_ = nullptr, *montecarlo_dock_ = nullptr;
   DiagnosisPanel* diagnosis_panel_ = nullptr;
   QDockWidget* diagnosis_dock_ = nullptr;
+  DiscrepancyPanel* discrepancy_panel_ = nullptr;
+  QDockWidget* discrepancy_dock_ = nullptr;
   int analyses_ = 0;
   int weights_entry_ = 0;  ///< the last weights result, which a tolerance change re-fits
   int retune_job_ = 0;     ///< the re-fit running, if any

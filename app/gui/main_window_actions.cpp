@@ -167,6 +167,8 @@ void MainWindow::build_menus() {
                                      "and its R\u00b2 against the simulator (sections 3.4, 5.1)", amb_chain_dock_},
       {"Is this data &LTI?\u2026", "Run test (stationarity), R\u00b2 and gain measures (linearity) of a data set, before "
                                    "identifying anything (section 3.1)", diagnosis_dock_},
+      {"&Residual \u2192 effect\u2026", "Trace the residual between a model and measured data to the effects the model "
+                                       "lacks, and the error before and after (issue 12)", discrepancy_dock_},
       {"", "", nullptr},
       {"&\u03bc analysis\u2026", "Mixed \u03bc bounds, stability margin and exact real-parameter margin of an uncertain loop "
                                  "(appendix C, chapter 5)", mu_dock_},

@@ -2,10 +2,12 @@
 // runs as jobs that deliver Analysis entries (analysis_tasks.hpp computes, analysis_views.hpp draws).
 #include <QDockWidget>
 #include <QFileInfo>
+#include <QScrollArea>
 
 #include "amb/system_parameters.hpp"
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/diagnosis_panel.hpp"
+#include "app/gui/discrepancy_panel.hpp"
 #include "app/gui/identify_amb_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
@@ -82,7 +84,31 @@ void MainWindow::build_analysis_panels() {
   diagnosis_panel_ = new DiagnosisPanel(project_);
   diagnosis_dock_ = add_panel("Is this data LTI?", "diagnosis_panel", diagnosis_panel_, Qt::RightDockWidgetArea);
   connect(diagnosis_panel_, &DiagnosisPanel::run_requested, this, &MainWindow::run_diagnosis);
-  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, amb_chain_dock_, diagnosis_dock_})
+  discrepancy_panel_ = new DiscrepancyPanel(project_);
+  // Scrolled: the form, the result tables and the plots' tabs together are taller than a laptop screen allows
+  // a dock, and a dock's minimum height would push the window's bottom docks off the screen.
+  auto* discrepancy_scroll = new QScrollArea;
+  discrepancy_scroll->setWidget(discrepancy_panel_);
+  discrepancy_scroll->setWidgetResizable(true);
+  discrepancy_scroll->setFrameShape(QFrame::NoFrame);
+  discrepancy_dock_ = add_panel("Residual \u2192 effect", "discrepancy_panel", discrepancy_scroll, Qt::RightDockWidgetArea);
+  connect(discrepancy_panel_, &DiscrepancyPanel::run_requested, this, &MainWindow::run_discrepancy);
+  connect(discrepancy_panel_, &DiscrepancyPanel::cancel_requested, jobs_, &JobRunner::cancel);
+  connect(discrepancy_panel_, &DiscrepancyPanel::model_requested, this,
+          [this](std::shared_ptr<const lti::StateSpace> model, const QString& name) {
+            const QString left_out = QString::fromStdString(model->meta.count("left_out") ? model->meta.at("left_out") : "");
+            const int id = project_->add(std::move(*model_entry(name, "residual \u2192 effect", *model, {{"left_out", left_out.toStdString()}})));
+            set_modified(true);
+            open_entry(id);
+            log(QString("%1 added to Models (not in it: %2)").arg(name, left_out));
+          });
+  // The dock follows its own job: progress, and how it ended (a success shows through show_result).
+  connect(jobs_, &JobRunner::progress, discrepancy_panel_, &DiscrepancyPanel::job_progress);
+  connect(jobs_, &JobRunner::finished, discrepancy_panel_, [this](int id, const QString&) { discrepancy_panel_->job_ended(id, {}); });
+  connect(jobs_, &JobRunner::cancelled, discrepancy_panel_, [this](int id) { discrepancy_panel_->job_ended(id, "Cancelled."); });
+  connect(jobs_, &JobRunner::failed, discrepancy_panel_,
+          [this](int id, const QString& e) { discrepancy_panel_->job_ended(id, "Failed: " + e); });
+  for (QDockWidget* dock : {mu_dock_, weights_dock_, montecarlo_dock_, amb_chain_dock_, diagnosis_dock_, discrepancy_dock_})
     dock->hide();  // the Analysis menu shows them
 }
 
@@ -226,6 +252,42 @@ int MainWindow::run_diagnosis(const DiagnosisTask& task) {
                                    open_entry(id);
                                  }};
   });
+}
+
+namespace {
+
+QString discrepancy_message(const QString& name, const nlohmann::json& r) {
+  QStringList outputs, effects;
+  for (const auto& o : r["outputs"]) {
+    const std::string n = o.get<std::string>();
+    outputs << QString("%1 NRMSE %2 % \u2192 %3 %")
+                   .arg(QString::fromStdString(n))
+                   .arg(100 * r["baseline"]["nrmse"][n].get<double>(), 0, 'f', 2)
+                   .arg(100 * r["final"]["nrmse"][n].get<double>(), 0, 'f', 2);
+  }
+  for (const auto& e : r["effects"]) effects << QString::fromStdString(e["name"].get<std::string>());
+  return QString("%1: %2; %3").arg(name, outputs.join(", "), effects.isEmpty() ? QString("no effect found") : "with " + effects.join(", "));
+}
+
+}  // namespace
+
+int MainWindow::run_discrepancy(const reports::DiscrepancyTask& task) {
+  const QString data = QString::fromStdString(task.data_name);
+  const QString name = QString("residual \u2192 effect %1 %2").arg(data).arg(++analyses_);
+  const int id = jobs_->start("residual \u2192 effect of " + data, [this, task, name, data](const jobs::ProgressCallback& progress,
+                                                                                         const jobs::CancellationToken& cancel) {
+    nlohmann::json report = reports::run_discrepancy(task, progress, cancel).report;
+    const QString message = discrepancy_message(name, report);
+    auto entry = analysis_entry(name, data, report);
+    return JobRunner::Completion{message, [this, entry, report = std::move(report)] {
+                                   discrepancy_panel_->show_result(report);
+                                   const int added = project_->add(std::move(*entry));
+                                   set_modified(true);
+                                   open_entry(added);
+                                 }};
+  });
+  discrepancy_panel_->job_started(id);
+  return id;
 }
 
 }  // namespace ambstudio::gui
