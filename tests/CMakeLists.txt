@@ -78,6 +78,7 @@ if(NOT AMBSTUDIO_ENGINE_ONLY)
     qt/test_main_window.cpp
     qt/test_analysis_docks.cpp
     qt/test_diagnosis_dock.cpp
+    qt/test_discrepancy.cpp
   )
   set_target_properties(qt_tests PROPERTIES CXX_STANDARD 17)
   find_package(OSMesa REQUIRED)
