@@ -78,6 +78,7 @@ add_library(ambstudio_gui
   gui/weights_panel.cpp
   gui/montecarlo_panel.cpp
   gui/identify_amb_panel.cpp
+  gui/data_choice.cpp
   gui/diagnosis_panel.cpp
   gui/discrepancy_panel.cpp
 )

@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "app/common/discrepancy_page.hpp"
+#include "app/gui/data_choice.hpp"
 #include "app/gui/form_problems.hpp"
 #include "app/gui/identify_panel.hpp"
 #include "app/gui/project_model.hpp"
@@ -173,41 +174,12 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
 
 // Data sets then simulations, and the project's models after "none"; the choices are kept where they exist.
 void DiscrepancyPanel::list_entries() {
-  const int chosen_data = data_->currentData().toInt(), chosen_model = model_->currentData().toInt();
-  {
-    const QSignalBlocker block_data(data_), block_model(model_);
-    data_->clear();
-    for (EntryKind kind : {EntryKind::DataSet, EntryKind::Simulation})
-      for (int id : project_->ids(kind)) {
-        data_->addItem(project_->entry(id)->name, id);
-        if (id == chosen_data) data_->setCurrentIndex(data_->count() - 1);
-      }
-    model_->clear();
-    model_->addItem("none: fit one (PEM)", 0);
-    for (int id : project_->ids(EntryKind::Model))
-      if (project_->entry(id)->model) {
-        model_->addItem(project_->entry(id)->name, id);
-        if (id == chosen_model) model_->setCurrentIndex(model_->count() - 1);
-      }
-  }
-  if (data_->currentData().toInt() != chosen_data) take_roles();
+  if (list_data_and_models(*project_, data_, model_, "none: fit one (PEM)")) take_roles();
   check();
 }
 
 void DiscrepancyPanel::take_roles() {
-  const ProjectEntry* e = project_->entry(data_->currentData().toInt());
-  std::vector<std::string> in, out;
-  if (e && e->kind == EntryKind::DataSet) in = e->inputs, out = e->outputs;
-  if (e && e->kind == EntryKind::DataSet && in.empty() && out.empty() && e->record && !e->record->names.empty()) {
-    in = {e->record->names.front()};
-    out.assign(e->record->names.begin() + 1, e->record->names.end());
-  }
-  if (e && e->kind == EntryKind::Simulation) in = {"u_x", "u_y"}, out = {"x", "y"};
-  QStringList i, o;
-  for (const auto& s : in) i << q(s);
-  for (const auto& s : out) o << q(s);
-  inputs_->setText(i.join(", "));
-  outputs_->setText(o.join(", "));
+  show_default_roles(project_->entry(data_->currentData().toInt()), inputs_, outputs_);
   check();
 }
 

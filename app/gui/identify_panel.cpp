@@ -9,6 +9,7 @@
 #include <QSpinBox>
 #include <algorithm>
 
+#include "app/gui/data_choice.hpp"
 #include "app/gui/form_problems.hpp"
 #include "app/gui/project_model.hpp"
 
@@ -62,36 +63,13 @@ IdentifyPanel::IdentifyPanel(ProjectModel* project, QWidget* parent)
 
 // Data sets, then simulations (their records), by name; the choice is kept where it still exists.
 void IdentifyPanel::list_data() {
-  const int chosen = data_->currentData().toInt();
-  const QSignalBlocker block(data_);
-  data_->clear();
-  for (EntryKind kind : {EntryKind::DataSet, EntryKind::Simulation})
-    for (int id : project_->ids(kind)) {
-      data_->addItem(project_->entry(id)->name, id);
-      if (id == chosen) data_->setCurrentIndex(data_->count() - 1);
-    }
-  if (data_->currentData().toInt() != chosen) take_roles();
+  if (list_data_and_models(*project_, data_)) take_roles();
   check();
 }
 
 // The chosen data's roles: a data set's as imported; a simulation's loop inputs and positions.
 void IdentifyPanel::take_roles() {
-  const ProjectEntry* e = project_->entry(data_->currentData().toInt());
-  std::vector<std::string> in, out;
-  if (e && e->kind == EntryKind::DataSet) in = e->inputs, out = e->outputs;
-  if (e && e->kind == EntryKind::DataSet && in.empty() && out.empty() && !e->record->names.empty()) {
-    // No roles given on import: the import dialog's first guess, the first signal in and the others out.
-    in = {e->record->names.front()};
-    out.assign(e->record->names.begin() + 1, e->record->names.end());
-  }
-  if (e && e->kind == EntryKind::Simulation) in = {"u_x", "u_y"}, out = {"x", "y"};
-  auto join = [](const std::vector<std::string>& v) {
-    QStringList l;
-    for (const auto& s : v) l << QString::fromStdString(s);
-    return l.join(", ");
-  };
-  inputs_->setText(join(in));
-  outputs_->setText(join(out));
+  show_default_roles(project_->entry(data_->currentData().toInt()), inputs_, outputs_);
   check();
 }
 
