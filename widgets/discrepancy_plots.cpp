@@ -24,30 +24,8 @@ namespace {
 const QColor kBefore = curve_colour(1), kAfter = curve_colour(0);
 constexpr double kBand99 = 2.5758;  // two-sided 99 % quantile of the normal distribution
 
-QwtPlot* add_plot(QWidget* owner, QVBoxLayout* layout) {
-  auto* p = new QwtPlot(owner);
-  apply_plot_style(p);
-  p->insertLegend(new QwtLegend, QwtPlot::TopLegend);
-  layout->addWidget(p);
-  return p;
-}
 
-QVBoxLayout* stack_layout(QWidget* owner) {
-  auto* layout = new QVBoxLayout(owner);
-  layout->setContentsMargins(0, 0, 0, 0);
-  return layout;
-}
 
-QwtPlotCurve* curve(QwtPlot* plot, const QString& name, const std::vector<double>& x, const std::vector<double>& y,
-                    const QPen& pen, bool in_legend = true) {
-  auto* c = new QwtPlotCurve(name);
-  c->setItemAttribute(QwtPlotItem::Legend, in_legend);  // before attach: the legend is built then
-  c->setRenderHint(QwtPlotItem::RenderAntialiased);
-  c->setPen(pen);
-  c->setSamples(x.data(), y.data(), int(std::min(x.size(), y.size())));
-  c->attach(plot);
-  return c;
-}
 
 QwtText small_title(const QString& text) {
   QwtText t(text);

@@ -19,30 +19,8 @@
 namespace ambstudio::widgets {
 namespace {
 
-QwtPlot* add_plot(QWidget* owner, QVBoxLayout* layout, bool legend = true) {
-  auto* p = new QwtPlot(owner);
-  apply_plot_style(p);
-  if (legend) p->insertLegend(new QwtLegend, QwtPlot::TopLegend);
-  layout->addWidget(p);
-  return p;
-}
 
-QVBoxLayout* stack_layout(QWidget* owner) {
-  auto* layout = new QVBoxLayout(owner);
-  layout->setContentsMargins(0, 0, 0, 0);
-  return layout;
-}
 
-QwtPlotCurve* curve(QwtPlot* plot, const QString& name, const std::vector<double>& x, const std::vector<double>& y,
-                    const QPen& pen, bool in_legend = true) {
-  auto* c = new QwtPlotCurve(name);
-  c->setItemAttribute(QwtPlotItem::Legend, in_legend);  // before attach: the legend is built then
-  c->setRenderHint(QwtPlotItem::RenderAntialiased);
-  c->setPen(pen);
-  c->setSamples(x.data(), y.data(), int(x.size()));
-  c->attach(plot);
-  return c;
-}
 
 QwtSymbol* dot(const QColor& colour, int size) {
   return new QwtSymbol(QwtSymbol::Ellipse, QBrush(colour), QPen(colour), QSize(size, size));
