@@ -2,6 +2,7 @@
 
 #include <QSignalBlocker>
 #include <QStringList>
+#include <algorithm>
 
 namespace ambstudio::gui {
 
@@ -42,6 +43,19 @@ void show_default_roles(const ProjectEntry* e, QLineEdit* inputs, QLineEdit* out
   };
   inputs->setText(join(in));
   outputs->setText(join(out));
+}
+
+QString signal_choice_problem(const ProjectEntry* e, const std::vector<std::string>& in,
+                              const std::vector<std::string>& out) {
+  if (!e || !e->record) return "Data: import a data set or run a simulation first";
+  if (in.empty()) return "Inputs: name at least one signal";
+  if (out.empty()) return "Outputs: name at least one signal";
+  for (const auto* names : {&in, &out})
+    for (const std::string& n : *names)
+      if (std::find(e->record->names.begin(), e->record->names.end(), n) == e->record->names.end())
+        return QString("%1: the data has no signal \u201c%2\u201d").arg(names == &in ? "Inputs" : "Outputs",
+                                                                        QString::fromStdString(n));
+  return QString();
 }
 
 }  // namespace ambstudio::gui

@@ -90,18 +90,9 @@ DiagnosisTask DiagnosisPanel::task() const {
 // for the window; the engine checks the rest (NaN, constant signals, the model's sizes) and a refusal shows
 // in the jobs panel.
 void DiagnosisPanel::check() {
-  QString problem;
   const ProjectEntry* e = project_->entry(data_->currentData().toInt());
   const std::vector<std::string> in = signal_list(inputs_->text()), out = signal_list(outputs_->text());
-  if (!e || !e->record) problem = "Data: import a data set or run a simulation first";
-  else if (in.empty()) problem = "Inputs: name at least one signal";
-  else if (out.empty()) problem = "Outputs: name at least one signal";
-  if (problem.isEmpty())
-    for (const auto* names : {&in, &out})
-      for (const std::string& n : *names)
-        if (problem.isEmpty() && std::find(e->record->names.begin(), e->record->names.end(), n) == e->record->names.end())
-          problem = QString("%1: the data has no signal \u201c%2\u201d").arg(names == &in ? "Inputs" : "Outputs",
-                                                                            QString::fromStdString(n));
+  QString problem = signal_choice_problem(e, in, out);
   const long long samples = e && e->record ? e->record->samples() : 0;
   if (problem.isEmpty() && segments_->value() % 2 != 0) problem = "Segments: the run test needs an even number";
   if (problem.isEmpty() && samples / segments_->value() < 8)

@@ -221,17 +221,9 @@ reports::DiscrepancyTask DiscrepancyPanel::task() const {
 // 20 of its lags' worth of samples in each), an effect to consider; the engine checks the rest (NaN, the
 // model's signals and Ts) and a refusal shows in the status line and the jobs panel.
 void DiscrepancyPanel::check() {
-  QString problem;
   const ProjectEntry* e = project_->entry(data_->currentData().toInt());
   const std::vector<std::string> in = signal_list(inputs_->text()), out = signal_list(outputs_->text());
-  if (!e || !e->record) problem = "Data: import a data set or run a simulation first";
-  else if (in.empty()) problem = "Inputs: name at least one signal";
-  else if (out.empty()) problem = "Outputs: name at least one signal";
-  if (problem.isEmpty())
-    for (const auto* names : {&in, &out})
-      for (const std::string& n : *names)
-        if (problem.isEmpty() && std::find(e->record->names.begin(), e->record->names.end(), n) == e->record->names.end())
-          problem = QString("%1: the data has no signal \u201c%2\u201d").arg(names == &in ? "Inputs" : "Outputs", q(n));
+  QString problem = signal_choice_problem(e, in, out);
   if (problem.isEmpty()) {
     try {
       const reports::DiscrepancyTask t = task();

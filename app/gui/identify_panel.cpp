@@ -88,18 +88,9 @@ IdentificationTask IdentifyPanel::task() const {
 // What can be told before a run: data chosen, signals it has, at least one of each; the engine checks the
 // rest (excitation, orders) and a refusal shows in the jobs panel.
 void IdentifyPanel::check() {
-  QString problem;
   const ProjectEntry* e = project_->entry(data_->currentData().toInt());
   const IdentificationTask t = task();
-  if (!e || !e->record) problem = "Data: import a data set or run a simulation first";
-  else if (t.inputs.empty()) problem = "Inputs: name at least one signal";
-  else if (t.outputs.empty()) problem = "Outputs: name at least one signal";
-  if (problem.isEmpty())
-    for (const auto* names : {&t.inputs, &t.outputs})
-      for (const std::string& n : *names)
-        if (problem.isEmpty() && std::find(e->record->names.begin(), e->record->names.end(), n) == e->record->names.end())
-          problem = QString("%1: the data has no signal \u201c%2\u201d").arg(names == &t.inputs ? "Inputs" : "Outputs",
-                                                                            QString::fromStdString(n));
+  QString problem = signal_choice_problem(e, t.inputs, t.outputs);
   show_problem(problems_, problem);
   mark_field(inputs_, problem.startsWith("Inputs"));
   mark_field(outputs_, problem.startsWith("Outputs"));
