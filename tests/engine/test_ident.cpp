@@ -17,6 +17,7 @@
 #include "ident/arx.hpp"
 #include "ident/diagnostics.hpp"
 #include "ident/identification_data.hpp"
+#include "daisy_data.hpp"
 #include "ident/identify.hpp"
 #include "ident/pem.hpp"
 #include "ident/subspace.hpp"
@@ -85,22 +86,7 @@ Record simulate_open_loop(const lti::StateSpace& sys, Eigen::Index N, double noi
   return r;
 }
 
-MatrixXd read_daisy(const std::string& name) {
-  std::ifstream in(std::string(AMBSTUDIO_SHARED_DATA) + "/daisy/" + name);
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ss(line);
-    std::vector<double> row;
-    double v;
-    while (ss >> v) row.push_back(v);
-    if (!row.empty()) rows.push_back(row);
-  }
-  MatrixXd M(rows.size(), rows.empty() ? 0 : rows[0].size());
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (size_t j = 0; j < rows[i].size(); ++j) M(i, j) = rows[i][j];
-  return M;
-}
+using ambstudio::testing::read_daisy;
 
 const std::vector<std::pair<double, double>> kFourStatePoles = {{0.95, 0.3}, {0.8, 1.2}};
 

@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "ident/data_diagnosis.hpp"
+#include "daisy_data.hpp"
 #include "ident/identify.hpp"
 #include "ident/pem.hpp"
 #include "ident/signal_scaling.hpp"
@@ -34,22 +35,7 @@ MatrixXd gaussian(Index r, Index c, std::uint64_t seed) {
   return MatrixXd::NullaryExpr(r, c, [&] { return g(rng); });
 }
 
-MatrixXd read_daisy(const std::string& name) {
-  std::ifstream in(std::string(AMBSTUDIO_SHARED_DATA) + "/daisy/" + name);
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ss(line);
-    std::vector<double> row;
-    double v = 0;
-    while (ss >> v) row.push_back(v);
-    if (!row.empty()) rows.push_back(row);
-  }
-  MatrixXd M(rows.size(), rows.empty() ? 0 : rows[0].size());
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (size_t j = 0; j < rows[i].size(); ++j) M(i, j) = rows[i][j];
-  return M;
-}
+using ambstudio::testing::read_daisy;
 
 // Largest distance from a pole of `a` to the nearest unused pole of `b` (the poles lie in or near the unit
 // disk, so this is also the error relative to the unit circle).
