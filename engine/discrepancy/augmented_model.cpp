@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "core/errors.hpp"
 #include "ident/innovations_model.hpp"
+#include "lti/lyapunov.hpp"
 
 namespace ambstudio::discrepancy {
 
@@ -33,6 +35,42 @@ void check_shapes(const AugmentedModel& m, const Eigen::MatrixXd& u) {
   if (!m.feedback.empty())
     require(m.core.D().rightCols(static_cast<Eigen::Index>(m.feedback.size())).isZero(0.0), "augmented model",
             "a feedback channel with feedthrough is an algebraic loop");
+  if (m.predicts())
+    require(m.correction.rows() == m.core.num_states() && m.correction.cols() == outputs, "augmented model",
+            "the prediction gain must be states × outputs");
+}
+
+void check_measured(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& measured) {
+  if (!m.predicts()) return;
+  require(measured.rows() == u.rows() && measured.cols() == m.num_outputs(), "augmented model",
+          "a model that predicts (its core is unstable) needs the measured outputs, " + std::to_string(u.rows()) +
+              " × " + std::to_string(m.num_outputs()) + ", got " + std::to_string(measured.rows()) + " × " +
+              std::to_string(measured.cols()));
+}
+
+/// Output i's stages applied to the core output `lin` at time t; `lag` is the lag's state.
+double output_stage(const OutputStage& s, double lin, double& lag, bool first, double t) {
+  lag = first ? lin : s.lag_pole * lag + (1 - s.lag_pole) * lin;
+  double out = clip(s.clip, evaluate(s.polynomial, lag)) + s.bias + s.drift * t;
+  for (const Sinusoid& w : s.sinusoids)
+    out += w.cosine * std::cos(2 * M_PI * w.frequency_hz * t) + w.sine * std::sin(2 * M_PI * w.frequency_hz * t);
+  return out;
+}
+/// An orthonormal basis V of the invariant subspace of A's eigenvalues with |λ| ≥ 1 (A V = V Aᵤ), from the
+/// real and imaginary parts of their eigenvectors.
+Eigen::MatrixXd unstable_subspace(const Eigen::MatrixXd& A) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<Eigen::VectorXd> columns;
+  for (Eigen::Index k = 0; k < A.rows(); ++k) {
+    const std::complex<double> l = es.eigenvalues()[k];
+    if (std::abs(l) < 1 || l.imag() < 0) continue;  // a conjugate pair once, by its upper member
+    columns.push_back(es.eigenvectors().col(k).real());
+    if (l.imag() > 0) columns.push_back(es.eigenvectors().col(k).imag());
+  }
+  Eigen::MatrixXd W(A.rows(), static_cast<Eigen::Index>(columns.size()));
+  for (size_t c = 0; c < columns.size(); ++c) W.col(static_cast<Eigen::Index>(c)) = columns[c];
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(W);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(A.rows(), W.cols());
 }
 }  // namespace
 
@@ -44,8 +82,37 @@ AugmentedModel AugmentedModel::of(const lti::StateSpace& core) {
   return m;
 }
 
-Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample) {
+lti::StateSpace AugmentedModel::response_core() const {
+  if (!predicts()) return core;
+  lti::StateSpace p(core.A() - correction * core.C(), core.B() - correction * core.D(), core.C(), core.D(), core.Ts());
+  p.set_inputs(core.inputs()), p.set_outputs(core.outputs()), p.set_states(core.states());
+  return p;
+}
+
+
+Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::VectorXd& output_spread) {
+  const Eigen::MatrixXd &A = core.A(), &C = core.C();
+  const Eigen::MatrixXd V = unstable_subspace(A), Au = V.transpose() * A * V, Cu = C * V;
+  if ((A * V - V * Au).norm() > 1e-8 * std::max(1.0, A.norm()))
+    throw NumericalFailure("prediction gain: the unstable modes do not separate (a defective eigenvalue)");
+  const Eigen::MatrixXd Rinv = output_spread.array().square().inverse().matrix().asDiagonal();
+  // With no process noise the filter's predicted information Y = P⁻¹ on the unstable modes obeys
+  // Y = Aᵤ⁻ᵀ (Y + Cᵤᵀ R⁻¹ Cᵤ) Aᵤ⁻¹, a Stein equation in the stable Aᵤ⁻ᵀ; Y singular = a mode y does not see.
+  const Eigen::MatrixXd F = Au.inverse().transpose();
+  const Eigen::MatrixXd Y = lti::solve_discrete_lyapunov(F, F * Cu.transpose() * Rinv * Cu * F.transpose());
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Y + Y.transpose()));
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 1e-12 * ldlt.vectorD().maxCoeff())
+    throw NumericalFailure("prediction gain: an unstable mode that no output sees (undetectable)");
+  const Eigen::MatrixXd Pu = ldlt.solve(Eigen::MatrixXd::Identity(Y.rows(), Y.cols()));
+  const Eigen::MatrixXd R = output_spread.array().square().matrix().asDiagonal();
+  // K = A P Cᵀ (C P Cᵀ + R)⁻¹ with P = V Pᵤ Vᵀ and A V = V Aᵤ.
+  return V * Au * Pu * Cu.transpose() * (Cu * Pu * Cu.transpose() + R).inverse();
+}
+
+Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample,
+                         const Eigen::MatrixXd& measured) {
   check_shapes(m, u);
+  check_measured(m, u, measured);
   const Eigen::Index N = u.rows();
   const int ni = m.num_inputs(), no = m.num_outputs(), nf = static_cast<int>(m.feedback.size());
   const Eigen::MatrixXd &A = m.core.A(), &B = m.core.B(), &C = m.core.C(), &D = m.core.D();
@@ -60,8 +127,12 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
       v[j] = clip(s.clip, evaluate(s.polynomial, raw));
     }
     ylin.noalias() = C * x + Du * v.head(ni);
+    const double t = static_cast<double>(first_sample + k) * Ts;
+    for (int i = 0; i < no; ++i) y(k, i) = output_stage(m.outputs[static_cast<size_t>(i)], ylin[i], lag[i], k == 0, t);
+    Eigen::VectorXd x_free = A * x + B.leftCols(ni) * v.head(ni);
+    if (m.predicts()) x_free.noalias() += m.correction * (measured.row(k) - y.row(k)).transpose();
     if (nf == 0) {
-      x = A * x + B * v;
+      x = x_free;
     } else {
       // The restoring force over [k, k + 1] of the output at mid-interval, ψ(½(y[k] + y[k+1])): a force of
       // y[k] alone lags half a sample, which on a stiff spring is negative damping (a hardening spring at
@@ -69,7 +140,6 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
       // from the explicit value; y[k+1] = C x[k+1] moves by C B_w per unit of w, a small one-step response.
       for (int f = 0; f < nf; ++f)
         v[ni + f] = evaluate(m.feedback[static_cast<size_t>(f)].function, ylin[m.feedback[static_cast<size_t>(f)].output] - m.feedback[static_cast<size_t>(f)].offset);
-      const Eigen::VectorXd x_free = A * x + B.leftCols(ni) * v.head(ni);
       for (int it = 0; it < 4; ++it) {
         const Eigen::VectorXd y_next = C * (x_free + B.rightCols(nf) * v.tail(nf));
         for (int f = 0; f < nf; ++f) {
@@ -79,15 +149,6 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
       }
       x = x_free + B.rightCols(nf) * v.tail(nf);
     }
-    const double t = static_cast<double>(first_sample + k) * Ts;
-    for (int i = 0; i < no; ++i) {
-      const OutputStage& s = m.outputs[static_cast<size_t>(i)];
-      lag[i] = k == 0 ? ylin[i] : s.lag_pole * lag[i] + (1 - s.lag_pole) * ylin[i];
-      double out = clip(s.clip, evaluate(s.polynomial, lag[i])) + s.bias + s.drift * t;
-      for (const Sinusoid& w : s.sinusoids)
-        out += w.cosine * std::cos(2 * M_PI * w.frequency_hz * t) + w.sine * std::sin(2 * M_PI * w.frequency_hz * t);
-      y(k, i) = out;
-    }
     if (!x.allFinite()) {
       throw NumericalFailure("augmented model: the simulated state became non-finite at sample " +
                              std::to_string(first_sample + k) + " (the model diverges on this input)");
@@ -96,7 +157,8 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
   return y;
 }
 
-Eigen::Index transient_samples(const lti::StateSpace& core, Eigen::Index cap) {
+Eigen::Index transient_samples(const AugmentedModel& m, Eigen::Index cap) {
+  const lti::StateSpace core = m.response_core();
   const double r = ident::spectral_radius(core.A());
   if (core.num_states() == 0 || r < 1e-12) return 0;
   if (r >= 1) return cap;

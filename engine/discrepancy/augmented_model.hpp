@@ -6,6 +6,7 @@
 //   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0]
 // (the feedback at mid-interval is implicit: simulate() solves it per sample).
 //   output side   y = sat(poly(lag(y_lin))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
+//   prediction    x⁺ += K (y_measured[k] − y[k])                 only for an unstable core (K non-empty)
 // An augmentation with nothing set is the core alone. Every field is a plain value with its identity as
 // default, so that an effect is one change of this struct (effect.hpp).
 #include <Eigen/Dense>
@@ -67,20 +68,37 @@ struct AugmentedModel {
   std::vector<InputStage> inputs;
   std::vector<Feedback> feedback;
   std::vector<OutputStage> outputs;
+  /// Empty: the model is simulated. States × outputs: the core is unstable and the model predicts one step
+  /// ahead instead, its state corrected by the innovation of the whole model's output (prediction_gain).
+  Eigen::MatrixXd correction;
 
   /// A core with identity stages (its inputs and outputs are the data's).
   static AugmentedModel of(const lti::StateSpace& core);
   int num_inputs() const { return static_cast<int>(inputs.size()); }
   int num_outputs() const { return static_cast<int>(outputs.size()); }
+  bool predicts() const { return correction.size() > 0; }
+  /// The system through which a signal added to the core's inputs reaches its outputs: the core, or for a
+  /// predicting model its predictor (A − K C, B − K D, C, D), since the correction feeds part of it back.
+  lti::StateSpace response_core() const;
 };
+
+/// The steady-state Kalman gain that corrects only the unstable modes of a core: process noise Q = 0 and
+/// measurement noise R = diag(σᵢ²) of the measured outputs. Its predictor A − K C has the unstable poles λ
+/// mirrored to 1/λ̄ and keeps the stable ones (Anderson & Moore, Optimal Filtering, 4.4), so that what can be
+/// simulated still is, and the residual of a correct model is its innovation (white). NumericalFailure for a
+/// core whose unstable modes the outputs do not see, or with a mode on the unit circle.
+Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::VectorXd& output_spread);
 
 /// The model's response to u (samples × inputs) from x = 0, the record starting at sample `first_sample`
 /// of the data set (drift and sinusoids are functions of that absolute time; delayed inputs before the
-/// record's start are its first sample). Throws NumericalFailure for a response that becomes non-finite.
-Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0);
+/// record's start are its first sample). A predicting model needs the `measured` outputs (samples × outputs)
+/// and returns its one-step predictions. Throws NumericalFailure for a response that becomes non-finite,
+/// InvalidInput for a predicting model without measured outputs of the record's length.
+Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0,
+                         const Eigen::MatrixXd& measured = Eigen::MatrixXd());
 
-/// Samples until the core's slowest mode has decayed to 1 % (the start-up of x = 0 that scoring skips),
-/// at most `cap`. An unstable core gives `cap`.
-Eigen::Index transient_samples(const lti::StateSpace& core, Eigen::Index cap);
+/// Samples until the slowest mode of the model's state (its predictor's, if it predicts) has decayed to 1 %
+/// (the start-up of x = 0 that scoring skips), at most `cap`. An unstable one gives `cap`.
+Eigen::Index transient_samples(const AugmentedModel& m, Eigen::Index cap);
 
 }  // namespace ambstudio::discrepancy

@@ -50,13 +50,31 @@ lti::StateSpace given_core(const lti::StateSpace& model, const ident::Identifica
   return in.empty() || out.empty() ? g : g.select(out, in);
 }
 
-void check_simulation_stable(const lti::StateSpace& core, const std::string& what) {
-  const double r = ident::spectral_radius(core.A());
-  if (r >= 1) {
-    throw NumericalFailure(what + " is unstable (spectral radius " + format_number(r, 6) +
-                           "): the discrepancy analysis scores the simulation error, which diverges; give a stable "
-                           "model, or identify the loop that contains it (closed-loop signals as inputs and outputs)");
+/// Spread of each measured output (1 for a constant one): the prediction gain's measurement noise.
+VectorXd output_spread(const MatrixXd& y) {
+  VectorXd s(y.cols());
+  for (Index i = 0; i < y.cols(); ++i) {
+    const double v = std::sqrt((y.col(i).array() - y.col(i).mean()).square().mean());
+    s[i] = v > 0 ? v : 1.0;
   }
+  return s;
+}
+
+/// An unstable core cannot be simulated (its error diverges whatever it lacks): it predicts instead, with
+/// the gain that corrects its unstable modes alone (prediction_gain), and says so in `model_source`.
+void predict_if_unstable(AugmentedModel& m, const MatrixXd& y_estimation, DiscrepancyResult& r) {
+  const double radius = ident::spectral_radius(m.core.A());
+  if (radius < 1) return;
+  try {
+    m.correction = prediction_gain(m.core, output_spread(y_estimation));
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure("the model is unstable (spectral radius " + format_number(radius, 6) +
+                           ") and cannot be turned into a predictor: " + e.what());
+  }
+  r.prediction = true;
+  r.model_source += "; unstable (spectral radius " + format_number(radius, 6) +
+                    "): scored by one-step prediction, only its unstable modes corrected by the measured outputs "
+                    "(predictor spectral radius " + format_number(ident::spectral_radius(m.response_core().A()), 6) + ")";
 }
 
 struct Parts {
@@ -117,7 +135,6 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
     core = given_core(*model, data);
     r.model_source = std::string("given (") + (model->is_discrete() ? "discrete" : "continuous, ZOH-discretised at Ts") +
                      ", " + std::to_string(core.num_states()) + " states)";
-    check_simulation_stable(core, "the given model");
   } else {
     ident::IdentificationRequest req;
     req.method = o.method, req.order = o.order, req.focus = o.focus, req.cancel = o.cancel;
@@ -125,7 +142,6 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
     core = fit.model.plant;
     r.model_source = std::string("fitted: ") + ident::to_string(o.method) + " order " + std::to_string(fit.order) +
                      " on samples " + ident::sample_range_text(split.estimation);
-    check_simulation_stable(core, "the model fitted to the estimation part");
     req.order = fit.order;
     const ident::IdentificationData& est = p.estimation;
     refit = [est, req](const MatrixXd& v) {
@@ -137,12 +153,14 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
   core.set_input_names(data.input_names.empty() ? std::vector<std::string>{} : data.input_names);
   AugmentedModel current = AugmentedModel::of(core);
   if (!data.output_names.empty()) current.core.set_output_names(data.output_names);
-  p.skip_e = transient_samples(core, static_cast<Index>(o.max_transient_fraction * p.estimation.samples()));
-  p.skip_v = transient_samples(core, static_cast<Index>(o.max_transient_fraction * p.validation.samples()));
+  predict_if_unstable(current, p.estimation.y, r);
+  if (r.prediction) refit = nullptr;  // a re-estimated core would not fit the prediction gain's states
+  p.skip_e = transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.estimation.samples()));
+  p.skip_v = transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.validation.samples()));
   r.skip_estimation = p.skip_e, r.skip_validation = p.skip_v;
 
   const auto validate = [&](const AugmentedModel& m, MatrixXd& y_model) {
-    y_model = simulate(m, p.validation.u, split.validation.begin);
+    y_model = simulate(m, p.validation.u, split.validation.begin, p.validation.y);
     return error_measures(p.validation.y, y_model, p.skip_v);
   };
   const auto signature_of = [&](const MatrixXd& y_model) {
@@ -289,6 +307,7 @@ nlohmann::json report_to_json(const DiscrepancyResult& r) {
           {"estimate", ident::sample_range_text(r.split.estimation)},
           {"validate", ident::sample_range_text(r.split.validation)},
           {"model", r.model_source},
+          {"residual", r.prediction ? "one-step prediction" : "simulation"},
           {"skipped_start_up", {{"estimation", r.skip_estimation}, {"validation", r.skip_validation}}},
           {"baseline", errors_json(r.baseline, r.output_names)},
           {"final", errors_json(r.final, r.output_names)},
@@ -316,8 +335,10 @@ nlohmann::json augmented_model_to_json(const AugmentedModel& m) {
     outputs.push_back({{"lag_pole", s.lag_pole}, {"polynomial", vec(s.polynomial)}, {"clip", clip_json(s.clip)},
                        {"bias", s.bias}, {"drift_per_second", s.drift}, {"sinusoids", sin}});
   }
+  nlohmann::json correction = nlohmann::json::array();
+  for (Index i = 0; i < m.correction.rows(); ++i) correction.push_back(vec(m.correction.row(i).transpose()));
   return {{"format", "ambstudio.augmented_model/1"}, {"core", nlohmann::json::parse(io::model_to_json(m.core))},
-          {"inputs", inputs}, {"feedback", feedback}, {"outputs", outputs}};
+          {"inputs", inputs}, {"feedback", feedback}, {"outputs", outputs}, {"prediction_gain", correction}};
 }
 
 AugmentedModel augmented_model_from_json(const nlohmann::json& j, const std::string& where) {
@@ -344,7 +365,15 @@ AugmentedModel augmented_model_from_json(const nlohmann::json& j, const std::str
         o.sinusoids.push_back({w.at("frequency_hz").get<double>(), w.at("cosine").get<double>(), w.at("sine").get<double>()});
       m.outputs.push_back(o);
     }
-    simulate(m, MatrixXd::Zero(1, m.num_inputs()));  // checks the shapes
+    if (j.contains("prediction_gain") && !j.at("prediction_gain").empty()) {
+      const auto rows = j.at("prediction_gain").get<std::vector<std::vector<double>>>();
+      m.correction.resize(static_cast<Index>(rows.size()), static_cast<Index>(rows.front().size()));
+      for (size_t i = 0; i < rows.size(); ++i) {
+        require(rows[i].size() == rows.front().size(), where, "prediction_gain: rows of equal length expected");
+        for (size_t k = 0; k < rows[i].size(); ++k) m.correction(static_cast<Index>(i), static_cast<Index>(k)) = rows[i][k];
+      }
+    }
+    simulate(m, MatrixXd::Zero(1, m.num_inputs()), 0, MatrixXd::Zero(m.predicts() ? 1 : 0, m.num_outputs()));  // checks the shapes
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw InvalidInput(where + ": " + e.what());

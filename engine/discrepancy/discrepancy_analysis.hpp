@@ -10,6 +10,8 @@
 //      helps, or `max_effects` are in;
 //   6. the report: effects with evidence and parameters, errors before and after, signatures before and after.
 // The model is simulated from x = 0 and the start-up of its slowest mode (transient_samples) is not scored.
+// An unstable model (an open-loop unstable plant measured in closed loop) cannot be simulated: it predicts one
+// step ahead, only its unstable modes corrected by the measured outputs (AugmentedModel::correction).
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -84,6 +86,7 @@ struct DiscrepancyResult {
   double Ts = 0;
   ident::DataSplit split;
   std::string model_source;  ///< "given (…)" or "fitted: n4sid order 2 on samples A:B"
+  bool prediction = false;   ///< the core is unstable: residuals are one-step prediction errors (model.correction)
   Eigen::Index skip_estimation = 0, skip_validation = 0;
   ErrorMeasures baseline, final;
   ResidualSignature signature_before, signature_after;
@@ -97,8 +100,8 @@ struct DiscrepancyResult {
 };
 
 /// Runs the workflow. Throws InvalidInput (names or sizes of the model and data disagree, a bad split,
-/// an unknown effect, data too short for the signature or with NaN), NumericalFailure (a model unstable in
-/// simulation: this analysis scores simulation error, and says so), Cancelled.
+/// an unknown effect, data too short for the signature or with NaN), NumericalFailure (an unstable model
+/// whose unstable modes the outputs do not see, so that no predictor corrects them), Cancelled.
 DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, const ident::DataSplit& split,
                                       const std::optional<lti::StateSpace>& model, const DiscrepancyOptions& options = {});
 

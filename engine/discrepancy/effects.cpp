@@ -50,7 +50,7 @@ struct SimulationFunctor : Eigen::DenseFunctor<double> {
     ctx.cancel.throw_if_cancelled();
     f.resize(values());
     try {
-      const MatrixXd e = ctx.y - simulate(build(theta), ctx.u, ctx.first_sample);
+      const MatrixXd e = ctx.y - simulate(build(theta), ctx.u, ctx.first_sample, ctx.y);
       const Index n = ctx.y.rows() - ctx.skip;
       for (Index i = 0; i < e.cols(); ++i) f.segment(i * n, n) = e.col(i).tail(n) / sigma[i];
       if (!f.allFinite()) f.setConstant(1e100);
@@ -101,7 +101,7 @@ VectorXd static_stage_input(const AugmentedModel& m, const FitContext& c, int i)
     s = OutputStage{};
     s.lag_pole = lag;
   }
-  return simulate(bare, c.u, c.first_sample).col(i);
+  return simulate(bare, c.u, c.first_sample, c.y).col(i);
 }
 
 /// Least squares y ≈ X θ over the scored rows.
@@ -126,7 +126,7 @@ Evidence z_evidence(const ResidualSignature& s, double OutputSignature::*z, cons
 
 /// Per output, the least squares of the residual on time functions (columns of X over the estimation record).
 std::vector<VectorXd> residual_fit(const FitContext& c, const MatrixXd& X) {
-  const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
+  const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample, c.y);
   std::vector<VectorXd> th;
   for (Index i = 0; i < r.cols(); ++i) th.push_back(least_squares(X, r.col(i), c.skip));
   return th;
@@ -181,7 +181,7 @@ class PeriodicDisturbance : public Effect {
   }
   std::vector<EffectFit> fit(const FitContext& c) const override {
     std::vector<EffectFit> fits;
-    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
+    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample, c.y);
     for (int i = 0; i < c.model.num_outputs(); ++i)
       for (const SpectralPeak& p : output_of(c.signature, i).peaks) {
         if (p.input_coherent) continue;
@@ -374,10 +374,10 @@ class StaticInputNonlinearity : public Effect {
 
  private:
   static VectorXd hammerstein_start(const FitContext& c, int j) {
-    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
+    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample, c.y);
     std::vector<int> outs(static_cast<size_t>(c.model.num_outputs()));
     for (size_t i = 0; i < outs.size(); ++i) outs[i] = static_cast<int>(i);
-    const lti::StateSpace g = c.model.core.select(outs, {j});
+    const lti::StateSpace g = c.model.response_core().select(outs, {j});
     const Eigen::ArrayXd uj = c.u.col(j).array();
     const MatrixXd g2 = lti::lsim(g, uj.square().matrix()).y, g3 = lti::lsim(g, uj.cube().matrix()).y;
     MatrixXd X(r.size(), 2);
@@ -414,14 +414,14 @@ class NonlinearStiffness : public Effect {
   /// then k and the centre y₀ refined on the simulation error.
   static EffectFit through_input(const FitContext& c, int i, int j, FeedbackFunction fn) {
     const double mean = c.y.col(i).mean(), sy = spreads(c.y.col(i))[0];
-    const lti::StateSpace& g = c.model.core;
+    const lti::StateSpace g = c.model.response_core();
     const auto build = [&c, i, j, fn](const VectorXd& th) {
       AugmentedModel m = c.model;
       m.core = with_column(m.core, -th[0] * m.core.B().col(j));
       m.feedback.push_back({i, fn, th[1]});
       return m;
     };
-    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample);
+    const MatrixXd r = c.y - simulate(c.model, c.u, c.first_sample, c.y);
     VectorXd psi(c.y.rows());
     for (Index k = 0; k < psi.size(); ++k) psi[k] = evaluate(fn, c.y(k, i) - mean);
     std::vector<int> outs(static_cast<size_t>(g.num_outputs()));
@@ -580,7 +580,7 @@ class Saturation : public Effect {
 
 double simulation_cost(const AugmentedModel& m, const FitContext& c) {
   try {
-    const MatrixXd e = c.y - simulate(m, c.u, c.first_sample);
+    const MatrixXd e = c.y - simulate(m, c.u, c.first_sample, c.y);
     const Index n = c.y.rows() - c.skip;
     const VectorXd s = spreads(c.y.bottomRows(n));
     double cost = 0;

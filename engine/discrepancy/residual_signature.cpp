@@ -210,11 +210,13 @@ ResidualSignature residual_signature(const Eigen::MatrixXd& u, const Eigen::Matr
   // nonlinearity would add) and G (y_i − ȳ_i)³, G |y_i − ȳ_i|(y_i − ȳ_i) of the measured output (what a
   // restoring force entering where u_j does would add: with the right linear part the residual of a cubic
   // spring is exactly −k G y³, however far the linear simulation is off).
+  // A predicting model's core is its predictor (the correction feeds the added signal's effect back).
   std::vector<Eigen::MatrixXd> filtered;
-  std::vector<int> all(static_cast<size_t>(model.core.num_outputs()));
+  const lti::StateSpace core = model.response_core();
+  std::vector<int> all(static_cast<size_t>(core.num_outputs()));
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   for (Eigen::Index j = 0; j < u.cols(); ++j) {
-    const lti::StateSpace g = model.core.select(all, {static_cast<int>(j)});
+    const lti::StateSpace g = core.select(all, {static_cast<int>(j)});
     const Eigen::ArrayXd c = u.col(j).array() - u.col(j).mean();
     Eigen::MatrixXd f(u.rows(), 4 * y.cols());
     const Eigen::MatrixXd g2 = lti::lsim(g, c.square().matrix()).y, g3 = lti::lsim(g, c.cube().matrix()).y;

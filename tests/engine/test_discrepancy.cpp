@@ -205,7 +205,7 @@ TEST(Discrepancy, SilverboxCubicSpringWithoutAModel) {
   EXPECT_LT(r.final.rms[0], 2e-3);
 }
 
-// ---- bad input: each a clear InvalidInput (NumericalFailure for the unstable model), no partial result
+// ---- bad input: each a clear InvalidInput (NumericalFailure for an unstable model no predictor corrects)
 
 TEST(Discrepancy, RefusesDataAndModelThatDisagree) {
   const VectorXd u = band_limited_noise(kN, 21), y = linear_response(u);
@@ -238,16 +238,77 @@ TEST(Discrepancy, RefusesBadRangesShortDataNaNAndUnknownEffects) {
   }
 }
 
-TEST(Discrepancy, SaysSoForAModelUnstableInSimulation) {
-  const VectorXd u = band_limited_noise(kN, 23), y = linear_response(u);
+/// An open-loop unstable plant, 1/(s² + s − 4) (poles +1.56 and −2.56 rad/s), as an AMB's is.
+lti::StateSpace unstable_plant() {
   Eigen::Matrix2d A;
-  A << 0, 1, 4, -1;  // a pole at +1.56 rad/s
-  lti::StateSpace unstable(A, Eigen::Vector2d(0, 1), Eigen::RowVector2d(1, 0), MatrixXd::Zero(1, 1));
-  unstable.set_input_names({"u"});
-  unstable.set_output_names({"y"});
+  A << 0, 1, 4, -1;
+  lti::StateSpace g(A, Eigen::Vector2d(0, 1), Eigen::RowVector2d(1, 0), MatrixXd::Zero(1, 1));
+  g.set_input_names({"u"});
+  g.set_output_names({"y"});
+  return g;
+}
+
+/// The plant in closed loop with a discrete PD controller u = r − 40 y − 8 Δy/Ts (closed-loop poles near
+/// s² + 9 s + 36), the plant seeing u `delay` samples late; y is measured with 1 % white noise, which the
+/// controller feeds back. Returns the record of the plant's input u and the measured y, by the difference
+/// equations here (the reference: the effect and its size are set by hand).
+ident::IdentificationData closed_loop_record(int delay, unsigned seed) {
+  const lti::StateSpace g = lti::c2d(unstable_plant(), kTs);
+  const VectorXd r = 20 * band_limited_noise(kN, seed);
+  VectorXd u(kN), y(kN), y_true(kN);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  std::mt19937_64 rng(seed + 100);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  double previous = 0, scale = 0;
+  for (Index k = 0; k < kN; ++k) {
+    y_true[k] = (g.C() * x)(0);
+    y[k] = y_true[k] + scale * noise(rng);
+    u[k] = r[k] - 40 * y[k] - 8 * (y[k] - previous) / kTs;
+    previous = y[k];
+    x = g.A() * x + g.B() * u[std::max<Index>(k - delay, 0)];
+    if (k == 999) scale = 0.01 * sd(y_true.head(1000));  // 1 % of the settled output's spread
+  }
+  return record(u, y);
+}
+
+TEST(Discrepancy, AnUnstableModelPredictsAndACorrectOneClaimsNoEffect) {
+  // The false-positive test for prediction: closed-loop data of the unstable plant, its correct model. The
+  // predictor mirrors the unstable pole, e^{1.56·Ts} → e^{−1.56·Ts} (Anderson & Moore 4.4), and its residual
+  // is the innovation: the measurement noise, 1 % of y.
+  const DiscrepancyResult r = analyse_discrepancy(closed_loop_record(0, 23), kHalves, unstable_plant());
+  print("closed loop, unstable plant, correct model", r);
+  EXPECT_TRUE(r.prediction);
+  EXPECT_NE(r.model_source.find("one-step prediction"), std::string::npos) << r.model_source;
+  const Eigen::VectorXcd poles = r.model.response_core().A().eigenvalues();
+  EXPECT_NEAR(poles.cwiseAbs().maxCoeff(), std::exp(-1.5616 * kTs), 1e-4);
+  EXPECT_TRUE(r.effects.empty());
+  EXPECT_LT(r.baseline.combined, 0.02);
+}
+
+TEST(Discrepancy, AnUnstablePlantsUnmodelledDelayIsFoundByPrediction) {
+  const DiscrepancyResult r = analyse_discrepancy(closed_loop_record(3, 25), kHalves, unstable_plant());
+  print("closed loop, unstable plant, input delay 3 samples", r);
+  EXPECT_TRUE(r.prediction);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "delay");
+  EXPECT_EQ(r.effects[0].params.at("samples").get<int>(), 3);
+  EXPECT_LT(r.final.combined, 0.5 * r.baseline.combined);
+  // The augmented model, prediction gain included, reads back and predicts the same bits.
+  const AugmentedModel back = augmented_model_from_json(augmented_model_to_json(r.model), "test");
+  const ident::IdentificationData d = closed_loop_record(3, 25);
+  EXPECT_EQ(simulate(back, d.u, 0, d.y), simulate(r.model, d.u, 0, d.y));
+  EXPECT_THROW(simulate(back, d.u), InvalidInput);  // a predictor needs the measured outputs
+}
+
+TEST(Discrepancy, SaysSoForAnUnstableModeTheOutputsDoNotSee) {
+  // x₂ grows and never reaches y: no correction can stabilise it, so nothing can be scored.
+  const VectorXd u = band_limited_noise(kN, 23), y = linear_response(u);
+  lti::StateSpace hidden(Eigen::Vector2d(-1, 2).asDiagonal(), Eigen::Vector2d(1, 1), Eigen::RowVector2d(1, 0), MatrixXd::Zero(1, 1));
+  hidden.set_input_names({"u"});
+  hidden.set_output_names({"y"});
   try {
-    analyse_discrepancy(record(u, y), kHalves, unstable);
-    ADD_FAILURE() << "an unstable model was simulated";
+    analyse_discrepancy(record(u, y), kHalves, hidden);
+    ADD_FAILURE() << "an undetectable unstable model was scored";
   } catch (const NumericalFailure& e) {
     EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
   }

@@ -301,8 +301,11 @@ TEST(DiscrepancyReport, CliWritesThePageAndNothingOnFailure) {
   EXPECT_EQ(nlohmann::json::parse(text_of(out))["format"], "ambstudio.discrepancy/1");
   fs::remove(html), fs::remove(out);
 
-  lti::StateSpace unstable = first_order();
-  unstable = lti::StateSpace(Eigen::MatrixXd::Constant(1, 1, 1.05), unstable.B(), unstable.C(), unstable.D(), unstable.Ts());
+  // A failure (exit 4) writes nothing: an unstable mode the output does not see, which no predictor corrects.
+  const lti::StateSpace f = first_order();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2, 2), B(2, 1), C = Eigen::MatrixXd::Zero(1, 2);
+  A(0, 0) = f.A()(0, 0), A(1, 1) = 1.05, B << f.B()(0, 0), 1, C(0, 0) = f.C()(0, 0);
+  lti::StateSpace unstable(A, B, C, f.D(), f.Ts());
   unstable.set_inputs({{"u", "V"}}), unstable.set_outputs({{"y", "V"}});
   io::write_model(model, unstable);
   const CliRun u = run_cli_args({"--json", "discrepancy", "--data", data, "--inputs", "u", "--outputs", "y", "--model", model,
