@@ -22,7 +22,8 @@ namespace ambstudio::cli {
 namespace {
 
 struct DiscrepancyArgs {
-  std::string data, model, out, augmented, html, estimate, validate, method = "pem", order = "auto", focus = "simulation";
+  std::string data, model, out, augmented, html, estimate, validate, method = "pem", order = "auto", focus = "simulation",
+      initial_state = "estimate";
   std::vector<std::string> inputs, outputs, effects;
   double rate = 0, split = 0.5;
   discrepancy::DiscrepancyOptions options;
@@ -53,6 +54,7 @@ CommandResult run_discrepancy(const DiscrepancyArgs& a) {
   task.options.method = ident::method_from_string(a.method);
   task.options.order = a.order == "auto" ? 0 : std::stoi(a.order);
   task.options.focus = a.focus == "simulation" ? ident::PemFocus::Simulation : ident::PemFocus::Prediction;
+  task.options.estimate_initial_state = a.initial_state == "estimate";
   const reports::DiscrepancyRun run = reports::run_discrepancy(
       task, [](double f, const std::string& m) { show_progress(std::cerr, m, f); }, polled_interrupt_token());
 
@@ -114,6 +116,10 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
       ->check(order_value())->capture_default_str();
   cmd->add_option("--focus", a->focus, "Without --model, with --method pem: the criterion")
       ->check(CLI::IsMember({"prediction", "simulation"}))->capture_default_str();
+  cmd->add_option("--initial-state", a->initial_state,
+                  "Validation: score the whole part from the initial state estimated on it, or from zero with the "
+                  "start-up skipped")
+      ->check(CLI::IsMember({"estimate", "zero"}))->capture_default_str();
   cmd->add_option("--max-effects", o.max_effects, "At most this many effects")->check(CLI::Range(0, 20))->capture_default_str();
   cmd->add_option("--min-improvement", o.min_improvement,
                   "An effect must cut the validation NRMSE by at least this fraction")

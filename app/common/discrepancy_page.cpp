@@ -224,6 +224,8 @@ DiscrepancyReport read_discrepancy_report(const json& j, const std::string& wher
   r.stop_reason = text(j, "stop_reason", where);
   r.data = j.contains("data") && j["data"].is_string() ? j["data"].get<std::string>() : "";
   r.model_file = j.contains("model_file") && j["model_file"].is_string() ? j["model_file"].get<std::string>() : "";
+  r.initial_state = j.contains("initial_state") && j["initial_state"].is_string() ? j["initial_state"].get<std::string>() : "";
+  r.residual = j.contains("residual") && j["residual"].is_string() ? j["residual"].get<std::string>() : "";
   const json& skipped = member(j, "skipped_start_up", where);
   r.skipped_estimation = count(skipped, "estimation", where + ": skipped_start_up");
   r.skipped_validation = count(skipped, "validation", where + ": skipped_start_up");
@@ -331,8 +333,12 @@ std::string discrepancy_html(const json& report, const std::string& where) {
       {"Model", r.model + (r.model_file.empty() ? std::string() : " — " + r.model_file)},
       {"Estimation part (effects fitted)", "samples " + r.estimate + ", start-up of " + std::to_string(r.skipped_estimation) +
                                                " samples not scored"},
-      {"Validation part (effects scored)", "samples " + r.validate + ", start-up of " + std::to_string(r.skipped_validation) +
-                                               " samples not scored"},
+      {"Validation part (effects scored)",
+       "samples " + r.validate +
+           (r.skipped_validation == 0 && !r.initial_state.empty()
+                ? ", all scored, the initial state " + r.initial_state
+                : ", start-up of " + std::to_string(r.skipped_validation) + " samples not scored") +
+           (r.residual.empty() ? std::string() : "; residual: " + r.residual)},
       {"Effects found", found.empty() ? std::string("none") : joined(found)},
       {"Stopped because", r.stop_reason}};
   for (const auto& [label, value] : facts) h += std::string("<tr>") + cell(html_escape(label), "th") + cell(html_escape(value)) + "</tr>\n";

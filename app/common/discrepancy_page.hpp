@@ -43,6 +43,7 @@ struct DiscrepancyReport {
   std::vector<std::string> output_units;  ///< per output, "" unknown
   double Ts = 1;
   long skipped_estimation = 0, skipped_validation = 0;
+  std::string initial_state, residual;  ///< how the validation part was scored (empty in older reports)
   DiscrepancyErrors baseline, final;
   std::vector<DiscrepancyEffect> effects;
   std::vector<std::vector<DiscrepancyHypothesis>> rounds;

@@ -110,15 +110,16 @@ Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::Vector
 }
 
 Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample,
-                         const Eigen::MatrixXd& measured) {
+                         const Eigen::MatrixXd& measured, const Eigen::VectorXd& x0) {
   check_shapes(m, u);
   check_measured(m, u, measured);
+  require(x0.size() == 0 || x0.size() == m.core.num_states(), "augmented model", "the initial state must have one entry per core state");
   const Eigen::Index N = u.rows();
   const int ni = m.num_inputs(), no = m.num_outputs(), nf = static_cast<int>(m.feedback.size());
   const Eigen::MatrixXd &A = m.core.A(), &B = m.core.B(), &C = m.core.C(), &D = m.core.D();
   const Eigen::MatrixXd Du = D.leftCols(ni);
   const double Ts = m.core.Ts();
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows()), v(ni + nf), ylin(no), lag = Eigen::VectorXd::Zero(no);
+  Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(A.rows()), v(ni + nf), ylin(no), lag = Eigen::VectorXd::Zero(no);
   Eigen::MatrixXd y(N, no);
   for (Eigen::Index k = 0; k < N; ++k) {
     for (int j = 0; j < ni; ++j) {
@@ -155,6 +156,51 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
     }
   }
   return y;
+}
+
+Eigen::VectorXd estimate_initial_state(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
+                                       Eigen::Index first_sample, Eigen::Index horizon) {
+  const Eigen::Index n = m.core.num_states(), T = std::min(horizon, u.rows()), p = y.cols();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
+  if (n == 0 || T < n) return x0;
+  const Eigen::MatrixXd uh = u.topRows(T), yh = y.topRows(T), mh = m.predicts() ? yh : Eigen::MatrixXd();
+  Eigen::VectorXd weight(p);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const double s = std::sqrt((yh.col(i).array() - yh.col(i).mean()).square().mean());
+    weight[i] = s > 0 ? 1 / s : 1.0;
+  }
+  const auto error = [&](const Eigen::VectorXd& x) {
+    const Eigen::MatrixXd e = (yh - simulate(m, uh, first_sample, mh, x)) * weight.asDiagonal();
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(e.data(), e.size()));
+  };
+  const Eigen::VectorXd e0 = error(x0);
+  // Steps of each state whose free response through C is about the outputs' spread: small enough for the
+  // stages' clips, large enough against rounding.
+  const lti::StateSpace core = m.response_core();
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd free = weight.asDiagonal() * core.C();
+  for (Eigen::Index k = 0; k < std::min<Eigen::Index>(T, 50); ++k, free = free * core.A())
+    g = g.cwiseMax(free.cwiseAbs().colwise().maxCoeff().transpose());
+  Eigen::MatrixXd J(e0.size(), n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::VectorXd x = x0;
+    x[j] = g[j] > 0 ? 1 / g[j] : 1.0;
+    J.col(j) = (e0 - error(x)) / x[j];  // ∂ŷ/∂x0_j, normalised
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(J);
+  Eigen::VectorXd best = x0, e = e0;
+  double best_cost = e0.squaredNorm();
+  for (int step = 0; step < 2; ++step) {
+    const Eigen::VectorXd x = best + cod.solve(e);
+    try {
+      const Eigen::VectorXd ex = error(x);
+      if (!(ex.squaredNorm() < best_cost)) break;
+      best = x, e = ex, best_cost = ex.squaredNorm();
+    } catch (const NumericalFailure&) {
+      break;
+    }
+  }
+  return best;
 }
 
 Eigen::Index transient_samples(const AugmentedModel& m, Eigen::Index cap) {

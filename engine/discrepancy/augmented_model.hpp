@@ -89,13 +89,20 @@ struct AugmentedModel {
 /// core whose unstable modes the outputs do not see, or with a mode on the unit circle.
 Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::VectorXd& output_spread);
 
-/// The model's response to u (samples × inputs) from x = 0, the record starting at sample `first_sample`
-/// of the data set (drift and sinusoids are functions of that absolute time; delayed inputs before the
-/// record's start are its first sample). A predicting model needs the `measured` outputs (samples × outputs)
-/// and returns its one-step predictions. Throws NumericalFailure for a response that becomes non-finite,
-/// InvalidInput for a predicting model without measured outputs of the record's length.
+/// The model's response to u (samples × inputs) from the core state `x0` (empty = 0), the record starting at
+/// sample `first_sample` of the data set (drift and sinusoids are functions of that absolute time; delayed
+/// inputs before the record's start are its first sample). A predicting model needs the `measured` outputs
+/// (samples × outputs) and returns its one-step predictions. Throws NumericalFailure for a response that
+/// becomes non-finite, InvalidInput for a predicting model without measured outputs of the record's length.
 Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0,
-                         const Eigen::MatrixXd& measured = Eigen::MatrixXd());
+                         const Eigen::MatrixXd& measured = Eigen::MatrixXd(), const Eigen::VectorXd& x0 = Eigen::VectorXd());
+
+/// The core's initial state that best explains the first `horizon` samples of y (as MATLAB's compare
+/// estimates it, instead of discarding a start-up): Gauss–Newton on the normalised output error, the
+/// Jacobian by finite differences of simulate() from x0 = 0 (exact for a linear model, whose response is
+/// affine in x0), two steps. Zero when that does not lower the error over the horizon.
+Eigen::VectorXd estimate_initial_state(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
+                                       Eigen::Index first_sample, Eigen::Index horizon);
 
 /// Samples until the slowest mode of the model's state (its predictor's, if it predicts) has decayed to 1 %
 /// (the start-up of x = 0 that scoring skips), at most `cap`. An unstable one gives `cap`.

@@ -156,11 +156,17 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
   predict_if_unstable(current, p.estimation.y, r);
   if (r.prediction) refit = nullptr;  // a re-estimated core would not fit the prediction gain's states
   p.skip_e = transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.estimation.samples()));
-  p.skip_v = transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.validation.samples()));
+  p.skip_v = o.estimate_initial_state ? 0 : transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.validation.samples()));
   r.skip_estimation = p.skip_e, r.skip_validation = p.skip_v;
 
+  // Each model's validation response starts from the core state that fits the part's first samples best.
   const auto validate = [&](const AugmentedModel& m, MatrixXd& y_model) {
-    y_model = simulate(m, p.validation.u, split.validation.begin, p.validation.y);
+    const Index nv_all = p.validation.samples();
+    const VectorXd x0 = o.estimate_initial_state
+                            ? estimate_initial_state(m, p.validation.u, p.validation.y, split.validation.begin,
+                                                     std::max<Index>(1000, 3 * transient_samples(m, nv_all)))
+                            : VectorXd();
+    y_model = simulate(m, p.validation.u, split.validation.begin, p.validation.y, x0);
     return error_measures(p.validation.y, y_model, p.skip_v);
   };
   const auto signature_of = [&](const MatrixXd& y_model) {
@@ -309,6 +315,7 @@ nlohmann::json report_to_json(const DiscrepancyResult& r) {
           {"model", r.model_source},
           {"residual", r.prediction ? "one-step prediction" : "simulation"},
           {"skipped_start_up", {{"estimation", r.skip_estimation}, {"validation", r.skip_validation}}},
+          {"initial_state", r.skip_validation == 0 ? "estimated on the validation part" : "zero, start-up skipped"},
           {"baseline", errors_json(r.baseline, r.output_names)},
           {"final", errors_json(r.final, r.output_names)},
           {"effects", effects},

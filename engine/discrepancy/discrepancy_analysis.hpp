@@ -9,7 +9,8 @@
 //      it; then again from the augmented model, until the residual is white and input-independent, nothing
 //      helps, or `max_effects` are in;
 //   6. the report: effects with evidence and parameters, errors before and after, signatures before and after.
-// The model is simulated from x = 0 and the start-up of its slowest mode (transient_samples) is not scored.
+// The model is scored on the whole validation part from the core state estimated on it; fitted on the
+// estimation part from x = 0, the start-up of its slowest mode (transient_samples) not scored.
 // An unstable model (an open-loop unstable plant measured in closed loop) cannot be simulated: it predicts one
 // step ahead, only its unstable modes corrected by the measured outputs (AugmentedModel::correction).
 #include <Eigen/Dense>
@@ -42,7 +43,10 @@ struct DiscrepancyOptions {
   /// An effect must cut the validation NRMSE (root mean square over outputs) by this fraction: 2 %, so that a
   /// parameter that fits noise is not kept for a criterion gain alone.
   double min_improvement = 0.02;
-  /// At most this fraction of each part is start-up not scored.
+  /// The validation part is scored whole from the core state estimated on it (estimate_initial_state), as
+  /// MATLAB's compare does; false: from x = 0, its start-up skipped. The estimation part's fits always skip it.
+  bool estimate_initial_state = true;
+  /// At most this fraction of a part is start-up not scored (the core's slowest mode decaying to 1 %).
   double max_transient_fraction = 0.1;
   SignatureOptions signature;
   jobs::ProgressCallback progress;

@@ -203,6 +203,25 @@ TEST(Discrepancy, SilverboxCubicSpringWithoutAModel) {
   EXPECT_EQ(r.effects[0].name, "nonlinear_stiffness");
   EXPECT_GT(r.baseline.rms[0], 5e-3);
   EXPECT_LT(r.final.rms[0], 2e-3);
+  EXPECT_EQ(r.skip_validation, 0);  // all 32,000 samples scored, from the estimated initial state
+}
+
+TEST(Discrepancy, InitialStateOfALinearModelIsRecovered) {
+  // Reference: the record is generated here from a known state x0 by the difference equations; the response
+  // is affine in x0, so the estimate is exact up to the noise-free rounding.
+  const lti::StateSpace g = lti::c2d(msd(), kTs);
+  const VectorXd u = band_limited_noise(2000, 31);
+  const Eigen::Vector2d x_true(0.7, -3.0);
+  VectorXd y(2000);
+  VectorXd x = x_true;
+  for (Index k = 0; k < 2000; ++k) {
+    y[k] = (g.C() * x)(0);
+    x = g.A() * x + g.B() * u[k];
+  }
+  const AugmentedModel m = AugmentedModel::of(g);
+  const VectorXd x0 = estimate_initial_state(m, u, y, 0, 500);
+  EXPECT_LT((x0 - x_true).norm(), 1e-8 * x_true.norm()) << x0.transpose();
+  EXPECT_LT((simulate(m, u, 0, MatrixXd(), x0) - y).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 // ---- bad input: each a clear InvalidInput (NumericalFailure for an unstable model no predictor corrects)

@@ -103,6 +103,16 @@ const nlohmann::json& delay_report() {
   return report;
 }
 
+/// The same scored from x = 0, its start-up skipped (which the traces figure shades).
+const nlohmann::json& zero_state_report() {
+  static const nlohmann::json report = [] {
+    reports::DiscrepancyTask t = delay_task();
+    t.options.estimate_initial_state = false;
+    return reports::run_discrepancy(t, {}, {}).report;
+  }();
+  return report;
+}
+
 std::string text_of(const std::string& path) { return (std::stringstream() << std::ifstream(path).rdbuf()).str(); }
 
 int colours_in(const QImage& image) {
@@ -171,8 +181,8 @@ TEST(DiscrepancyTask, LinearPartFoldsDelaysAndLagsAndListsWhatItLeavesOut) {
 TEST(DiscrepancyFigures, EachKindWritesItsFileAndRefusesAnotherFormat) {
   Folder d("figures");
   const std::string report = d.file("report.json");
-  io::write_text_atomically(report, delay_report().dump());
-  const std::string final_pct = pct(delay_report()["final"]["nrmse"]["y"].get<double>());
+  io::write_text_atomically(report, zero_state_report().dump());
+  const std::string final_pct = pct(zero_state_report()["final"]["nrmse"]["y"].get<double>());
   const std::vector<std::pair<std::string, std::vector<std::string>>> kinds = {
       {"discrepancy-spectrum", {"residual spectrum", "Frequency [Hz]", "PSD [dB re 1 V", "before: baseline model",
                                 "after: augmented model", final_pct}},
