@@ -11,6 +11,7 @@ add_compile_definitions(AMBSTUDIO_VERSION="${PROJECT_VERSION}")
 add_library(ambstudio_reports common/lti_report.cpp common/discrepancy_task.cpp)
 target_include_directories(ambstudio_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ambstudio_reports PUBLIC ambstudio::lti ambstudio::discrepancy ambstudio::ident ambstudio::io ambstudio::jobs
+                      ambstudio::amb ambstudio::pipeline
                       nlohmann_json::nlohmann_json PRIVATE ambstudio::core)
 
 # Command-line commands, as a library so that tests can run them in-process too.

@@ -1,10 +1,12 @@
 // `ambstudio-cli discrepancy`: the residual between a model and measured data, traced to the effects the model
 // lacks (engine/discrepancy, issue 12; DESIGN.md command-line contract; options and keys in app/README.md).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 
+#include "amb/system_parameters.hpp"
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "app/common/discrepancy_task.hpp"
@@ -23,8 +25,11 @@ namespace {
 
 struct DiscrepancyArgs {
   std::string data, model, out, augmented, html, estimate, validate, method = "pem", order = "auto", focus = "simulation";
-  std::vector<std::string> inputs, outputs, effects;
+  std::vector<std::string> inputs, outputs, effects, sets;
   double rate = 0, split = 0.5;
+  int point = 1;
+  bool held_inputs = false;
+  bool system = false;  ///< --model names a simulator system (reports::names_a_system)
   discrepancy::DiscrepancyOptions options;
 };
 
@@ -47,7 +52,20 @@ CommandResult run_discrepancy(const DiscrepancyArgs& a) {
   if (!a.estimate.empty())
     task.split = ident::DataSplit{ident::parse_sample_range(a.estimate, "--estimate"), ident::parse_sample_range(a.validate, "--validate")};
   task.fraction = a.split;
-  if (!a.model.empty()) task.model = std::make_shared<const lti::StateSpace>(io::read_model(a.model)), task.model_name = a.model;
+  if (a.system) {
+    std::map<std::string, std::string> overrides;
+    apply_set_options(a.sets, overrides);
+    task.system = amb::load_system(a.model, overrides), task.system_name = a.model, task.point = a.point;
+    task.held_inputs = a.held_inputs;
+  } else if (!a.model.empty()) {
+    require(std::filesystem::exists(a.model), "--model",
+            "'" + a.model + "' is neither a bundled system (" + [] {
+              std::string n;
+              for (const std::string& s : amb::bundled_system_names()) n += (n.empty() ? "" : ", ") + s;
+              return n;
+            }() + ") nor a file");
+    task.model = std::make_shared<const lti::StateSpace>(io::read_model(a.model)), task.model_name = a.model;
+  }
   task.options = a.options;
   task.options.effects = a.effects;
   task.options.method = ident::method_from_string(a.method);
@@ -59,7 +77,7 @@ CommandResult run_discrepancy(const DiscrepancyArgs& a) {
   CommandResult r;
   r.summary = reports::discrepancy_summary(run.report);
   require_finite_summary(r.summary);
-  r.text = reports::discrepancy_text(run.result);
+  r.text = run.simulator ? reports::simulator_discrepancy_text(*run.simulator, a.model) : reports::discrepancy_text(run.result);
   // Everything is formed before the first file is written: a page that fails to render leaves no report.
   std::string html;
 #ifndef AMBSTUDIO_NO_FIGURES
@@ -93,9 +111,17 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   cmd->add_option("--data", a->data, "Record (CSV or .mat) holding the inputs and outputs")->required()->check(non_empty());
   cmd->add_option("--inputs", a->inputs, "Input signals (comma-separated names)")->required()->delimiter(',');
   cmd->add_option("--outputs", a->outputs, "Output signals (comma-separated names)")->required()->delimiter(',');
-  cmd->add_option("--model", a->model, "State-space model file (DESIGN.md format; continuous models are ZOH-discretised); "
-                                        "default: a linear model fitted to the estimation part")
+  cmd->add_option("--model", a->model, "State-space model file (DESIGN.md format; continuous models are ZOH-discretised), "
+                                        "or a simulator system: a bundled name (sensed, self_sensing) or a system file "
+                                        "(a JSON without \"kind\"; see app/README.md); default: a linear model fitted to "
+                                        "the estimation part")
       ->check(non_empty());
+  cmd->add_option("--point", a->point, "With a system: the injection point of the --inputs (1 reference [m], 2 controller "
+                                       "output [A], 3 output [m]), as simulate's")
+      ->check(CLI::Range(1, 3))->capture_default_str();
+  cmd->add_flag("--held-inputs", a->held_inputs, "With a system: the --inputs columns are the held excitation samples "
+                                                "themselves (default: a simulate record's anti-alias-filtered ref_x, ref_y)");
+  cmd->add_option("--set", a->sets, "With a system: override a system key, key=value (repeatable), as simulate's");
   cmd->add_option("--rate", a->rate, "Sampling rate [Hz] of records without a time column")->check(finite_positive());
   auto* split = cmd->add_option("--split", a->split, "Estimation fraction of the record (the rest validates)")
                     ->check(finite_in(0, 1))->capture_default_str();
@@ -106,7 +132,9 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   split->excludes(estimate);
   cmd->add_option("--effects", a->effects, "Effects to consider (comma-separated; default the whole library: delay, "
                                            "extra_pole, periodic_disturbance, static_output_nonlinearity, "
-                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, bias, drift)")
+                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, bias, drift; "
+                                           "with a system: sensor_delay, sensor_gain_error, imbalance, "
+                                           "amplifier_dead_time, eddy_currents, hysteresis, misalignment)")
       ->delimiter(',');
   cmd->add_option("--method", a->method, "Without --model: the linear model's estimator")
       ->check(CLI::IsMember({"n4sid", "moesp", "pem", "arx"}))->capture_default_str();
@@ -129,7 +157,25 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
                        const std::string ext = io::extension_of(v);
                        return ext == "html" || ext == "htm" ? std::string() : "expected a .html file name, got '" + v + "'";
                      });
-  cmd->callback([a, set_action, report] {
+  cmd->callback([a, cmd, set_action, report] {
+    a->system = !a->model.empty() && reports::names_a_system(a->model);
+    const auto given = [cmd](const char* option) { return cmd->count(option) > 0; };
+    if (a->system) {
+      for (const char* lti_only : {"--method", "--order", "--focus", "--estimate", "--validate", "--augmented-model"})
+        if (given(lti_only))
+          throw CLI::ValidationError(lti_only, std::string("not for a simulator system (--model ") + a->model +
+                                                   "): it is an option of the state-space variant; the simulator "
+                                                   "variant takes --point, --set and --split");
+      if (report->count() > 0)
+        throw CLI::ValidationError("--report", "the HTML page is for state-space models (or none) only; with a simulator "
+                                               "system (--model " + a->model + ") write the JSON report with --out");
+    } else if (a->model.empty() || std::filesystem::exists(a->model)) {  // (a missing file: exit 3 when it runs)
+      for (const char* system_only : {"--point", "--set", "--held-inputs"})
+        if (given(system_only))
+          throw CLI::ValidationError(system_only, std::string("only with a simulator system as --model (a bundled name: ") +
+                                                      "sensed, self_sensing, or a system file)" +
+                                                      (a->model.empty() ? ", and no --model is given" : ", and '" + a->model + "' is a state-space model file"));
+    }
 #ifdef AMBSTUDIO_NO_FIGURES
     // The engine-only build has no Qt to draw the page's figures with.
     if (report->count() > 0)

@@ -1,9 +1,14 @@
 #include "app/common/discrepancy_task.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
+#include "amb/simulator.hpp"
 #include "core/errors.hpp"
 #include "ident/identification_data.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json_text.hpp"
 
 namespace ambstudio::reports {
 namespace {
@@ -35,11 +40,92 @@ double linear_term(const discrepancy::Polynomial& p, bool& dropped) {
   return p(0);
 }
 
+std::string joined(const std::vector<std::string>& v) {
+  std::string t;
+  for (const std::string& s : v) t += (t.empty() ? "" : ", ") + s;
+  return t;
+}
+
+DiscrepancyRun run_simulator_variant(const DiscrepancyTask& task, const jobs::ProgressCallback& progress,
+                                     const jobs::CancellationToken& cancel) {
+  const amb::SystemParameters& system = *task.system;
+  const io::TimeSeries& record = *task.record;
+  require(!task.split, "split", "the simulator variant splits the record by a fraction (--split) only, not by sample ranges");
+  require(task.point >= 1 && task.point <= 3, "point", std::to_string(task.point) + " is not an injection point (expected 1, 2 or 3)");
+  const char* unit = task.point == 2 ? "A" : "m";
+  require(task.inputs.size() == 2, "inputs",
+          "the simulator variant takes the two excitation channels (x, y) in the SI units of injection point " +
+              std::to_string(task.point) + " (" + unit + "), got " + std::to_string(task.inputs.size()) + " (" +
+              joined(task.inputs) + ")");
+  require(!task.outputs.empty(), "outputs", "name at least one recorded signal of the system");
+  const std::vector<std::string> known = amb::recorded_signal_names(system);
+  for (const std::string& o : task.outputs)
+    require(std::find(known.begin(), known.end(), o) != known.end(), "outputs",
+            "system '" + system.name + "' records no signal named '" + o + "' (it records " + joined(known) + ")");
+  require(std::isfinite(task.fraction) && task.fraction > 0.1 && task.fraction < 0.9, "split",
+          "the simulator variant's estimation fraction must lie in (0.1, 0.9), got " + std::to_string(task.fraction));
+  pipeline::AmbExperiment e;
+  e.name = task.data_name;
+  e.point = static_cast<amb::InjectionPoint>(task.point);
+  e.excitation = record.columns(task.inputs);
+  e.excitation_rate_hz = record.sample_rate_hz;
+  for (Eigen::Index k = 0; k < e.excitation.rows(); ++k)
+    for (Eigen::Index c = 0; c < 2; ++c)
+      require(std::isfinite(e.excitation(k, c)), "inputs",
+              "column '" + task.inputs[std::size_t(c)] + "' is not finite at sample " + std::to_string(k));
+  if (!task.held_inputs && e.excitation.rows() > 1) {  // the held samples from the filtered record (see the header)
+    const Eigen::Index n = e.excitation.rows();
+    const MatrixXd r = e.excitation;
+    e.excitation.topRows(n - 1) = 0.5 * (r.topRows(n - 1) + r.bottomRows(n - 1));
+  }
+  pipeline::SimulatorDiscrepancyOptions o;
+  o.effects = task.options.effects;
+  o.outputs = task.outputs;
+  o.estimation_fraction = task.fraction;
+  o.max_effects = task.options.max_effects;
+  o.min_improvement = task.options.min_improvement;
+  o.absolute_record = true;
+  o.experiment.rate_hz = record.sample_rate_hz;
+  o.progress = progress;
+  o.cancel = cancel;
+  o.experiment.cancel = cancel;
+  if (system.dcm_self_sensing) {  // calibrated once, not in every re-simulation
+    if (progress) progress(0, "calibrating DCM self-sensing");
+    o.experiment.dcm = amb::calibrate_dcm(system);
+  }
+  DiscrepancyRun run;
+  run.simulator = pipeline::simulator_discrepancy(system, e, record, o);
+  run.report = pipeline::simulator_discrepancy_to_json(*run.simulator);
+  run.report["data"] = task.data_name;
+  run.report["system"] = task.system_name;
+  run.report["point"] = task.point;
+  run.report["inputs"] = task.inputs;
+  run.report["held_inputs"] = task.held_inputs;
+  nlohmann::json units = nlohmann::json::object();
+  for (const auto* names : {&task.inputs, &task.outputs})
+    for (const std::string& n : *names)
+      if (!record.unit(n).empty()) units[n] = record.unit(n);
+  run.report["units"] = units;
+  return run;
+}
+
 }  // namespace
+
+bool names_a_system(const std::string& model) {
+  const std::vector<std::string> bundled = amb::bundled_system_names();
+  if (std::find(bundled.begin(), bundled.end(), model) != bundled.end()) return true;
+  try {
+    const nlohmann::json j = io::parse_json_text(io::read_text_file(model), model);
+    return j.is_object() && !j.contains("kind");
+  } catch (const InvalidInput&) {
+    return false;
+  }
+}
 
 DiscrepancyRun run_discrepancy(const DiscrepancyTask& task, const jobs::ProgressCallback& progress,
                                const jobs::CancellationToken& cancel) {
   require(task.record != nullptr, "Data", "choose a data set or a simulation with a record");
+  if (task.system) return run_simulator_variant(task, progress, cancel);
   const ident::IdentificationData data = ident::data_from_record(*task.record, task.inputs, task.outputs);
   const ident::DataSplit split = task.split ? *task.split : ident::split_by_fraction(data.samples(), task.fraction);
   ident::check_split(split, data.samples());
@@ -48,7 +134,7 @@ DiscrepancyRun run_discrepancy(const DiscrepancyTask& task, const jobs::Progress
   discrepancy::DiscrepancyOptions o = task.options;
   o.progress = progress;
   o.cancel = cancel;
-  DiscrepancyRun run{discrepancy::analyse_discrepancy(data, split, model, o), {}};
+  DiscrepancyRun run{discrepancy::analyse_discrepancy(data, split, model, o), {}, std::nullopt};
   run.report = discrepancy::report_to_json(run.result);
   run.report["data"] = task.data_name;
   run.report["model_file"] = task.model ? nlohmann::json(task.model_name) : nlohmann::json();
@@ -75,6 +161,20 @@ std::string discrepancy_text(const discrepancy::DiscrepancyResult& r) {
   }
   if (r.effects.empty()) t += "\nno effect found";
   t += "\nfinal: " + errors_text(r.final, r.output_names) + "\nstopped: " + r.stop_reason;
+  return t;
+}
+
+std::string simulator_discrepancy_text(const pipeline::SimulatorDiscrepancyResult& r, const std::string& system_name) {
+  std::string t = "model: simulator system " + system_name + " (" + std::to_string(r.samples) + " samples, the first " +
+                  std::to_string(r.estimation_samples) + " fit, the rest score)\nbaseline: " + errors_text(r.baseline, r.output_names);
+  for (const discrepancy::FoundEffect& e : r.effects) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " (NRMSE × %.3g)", e.gain);
+    t += "\n+ " + e.name + " at " + e.where + buf + ": " + e.params.dump();
+  }
+  if (r.effects.empty()) t += "\nno effect found";
+  t += "\nfinal: " + errors_text(r.final, r.output_names) + "\nstopped: " + r.stop_reason + " (" +
+       std::to_string(r.simulations) + " simulations)";
   return t;
 }
 

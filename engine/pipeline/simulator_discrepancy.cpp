@@ -22,20 +22,44 @@ struct SimulatorEffect {
   bool log_scale = false;
   bool whole_samples = false;  ///< a delay of whole control periods: a grid, not a search
   std::function<void(amb::SystemParameters&, double)> apply;
+  /// Two keys, `key` + "_x" and + "_y", each searched in turn over [lower, upper] × the model's nominal air gap.
+  bool planar = false;
 };
 
 std::vector<SimulatorEffect> library() {
   using P = amb::SystemParameters;
   return {
-      {"sensor_delay", "sensor_delay", "s", 1, 5, false, true, [](P& p, double v) { p.sensor_delay = v; }},
-      {"sensor_gain_error", "sensor_gain_error", "1", -0.5, 0.5, false, false, [](P& p, double v) { p.sensor_gain_error = v; }},
+      {"sensor_delay", "sensor_delay", "s", 1, 5, false, true, [](P& p, double v) { p.sensor_delay = v; }, false},
+      {"sensor_gain_error", "sensor_gain_error", "1", -0.5, 0.5, false, false, [](P& p, double v) { p.sensor_gain_error = v; }, false},
       // The rotation speed is the residual's strongest peak that the excitation does not explain (set below).
-      {"imbalance", "imbalance_force", "N", 1e-3, 1e3, true, false, [](P& p, double v) { p.imbalance_force = v; }},
-      {"amplifier_dead_time", "amplifier_dead_time", "s", 1e-8, 2e-5, true, false, [](P& p, double v) { p.amplifier_dead_time = v; }},
+      {"imbalance", "imbalance_force", "N", 1e-3, 1e3, true, false, [](P& p, double v) { p.imbalance_force = v; }, false},
+      {"amplifier_dead_time", "amplifier_dead_time", "s", 1e-8, 2e-5, true, false, [](P& p, double v) { p.amplifier_dead_time = v; }, false},
       {"eddy_currents", "eddy_resistance", "ohm", 0.1, 1e5, true, false,
-       [](P& p, double v) { p.eddy_currents = true, p.eddy_resistance = v; }},
-      {"hysteresis", "coercive_field", "A/m", 1, 1e4, true, false, [](P& p, double v) { p.hysteresis = true, p.coercive_field = v; }},
+       [](P& p, double v) { p.eddy_currents = true, p.eddy_resistance = v; }, false},
+      {"hysteresis", "coercive_field", "A/m", 1, 1e4, true, false, [](P& p, double v) { p.hysteresis = true, p.coercive_field = v; }, false},
+      // ±a quarter of the nominal gap per axis (the bundled sensed bearing: ±162 µm; validate allows |m| up to
+      // the gap less the retainer clearance, 400 µm there). Plausible only from a residual mean (see below).
+      {"misalignment", "misalignment", "m", -0.25, 0.25, false, false, nullptr, true},
   };
+}
+
+/// The run of `experiment` from the simulator's start, as `simulate` records it: the excitation from t = 0
+/// at its point on x and y, no lead-in, absolute values at options.rate_hz.
+io::TimeSeries absolute_run(const amb::SystemParameters& system, const AmbExperiment& experiment,
+                            const ExperimentOptions& options, bool& levitated) {
+  amb::SimulationOptions s;
+  s.injection = experiment.excitation;
+  s.injection_rate_hz = experiment.excitation_rate_hz;
+  s.point = experiment.point;
+  s.axis = amb::InjectionAxis::XY;
+  s.duration = static_cast<double>(experiment.excitation.rows()) / experiment.excitation_rate_hz;
+  s.output_rate_hz = options.rate_hz;
+  s.signals = options.signals;
+  s.dcm = options.dcm;
+  s.cancel = options.cancel;
+  amb::TimeSeriesSink sink;
+  levitated = amb::simulate(system, s, sink).levitated;
+  return sink.take_record();
 }
 
 struct Problem {
@@ -45,11 +69,18 @@ struct Problem {
   ExperimentOptions options;
   Eigen::VectorXd sigma;  ///< spread of each measured output over the estimation samples
   int simulations = 0;
+  bool absolute = false;
 
   /// The model's outputs for the experiment (nullopt if it delevitates or fails).
   std::optional<MatrixXd> simulate(const amb::SystemParameters& system) {
     ++simulations;
     try {
+      if (absolute) {
+        bool levitated = false;
+        io::TimeSeries r = absolute_run(system, experiment, options, levitated);
+        if (!levitated || r.samples() != y.rows()) return std::nullopt;
+        return std::move(r.values);
+      }
       const ExperimentRecord r = run_experiment(system, experiment, options);
       if (!r.summary.levitated || r.deviations.samples() != y.rows()) return std::nullopt;
       return r.deviations.values;
@@ -92,6 +123,17 @@ discrepancy::Evidence evidence_of(const SimulatorEffect& e, const discrepancy::R
                                 format_number(10 * std::log10(p.ratio), 3) + " dB, coherence " + format_number(p.coherence, 2));
   }
   ev.plausible = !s.explained();
+  if (e.planar) {  // an offset of the magnetic centre shows as a mean (the operating point moves)
+    bool offset = false;
+    for (const discrepancy::OutputSignature& o : s.outputs) {
+      const bool significant = std::abs(o.mean_z) >= s.significance_z;
+      offset = offset || significant;
+      ev.findings.push_back("residual mean of " + o.output + " " + format_number(o.mean, 4) + " (z " +
+                            format_number(o.mean_z, 3) + (significant ? ", significant" : ", not significant") + " at " +
+                            format_number(s.significance_z, 3) + ")");
+    }
+    ev.plausible = ev.plausible && offset;
+  }
   return ev;
 }
 
@@ -141,7 +183,7 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
       throw InvalidInput("effects: unknown simulator effect '" + n + "' (known: " + known + ")");
     }
   require(o.estimation_fraction > 0.1 && o.estimation_fraction < 0.9, "options", "estimation_fraction in (0.1, 0.9) expected");
-  Problem pr{experiment, measured.columns(o.outputs), 0, o.experiment, {}, 0};
+  Problem pr{experiment, measured.columns(o.outputs), 0, o.experiment, {}, 0, o.absolute_record};
   require(pr.y.allFinite(), "measured record", "NaN or Inf in the outputs");
   pr.options.signals = o.outputs;
   pr.options.cancel = o.cancel;
@@ -151,7 +193,7 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
   pr.sigma = pr.sigma.cwiseMax(1e-300);
 
   SimulatorDiscrepancyResult r;
-  r.output_names = o.outputs, r.samples = pr.y.rows(), r.estimation_samples = pr.split;
+  r.output_names = o.outputs, r.samples = pr.y.rows(), r.estimation_samples = pr.split, r.absolute_record = o.absolute_record;
   const Index nv = pr.y.rows() - pr.split;
   const auto progress = [&o](double f, const std::string& what) {
     o.cancel.throw_if_cancelled();
@@ -200,7 +242,7 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
       discrepancy::HypothesisScore h;
       h.name = fx.name;
       h.evidence = evidence_of(fx, sig);
-      if (r.fitted.count(fx.key) != 0) h.evidence.plausible = false;  // fitted already: not a new effect
+      if (r.fitted.count(fx.planar ? fx.key + "_x" : fx.key) != 0) h.evidence.plausible = false;  // fitted already: not a new effect
       const double speed = disturbance_frequency(sig);
       if (fx.name == "imbalance" && speed <= 0) h.evidence.plausible = false;
       if (!h.evidence.plausible) {
@@ -216,6 +258,42 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
         return s;
       };
       double value = 0;
+      if (fx.planar) {
+        // Each axis in turn from the model's value (x with y as it is, then y with the x found): the two
+        // offsets act on different axes, so one pass is a search of the pair. The bounds are about the model's.
+        const double gap = model.nominal_air_gap();
+        const std::string kx = fx.key + "_x", ky = fx.key + "_y";
+        const double x0 = amb::number_value(trial, kx), y0 = amb::number_value(trial, ky);
+        const auto at = [&](double mx, double my) {
+          amb::SystemParameters s = trial;
+          amb::set_number_value(s, kx, mx), amb::set_number_value(s, ky, my);
+          return s;
+        };
+        const double lo = fx.lower * gap, hi = fx.upper * gap;
+        const double mx = golden_section([&](double v) { return pr.cost(at(x0 + v, y0)); }, lo, hi, o.search_evaluations);
+        const double my = golden_section([&](double v) { return pr.cost(at(x0 + mx, y0 + v)); }, lo, hi, o.search_evaluations);
+        const bool at_end = std::min(mx - lo, hi - mx) < 0.01 * (hi - lo) || std::min(my - lo, hi - my) < 0.01 * (hi - lo);
+        if (at_end) {
+          h.verdict = "rejected: the fitted misalignment (" + format_number(x0 + mx, 4) + ", " + format_number(y0 + my, 4) +
+                      ") m is at the end of its search range (±" + format_number(hi, 4) + " m about the model's)";
+          sr.hypotheses.push_back(h);
+          continue;
+        }
+        const amb::SystemParameters fitted = at(x0 + mx, y0 + my);
+        const std::optional<MatrixXd> m = pr.simulate(fitted);
+        if (!m) {
+          h.verdict = "the fitted model delevitates";
+          sr.hypotheses.push_back(h);
+          continue;
+        }
+        const discrepancy::ErrorMeasures after = validation_errors(*m);
+        h.fitted = true, h.where = "system keys " + kx + ", " + ky, h.parameters = 2;
+        h.params = {{kx, x0 + mx}, {ky, y0 + my}, {"unit", fx.unit}};
+        if (discrepancy::score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
+          best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_system = fitted, best_output = *m;
+        sr.hypotheses.push_back(h);
+        continue;
+      }
       if (fx.whole_samples) {  // delays of 1 … 5 control periods
         double best_cost = std::numeric_limits<double>::infinity();
         for (int d = static_cast<int>(fx.lower); d <= static_cast<int>(fx.upper); ++d) {
@@ -277,14 +355,17 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
 
 nlohmann::json simulator_discrepancy_to_json(const SimulatorDiscrepancyResult& r) {
   const auto errors = [&r](const discrepancy::ErrorMeasures& e) {
-    nlohmann::json nrmse, rms;
-    for (size_t i = 0; i < r.output_names.size(); ++i)
-      nrmse[r.output_names[i]] = e.nrmse[static_cast<Index>(i)], rms[r.output_names[i]] = e.rms[static_cast<Index>(i)];
-    return nlohmann::json{{"nrmse", nrmse}, {"rms", rms}, {"combined_nrmse", e.combined}};
+    nlohmann::json nrmse, r2, rms;
+    for (size_t i = 0; i < r.output_names.size(); ++i) {
+      const auto k = static_cast<Index>(i);
+      nrmse[r.output_names[i]] = e.nrmse[k], r2[r.output_names[i]] = e.r2[k], rms[r.output_names[i]] = e.rms[k];
+    }
+    return nlohmann::json{{"nrmse", nrmse}, {"r2", r2}, {"rms", rms}, {"combined_nrmse", e.combined}};
   };
   nlohmann::json effects = nlohmann::json::array(), rounds = nlohmann::json::array();
   for (const discrepancy::FoundEffect& e : r.effects)
-    effects.push_back({{"name", e.name}, {"where", e.where}, {"evidence", e.evidence}, {"params", e.params}, {"gain", e.gain}});
+    effects.push_back({{"name", e.name}, {"where", e.where}, {"evidence", e.evidence}, {"params", e.params},
+                       {"parameters", e.parameters}, {"gain", e.gain}, {"after", errors(e.after)}});
   for (const discrepancy::SelectionRound& sr : r.rounds) {
     nlohmann::json hs = nlohmann::json::array();
     for (const discrepancy::HypothesisScore& h : sr.hypotheses)
@@ -292,7 +373,8 @@ nlohmann::json simulator_discrepancy_to_json(const SimulatorDiscrepancyResult& r
                     {"params", h.fitted ? h.params : nlohmann::json()}, {"gain", h.fitted ? nlohmann::json(h.gain) : nlohmann::json()}});
     rounds.push_back({{"hypotheses", hs}});
   }
-  return {{"format", "ambstudio.simulator_discrepancy/1"}, {"baseline", errors(r.baseline)}, {"final", errors(r.final)},
+  return {{"format", "ambstudio.simulator_discrepancy/1"}, {"outputs", r.output_names},
+          {"record", r.absolute_record ? "absolute" : "deviations"}, {"baseline", errors(r.baseline)}, {"final", errors(r.final)},
           {"effects", effects}, {"fitted", r.fitted}, {"rounds", rounds}, {"stop_reason", r.stop_reason},
           {"simulations", r.simulations}, {"samples", r.samples}, {"estimation_samples", r.estimation_samples}};
 }

@@ -26,6 +26,11 @@ struct SimulatorDiscrepancyOptions {
   /// is the search's resolution (0.01–0.03 %), which another key would "improve" as happily as the right one.
   double negligible_nrmse = 1e-3;
   ExperimentOptions experiment;      ///< lead-in, rate (signals are set from `outputs`)
+  /// What `measured` is: false = run_experiment's record (a quiet lead-in of experiment.settle_s first, the
+  /// operating point subtracted); true = the run from the simulator's start as `simulate` records it (the
+  /// excitation from t = 0, no lead-in, absolute values: what `simulate --out` writes). Only the absolute
+  /// record keeps the operating point, and so the offsets that misalignment makes.
+  bool absolute_record = false;
   discrepancy::SignatureOptions signature;
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
@@ -34,6 +39,7 @@ struct SimulatorDiscrepancyOptions {
 struct SimulatorDiscrepancyResult {
   std::vector<std::string> output_names;
   Eigen::Index estimation_samples = 0, samples = 0;
+  bool absolute_record = false;  ///< as the options'
   discrepancy::ErrorMeasures baseline, final;
   discrepancy::ResidualSignature signature_before, signature_after;
   std::vector<discrepancy::SelectionRound> rounds;
@@ -44,17 +50,19 @@ struct SimulatorDiscrepancyResult {
 };
 
 /// The hypotheses' names: sensor_delay, sensor_gain_error, imbalance, amplifier_dead_time, eddy_currents,
-/// hysteresis.
+/// hysteresis, misalignment.
 std::vector<std::string> simulator_effect_names();
 
 /// Runs the workflow: `measured` holds the experiment's record as run_experiment returns it (deviations from
-/// the operating point at the experiment's rate, columns `outputs`). InvalidInput for a record of another length
+/// the operating point at the experiment's rate, columns `outputs`), or with `absolute_record` as `simulate`
+/// records the run. InvalidInput for a record of another length
 /// or without the outputs, an unknown effect; NumericalFailure if the model itself delevitates on the excitation.
 SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& model, const AmbExperiment& experiment,
                                                  const io::TimeSeries& measured,
                                                  const SimulatorDiscrepancyOptions& options = {});
 
-/// `baseline`, `final`, `effects` as discrepancy's report, `fitted` {key: value}, `rounds`, `stop_reason`,
+/// `baseline`, `final` ({nrmse, r2, rms} per output, combined_nrmse), `effects` ({name, where, evidence, params,
+/// parameters, gain, after}) as discrepancy's report, `outputs`, `record` ("deviations" or "absolute"), `fitted` {key: value}, `rounds`, `stop_reason`,
 /// `simulations`, format "ambstudio.simulator_discrepancy/1".
 nlohmann::json simulator_discrepancy_to_json(const SimulatorDiscrepancyResult& r);
 

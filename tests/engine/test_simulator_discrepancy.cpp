@@ -102,6 +102,59 @@ TEST_F(SimulatorDiscrepancy, HysteresisIsFound) {
   EXPECT_NEAR(r.fitted.at("coercive_field"), 300, 15);
 }
 
+TEST_F(SimulatorDiscrepancy, MisalignmentIsFoundFromTheOffsetItLeaves) {
+  // The record as `simulate` writes it (from the simulator's start, absolute values): a deviation record
+  // subtracts the operating point, and with it almost all that misalignment does. Reference: the force law of
+  // test_amb_simulator's MisalignmentNeedsTheCurrentThatBalancesTheOffsetGaps balances at u_x = −i0 cosα (x + m)/g0
+  // with the rotor at x in the sensor frame; the sensed bearing's PD (ki = 0) gives u_x = −kp x, so the rotor
+  // settles at x = i0 cosα m / (g0 kp − i0 cosα), 0.27 m for the bundled values. That law is of air gaps
+  // alone: checked on the bearing without iron and cross-coupling, then the search runs on the full one.
+  const double mx = 40e-6, my = -25e-6;
+  const AmbExperiment e = experiment();
+  const ExperimentOptions rec = recording();
+  amb::SimulationOptions s;  // the run as absolute_record means it: the excitation from t = 0, no lead-in
+  s.injection = e.excitation, s.injection_rate_hz = e.excitation_rate_hz, s.point = e.point, s.axis = amb::InjectionAxis::XY;
+  s.duration = static_cast<double>(e.excitation.rows()) / e.excitation_rate_hz, s.output_rate_hz = rec.rate_hz;
+  s.signals = rec.signals;
+  const auto run = [&s](const amb::SystemParameters& p) {
+    amb::TimeSeriesSink sink;
+    EXPECT_TRUE(amb::simulate(p, s, sink).levitated);
+    return sink.take_record();
+  };
+  const std::map<std::string, std::string> keys = {{"misalignment_x", std::to_string(mx)}, {"misalignment_y", std::to_string(my)}};
+  const std::map<std::string, std::string> air_gaps = {{"misalignment_x", std::to_string(mx)}, {"cross_coupling", "false"},
+                                                       {"iron_reluctance", "false"}, {"gravity", "false"}};
+  const amb::SystemParameters simple = amb::load_system("sensed", air_gaps);
+  s.signals = {"x", "u_x"};
+  const io::TimeSeries balanced = run(simple);
+  s.signals = rec.signals;
+  const double c = std::cos(M_PI / 8), i0 = simple.bias_current, g0 = simple.nominal_air_gap();
+  const double settled_x = balanced.signal("x").tail(2000).mean(), settled_u = balanced.signal("u_x").tail(2000).mean();
+  const double expected_x = i0 * c * mx / (g0 * simple.kp - i0 * c);
+  const io::TimeSeries measured = run(amb::load_system("sensed", keys));
+  std::printf("[corpus] misalignment 40 um: settled x %.3f um, u_x %.5f A (air gaps only; closed form x %.3f um), x %.3f um "
+              "(full model)\n", settled_x * 1e6, settled_u, expected_x * 1e6, measured.signal("x").tail(2000).mean() * 1e6);
+  EXPECT_NEAR(settled_u, -simple.kp * settled_x, 1e-3 * std::abs(settled_u));  // the PD at rest
+  // Measured 6.3 % above the law: the two-state amplifiers' current ripple and the poles' angular width are
+  // not in it (test_amb_simulator's PID case has x = 0 and is within 1 %).
+  EXPECT_NEAR(settled_x, expected_x, 0.1 * expected_x);
+
+  SimulatorDiscrepancyOptions o;
+  o.experiment = rec;
+  o.absolute_record = true;
+  const SimulatorDiscrepancyResult r = simulator_discrepancy(amb::load_system("sensed"), e, measured, o);
+  std::printf("[corpus] simulator misalignment: NRMSE %.4f -> %.4f, %d simulations", r.baseline.combined, r.final.combined,
+              r.simulations);
+  for (const discrepancy::FoundEffect& f : r.effects) std::printf(" | %s %s", f.name.c_str(), f.params.dump().c_str());
+  std::printf("\n");
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "misalignment");
+  // The golden section's last bracket on ±162 µm: 325 µm · 0.618^12 ≈ 1 µm.
+  EXPECT_NEAR(r.fitted.at("misalignment_x"), mx, 1.5e-6);
+  EXPECT_NEAR(r.fitted.at("misalignment_y"), my, 1.5e-6);
+  EXPECT_LT(r.final.combined, 0.2 * r.baseline.combined);
+}
+
 TEST_F(SimulatorDiscrepancy, TheRightModelGetsNoEffect) {
   const SimulatorDiscrepancyResult r = analyse({});
   EXPECT_TRUE(r.effects.empty());
