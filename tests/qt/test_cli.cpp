@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <QImage>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "app/cli/cli_app.hpp"
 #include "qt/qt_test_support.hpp"
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/mat_file.hpp"
 #include "io/model_file.hpp"
@@ -597,5 +599,88 @@ TEST(CliIdentify, BadDiagnosticsInputsExitWithThreeAndLeaveNoFile) {
   EXPECT_EQ(run_cli_args({"figure", "compare", "--from", arx, "--out", (d / "c.png").string()}).code, 0);
   EXPECT_FALSE(fs::exists(d / "r.png"));
   EXPECT_FALSE(fs::exists(d / "s.png"));
+  fs::remove_all(d);
+}
+
+// `discrepancy --model SYSTEM` (the simulator variant, pipeline::simulator_discrepancy): the round trip from a
+// `simulate --out` record with an undeclared effect back to that effect. The spiral drives x and y at 40 Hz at
+// point 1; the record's ref_x, ref_y are the inputs. Reference: the key set in `simulate` (2e-4 s, two control
+// periods: the search's grid holds it exactly). Two effects keep it short (22 simulations of 0.4 s, ~3 s).
+TEST(CliDiscrepancy, SimulatorSystemRoundTripFindsTheSensorDelayOfASimulateRecord) {
+  const fs::path d = temp_dir() / "sim_disc";
+  fs::create_directories(d);
+  const std::string rec = (d / "rec.csv").string(), clean = (d / "clean.csv").string(), out = (d / "report.json").string();
+  const std::vector<std::string> run = {"simulate", "--system", "sensed", "--excitation", "spiral:amplitude=20e-6,frequency=40",
+                                        "--duration", "0.4", "--point", "1", "--axis", "xy"};
+  std::vector<std::string> with_delay = run, without = run;
+  with_delay.insert(with_delay.end(), {"--set", "sensor_delay=2e-4", "--out", rec});
+  without.insert(without.end(), {"--out", clean});
+  ASSERT_EQ(run_cli_args(with_delay).code, 0);
+  ASSERT_EQ(run_cli_args(without).code, 0);
+  const CliRun r = run_cli_args({"--json", "discrepancy", "--data", rec, "--model", "sensed", "--inputs", "ref_x,ref_y",
+                                 "--outputs", "x,y", "--effects", "sensor_delay,sensor_gain_error", "--out", out});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "ambstudio.simulator_discrepancy/1");
+  ASSERT_EQ(j["effects"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["effects"][0]["name"], "sensor_delay");
+  EXPECT_NEAR(j["effects"][0]["params"]["sensor_delay"].get<double>(), 2e-4, 1e-9);
+  EXPECT_FALSE(j["effects"][0]["evidence"].empty());
+  for (const char* o : {"x", "y"}) {
+    EXPECT_GT(j["baseline"]["nrmse"][o].get<double>(), 0.05) << o;  // measured 7.4 %
+    EXPECT_LT(j["final"]["nrmse"][o].get<double>(), 1e-3) << o;     // measured 0.017 %: the inputs' recovery
+    EXPECT_TRUE(j["baseline"]["r2"].contains(o));
+    EXPECT_TRUE(j["final"]["r2"].contains(o));
+  }
+  EXPECT_LT(j["effects"][0]["gain"].get<double>(), 0.01);
+  EXPECT_EQ(nlohmann::json::parse(io::read_text_file(out))["fitted"]["sensor_delay"], j["effects"][0]["params"]["sensor_delay"]);
+  // The right model gets no effect (its record reproduced to the inputs' recovery, 0.017 %).
+  const CliRun c = run_cli_args({"--json", "discrepancy", "--data", clean, "--model", "sensed", "--inputs", "ref_x,ref_y",
+                                 "--outputs", "x,y", "--effects", "sensor_delay,sensor_gain_error"});
+  ASSERT_EQ(c.code, 0) << c.out;
+  const auto jc = nlohmann::json::parse(c.out);
+  EXPECT_TRUE(jc["effects"].empty()) << jc.dump();
+  EXPECT_LT(jc["baseline"]["nrmse"]["y"].get<double>(), 1e-3);
+  fs::remove_all(d);
+}
+
+TEST(CliDiscrepancy, SimulatorSystemBadInputNamesWhatIsWrongAndWritesNothing) {
+  const fs::path d = temp_dir() / "sim_disc_bad";
+  fs::create_directories(d);
+  const std::string rec = (d / "rec.csv").string(), out = (d / "report.json").string();
+  ASSERT_EQ(run_cli_args({"simulate", "--system", "sensed", "--excitation", "spiral:amplitude=20e-6,frequency=40", "--duration",
+                          "0.05", "--axis", "xy", "--out", rec}).code, 0);
+  std::ofstream(d / "model.json") << io::model_to_json(lti::StateSpace::gain(Eigen::MatrixXd::Identity(2, 2), 1e-4));
+  const std::string model = (d / "model.json").string();
+  const struct {
+    std::vector<std::string> args;
+    int code;
+    std::string message;
+  } cases[] = {
+      {{"--model", "sensd", "--inputs", "ref_x,ref_y"}, 3, "'sensd' is neither a bundled system (self_sensing, sensed) nor a file"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--effects", "sensor_delay,gremlins"}, 3,
+       "unknown simulator effect 'gremlins' (known: sensor_delay, sensor_gain_error, imbalance, amplifier_dead_time, "
+       "eddy_currents, hysteresis, misalignment)"},
+      {{"--model", "sensed", "--inputs", "ref_y"}, 3, "inputs: the simulator variant takes the two excitation channels (x, y)"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--set", "sensor_dealy=1e-4"}, 3, "sensor_dealy"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--outputs", "x,z"}, 3, "records no signal named 'z'"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--method", "arx"}, 2, "--method: not for a simulator system"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--estimate", "0:200", "--validate", "200:500"}, 2,
+       "--estimate: not for a simulator system"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--report", (d / "r.html").string()}, 2,
+       "--report: the HTML page is for state-space models"},
+      {{"--model", model, "--inputs", "ref_x,ref_y", "--point", "2"}, 2, "--point: only with a simulator system"},
+      {{"--inputs", "ref_x,ref_y", "--set", "kp=1e4"}, 2, "--set: only with a simulator system"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"--json", "discrepancy", "--data", rec, "--out", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    if (std::find(c.args.begin(), c.args.end(), "--outputs") == c.args.end()) args.insert(args.end(), {"--outputs", "x,y"});
+    const CliRun r = run_cli_args(args);
+    EXPECT_EQ(r.code, c.code) << c.message << "\n" << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_NE(j["message"].get<std::string>().find(c.message), std::string::npos) << j["message"];
+    EXPECT_FALSE(fs::exists(out)) << c.message;
+  }
   fs::remove_all(d);
 }
