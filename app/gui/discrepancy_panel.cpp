@@ -10,6 +10,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QProgressBar>
+#include <QSignalBlocker>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTabWidget>
@@ -46,7 +47,7 @@ enum Column { kEffect, kPlausible, kWhere, kParameters, kGain, kCriterion, kVerd
 DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
     : QWidget(parent), project_(project), data_(new QComboBox), model_(new QComboBox), inputs_(new QLineEdit),
       outputs_(new QLineEdit), estimate_(new QLineEdit), validate_(new QLineEdit), fraction_(new QDoubleSpinBox),
-      order_(new QSpinBox), max_effects_(new QSpinBox), effects_(new QListWidget), problems_(new_problem_label()),
+      order_(new QSpinBox), max_effects_(new QSpinBox), point_(new QSpinBox), effects_(new QListWidget), problems_(new_problem_label()),
       status_(new QLabel), errors_(new QLabel), run_(new QPushButton("Run")), cancel_(new QPushButton("Cancel")),
       reject_(new QPushButton("Reject the selected effect and run again")),
       add_model_(new QPushButton("Add linear part to Models")), export_(new QPushButton("Export HTML report\u2026")),
@@ -68,6 +69,9 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
   for (QLineEdit* e : {estimate_, validate_})
     e->setToolTip("Samples, 0-based, end exclusive; the two parts must not overlap");
   max_effects_->setRange(0, 20), max_effects_->setValue(4);
+  point_->setRange(1, 3), point_->setValue(1), point_->setEnabled(false);
+  point_->setToolTip("With a simulator system: where the inputs (the two excitation channels x, y) were injected "
+                     "(1 reference [m], 2 controller output [A], 3 output [m]); a simulation's ref_x, ref_y at point 1");
   max_effects_->setToolTip("At most this many effects are added (greedily, the best first)");
   effects_->setToolTip("The effects of the library to consider; untick one to reject it (the next run goes without it)");
   effects_->setFlow(QListView::LeftToRight);
@@ -79,6 +83,8 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
     item->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
     item->setCheckState(Qt::Checked);
   }
+  model_->setToolTip(model_->toolTip() + "; or a simulator system of the project (its effect keys are the hypotheses, "
+                     "fitted by re-simulating the record's excitation)");
   effects_->setMaximumHeight(4 * effects_->fontMetrics().height() + 16);
   cancel_->setEnabled(false);
   cancel_->setToolTip("Stop the running analysis (at its next check)");
@@ -115,6 +121,7 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
   form->addRow("Outputs", outputs_);
   form->addRow("Model", model_);
   form->addRow("Order (fitted)", order_);
+  form->addRow("Injection point", point_);
   form->addRow("Estimation share", fraction_);
   auto* ranges = new QHBoxLayout;
   ranges->addWidget(new QLabel("estimate"));
@@ -151,6 +158,8 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
   layout->addLayout(result_row);
 
   connect(data_, qOverload<int>(&QComboBox::currentIndexChanged), this, &DiscrepancyPanel::take_roles);
+  connect(model_, qOverload<int>(&QComboBox::currentIndexChanged), this, &DiscrepancyPanel::model_changed);
+  connect(point_, qOverload<int>(&QSpinBox::valueChanged), this, &DiscrepancyPanel::check);
   for (QLineEdit* e : {inputs_, outputs_, estimate_, validate_}) connect(e, &QLineEdit::textChanged, this, &DiscrepancyPanel::check);
   connect(fraction_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &DiscrepancyPanel::check);
   connect(effects_, &QListWidget::itemChanged, this, &DiscrepancyPanel::check);
@@ -174,7 +183,41 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
 
 // Data sets then simulations, and the project's models after "none"; the choices are kept where they exist.
 void DiscrepancyPanel::list_entries() {
-  if (list_data_and_models(*project_, data_, model_, "none: fit one (PEM)")) take_roles();
+  const int chosen = model_->currentData().toInt();
+  const bool roles = list_data_and_models(*project_, data_, model_, "none: fit one (PEM)");
+  {
+    const QSignalBlocker block(model_);
+    for (int id : project_->ids(EntryKind::System)) {  // after the models: the simulator variant
+      model_->addItem("system: " + project_->entry(id)->name, id);
+      if (id == chosen) model_->setCurrentIndex(model_->count() - 1);
+    }
+  }
+  model_changed();
+  if (roles) take_roles();
+  check();
+}
+
+bool DiscrepancyPanel::system_chosen() const {
+  const ProjectEntry* m = project_->entry(model_->currentData().toInt());
+  return m && m->kind == EntryKind::System;
+}
+
+// The library follows the model: discrepancy's effects for a state-space model (or none), the simulator's
+// keys for a system; the fitted order is for no model only, the injection point for a system only.
+void DiscrepancyPanel::model_changed() {
+  const bool simulator = system_chosen();
+  point_->setEnabled(simulator);
+  order_->setEnabled(!simulator);
+  if (simulator != listing_simulator_effects_) {
+    const QSignalBlocker block(effects_);
+    effects_->clear();
+    for (const std::string& name : simulator ? pipeline::simulator_effect_names() : discrepancy::effect_names()) {
+      auto* item = new QListWidgetItem(q(name), effects_);
+      item->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
+      item->setCheckState(Qt::Checked);
+    }
+    listing_simulator_effects_ = simulator;
+  }
   check();
 }
 
@@ -201,6 +244,10 @@ reports::DiscrepancyTask DiscrepancyPanel::task() const {
   if (const ProjectEntry* m = project_->entry(model_->currentData().toInt()); m && m->model) {
     t.model = m->model;
     t.model_name = m->name.toStdString();
+  } else if (m && m->kind == EntryKind::System) {
+    t.system = amb::load_system(m->source.toStdString(), m->overrides);
+    t.system_name = m->name.toStdString();
+    t.point = point_->value();
   }
   const QString est = estimate_->text().trimmed(), val = validate_->text().trimmed();
   require(est.isEmpty() == val.isEmpty(), "Samples", "give both ranges, or neither (then the share splits the record)");
@@ -228,6 +275,10 @@ void DiscrepancyPanel::check() {
     try {
       const reports::DiscrepancyTask t = task();
       const Eigen::Index samples = e->record->samples();
+      if (t.system) {
+        require(!t.split, "Samples", "a simulator system splits by the share only: leave the ranges empty");
+        require(t.inputs.size() == 2, "Inputs", "a simulator system takes the two excitation channels (x, y), e.g. ref_x, ref_y");
+      }
       const ident::DataSplit split = t.split ? *t.split : ident::split_by_fraction(samples, t.fraction);
       ident::check_split(split, samples);
       const Eigen::Index least = 20 * Eigen::Index(t.options.signature.max_lag);
@@ -273,7 +324,87 @@ void DiscrepancyPanel::job_ended(int id, const QString& how) {
   check();
 }
 
+// The simulator variant's report (ambstudio.simulator_discrepancy/1): the same errors line, hypotheses and
+// effects; no plots (no LTI core: no traces or signatures are kept), no linear part, no page.
+void DiscrepancyPanel::show_simulator_result(const nlohmann::json& report) {
+  const std::string where = "simulator discrepancy report";
+  require(report.value("format", "") == "ambstudio.simulator_discrepancy/1", where, "format ambstudio.simulator_discrepancy/1 expected");
+  for (const char* key : {"outputs", "baseline", "final", "effects", "rounds", "stop_reason", "system"})
+    require(report.contains(key), where, std::string("key '") + key + "' is missing");
+  progress_->setValue(1000);
+  QStringList lines, names;
+  for (const auto& o : report["outputs"]) {
+    const std::string n = o.get<std::string>();
+    const auto& b = report["baseline"];
+    const auto& f = report["final"];
+    lines << QString("%1: NRMSE %2 → %3 (R² %4 → %5; RMS %6 → %7)")
+                 .arg(q(n), percent(b["nrmse"][n].get<double>()), percent(f["nrmse"][n].get<double>()),
+                      number(b["r2"][n].get<double>(), 5), number(f["r2"][n].get<double>(), 5), number(b["rms"][n].get<double>()),
+                      number(f["rms"][n].get<double>()));
+  }
+  for (const auto& e : report["effects"]) names << q(e["name"].get<std::string>());
+  lines << (names.isEmpty() ? QString("No effect found") : "Effects found: " + names.join(", "));
+  errors_->setText(lines.join("\n"));
+  status_->setText(QString("Model: simulator system %1 · %2 simulations · stopped: %3")
+                       .arg(q(report["system"].get<std::string>()))
+                       .arg(report.value("simulations", 0))
+                       .arg(q(report["stop_reason"].get<std::string>())));
+  hypotheses_->clear();
+  for (std::size_t k = 0; k < report["rounds"].size(); ++k) {
+    auto* round = new QTreeWidgetItem(hypotheses_, {QString("Round %1").arg(k + 1)});
+    round->setFirstColumnSpanned(true);
+    for (const auto& h : report["rounds"][k]["hypotheses"]) {
+      auto* item = new QTreeWidgetItem(round);
+      item->setText(kEffect, q(h["name"].get<std::string>()));
+      const std::string verdict = h["verdict"].get<std::string>();
+      item->setText(kPlausible, verdict == "not plausible" ? "no" : "yes");
+      if (h["fitted"].get<bool>()) {
+        item->setText(kParameters, q(reports::params_text(h["params"])));
+        item->setText(kGain, number(h["gain"].get<double>(), 3));
+      }
+      item->setText(kVerdict, q(verdict));
+      item->setToolTip(kVerdict, q(verdict));
+      if (h["accepted"].get<bool>())
+        for (int c = 0; c < kColumns; ++c) {
+          item->setBackground(c, QColor(226, 243, 226));
+          QFont f = item->font(c);
+          f.setBold(true);
+          item->setFont(c, f);
+        }
+    }
+    round->setExpanded(true);
+  }
+  hypotheses_->resizeColumnToContents(kEffect);
+  found_->clearContents();
+  found_->setRowCount(int(report["effects"].size()));
+  for (int k = 0; k < found_->rowCount(); ++k) {
+    const auto& e = report["effects"][std::size_t(k)];
+    QStringList evidence;
+    for (const auto& s : e["evidence"]) evidence << q(s.get<std::string>());
+    const QString cells[5] = {q(e["name"].get<std::string>()), q(e["where"].get<std::string>()), q(reports::params_text(e["params"])),
+                              number(e["gain"].get<double>(), 3), evidence.join("; ")};
+    for (int c = 0; c < 5; ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      item->setToolTip(c == 4 ? evidence.join("\n") : cells[c]);
+      found_->setItem(k, c, item);
+    }
+  }
+  found_->resizeColumnsToContents();
+  if (found_->rowCount() > 0) found_->selectRow(0);
+  while (tabs_->count() > 2) {
+    QWidget* w = tabs_->widget(2);
+    tabs_->removeTab(2);
+    delete w;
+  }
+  plots_.clear();
+  result_ = report;
+  add_model_->setEnabled(false);
+  export_->setEnabled(false);
+  reject_->setEnabled(found_->rowCount() > 0 && !job_);
+}
+
 void DiscrepancyPanel::show_result(const nlohmann::json& report) {
+  if (report.value("format", "") == "ambstudio.simulator_discrepancy/1") return show_simulator_result(report);
   const reports::DiscrepancyReport r = reports::read_discrepancy_report(report, "discrepancy report");
   progress_->setValue(1000);
 

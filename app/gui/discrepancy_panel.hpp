@@ -9,6 +9,10 @@
 // "Accept or reject each" works through the library: rejecting an effect found unticks it and runs again
 // without it. The augmented model's linear part (reports::linear_part) can join Models, and the report can be
 // exported as a self-contained HTML page.
+// The model may also be a simulator system of the project (the bundled ones are there from the start): then
+// the simulator variant runs (pipeline::simulator_discrepancy; the record a simulation's, its two excitation
+// channels the inputs, at the injection point chosen), the library lists the simulator's effect keys, and the
+// result shows the errors, the hypotheses and the effects (no figures, linear part or page: it has no LTI core).
 #include <QWidget>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -73,6 +77,9 @@ class DiscrepancyPanel : public QWidget {
   QLineEdit* validate_edit() const { return validate_; }
   QListWidget* effects_list() const { return effects_; }
   QSpinBox* max_effects_box() const { return max_effects_; }
+  QSpinBox* point_box() const { return point_; }
+  /// True when the chosen model is a simulator system.
+  bool system_chosen() const;
   QPushButton* run_button() const { return run_; }
   QPushButton* cancel_button() const { return cancel_; }
   QPushButton* reject_button() const { return reject_; }
@@ -96,13 +103,16 @@ class DiscrepancyPanel : public QWidget {
  private:
   void list_entries();
   void take_roles();
+  void model_changed();
+  void show_simulator_result(const nlohmann::json& report);
   void add_linear_part();
   void export_dialog();
   ProjectModel* project_;
   QComboBox *data_, *model_;
   QLineEdit *inputs_, *outputs_, *estimate_, *validate_;
   QDoubleSpinBox* fraction_;
-  QSpinBox *order_, *max_effects_;
+  QSpinBox *order_, *max_effects_, *point_;
+  bool listing_simulator_effects_ = false;
   QListWidget* effects_;
   QLabel *problems_, *status_, *errors_;
   QPushButton *run_, *cancel_, *reject_, *add_model_, *export_;

@@ -278,6 +278,8 @@ int MainWindow::run_discrepancy(const reports::DiscrepancyTask& task) {
                                                                                          const jobs::CancellationToken& cancel) {
     nlohmann::json report = reports::run_discrepancy(task, progress, cancel).report;
     const QString message = discrepancy_message(name, report);
+    if (task.system)  // the simulator variant's report shows in the dock only (no Analysis view reads it yet)
+      return JobRunner::Completion{message, [this, report = std::move(report)] { discrepancy_panel_->show_result(report); }};
     auto entry = analysis_entry(name, data, report);
     return JobRunner::Completion{message, [this, entry, report = std::move(report)] {
                                    discrepancy_panel_->show_result(report);

@@ -9,6 +9,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
+#include <QSpinBox>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTreeWidget>
@@ -463,4 +464,59 @@ TEST(DiscrepancyPanel, ResultSavesAndReopensWithTheProject) {
   again.open_entry(ids[0]);
   EXPECT_NE(qobject_cast<gui::DiscrepancyView*>(again.workspace()->view(gui::view_key(ids[0]))), nullptr);
   EXPECT_FALSE(gui::analysis_properties(delay_report()).contains("signature_before"));
+}
+
+// The dock with a simulator system as the model (the simulator variant): a simulation's record with a sensor
+// delay against the bundled sensed bearing, run as a job; the library lists the simulator's keys, the result
+// shows the delay (2e-4 s, the `simulate --set` value) and the errors; a second run is cancelled.
+TEST(DiscrepancyPanel, SimulatorSystemAsTheModelFindsTheSensorDelayAndCancels) {
+  Folder dir("simulator");
+  const std::string rec = dir.file("rec.csv");
+  ASSERT_EQ(run_cli_args({"simulate", "--system", "sensed", "--set", "sensor_delay=2e-4", "--excitation",
+                          "spiral:amplitude=20e-6,frequency=40", "--duration", "0.4", "--axis", "xy", "--out", rec}).code, 0);
+  gui::MainWindow w;
+  const int data = w.add_data_set("rec.csv", io::read_csv(rec), {"ref_x", "ref_y"}, {"x", "y"});
+  gui::DiscrepancyPanel* panel = w.discrepancy_panel();
+  panel->data_box()->setCurrentIndex(panel->data_box()->findData(data));
+  const int sensed = panel->model_box()->findText("system: sensed");
+  ASSERT_GE(sensed, 0);
+  panel->model_box()->setCurrentIndex(sensed);
+  EXPECT_TRUE(panel->system_chosen());
+  EXPECT_TRUE(panel->point_box()->isEnabled());
+  EXPECT_EQ(panel->chosen_effects(), pipeline::simulator_effect_names());
+  panel->inputs_edit()->setText("ref_y");
+  EXPECT_TRUE(panel->problems_text().startsWith("Inputs: a simulator system takes the two excitation channels"))
+      << panel->problems_text().toStdString();
+  panel->inputs_edit()->setText("ref_x, ref_y");
+  for (int k = 0; k < panel->effects_list()->count(); ++k) {
+    const QString n = panel->effects_list()->item(k)->text();
+    panel->effects_list()->item(k)->setCheckState(n == "sensor_delay" || n == "sensor_gain_error" ? Qt::Checked : Qt::Unchecked);
+  }
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  const reports::DiscrepancyTask t = panel->task();
+  ASSERT_TRUE(t.system.has_value());
+  EXPECT_EQ(t.point, 1);
+  panel->run_button()->click();
+  EXPECT_NE(panel->job(), 0);
+  EXPECT_TRUE(panel->cancel_button()->isEnabled());
+  process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
+  QCoreApplication::processEvents();
+  ASSERT_EQ(panel->found_effects(), std::vector<std::string>{"sensor_delay"}) << w.log_text().toStdString();
+  const nlohmann::json& r = panel->result();
+  EXPECT_EQ(r["format"], "ambstudio.simulator_discrepancy/1");
+  EXPECT_NEAR(r["effects"][0]["params"]["sensor_delay"].get<double>(), 2e-4, 1e-9);
+  EXPECT_GT(r["baseline"]["nrmse"]["x"].get<double>(), 0.05);
+  EXPECT_LT(r["final"]["nrmse"]["x"].get<double>(), 1e-3);
+  EXPECT_TRUE(panel->errors_text().contains(QString::fromStdString(pct(r["final"]["nrmse"]["y"].get<double>()))))
+      << panel->errors_text().toStdString();
+  EXPECT_EQ(panel->result_tabs()->count(), 2);  // hypotheses and effects; no figures without an LTI core
+  EXPECT_FALSE(panel->export_button()->isEnabled());
+  EXPECT_TRUE(w.project()->ids(gui::EntryKind::Analysis).empty());
+
+  const int job = w.run_discrepancy(panel->task());
+  panel->cancel_button()->click();
+  process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(w.jobs_panel()->state_text(job).startsWith("cancelled")) << w.jobs_panel()->state_text(job).toStdString();
+  EXPECT_EQ(panel->status_text(), "Cancelled.");
 }
