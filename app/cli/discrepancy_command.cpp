@@ -146,7 +146,7 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   cmd->add_option("--min-improvement", o.min_improvement,
                   "An effect must cut the validation NRMSE by at least this fraction")
       ->check(finite_in(0, 0.99))->capture_default_str();
-  cmd->add_option("--out", a->out, "Write the whole report (JSON, format ambstudio.discrepancy/1) to FILE")->check(non_empty());
+  cmd->add_option("--out", a->out, "Write the whole report (JSON, format ambstudio.discrepancy/1; with a system ambstudio.simulator_discrepancy/1) to FILE")->check(non_empty());
   cmd->add_option("--augmented-model", a->augmented,
                   "Write the augmented model (JSON, format ambstudio.augmented_model/1) to FILE")
       ->check(non_empty());

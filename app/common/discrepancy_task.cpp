@@ -64,6 +64,9 @@ DiscrepancyRun run_simulator_variant(const DiscrepancyTask& task, const jobs::Pr
             "system '" + system.name + "' records no signal named '" + o + "' (it records " + joined(known) + ")");
   require(std::isfinite(task.fraction) && task.fraction > 0.1 && task.fraction < 0.9, "split",
           "the simulator variant's estimation fraction must lie in (0.1, 0.9), got " + std::to_string(task.fraction));
+  require(std::abs(record.start_time) * record.sample_rate_hz < 0.5, "Data",
+          "the simulator variant compares the run from the simulator's start: the record must begin at t = 0, as "
+          "simulate writes it (it begins at t = " + std::to_string(record.start_time) + " s)");
   pipeline::AmbExperiment e;
   e.name = task.data_name;
   e.point = static_cast<amb::InjectionPoint>(task.point);

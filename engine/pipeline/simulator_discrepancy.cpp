@@ -243,6 +243,10 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
       h.name = fx.name;
       h.evidence = evidence_of(fx, sig);
       if (r.fitted.count(fx.planar ? fx.key + "_x" : fx.key) != 0) h.evidence.plausible = false;  // fitted already: not a new effect
+      if (fx.planar && !pr.absolute) {
+        h.evidence.findings.push_back("a deviation record: the operating point, where misalignment shows, is subtracted");
+        h.evidence.plausible = false;
+      }
       const double speed = disturbance_frequency(sig);
       if (fx.name == "imbalance" && speed <= 0) h.evidence.plausible = false;
       if (!h.evidence.plausible) {
@@ -260,7 +264,7 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
       double value = 0;
       if (fx.planar) {
         // Each axis in turn from the model's value (x with y as it is, then y with the x found): the two
-        // offsets act on different axes, so one pass is a search of the pair. The bounds are about the model's.
+        // offsets act on different axes, so a pass of each is a search of the pair. Bounds about the model's.
         const double gap = model.nominal_air_gap();
         const std::string kx = fx.key + "_x", ky = fx.key + "_y";
         const double x0 = amb::number_value(trial, kx), y0 = amb::number_value(trial, ky);
@@ -270,9 +274,18 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
           return s;
         };
         const double lo = fx.lower * gap, hi = fx.upper * gap;
-        const double mx = golden_section([&](double v) { return pr.cost(at(x0 + v, y0)); }, lo, hi, o.search_evaluations);
-        const double my = golden_section([&](double v) { return pr.cost(at(x0 + mx, y0 + v)); }, lo, hi, o.search_evaluations);
+        double mx = golden_section([&](double v) { return pr.cost(at(x0 + v, y0)); }, lo, hi, o.search_evaluations);
+        double my = golden_section([&](double v) { return pr.cost(at(x0 + mx, y0 + v)); }, lo, hi, o.search_evaluations);
         const bool at_end = std::min(mx - lo, hi - mx) < 0.01 * (hi - lo) || std::min(my - lo, hi - my) < 0.01 * (hi - lo);
+        if (!at_end) {
+          // A second pass about each value, over the first pass's last bracket (325 µm · 0.618^12 ≈ 1 µm on
+          // the sensed bearing): an offset 0.2 µm wrong still leaves 0.5 % of x's NRMSE, which the next round
+          // would give to another key (measured: a sensor gain error of −0.0004).
+          const double w = (hi - lo) * std::pow(0.5 * (std::sqrt(5.0) - 1), o.search_evaluations - 2);
+          const double cx = mx, cy = my;
+          mx = golden_section([&](double v) { return pr.cost(at(x0 + v, y0 + cy)); }, cx - w, cx + w, o.search_evaluations);
+          my = golden_section([&](double v) { return pr.cost(at(x0 + mx, y0 + v)); }, cy - w, cy + w, o.search_evaluations);
+        }
         if (at_end) {
           h.verdict = "rejected: the fitted misalignment (" + format_number(x0 + mx, 4) + ", " + format_number(y0 + my, 4) +
                       ") m is at the end of its search range (±" + format_number(hi, 4) + " m about the model's)";

@@ -149,10 +149,11 @@ TEST_F(SimulatorDiscrepancy, MisalignmentIsFoundFromTheOffsetItLeaves) {
   std::printf("\n");
   ASSERT_FALSE(r.effects.empty());
   EXPECT_EQ(r.effects[0].name, "misalignment");
-  // The golden section's last bracket on ±162 µm: 325 µm · 0.618^12 ≈ 1 µm.
-  EXPECT_NEAR(r.fitted.at("misalignment_x"), mx, 1.5e-6);
-  EXPECT_NEAR(r.fitted.at("misalignment_y"), my, 1.5e-6);
-  EXPECT_LT(r.final.combined, 0.2 * r.baseline.combined);
+  // Two golden-section passes per axis on ±162 µm: the last bracket is 325 µm · 0.618^24 ≈ 3 nm (measured 0.4 nm off).
+  EXPECT_NEAR(r.fitted.at("misalignment_x"), mx, 0.05e-6);
+  EXPECT_NEAR(r.fitted.at("misalignment_y"), my, 0.05e-6);
+  EXPECT_LT(r.final.combined, 1e-3);  // measured 27.7 % → 0.00 %
+  EXPECT_GT(r.baseline.combined, 0.2);
 }
 
 TEST_F(SimulatorDiscrepancy, TheRightModelGetsNoEffect) {

@@ -644,6 +644,31 @@ TEST(CliDiscrepancy, SimulatorSystemRoundTripFindsTheSensorDelayOfASimulateRecor
   fs::remove_all(d);
 }
 
+// Misalignment from the same kind of record: it moves where the rotor settles (the PD holds x at 0.27 m off,
+// engine/pipeline/README.md), which only an absolute record keeps. Reference: the keys set in `simulate`.
+TEST(CliDiscrepancy, SimulatorSystemFindsTheMisalignmentOfASimulateRecord) {
+  const fs::path d = temp_dir() / "sim_disc_mis";
+  fs::create_directories(d);
+  const std::string rec = (d / "rec.csv").string();
+  ASSERT_EQ(run_cli_args({"simulate", "--system", "sensed", "--set", "misalignment_x=40e-6", "--set", "misalignment_y=-25e-6",
+                          "--excitation", "spiral:amplitude=20e-6,frequency=40", "--duration", "0.4", "--axis", "xy", "--out",
+                          rec}).code, 0);
+  const CliRun r = run_cli_args({"--json", "discrepancy", "--data", rec, "--model", "sensed", "--inputs", "ref_x,ref_y",
+                                 "--outputs", "x,y", "--effects", "misalignment"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["effects"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["effects"][0]["name"], "misalignment");
+  // Two golden-section passes per axis: the last bracket is 325 µm · 0.618^24 ≈ 3 nm (measured 0.4 nm off).
+  EXPECT_NEAR(j["effects"][0]["params"]["misalignment_x"].get<double>(), 40e-6, 0.05e-6);
+  EXPECT_NEAR(j["effects"][0]["params"]["misalignment_y"].get<double>(), -25e-6, 0.05e-6);
+  for (const char* o : {"x", "y"}) {
+    EXPECT_GT(j["baseline"]["nrmse"][o].get<double>(), 0.3) << o;  // measured 81 % and 51 %
+    EXPECT_LT(j["final"]["nrmse"][o].get<double>(), 1e-3) << o;    // measured 0.017 %
+  }
+  fs::remove_all(d);
+}
+
 TEST(CliDiscrepancy, SimulatorSystemBadInputNamesWhatIsWrongAndWritesNothing) {
   const fs::path d = temp_dir() / "sim_disc_bad";
   fs::create_directories(d);
@@ -651,7 +676,10 @@ TEST(CliDiscrepancy, SimulatorSystemBadInputNamesWhatIsWrongAndWritesNothing) {
   ASSERT_EQ(run_cli_args({"simulate", "--system", "sensed", "--excitation", "spiral:amplitude=20e-6,frequency=40", "--duration",
                           "0.05", "--axis", "xy", "--out", rec}).code, 0);
   std::ofstream(d / "model.json") << io::model_to_json(lti::StateSpace::gain(Eigen::MatrixXd::Identity(2, 2), 1e-4));
-  const std::string model = (d / "model.json").string();
+  const std::string model = (d / "model.json").string(), late = (d / "late.csv").string();
+  io::TimeSeries cropped = io::read_csv(rec);
+  cropped.start_time = 0.01;  // a record that does not begin at the simulator's start
+  io::write_csv(late, cropped);
   const struct {
     std::vector<std::string> args;
     int code;
@@ -671,10 +699,12 @@ TEST(CliDiscrepancy, SimulatorSystemBadInputNamesWhatIsWrongAndWritesNothing) {
        "--report: the HTML page is for state-space models"},
       {{"--model", model, "--inputs", "ref_x,ref_y", "--point", "2"}, 2, "--point: only with a simulator system"},
       {{"--inputs", "ref_x,ref_y", "--set", "kp=1e4"}, 2, "--set: only with a simulator system"},
+      {{"--model", "sensed", "--inputs", "ref_x,ref_y", "--data", late}, 3, "the record must begin at t = 0"},
   };
   for (const auto& c : cases) {
-    std::vector<std::string> args = {"--json", "discrepancy", "--data", rec, "--out", out};
+    std::vector<std::string> args = {"--json", "discrepancy", "--out", out};
     args.insert(args.end(), c.args.begin(), c.args.end());
+    if (std::find(c.args.begin(), c.args.end(), "--data") == c.args.end()) args.insert(args.end(), {"--data", rec});
     if (std::find(c.args.begin(), c.args.end(), "--outputs") == c.args.end()) args.insert(args.end(), {"--outputs", "x,y"});
     const CliRun r = run_cli_args(args);
     EXPECT_EQ(r.code, c.code) << c.message << "\n" << r.out;
