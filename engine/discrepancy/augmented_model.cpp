@@ -19,8 +19,22 @@ double evaluate(const Polynomial& p, double x) {
   return y;
 }
 
+double play(double previous, double x, double width) {
+  return std::min(std::max(previous, x - 0.5 * width), x + 0.5 * width);
+}
+
 namespace {
 double clip(const Clip& c, double v) { return std::min(std::max(v, c.lower), c.upper); }
+
+void check_paths(const AugmentedModel& m) {
+  for (const ParallelPath& p : m.paths) {
+    require(p.input >= 0 && p.input < m.num_inputs() && p.output >= 0 && p.output < m.num_outputs(), "augmented model",
+            "a parallel path's input or output is out of range");
+    require(p.path.num_inputs() == 1 && p.path.num_outputs() == 1 && p.path.is_discrete() &&
+                std::abs(p.path.Ts() - m.core.Ts()) <= 1e-9 * m.core.Ts(),
+            "augmented model", "a parallel path must be discrete, SISO and at the core's Ts");
+  }
+}
 
 void check_shapes(const AugmentedModel& m, const Eigen::MatrixXd& u) {
   const int inputs = m.num_inputs(), outputs = m.num_outputs();
@@ -33,6 +47,16 @@ void check_shapes(const AugmentedModel& m, const Eigen::MatrixXd& u) {
   if (!m.feedback.empty())
     require(m.core.D().rightCols(static_cast<Eigen::Index>(m.feedback.size())).isZero(0.0), "augmented model",
             "a feedback channel with feedthrough is an algebraic loop");
+  check_paths(m);
+}
+
+/// One output stage on the lagged linear output ylag at time t; `hold` is its play state (updated).
+double output_stage(const OutputStage& s, double ylag, double t, double& hold, bool first) {
+  hold = first ? ylag : play(hold, ylag, s.play);
+  double out = (1 + s.gain_rate * t) * clip(s.clip, evaluate(s.polynomial, hold)) + s.bias + s.drift * t;
+  for (const Sinusoid& w : s.sinusoids)
+    out += w.cosine * std::cos(2 * M_PI * w.frequency_hz * t) + w.sine * std::sin(2 * M_PI * w.frequency_hz * t);
+  return out;
 }
 }  // namespace
 
@@ -44,21 +68,64 @@ AugmentedModel AugmentedModel::of(const lti::StateSpace& core) {
   return m;
 }
 
+Eigen::MatrixXd input_stage_outputs(const AugmentedModel& m, const Eigen::MatrixXd& u) {
+  require(u.cols() == m.num_inputs(), "augmented model", "the data's inputs and the input stages disagree");
+  Eigen::MatrixXd v(u.rows(), u.cols());
+  for (Eigen::Index j = 0; j < u.cols(); ++j) {
+    const InputStage& s = m.inputs[static_cast<size_t>(j)];
+    double held = 0;
+    for (Eigen::Index k = 0; k < u.rows(); ++k) {
+      const double raw = u(std::max<Eigen::Index>(k - s.delay, 0), j);
+      held = k == 0 ? raw : play(held, raw, s.play);
+      v(k, j) = clip(s.clip, evaluate(s.polynomial, held));
+    }
+  }
+  return v;
+}
+
+lti::StateSpace core_with_paths(const AugmentedModel& m) {
+  const lti::StateSpace& g = m.core;
+  if (m.paths.empty()) return g;
+  check_paths(m);
+  const Eigen::Index n0 = g.num_states();
+  Eigen::Index n = n0;
+  for (const ParallelPath& p : m.paths) n += p.path.num_states();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n), B = Eigen::MatrixXd::Zero(n, g.num_inputs());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(g.num_outputs(), n), D = g.D();
+  A.topLeftCorner(n0, n0) = g.A(), B.topRows(n0) = g.B(), C.leftCols(n0) = g.C();
+  std::vector<lti::Signal> states = g.states();
+  Eigen::Index at = n0;
+  for (size_t q = 0; q < m.paths.size(); ++q) {
+    const ParallelPath& p = m.paths[q];
+    const Eigen::Index np = p.path.num_states();
+    A.block(at, at, np, np) = p.path.A();
+    B.block(at, p.input, np, 1) = p.path.B();
+    C.block(p.output, at, 1, np) = p.path.C();
+    D(p.output, p.input) += p.path.D()(0, 0);
+    for (const lti::Signal& s : p.path.states()) states.push_back({"path" + std::to_string(q + 1) + "_" + s.name, s.unit});
+    at += np;
+  }
+  lti::StateSpace out(A, B, C, D, g.Ts());
+  out.set_inputs(g.inputs());
+  out.set_outputs(g.outputs());
+  out.set_states(std::move(states));
+  out.meta = g.meta;
+  return out;
+}
+
 Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample) {
   check_shapes(m, u);
   const Eigen::Index N = u.rows();
   const int ni = m.num_inputs(), no = m.num_outputs(), nf = static_cast<int>(m.feedback.size());
-  const Eigen::MatrixXd &A = m.core.A(), &B = m.core.B(), &C = m.core.C(), &D = m.core.D();
-  const Eigen::MatrixXd Du = D.leftCols(ni);
-  const double Ts = m.core.Ts();
+  const lti::StateSpace core = core_with_paths(m);
+  const Eigen::MatrixXd &A = core.A(), &B = core.B(), &C = core.C(), &D = core.D();
+  const Eigen::MatrixXd Du = D.leftCols(ni), u_eff = input_stage_outputs(m, u);
+  const double Ts = core.Ts();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows()), v(ni + nf), ylin(no), lag = Eigen::VectorXd::Zero(no);
+  Eigen::VectorXd hold = Eigen::VectorXd::Zero(no);
   Eigen::MatrixXd y(N, no);
   for (Eigen::Index k = 0; k < N; ++k) {
-    for (int j = 0; j < ni; ++j) {
-      const InputStage& s = m.inputs[static_cast<size_t>(j)];
-      const double raw = u(std::max<Eigen::Index>(k - s.delay, 0), j);
-      v[j] = clip(s.clip, evaluate(s.polynomial, raw));
-    }
+    v.head(ni) = u_eff.row(k).transpose();
     ylin.noalias() = C * x + Du * v.head(ni);
     if (nf == 0) {
       x = A * x + B * v;
@@ -83,10 +150,7 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
     for (int i = 0; i < no; ++i) {
       const OutputStage& s = m.outputs[static_cast<size_t>(i)];
       lag[i] = k == 0 ? ylin[i] : s.lag_pole * lag[i] + (1 - s.lag_pole) * ylin[i];
-      double out = clip(s.clip, evaluate(s.polynomial, lag[i])) + s.bias + s.drift * t;
-      for (const Sinusoid& w : s.sinusoids)
-        out += w.cosine * std::cos(2 * M_PI * w.frequency_hz * t) + w.sine * std::sin(2 * M_PI * w.frequency_hz * t);
-      y(k, i) = out;
+      y(k, i) = output_stage(s, lag[i], t, hold[i], k == 0);
     }
     if (!x.allFinite()) {
       throw NumericalFailure("augmented model: the simulated state became non-finite at sample " +

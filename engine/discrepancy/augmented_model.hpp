@@ -1,11 +1,12 @@
 #pragma once
 // The model the discrepancy analysis grows: an LTI core (discrete, at the data's Ts) with the effects the
 // hypotheses add around it, in signal-flow order for every sample k —
-//   input side    u_eff = sat(poly(u[k − d]))                    delay, static input nonlinearity, saturation
+//   input side    u_eff = sat(poly(play(u[k − d])))              delay, backlash, static input nonlinearity, saturation
 //   feedback      w = ψ(½(y_lin[k] + y_lin[k+1]) − y₀)          nonlinear stiffness (e.g. a cubic spring)
-//   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0]
-// (the feedback at mid-interval is implicit: simulate() solves it per sample).
-//   output side   y = sat(poly(lag(y_lin))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
+//   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0] + Σₚ Pₚ(u_eff,jₚ)   paths: resonance, coupling
+// (the feedback at mid-interval is implicit: simulate() solves it per sample; the parallel paths Pₚ are
+// linear and run as extra core states, core_with_paths).
+//   output side   y = (1 + g·t)·sat(poly(play(lag(y_lin)))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
 // An augmentation with nothing set is the core alone. Every field is a plain value with its identity as
 // default, so that an effect is one change of this struct (effect.hpp).
 #include <Eigen/Dense>
@@ -45,10 +46,16 @@ struct Sinusoid {
   double frequency_hz = 0, cosine = 0, sine = 0;
 };
 
+/// The play (backlash) operator of width w: its output o stays put while the input moves within ±w/2 of it
+/// and is dragged along beyond, o[k] = min(max(o[k−1], x[k] − w/2), x[k] + w/2), o[0] = x[0]. w = 0 is the
+/// identity. The direction of motion decides the output (o = x ∓ w/2 while x rises/falls): hysteresis.
+double play(double previous, double x, double width);
+
 struct InputStage {
   int delay = 0;        ///< samples
   Polynomial polynomial;
   Clip clip;
+  double play = 0;      ///< backlash width, input units; 0 = none
 };
 
 struct OutputStage {
@@ -58,6 +65,15 @@ struct OutputStage {
   double bias = 0;
   double drift = 0;     ///< per second
   std::vector<Sinusoid> sinusoids;
+  double play = 0;      ///< hysteresis width of the output (play of the lagged output), output units; 0 = none
+  double gain_rate = 0; ///< g of a slowly varying gain 1 + g·t (t in seconds of the data set), per second
+};
+
+/// A linear SISO path from the data's input `input` (after its input stage) to the core's output `output`,
+/// in parallel with the core: an unmodelled resonance, or a coupling the core lacks.
+struct ParallelPath {
+  int input = 0, output = 0;
+  lti::StateSpace path = lti::StateSpace::gain(Eigen::MatrixXd::Zero(1, 1), 1.0);  ///< discrete, the core's Ts
 };
 
 struct AugmentedModel {
@@ -67,6 +83,7 @@ struct AugmentedModel {
   std::vector<InputStage> inputs;
   std::vector<Feedback> feedback;
   std::vector<OutputStage> outputs;
+  std::vector<ParallelPath> paths;  ///< summed into y_lin, before the output stages
 
   /// A core with identity stages (its inputs and outputs are the data's).
   static AugmentedModel of(const lti::StateSpace& core);
@@ -78,6 +95,13 @@ struct AugmentedModel {
 /// of the data set (drift and sinusoids are functions of that absolute time; delayed inputs before the
 /// record's start are its first sample). Throws NumericalFailure for a response that becomes non-finite.
 Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0);
+
+/// The core's data inputs after the input stages, u_eff (samples × inputs), for the record u.
+Eigen::MatrixXd input_stage_outputs(const AugmentedModel& m, const Eigen::MatrixXd& u);
+
+/// The core with the parallel paths appended as states (A block-diagonal, each path's B in its input's
+/// column, its C and D added to its output's row): one LTI system that is y_lin. The core itself without paths.
+lti::StateSpace core_with_paths(const AugmentedModel& m);
 
 /// Samples until the core's slowest mode has decayed to 1 % (the start-up of x = 0 that scoring skips),
 /// at most `cap`. An unstable core gives `cap`.

@@ -306,44 +306,64 @@ nlohmann::json report_to_json(const DiscrepancyResult& r) {
 
 nlohmann::json augmented_model_to_json(const AugmentedModel& m) {
   nlohmann::json inputs = nlohmann::json::array(), outputs = nlohmann::json::array(), feedback = nlohmann::json::array();
+  nlohmann::json paths = nlohmann::json::array();
   for (const InputStage& s : m.inputs)
-    inputs.push_back({{"delay_samples", s.delay}, {"polynomial", vec(s.polynomial)}, {"clip", clip_json(s.clip)}});
+    inputs.push_back({{"delay_samples", s.delay}, {"polynomial", vec(s.polynomial)}, {"clip", clip_json(s.clip)},
+                      {"play", s.play}});
   for (const Feedback& f : m.feedback)
     feedback.push_back({{"output", f.output}, {"function", to_string(f.function)}, {"offset", f.offset}});
   for (const OutputStage& s : m.outputs) {
     nlohmann::json sin = nlohmann::json::array();
     for (const Sinusoid& w : s.sinusoids) sin.push_back({{"frequency_hz", w.frequency_hz}, {"cosine", w.cosine}, {"sine", w.sine}});
     outputs.push_back({{"lag_pole", s.lag_pole}, {"polynomial", vec(s.polynomial)}, {"clip", clip_json(s.clip)},
-                       {"bias", s.bias}, {"drift_per_second", s.drift}, {"sinusoids", sin}});
+                       {"bias", s.bias}, {"drift_per_second", s.drift}, {"sinusoids", sin}, {"play", s.play},
+                       {"gain_rate_per_second", s.gain_rate}});
   }
+  for (const ParallelPath& p : m.paths)
+    paths.push_back({{"input", p.input}, {"output", p.output}, {"model", nlohmann::json::parse(io::model_to_json(p.path))}});
   return {{"format", "ambstudio.augmented_model/1"}, {"core", nlohmann::json::parse(io::model_to_json(m.core))},
-          {"inputs", inputs}, {"feedback", feedback}, {"outputs", outputs}};
+          {"inputs", inputs}, {"feedback", feedback}, {"outputs", outputs}, {"paths", paths}};
 }
+
+namespace {
+VectorXd polynomial_from(const nlohmann::json& a) {
+  const std::vector<double> v = a.get<std::vector<double>>();
+  return VectorXd(Eigen::Map<const VectorXd>(v.data(), static_cast<Index>(v.size())));
+}
+
+/// "play", "gain_rate_per_second" and "paths" came after the first files of this format: absent = identity.
+OutputStage output_stage_from(const nlohmann::json& s) {
+  OutputStage o;
+  o.lag_pole = s.at("lag_pole").get<double>(), o.polynomial = polynomial_from(s.at("polynomial"));
+  o.clip = clip_from(s.at("clip")), o.bias = s.at("bias").get<double>(), o.drift = s.at("drift_per_second").get<double>();
+  for (const nlohmann::json& w : s.at("sinusoids"))
+    o.sinusoids.push_back({w.at("frequency_hz").get<double>(), w.at("cosine").get<double>(), w.at("sine").get<double>()});
+  o.play = s.value("play", 0.0), o.gain_rate = s.value("gain_rate_per_second", 0.0);
+  return o;
+}
+}  // namespace
 
 AugmentedModel augmented_model_from_json(const nlohmann::json& j, const std::string& where) {
   try {
     require(j.value("format", "") == "ambstudio.augmented_model/1", where, "format ambstudio.augmented_model/1 expected");
     AugmentedModel m = AugmentedModel::of(io::parse_model(j.at("core").dump(), where + ": core"));
     m.inputs.clear(), m.outputs.clear();
-    const auto poly = [](const nlohmann::json& a) {
-      const std::vector<double> v = a.get<std::vector<double>>();
-      return VectorXd(Eigen::Map<const VectorXd>(v.data(), static_cast<Index>(v.size())));
-    };
     for (const nlohmann::json& s : j.at("inputs"))
-      m.inputs.push_back({s.at("delay_samples").get<int>(), poly(s.at("polynomial")), clip_from(s.at("clip"))});
+      m.inputs.push_back({s.at("delay_samples").get<int>(), polynomial_from(s.at("polynomial")), clip_from(s.at("clip")),
+                          s.value("play", 0.0)});
     for (const nlohmann::json& f : j.at("feedback")) {
       const std::string fn = f.at("function").get<std::string>();
       require(fn == "cube" || fn == "signed_square", where, "feedback function cube or signed_square expected");
       m.feedback.push_back({f.at("output").get<int>(), fn == "cube" ? FeedbackFunction::Cube : FeedbackFunction::SignedSquare,
                             f.at("offset").get<double>()});
     }
-    for (const nlohmann::json& s : j.at("outputs")) {
-      OutputStage o{s.at("lag_pole").get<double>(), poly(s.at("polynomial")), clip_from(s.at("clip")),
-                    s.at("bias").get<double>(), s.at("drift_per_second").get<double>(), {}};
-      for (const nlohmann::json& w : s.at("sinusoids"))
-        o.sinusoids.push_back({w.at("frequency_hz").get<double>(), w.at("cosine").get<double>(), w.at("sine").get<double>()});
-      m.outputs.push_back(o);
-    }
+    for (const nlohmann::json& s : j.at("outputs")) m.outputs.push_back(output_stage_from(s));
+    for (const nlohmann::json& p : j.value("paths", nlohmann::json::array()))
+      m.paths.push_back({p.at("input").get<int>(), p.at("output").get<int>(),
+                         io::parse_model(p.at("model").dump(), where + ": parallel path")});
+    require(std::all_of(m.inputs.begin(), m.inputs.end(), [](const InputStage& s) { return s.play >= 0; }) &&
+                std::all_of(m.outputs.begin(), m.outputs.end(), [](const OutputStage& s) { return s.play >= 0; }),
+            where, "a play width must be ≥ 0");
     simulate(m, MatrixXd::Zero(1, m.num_inputs()));  // checks the shapes
     return m;
   } catch (const nlohmann::json::exception& e) {

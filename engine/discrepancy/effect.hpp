@@ -4,7 +4,7 @@
 // with the numbers), and fits its parameters on the estimation data as a change of the AugmentedModel —
 // by least squares where the effect is linear in them, else by Levenberg–Marquardt on the simulation error
 // (fit_by_simulation). The analysis (discrepancy_analysis.hpp) scores every fit on the validation data.
-// A new effect is one class here and one line in effect_library().
+// A new effect is one class (effects.cpp, effects_dynamic.cpp) and one line in effect_library().
 #include <Eigen/Dense>
 #include <functional>
 #include <memory>
@@ -56,8 +56,9 @@ class Effect {
   virtual std::vector<EffectFit> fit(const FitContext& c) const = 0;
 };
 
-/// The library, in DESIGN.md's order: delay, extra_pole, periodic_disturbance, static_output_nonlinearity,
-/// static_input_nonlinearity, nonlinear_stiffness, saturation, bias, drift.
+/// The library, in DESIGN.md's order: delay, extra_pole, resonance, periodic_disturbance,
+/// static_output_nonlinearity, static_input_nonlinearity, nonlinear_stiffness, saturation, hysteresis, bias,
+/// drift, cross_coupling, time_variation.
 std::vector<std::unique_ptr<Effect>> effect_library();
 /// The names effect_library() has (for messages and --effects).
 std::vector<std::string> effect_names();

@@ -8,11 +8,12 @@
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
 #include "discrepancy/effect.hpp"
+#include "discrepancy/effect_support.hpp"
 #include "lti/frequency_response.hpp"
 #include "lti/simulate.hpp"
 
 namespace ambstudio::discrepancy {
-namespace {
+namespace support {
 
 using Eigen::Index;
 using Eigen::MatrixXd;
@@ -29,8 +30,6 @@ std::string finding(const std::string& what, double value, double threshold) {
   return s;
 }
 
-const OutputSignature& output_of(const ResidualSignature& s, int i) { return s.outputs[static_cast<size_t>(i)]; }
-
 /// Standard deviation of each column (1 for a constant one): the residual's normalisation.
 VectorXd spreads(const MatrixXd& y) {
   VectorXd s(y.cols());
@@ -40,6 +39,37 @@ VectorXd spreads(const MatrixXd& y) {
   }
   return s;
 }
+
+/// Least squares y ≈ X θ over the scored rows.
+VectorXd least_squares(const MatrixXd& X, const VectorXd& y, Index skip) {
+  const Index n = X.rows() - skip;
+  return X.bottomRows(n).colPivHouseholderQr().solve(y.tail(n));
+}
+
+std::string output_name(const FitContext& c, int i) { return c.model.core.outputs()[static_cast<size_t>(i)].name; }
+std::string input_name(const FitContext& c, int j) { return c.model.core.inputs()[static_cast<size_t>(j)].name; }
+
+bool any_input_correlation(const ResidualSignature& s, Evidence& e) {
+  for (const OutputSignature& o : s.outputs)
+    for (const InputCorrelation& c : o.inputs) {
+      e.findings.push_back(finding("peak cross-correlation of the residual of " + o.output + " with " + c.input + " (lag " +
+                                       std::to_string(c.lag) + ")",
+                                   c.peak, c.band));
+      e.plausible = e.plausible || c.significant;
+    }
+  return e.plausible;
+}
+
+}  // namespace support
+
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using namespace support;
+
+const OutputSignature& output_of(const ResidualSignature& s, int i) { return s.outputs[static_cast<size_t>(i)]; }
 
 struct SimulationFunctor : Eigen::DenseFunctor<double> {
   SimulationFunctor(const std::function<AugmentedModel(const VectorXd&)>& b, const FitContext& c, const VectorXd& sc)
@@ -97,21 +127,13 @@ MatrixXd additive_terms(const AugmentedModel& m, const FitContext& c) {
 VectorXd static_stage_input(const AugmentedModel& m, const FitContext& c, int i) {
   AugmentedModel bare = m;
   for (OutputStage& s : bare.outputs) {
-    const double lag = s.lag_pole;
+    const double lag = s.lag_pole, width = s.play;  // the stages before the polynomial stay
     s = OutputStage{};
-    s.lag_pole = lag;
+    s.lag_pole = lag, s.play = width;
   }
   return simulate(bare, c.u, c.first_sample).col(i);
 }
 
-/// Least squares y ≈ X θ over the scored rows.
-VectorXd least_squares(const MatrixXd& X, const VectorXd& y, Index skip) {
-  const Index n = X.rows() - skip;
-  return X.bottomRows(n).colPivHouseholderQr().solve(y.tail(n));
-}
-
-std::string output_name(const FitContext& c, int i) { return c.model.core.outputs()[static_cast<size_t>(i)].name; }
-std::string input_name(const FitContext& c, int j) { return c.model.core.inputs()[static_cast<size_t>(j)].name; }
 
 // ---------------------------------------------------------------------------------------------------------
 /// Plausible when some output's z-score (the member `z` of its signature) passes the threshold.
@@ -216,16 +238,6 @@ class PeriodicDisturbance : public Effect {
   }
 };
 
-bool any_input_correlation(const ResidualSignature& s, Evidence& e) {
-  for (const OutputSignature& o : s.outputs)
-    for (const InputCorrelation& c : o.inputs) {
-      e.findings.push_back(finding("peak cross-correlation of the residual of " + o.output + " with " + c.input + " (lag " +
-                                       std::to_string(c.lag) + ")",
-                                   c.peak, c.band));
-      e.plausible = e.plausible || c.significant;
-    }
-  return e.plausible;
-}
 
 class Delay : public Effect {
  public:
@@ -461,8 +473,10 @@ class NonlinearStiffness : public Effect {
     const VectorXd bw = s * core.B().rightCols(1);
     // The centre stays at the mean the core was re-estimated around: moved alone it trades against the core's
     // own offsets and finds local minima (Silverbox: 29 mV off-centre, a worse fit).
+    // The re-estimated core explains all of y from these inputs: a parallel path already in is part of it now.
     const auto build = [&c, &core, &bw, i, fn, mean](const VectorXd& th) {
       AugmentedModel m = c.model;
+      m.paths.clear();
       MatrixXd B = core.B();
       B.rightCols(1) = th[0] * bw;
       m.core = renamed(lti::StateSpace(core.A(), B, core.C(), core.D(), core.Ts()), core.inputs(), core.outputs());
@@ -503,12 +517,8 @@ class NonlinearStiffness : public Effect {
   static MatrixXd core_inputs(const FitContext& c) {
     const AugmentedModel& m = c.model;
     MatrixXd v(c.u.rows(), m.core.num_inputs());
+    v.leftCols(m.num_inputs()) = input_stage_outputs(m, c.u);
     for (Index k = 0; k < v.rows(); ++k) {
-      for (int j = 0; j < m.num_inputs(); ++j) {
-        const InputStage& s = m.inputs[static_cast<size_t>(j)];
-        const double raw = c.u(std::max<Index>(k - s.delay, 0), j);
-        v(k, j) = std::min(std::max(evaluate(s.polynomial, raw), s.clip.lower), s.clip.upper);
-      }
       for (size_t f = 0; f < m.feedback.size(); ++f)
         v(k, m.num_inputs() + static_cast<Index>(f)) =
             evaluate(m.feedback[f].function, mid_interval(c.y, k, m.feedback[f].output) - m.feedback[f].offset);
@@ -607,13 +617,17 @@ std::vector<std::unique_ptr<Effect>> effect_library() {
   std::vector<std::unique_ptr<Effect>> l;
   l.push_back(std::make_unique<Delay>());
   l.push_back(std::make_unique<ExtraPole>());
+  l.push_back(make_resonance());
   l.push_back(std::make_unique<PeriodicDisturbance>());
   l.push_back(std::make_unique<StaticOutputNonlinearity>());
   l.push_back(std::make_unique<StaticInputNonlinearity>());
   l.push_back(std::make_unique<NonlinearStiffness>());
   l.push_back(std::make_unique<Saturation>());
+  l.push_back(make_hysteresis());
   l.push_back(std::make_unique<OutputTrend>(false));
   l.push_back(std::make_unique<OutputTrend>(true));
+  l.push_back(make_cross_coupling());
+  l.push_back(make_time_variation());
   return l;
 }
 

@@ -152,6 +152,9 @@ OutputSignature output_signature(int i, const Eigen::MatrixXd& u, const Eigen::M
   s.static_functions.push_back(static_correlation("y^3", name, a.cube().matrix(), r, rho, ym, M, z));
   s.static_functions.push_back(static_correlation("|y|y", name, (a.abs() * a).matrix(), r, rho, ym, M, z));
   s.static_functions.push_back(static_correlation("sign(y)", name, a.sign().matrix(), r, rho, ym, M, z));
+  // A gain that varies slowly, (1 + g t) ŷ, leaves g t ŷ in the residual (of ŷ itself, its mean included).
+  const Eigen::ArrayXd t_local = Eigen::ArrayXd::LinSpaced(N, 0.0, (Nd - 1) * Ts);
+  s.static_functions.push_back(static_correlation("t y", name, (t_local * ym.array()).matrix(), r, rho, ym, M, z));
   for (size_t j = 0; j < filtered.size(); ++j) {
     s.static_functions.push_back(static_correlation("G u^2", in_names[j], filtered[j].col(4 * i), r, rho, ym, M, z));
     s.static_functions.push_back(static_correlation("G u^3", in_names[j], filtered[j].col(4 * i + 1), r, rho, ym, M, z));

@@ -12,7 +12,8 @@
 //   - correlation with static functions of the model output (ŷ², ŷ³, |ŷ|ŷ, sign ŷ) and, filtered through the
 //     core, of the inputs (G u², G u³) and of the measured output (G y³, G |y|y: a restoring force entering
 //     where an input does), each made orthogonal to [1, ŷ] first (what the linear model already explains is
-//     not evidence of a nonlinearity); standard error by Bartlett's formula for two series;
+//     not evidence of a nonlinearity); standard error by Bartlett's formula for two series; and t ŷ (t from
+//     the record's start), the trace of a slowly varying gain;
 //   - direction of motion: the residual's mean while ŷ rises minus while it falls (hysteresis, friction);
 //   - the four-moment run test of the residual (time variation; stats::stationarity_test);
 //   - amplitude-dependent gain: the slope of y on ŷ for the larger half of |ŷ − mean| over that of the smaller
@@ -53,7 +54,7 @@ struct SpectralPeak {
 };
 
 struct StaticCorrelation {
-  /// "y^2", "y^3", "|y|y", "sign(y)" of the model output; "G u^2", "G u^3" of an input; "G y^3", "G |y|y" of
+  /// "y^2", "y^3", "|y|y", "sign(y)", "t y" of the model output; "G u^2", "G u^3" of an input; "G y^3", "G |y|y" of
   /// the measured output through the core from an input
   std::string function;
   std::string signal;    ///< the output or input it is of ("y → u" for the last two)

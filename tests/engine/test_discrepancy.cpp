@@ -5,6 +5,7 @@
 // linear (≈14 mV) and linear-plus-cubic (≈1.8 mV) errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -203,6 +204,164 @@ TEST(Discrepancy, SilverboxCubicSpringWithoutAModel) {
   EXPECT_EQ(r.effects[0].name, "nonlinear_stiffness");
   EXPECT_GT(r.baseline.rms[0], 5e-3);
   EXPECT_LT(r.final.rms[0], 2e-3);
+}
+
+// ---- resonance, cross_coupling, hysteresis, time_variation (effects_dynamic.cpp)
+
+/// ω²/(s² + 2ζω s + ω²) held between samples, by its closed-form step-invariant (ZOH) difference equation
+/// y[k] = −a₁ y[k−1] − a₂ y[k−2] + b₁ u[k−1] + b₂ u[k−2] (the step response 1 − e^{−σt}(cos ω_d t + σ/ω_d sin ω_d t)
+/// sampled), times `gain`: the reference the fitted frequency, damping and gain are checked against.
+VectorXd zoh_resonance(const VectorXd& u, double f, double zeta, double gain) {
+  const double w = 2 * M_PI * f, sigma = zeta * w, wd = w * std::sqrt(1 - zeta * zeta), e = std::exp(-sigma * kTs);
+  const double c = std::cos(wd * kTs), s = std::sin(wd * kTs);
+  const double a1 = -2 * e * c, a2 = e * e, b1 = 1 - e * (c + sigma / wd * s), b2 = e * e + e * (sigma / wd * s - c);
+  VectorXd y = VectorXd::Zero(u.size());
+  for (Index k = 2; k < u.size(); ++k) y[k] = -a1 * y[k - 1] - a2 * y[k - 2] + gain * (b1 * u[k - 1] + b2 * u[k - 2]);
+  y[1] = gain * b1 * u[0];
+  return y;
+}
+
+TEST(Discrepancy, UnmodelledResonanceIsFoundAndMeasured) {
+  // Reference: the plant is the given 5 Hz model plus a 12 Hz, ζ = 0.03 mode of DC gain 0.05 (peak gain 0.83)
+  // in parallel, that mode by its closed-form ZOH difference equation (zoh_resonance), not by AugmentedModel.
+  const VectorXd u = band_limited_noise(kN, 31), y0 = linear_response(u) + zoh_resonance(u, 12.0, 0.03, 0.05);
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 32)), true);
+  print("resonance 12 Hz, zeta 0.03", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "resonance");
+  // The data's path is exactly the effect's (ZOH of the same mode): what is left is the 1 % noise's scatter,
+  // a few 10⁻⁴ relative in frequency (a sharp peak), a few % in ζ and the gain (their errors trade).
+  EXPECT_NEAR(r.effects[0].params.at("frequency_hz").get<double>(), 12.0, 0.012);
+  EXPECT_NEAR(r.effects[0].params.at("damping_ratio").get<double>(), 0.03, 0.0015);
+  EXPECT_NEAR(r.effects[0].params.at("gain").get<double>(), 0.05, 0.0025);
+  EXPECT_LT(r.final.combined, r.baseline.combined / 10);
+}
+
+/// Two decoupled modes (5 Hz u1 → y1, 7 Hz u2 → y2): the given model of the coupling test.
+lti::StateSpace two_channels() {
+  const lti::StateSpace a = msd(), b = msd(2 * M_PI * 7, 0.1);
+  MatrixXd A = MatrixXd::Zero(4, 4), B = MatrixXd::Zero(4, 2), C = MatrixXd::Zero(2, 4);
+  A.topLeftCorner(2, 2) = a.A(), A.bottomRightCorner(2, 2) = b.A();
+  B.block(0, 0, 2, 1) = a.B(), B.block(2, 1, 2, 1) = b.B();
+  C.block(0, 0, 1, 2) = a.C(), C.block(1, 2, 1, 2) = b.C();
+  lti::StateSpace g(A, B, C, MatrixXd::Zero(2, 2));
+  g.set_input_names({"u1", "u2"});
+  g.set_output_names({"y1", "y2"});
+  return g;
+}
+
+TEST(Discrepancy, MissingCrossCouplingIsFoundAndMeasured) {
+  // Reference: y1 also gets u2 through a first-order lag c[k] = a c[k−1] + K (1 − a) u2[k−1] (τ = 50 ms,
+  // a = e^{−Ts/τ}, K = 0.5), written out here; the given model has no path u2 → y1.
+  const double tau = 0.05, a = std::exp(-kTs / tau), K = 0.5;
+  MatrixXd u(kN, 2);
+  u << band_limited_noise(kN, 33), band_limited_noise(kN, 34);
+  const MatrixXd ylin = lti::lsim(lti::c2d(two_channels(), kTs), u).y;
+  MatrixXd y = ylin;
+  double c = 0;
+  for (Index k = 1; k < kN; ++k) c = a * c + K * (1 - a) * u(k - 1, 1), y(k, 0) += c;
+  y.col(0) += white(kN, 0.01 * sd(y.col(0)), 35), y.col(1) += white(kN, 0.01 * sd(y.col(1)), 36);
+  const DiscrepancyResult r = analyse_discrepancy(ident::IdentificationData{u, y, kTs, {"u1", "u2"}, {"y1", "y2"}}, kHalves, two_channels());
+  print("cross-coupling u2 -> y1, first order", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "cross_coupling");
+  EXPECT_EQ(r.effects[0].where, "input u2 → output y1");
+  EXPECT_EQ(r.effects[0].params.at("order").get<int>(), 1);
+  // The path is exactly of the effect's form: only the noise (1 % of y1) is left, 1 % on K and τ is ample.
+  EXPECT_NEAR(r.effects[0].params.at("dc_gain").get<double>(), K, 0.01 * K);
+  EXPECT_NEAR(r.effects[0].params.at("time_constant_s").get<double>(), tau, 0.01 * tau);
+  EXPECT_LT(r.final.combined, r.baseline.combined / 10);
+}
+
+TEST(Discrepancy, CrossCouplingOnASingleChannelIsNotPlausible) {
+  // Bad input: cross_coupling asked for on a SISO model is a hypothesis without a second channel, reported
+  // as not plausible (the delay record's residual correlates with its input, so only the SISO rule stops it).
+  const VectorXd u = band_limited_noise(kN, 37);
+  VectorXd ud = VectorXd::Zero(kN);
+  ud.tail(kN - 4) = u.head(kN - 4);
+  DiscrepancyOptions o;
+  o.effects = {"cross_coupling"};
+  const DiscrepancyResult r = analyse_discrepancy(record(u, linear_response(ud)), kHalves, msd(), o);
+  EXPECT_TRUE(r.effects.empty());
+  ASSERT_EQ(r.rounds.size(), 1u);
+  ASSERT_EQ(r.rounds[0].hypotheses.size(), 1u);
+  EXPECT_FALSE(r.rounds[0].hypotheses[0].evidence.plausible);
+  EXPECT_FALSE(r.rounds[0].hypotheses[0].fitted);
+}
+
+/// The play operator written out: the output holds until the input is more than w/2 away, then follows.
+VectorXd backlash(const VectorXd& u, double w) {
+  VectorXd o(u.size());
+  o[0] = u[0];
+  for (Index k = 1; k < u.size(); ++k) o[k] = std::clamp(o[k - 1], u[k] - w / 2, u[k] + w / 2);
+  return o;
+}
+
+TEST(Discrepancy, InputBacklashIsFoundAndMeasured) {
+  // Reference: the given linear plant driven through a play of width 0.5 (input units; the input's s.d. is 1),
+  // the play written out here (backlash), the plant by lsim.
+  const VectorXd u = band_limited_noise(kN, 38), y0 = linear_response(backlash(u, 0.5));
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 39)), true);
+  print("input backlash width 0.5", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "hysteresis");
+  EXPECT_EQ(r.effects[0].params.at("at").get<std::string>(), "input");
+  // The same operator as the data's: 2 % covers the 1 % noise's scatter.
+  EXPECT_NEAR(r.effects[0].params.at("width").get<double>(), 0.5, 0.02 * 0.5);
+  EXPECT_LT(r.final.combined, r.baseline.combined / 10);
+}
+
+TEST(Discrepancy, SlowlyVaryingGainIsFoundAndMeasured) {
+  // Reference: the given plant's response times 1 + 0.002 t (t from the record's start: 1.4 at 200 s), written
+  // out here.
+  const VectorXd u = band_limited_noise(kN, 40), y0 = linear_response(u);
+  VectorXd y = y0;
+  for (Index k = 0; k < kN; ++k) y[k] *= 1 + 0.002 * k * kTs;
+  y += white(kN, 0.01 * sd(y0), 41);
+  const DiscrepancyResult r = run(record(u, y), true);
+  print("gain varying 0.002/s", r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "time_variation");
+  // Least squares of an exact model: the noise's scatter on g is ~10⁻⁶/s; 1 % is ample and still fails a
+  // rate fitted with the wrong time origin (that error is a whole 0.002 · t₀ of gain).
+  EXPECT_NEAR(r.effects[0].params.at("gain_rate_per_second").get<double>(), 0.002, 2e-5);
+  EXPECT_LT(r.final.combined, r.baseline.combined / 10);
+}
+
+TEST(Discrepancy, NewStagesSimulateAsWrittenOutAndRoundTrip) {
+  // Reference: each new stage of AugmentedModel against its definition written out here — the parallel path
+  // as lsim of the core plus lsim of the path, the input play as backlash(), the output play and gain rate
+  // by the formula; then the model written and read back simulates the same bits.
+  const lti::StateSpace core = lti::c2d(msd(), kTs);
+  const lti::StateSpace path = lti::c2d(msd(2 * M_PI * 12, 0.05), kTs);
+  const VectorXd u = band_limited_noise(2000, 42);
+  AugmentedModel m = AugmentedModel::of(core);
+  m.paths.push_back({0, 0, path});
+  const VectorXd parallel = lti::lsim(core, u).y.col(0) + lti::lsim(path, u).y.col(0);
+  EXPECT_LT((simulate(m, u).col(0) - parallel).cwiseAbs().maxCoeff(), 1e-12);
+
+  m.inputs[0].play = 0.2;
+  const VectorXd ub = backlash(u, 0.2);
+  const VectorXd played = lti::lsim(core, ub).y.col(0) + lti::lsim(path, ub).y.col(0);
+  EXPECT_LT((simulate(m, u).col(0) - played).cwiseAbs().maxCoeff(), 1e-12);
+
+  m.outputs[0].play = 0.05, m.outputs[0].gain_rate = 0.01;
+  const VectorXd yp = backlash(played, 0.05);
+  const MatrixXd y = simulate(m, u, 100);
+  for (Index k = 0; k < y.rows(); k += 97) EXPECT_NEAR(y(k, 0), (1 + 0.01 * (100 + k) * kTs) * yp[k], 1e-12) << k;
+
+  const AugmentedModel back = augmented_model_from_json(augmented_model_to_json(m), "test");
+  ASSERT_EQ(back.paths.size(), 1u);
+  EXPECT_EQ(simulate(back, u, 100), y);
+  // A file of this format from before these stages (no "play", "gain_rate_per_second", "paths") still reads.
+  nlohmann::json old = augmented_model_to_json(AugmentedModel::of(core));
+  old.erase("paths");
+  old["inputs"][0].erase("play");
+  old["outputs"][0].erase("play"), old["outputs"][0].erase("gain_rate_per_second");
+  EXPECT_EQ(simulate(augmented_model_from_json(old, "old"), u), simulate(AugmentedModel::of(core), u));
+  nlohmann::json bad = augmented_model_to_json(m);
+  bad["paths"][0]["input"] = 3;
+  EXPECT_THROW(augmented_model_from_json(bad, "bad"), InvalidInput);
 }
 
 // ---- bad input: each a clear InvalidInput (NumericalFailure for the unstable model), no partial result
