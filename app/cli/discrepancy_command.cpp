@@ -105,8 +105,9 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   validate->needs(estimate);
   split->excludes(estimate);
   cmd->add_option("--effects", a->effects, "Effects to consider (comma-separated; default the whole library: delay, "
-                                           "extra_pole, periodic_disturbance, static_output_nonlinearity, "
-                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, bias, drift)")
+                                           "extra_pole, resonance, periodic_disturbance, static_output_nonlinearity, "
+                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, hysteresis, "
+                                           "bias, drift, cross_coupling, time_variation)")
       ->delimiter(',');
   cmd->add_option("--method", a->method, "Without --model: the linear model's estimator")
       ->check(CLI::IsMember({"n4sid", "moesp", "pem", "arx"}))->capture_default_str();

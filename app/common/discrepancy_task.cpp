@@ -79,7 +79,8 @@ std::string discrepancy_text(const discrepancy::DiscrepancyResult& r) {
 }
 
 lti::StateSpace linear_part(const discrepancy::AugmentedModel& m, std::vector<std::string>* left_out) {
-  const lti::StateSpace& core = m.core;
+  // Parallel paths (resonance, cross-coupling) are linear: they are folded in as states of the core.
+  const lti::StateSpace core = discrepancy::core_with_paths(m);
   const int ni = m.num_inputs(), no = m.num_outputs();
   require(core.num_inputs() >= ni && core.num_outputs() == no, "augmented model",
           "its core's signals do not match its stages");
@@ -98,6 +99,7 @@ lti::StateSpace linear_part(const discrepancy::AugmentedModel& m, std::vector<st
     const double g = linear_term(s.polynomial, dropped);
     if (dropped) out.push_back(std::string("input ") + input_name(j) + ": polynomial terms above the first");
     if (s.clip.active()) out.push_back(std::string("input ") + input_name(j) + ": saturation");
+    if (s.play != 0) out.push_back(std::string("input ") + input_name(j) + ": backlash");
     if (s.delay == 0) {
       F(j, j) = g;
       continue;
@@ -124,6 +126,8 @@ lti::StateSpace linear_part(const discrepancy::AugmentedModel& m, std::vector<st
     if (s.bias != 0) out.push_back(name + ": bias");
     if (s.drift != 0) out.push_back(name + ": drift");
     if (!s.sinusoids.empty()) out.push_back(name + ": periodic disturbance");
+    if (s.play != 0) out.push_back(name + ": hysteresis");
+    if (s.gain_rate != 0) out.push_back(name + ": time-varying gain");
     if (s.lag_pole != 0) lagged.push_back(i), lambda(i) = s.lag_pole;
   }
   const Index ns = Index(lagged.size()), n = core.num_states();

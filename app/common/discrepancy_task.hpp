@@ -50,11 +50,12 @@ nlohmann::json discrepancy_summary(nlohmann::json report);
 std::string discrepancy_text(const discrepancy::DiscrepancyResult& r);
 
 /// The linear part of an augmented model, as a state-space model the rest of the project (Bode, μ, …) can
-/// use: the core with its input delays (a shift register of states each), the linear terms of its input and
-/// output polynomials and its output lags (a state each) folded in, at the core's Ts. What is not linear is
-/// left out and listed in `left_out` (and in the model's meta "left_out"): clips, polynomial terms above the
-/// first, the nonlinear feedback (its columns dropped: ψ has zero slope at its centre), bias, drift and
-/// sinusoids (additive signals, not a response to the inputs). Its signals are named as the data's.
+/// use: the core with its parallel paths (resonance, cross-coupling: their states appended), its input delays
+/// (a shift register of states each), the linear terms of its input and output polynomials and its output lags
+/// (a state each) folded in, at the core's Ts. What is not linear is left out and listed in `left_out` (and in
+/// the model's meta "left_out"): clips, polynomial terms above the first, backlash and hysteresis (play), the
+/// nonlinear feedback (its columns dropped: ψ has zero slope at its centre), a time-varying gain, bias, drift
+/// and sinusoids (additive signals, not a response to the inputs). Its signals are named as the data's.
 lti::StateSpace linear_part(const discrepancy::AugmentedModel& m, std::vector<std::string>* left_out = nullptr);
 
 }  // namespace ambstudio::reports

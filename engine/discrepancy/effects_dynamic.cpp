@@ -46,8 +46,9 @@ std::string path_where(const FitContext& c, int j, int i) { return "input " + in
 
 // ---------------------------------------------------------------------------------------------------------
 /// A lightly damped mode in parallel: g ω²/(s² + 2ζω s + ω²) from input j to output i (unit-DC-gain shape times
-/// g, ω = 2πf), ZOH-discretised like the data's inputs. ζ is kept in [0.001, 0.5]: a better-damped second-order
-/// path is not a resonance, and unbounded it imitates a lag (cross_coupling's, extra_pole's).
+/// g, ω = 2πf), ZOH-discretised like the data's inputs. ζ is kept in [0.001, 0.5] and a fit that ends at 0.5 is
+/// dropped: a better-damped second-order path is not a resonance, and unbounded it imitates a lag
+/// (cross_coupling's, extra_pole's; on the cubic-spring record it took 2 % of a model's error at ζ = 0.5).
 class Resonance : public Effect {
  public:
   std::string name() const override { return "resonance"; }
@@ -57,7 +58,8 @@ class Resonance : public Effect {
       for (const SpectralPeak& p : o.peaks) {
         if (!p.input_coherent) continue;
         e.findings.push_back("input-coherent spectral peak of " + o.output + " at " + num(p.frequency_hz) + " Hz, " +
-                             num(10 * std::log10(p.ratio)) + " dB over its background, coherence " + num(p.coherence) + " > 0.5");
+                             num(10 * std::log10(p.ratio)) + " dB over its background, coherence with the inputs " + num(p.coherence) +
+                             " (input-coherent)");
         e.plausible = true;
       }
     if (!e.plausible) e.findings.push_back("no input-coherent spectral peak");

@@ -311,6 +311,20 @@ TEST(Discrepancy, InputBacklashIsFoundAndMeasured) {
   EXPECT_LT(r.final.combined, r.baseline.combined / 10);
 }
 
+TEST(Discrepancy, OutputHysteresisIsFoundAndMeasured) {
+  // Reference: a sensor with play, the given plant's response through backlash() of width 0.2 output s.d.
+  const VectorXd u = band_limited_noise(kN, 43), y_lin = linear_response(u);
+  const double w = 0.2 * sd(y_lin);
+  const VectorXd y0 = backlash(y_lin, w);
+  const DiscrepancyResult r = run(record(u, y0 + white(kN, 0.01 * sd(y0), 44)), true);
+  print("output hysteresis width " + std::to_string(w), r);
+  ASSERT_FALSE(r.effects.empty());
+  EXPECT_EQ(r.effects[0].name, "hysteresis");
+  EXPECT_EQ(r.effects[0].params.at("at").get<std::string>(), "output");
+  EXPECT_NEAR(r.effects[0].params.at("width").get<double>(), w, 0.02 * w);  // the same operator: noise only
+  EXPECT_LT(r.final.combined, r.baseline.combined / 5);
+}
+
 TEST(Discrepancy, SlowlyVaryingGainIsFoundAndMeasured) {
   // Reference: the given plant's response times 1 + 0.002 t (t from the record's start: 1.4 at 200 s), written
   // out here.

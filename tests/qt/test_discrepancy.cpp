@@ -35,6 +35,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/model_file.hpp"
+#include "lti/simulate.hpp"
 #include "qt/qt_test_support.hpp"
 #include "widgets/discrepancy_plots.hpp"
 
@@ -164,6 +165,28 @@ TEST(DiscrepancyTask, LinearPartFoldsDelaysAndLagsAndListsWhatItLeavesOut) {
   m.outputs[0].clip.upper = 2;
   reports::linear_part(m, &left_out);
   EXPECT_EQ(left_out, (std::vector<std::string>{"output y: saturation", "output y: bias"}));
+}
+
+// Reference: the augmented model's own simulation, as above. A parallel path (resonance, cross-coupling) is
+// linear and folded in as states; backlash, output hysteresis and a time-varying gain are listed as left out.
+TEST(DiscrepancyTask, LinearPartFoldsParallelPathsAndListsPlayAndGainRate) {
+  discrepancy::AugmentedModel m = discrepancy::AugmentedModel::of(first_order());
+  Eigen::Matrix2d A;
+  A << 1.2, 1, -0.5, 0;  // poles 0.6 ± 0.37i
+  m.paths.push_back({0, 0, lti::StateSpace(A, Eigen::Vector2d(0.1, 0.05), Eigen::RowVector2d(1, 0), Eigen::MatrixXd::Zero(1, 1),
+                                           first_order().Ts())});
+  m.inputs[0].delay = 2;
+  std::vector<std::string> left_out;
+  const lti::StateSpace lin = reports::linear_part(m, &left_out);
+  EXPECT_EQ(lin.num_states(), 1 + 2 + 2);
+  EXPECT_TRUE(left_out.empty());
+  Eigen::MatrixXd u(60, 1);
+  for (Eigen::Index k = 0; k < u.rows(); ++k) u(k, 0) = k == 0 ? 0.0 : std::sin(0.3 * double(k)) + (k % 7 == 0);
+  const Eigen::MatrixXd expected = discrepancy::simulate(m, u), got = lti::lsim(lin, u).y;
+  EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-12);
+  m.inputs[0].play = 0.1, m.outputs[0].play = 0.1, m.outputs[0].gain_rate = 0.01;
+  reports::linear_part(m, &left_out);
+  EXPECT_EQ(left_out, (std::vector<std::string>{"input u: backlash", "output y: hysteresis", "output y: time-varying gain"}));
 }
 
 // Each kind draws from the report (the curves and labels it holds) to PNG, SVG and PDF; a file of another
