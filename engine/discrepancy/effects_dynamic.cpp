@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -40,6 +41,30 @@ AugmentedModel with_path(const AugmentedModel& m, int j, int i, const lti::State
   AugmentedModel out = m;
   out.paths.push_back({j, i, path});
   return out;
+}
+
+/// Whether the model's output is its linear output unchanged plus additive terms (no feedback, identity output
+/// stages but bias, drift, sinusoids): then a path's response adds to the output exactly as it adds to r.
+bool paths_add_to_the_output(const AugmentedModel& m) {
+  if (!m.feedback.empty()) return false;
+  return std::all_of(m.outputs.begin(), m.outputs.end(), [](const OutputStage& s) {
+    return s.lag_pole == 0 && s.polynomial.size() == 0 && !s.clip.active() && s.play == 0 && s.gain_rate == 0;
+  });
+}
+
+/// A parallel path's parameters θ (path(θ) from input j to output i): first by output error on the residual
+/// alone — the path with the model's input stages and no core, simulated against r, a few states instead of the
+/// whole model — then, when the model's stages or feedback act on the path too, a short fit_by_simulation of the
+/// whole model from there. Both Levenberg–Marquardt; the first does the searching cheaply (on a 10⁵-sample record
+/// with a nonlinear core the whole-model search alone took a third of the analysis' time).
+VectorXd fit_path(const FitContext& c, const MatrixXd& r, int j, int i,
+                  const std::function<lti::StateSpace(const VectorXd&)>& path, const VectorXd& theta0, const VectorXd& scale) {
+  AugmentedModel bare = AugmentedModel::of(lti::StateSpace::gain(MatrixXd::Zero(c.model.num_outputs(), c.model.num_inputs()), c.Ts));
+  bare.inputs = c.model.inputs;
+  const FitContext on_residual{bare, c.u, r, c.first_sample, c.skip, c.Ts, c.signature, {}, c.cancel};
+  const VectorXd th = fit_by_simulation([&](const VectorXd& t) { return with_path(bare, j, i, path(t)); }, theta0, scale, on_residual);
+  if (paths_add_to_the_output(c.model)) return th;
+  return fit_by_simulation([&](const VectorXd& t) { return with_path(c.model, j, i, path(t)); }, th, scale, c, 30);
 }
 
 std::string path_where(const FitContext& c, int j, int i) { return "input " + input_name(c, j) + " → output " + output_name(c, i); }
@@ -109,12 +134,12 @@ class Resonance : public Effect {
       const auto [k, cost] = scaled_fit(path_response(path(f0, z, 1.0, c.Ts), u_eff, j), r.col(i), c.skip);
       if (cost < best_cost) best_cost = cost, zeta = z, gain = k;
     }
-    const auto build = [&c, i, j](const VectorXd& th) { return with_path(c.model, j, i, path(th[0], zeta_of(th[1]), th[2], c.Ts)); };
-    const VectorXd th = fit_by_simulation(build, Eigen::Vector3d(f0, std::log(zeta), gain),
-                                          Eigen::Vector3d(f0, 1.0, std::max(std::abs(gain), 1e-12)), c);
+    const auto make = [&c](const VectorXd& th) { return path(th[0], zeta_of(th[1]), th[2], c.Ts); };
+    const VectorXd th = fit_path(c, r, j, i, make, Eigen::Vector3d(f0, std::log(zeta), gain),
+                                 Eigen::Vector3d(f0, 1.0, std::max(std::abs(gain), 1e-12)));
     const double z = zeta_of(th[1]);
     if (z >= 0.5 * (1 - 1e-9)) return std::nullopt;  // at the bound: a damped path, not a resonance
-    EffectFit f{build(th), {}, 3, path_where(c, j, i)};
+    EffectFit f{with_path(c.model, j, i, make(th)), {}, 3, path_where(c, j, i)};
     f.params = {{"input", input_name(c, j)}, {"output", output_name(c, i)}, {"frequency_hz", th[0]},
                 {"damping_ratio", z}, {"gain", th[2]}, {"peak_gain", th[2] / (2 * z * std::sqrt(1 - z * z))},
                 {"form", "y += gain w^2/(s^2 + 2 zeta w s + w^2) u, w = 2 pi f"}};
@@ -178,10 +203,10 @@ class CrossCoupling : public Effect {
       const auto [k, cost] = scaled_fit(path_response(first_order(a, 1.0, c.Ts), u_eff, j), r.col(i), c.skip);
       if (cost < best_cost) best_cost = cost, a0 = a, k0 = k;
     }
-    const auto build = [&c, i, j](const VectorXd& th) { return with_path(c.model, j, i, first_order(std::tanh(th[0]), th[1], c.Ts)); };
-    const VectorXd th = fit_by_simulation(build, Eigen::Vector2d(std::atanh(a0), k0), Eigen::Vector2d(1.0, std::max(std::abs(k0), 1e-12)), c);
+    const auto make = [&c](const VectorXd& th) { return first_order(std::tanh(th[0]), th[1], c.Ts); };
+    const VectorXd th = fit_path(c, r, j, i, make, Eigen::Vector2d(std::atanh(a0), k0), Eigen::Vector2d(1.0, std::max(std::abs(k0), 1e-12)));
     const double a = std::tanh(th[0]);
-    EffectFit f{build(th), {}, 2, path_where(c, j, i)};
+    EffectFit f{with_path(c.model, j, i, make(th)), {}, 2, path_where(c, j, i)};
     f.params = {{"input", input_name(c, j)}, {"output", output_name(c, i)}, {"order", 1}, {"dc_gain", th[1]}, {"pole", a},
                 {"form", "y_i += k (1 - a) z^-1 / (1 - a z^-1) u_j"}};
     if (a > 0) f.params["time_constant_s"] = -c.Ts / std::log(a);
@@ -198,10 +223,10 @@ class CrossCoupling : public Effect {
     // z² − a₁z − a₂ = 0: both roots inside the unit circle.
     const std::complex<double> d = std::sqrt(std::complex<double>(th0[0] * th0[0] + 4 * th0[1], 0));
     if (std::max(std::abs(0.5 * (th0[0] + d)), std::abs(0.5 * (th0[0] - d))) >= 1) return std::nullopt;
-    const auto build = [&c, i, j](const VectorXd& th) { return with_path(c.model, j, i, second_order(th, c.Ts)); };
+    const auto make = [&c](const VectorXd& th) { return second_order(th, c.Ts); };
     const double sb = std::max(th0.tail(2).cwiseAbs().maxCoeff(), 1e-12);
-    const VectorXd th = fit_by_simulation(build, th0, Eigen::Vector4d(1.0, 1.0, sb, sb), c);
-    EffectFit f{build(th), {}, 4, path_where(c, j, i)};
+    const VectorXd th = fit_path(c, r, j, i, make, th0, Eigen::Vector4d(1.0, 1.0, sb, sb));
+    EffectFit f{with_path(c.model, j, i, make(th)), {}, 4, path_where(c, j, i)};
     const double den = 1 - th[0] - th[1];
     f.params = {{"input", input_name(c, j)}, {"output", output_name(c, i)}, {"order", 2},
                 {"dc_gain", den != 0 ? (th[2] + th[3]) / den : std::numeric_limits<double>::infinity()},
