@@ -133,10 +133,11 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   validate->needs(estimate);
   split->excludes(estimate);
   cmd->add_option("--effects", a->effects, "Effects to consider (comma-separated; default the whole library: delay, "
-                                           "extra_pole, periodic_disturbance, static_output_nonlinearity, "
-                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, bias, drift; "
-                                           "with a system: sensor_delay, sensor_gain_error, imbalance, "
-                                           "amplifier_dead_time, eddy_currents, hysteresis, misalignment)")
+                                           "extra_pole, resonance, periodic_disturbance, static_output_nonlinearity, "
+                                           "static_input_nonlinearity, nonlinear_stiffness, saturation, hysteresis, "
+                                           "bias, drift, cross_coupling, time_variation; with a system: sensor_delay, "
+                                           "sensor_gain_error, imbalance, amplifier_dead_time, eddy_currents, hysteresis, "
+                                           "misalignment)")
       ->delimiter(',');
   cmd->add_option("--method", a->method, "Without --model: the linear model's estimator")
       ->check(CLI::IsMember({"n4sid", "moesp", "pem", "arx"}))->capture_default_str();

@@ -21,8 +21,22 @@ double evaluate(const Polynomial& p, double x) {
   return y;
 }
 
+double play(double previous, double x, double width) {
+  return std::min(std::max(previous, x - 0.5 * width), x + 0.5 * width);
+}
+
 namespace {
 double clip(const Clip& c, double v) { return std::min(std::max(v, c.lower), c.upper); }
+
+void check_paths(const AugmentedModel& m) {
+  for (const ParallelPath& p : m.paths) {
+    require(p.input >= 0 && p.input < m.num_inputs() && p.output >= 0 && p.output < m.num_outputs(), "augmented model",
+            "a parallel path's input or output is out of range");
+    require(p.path.num_inputs() == 1 && p.path.num_outputs() == 1 && p.path.is_discrete() &&
+                std::abs(p.path.Ts() - m.core.Ts()) <= 1e-9 * m.core.Ts(),
+            "augmented model", "a parallel path must be discrete, SISO and at the core's Ts");
+  }
+}
 
 void check_shapes(const AugmentedModel& m, const Eigen::MatrixXd& u) {
   const int inputs = m.num_inputs(), outputs = m.num_outputs();
@@ -35,9 +49,10 @@ void check_shapes(const AugmentedModel& m, const Eigen::MatrixXd& u) {
   if (!m.feedback.empty())
     require(m.core.D().rightCols(static_cast<Eigen::Index>(m.feedback.size())).isZero(0.0), "augmented model",
             "a feedback channel with feedthrough is an algebraic loop");
+  check_paths(m);
   if (m.predicts())
     require(m.correction.rows() == m.core.num_states() && m.correction.cols() == outputs, "augmented model",
-            "the prediction gain must be states × outputs");
+            "the prediction gain must be (core) states × outputs");
 }
 
 void check_measured(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& measured) {
@@ -48,14 +63,22 @@ void check_measured(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eig
               std::to_string(measured.cols()));
 }
 
-/// Output i's stages applied to the core output `lin` at time t; `lag` is the lag's state.
-double output_stage(const OutputStage& s, double lin, double& lag, bool first, double t) {
-  lag = first ? lin : s.lag_pole * lag + (1 - s.lag_pole) * lin;
-  double out = clip(s.clip, evaluate(s.polynomial, lag)) + s.bias + s.drift * t;
+/// The prediction gain over the states of core_with_paths: the parallel paths are stable and not corrected.
+Eigen::MatrixXd full_correction(const AugmentedModel& m, Eigen::Index states) {
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(states, m.num_outputs());
+  if (m.predicts()) K.topRows(m.correction.rows()) = m.correction;
+  return K;
+}
+
+/// One output stage on the lagged linear output ylag at time t; `hold` is its play state (updated).
+double output_stage(const OutputStage& s, double ylag, double t, double& hold, bool first) {
+  hold = first ? ylag : play(hold, ylag, s.play);
+  double out = (1 + s.gain_rate * t) * clip(s.clip, evaluate(s.polynomial, hold)) + s.bias + s.drift * t;
   for (const Sinusoid& w : s.sinusoids)
     out += w.cosine * std::cos(2 * M_PI * w.frequency_hz * t) + w.sine * std::sin(2 * M_PI * w.frequency_hz * t);
   return out;
 }
+
 /// An orthonormal basis V of the invariant subspace of A's eigenvalues with |λ| ≥ 1 (A V = V Aᵤ), from the
 /// real and imaginary parts of their eigenvectors.
 Eigen::MatrixXd unstable_subspace(const Eigen::MatrixXd& A) {
@@ -82,13 +105,59 @@ AugmentedModel AugmentedModel::of(const lti::StateSpace& core) {
   return m;
 }
 
-lti::StateSpace AugmentedModel::response_core() const {
-  if (!predicts()) return core;
-  lti::StateSpace p(core.A() - correction * core.C(), core.B() - correction * core.D(), core.C(), core.D(), core.Ts());
-  p.set_inputs(core.inputs()), p.set_outputs(core.outputs()), p.set_states(core.states());
-  return p;
+Eigen::MatrixXd input_stage_outputs(const AugmentedModel& m, const Eigen::MatrixXd& u) {
+  require(u.cols() == m.num_inputs(), "augmented model", "the data's inputs and the input stages disagree");
+  Eigen::MatrixXd v(u.rows(), u.cols());
+  for (Eigen::Index j = 0; j < u.cols(); ++j) {
+    const InputStage& s = m.inputs[static_cast<size_t>(j)];
+    double held = 0;
+    for (Eigen::Index k = 0; k < u.rows(); ++k) {
+      const double raw = u(std::max<Eigen::Index>(k - s.delay, 0), j);
+      held = k == 0 ? raw : play(held, raw, s.play);
+      v(k, j) = clip(s.clip, evaluate(s.polynomial, held));
+    }
+  }
+  return v;
 }
 
+lti::StateSpace core_with_paths(const AugmentedModel& m) {
+  const lti::StateSpace& g = m.core;
+  if (m.paths.empty()) return g;
+  check_paths(m);
+  const Eigen::Index n0 = g.num_states();
+  Eigen::Index n = n0;
+  for (const ParallelPath& p : m.paths) n += p.path.num_states();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n), B = Eigen::MatrixXd::Zero(n, g.num_inputs());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(g.num_outputs(), n), D = g.D();
+  A.topLeftCorner(n0, n0) = g.A(), B.topRows(n0) = g.B(), C.leftCols(n0) = g.C();
+  std::vector<lti::Signal> states = g.states();
+  Eigen::Index at = n0;
+  for (size_t q = 0; q < m.paths.size(); ++q) {
+    const ParallelPath& p = m.paths[q];
+    const Eigen::Index np = p.path.num_states();
+    A.block(at, at, np, np) = p.path.A();
+    B.block(at, p.input, np, 1) = p.path.B();
+    C.block(p.output, at, 1, np) = p.path.C();
+    D(p.output, p.input) += p.path.D()(0, 0);
+    for (const lti::Signal& s : p.path.states()) states.push_back({"path" + std::to_string(q + 1) + "_" + s.name, s.unit});
+    at += np;
+  }
+  lti::StateSpace out(A, B, C, D, g.Ts());
+  out.set_inputs(g.inputs());
+  out.set_outputs(g.outputs());
+  out.set_states(std::move(states));
+  out.meta = g.meta;
+  return out;
+}
+
+lti::StateSpace AugmentedModel::response_core() const {
+  const lti::StateSpace g = core_with_paths(*this);
+  if (!predicts()) return g;
+  const Eigen::MatrixXd K = full_correction(*this, g.num_states());
+  lti::StateSpace p(g.A() - K * g.C(), g.B() - K * g.D(), g.C(), g.D(), g.Ts());
+  p.set_inputs(g.inputs()), p.set_outputs(g.outputs()), p.set_states(g.states());
+  return p;
+}
 
 Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::VectorXd& output_spread) {
   const Eigen::MatrixXd &A = core.A(), &C = core.C();
@@ -113,25 +182,29 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
                          const Eigen::MatrixXd& measured, const Eigen::VectorXd& x0) {
   check_shapes(m, u);
   check_measured(m, u, measured);
-  require(x0.size() == 0 || x0.size() == m.core.num_states(), "augmented model", "the initial state must have one entry per core state");
   const Eigen::Index N = u.rows();
   const int ni = m.num_inputs(), no = m.num_outputs(), nf = static_cast<int>(m.feedback.size());
-  const Eigen::MatrixXd &A = m.core.A(), &B = m.core.B(), &C = m.core.C(), &D = m.core.D();
-  const Eigen::MatrixXd Du = D.leftCols(ni);
-  const double Ts = m.core.Ts();
+  const lti::StateSpace core = core_with_paths(m);
+  const Eigen::MatrixXd &A = core.A(), &B = core.B(), &C = core.C(), &D = core.D();
+  const Eigen::MatrixXd Du = D.leftCols(ni), u_eff = input_stage_outputs(m, u);
+  const double Ts = core.Ts();
+  require(x0.size() == 0 || x0.size() == A.rows(), "augmented model",
+          "the initial state must have one entry per state of the core and its parallel paths");
+  const Eigen::MatrixXd K = full_correction(m, A.rows());
   Eigen::VectorXd x = x0.size() ? x0 : Eigen::VectorXd::Zero(A.rows()), v(ni + nf), ylin(no), lag = Eigen::VectorXd::Zero(no);
+  Eigen::VectorXd hold = Eigen::VectorXd::Zero(no);
   Eigen::MatrixXd y(N, no);
   for (Eigen::Index k = 0; k < N; ++k) {
-    for (int j = 0; j < ni; ++j) {
-      const InputStage& s = m.inputs[static_cast<size_t>(j)];
-      const double raw = u(std::max<Eigen::Index>(k - s.delay, 0), j);
-      v[j] = clip(s.clip, evaluate(s.polynomial, raw));
-    }
+    v.head(ni) = u_eff.row(k).transpose();
     ylin.noalias() = C * x + Du * v.head(ni);
     const double t = static_cast<double>(first_sample + k) * Ts;
-    for (int i = 0; i < no; ++i) y(k, i) = output_stage(m.outputs[static_cast<size_t>(i)], ylin[i], lag[i], k == 0, t);
+    for (int i = 0; i < no; ++i) {
+      const OutputStage& s = m.outputs[static_cast<size_t>(i)];
+      lag[i] = k == 0 ? ylin[i] : s.lag_pole * lag[i] + (1 - s.lag_pole) * ylin[i];
+      y(k, i) = output_stage(s, lag[i], t, hold[i], k == 0);
+    }
     Eigen::VectorXd x_free = A * x + B.leftCols(ni) * v.head(ni);
-    if (m.predicts()) x_free.noalias() += m.correction * (measured.row(k) - y.row(k)).transpose();
+    if (m.predicts()) x_free.noalias() += K * (measured.row(k) - y.row(k)).transpose();
     if (nf == 0) {
       x = x_free;
     } else {
@@ -160,7 +233,7 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
 
 Eigen::VectorXd estimate_initial_state(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
                                        Eigen::Index first_sample, Eigen::Index horizon) {
-  const Eigen::Index n = m.core.num_states(), T = std::min(horizon, u.rows()), p = y.cols();
+  const Eigen::Index n = core_with_paths(m).num_states(), T = std::min(horizon, u.rows()), p = y.cols();
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
   if (n == 0 || T < n) return x0;
   const Eigen::MatrixXd uh = u.topRows(T), yh = y.topRows(T), mh = m.predicts() ? yh : Eigen::MatrixXd();

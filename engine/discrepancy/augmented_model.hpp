@@ -1,11 +1,12 @@
 #pragma once
 // The model the discrepancy analysis grows: an LTI core (discrete, at the data's Ts) with the effects the
 // hypotheses add around it, in signal-flow order for every sample k —
-//   input side    u_eff = sat(poly(u[k − d]))                    delay, static input nonlinearity, saturation
+//   input side    u_eff = sat(poly(play(u[k − d])))              delay, backlash, static input nonlinearity, saturation
 //   feedback      w = ψ(½(y_lin[k] + y_lin[k+1]) − y₀)          nonlinear stiffness (e.g. a cubic spring)
-//   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0]
-// (the feedback at mid-interval is implicit: simulate() solves it per sample).
-//   output side   y = sat(poly(lag(y_lin))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
+//   core          x⁺ = A x + B [u_eff; w],  y_lin = C x + D [u_eff; 0] + Σₚ Pₚ(u_eff,jₚ)   paths: resonance, coupling
+// (the feedback at mid-interval is implicit: simulate() solves it per sample; the parallel paths Pₚ are
+// linear and run as extra core states, core_with_paths).
+//   output side   y = (1 + g·t)·sat(poly(play(lag(y_lin)))) + bias + drift·t + Σ aᵢ cos ωᵢt + bᵢ sin ωᵢt
 //   prediction    x⁺ += K (y_measured[k] − y[k])                 only for an unstable core (K non-empty)
 // An augmentation with nothing set is the core alone. Every field is a plain value with its identity as
 // default, so that an effect is one change of this struct (effect.hpp).
@@ -46,10 +47,16 @@ struct Sinusoid {
   double frequency_hz = 0, cosine = 0, sine = 0;
 };
 
+/// The play (backlash) operator of width w: its output o stays put while the input moves within ±w/2 of it
+/// and is dragged along beyond, o[k] = min(max(o[k−1], x[k] − w/2), x[k] + w/2), o[0] = x[0]. w = 0 is the
+/// identity. The direction of motion decides the output (o = x ∓ w/2 while x rises/falls): hysteresis.
+double play(double previous, double x, double width);
+
 struct InputStage {
   int delay = 0;        ///< samples
   Polynomial polynomial;
   Clip clip;
+  double play = 0;      ///< backlash width, input units; 0 = none
 };
 
 struct OutputStage {
@@ -59,6 +66,15 @@ struct OutputStage {
   double bias = 0;
   double drift = 0;     ///< per second
   std::vector<Sinusoid> sinusoids;
+  double play = 0;      ///< hysteresis width of the output (play of the lagged output), output units; 0 = none
+  double gain_rate = 0; ///< g of a slowly varying gain 1 + g·t (t in seconds of the data set), per second
+};
+
+/// A linear SISO path from the data's input `input` (after its input stage) to the core's output `output`,
+/// in parallel with the core: an unmodelled resonance, or a coupling the core lacks.
+struct ParallelPath {
+  int input = 0, output = 0;
+  lti::StateSpace path = lti::StateSpace::gain(Eigen::MatrixXd::Zero(1, 1), 1.0);  ///< discrete, the core's Ts
 };
 
 struct AugmentedModel {
@@ -68,6 +84,7 @@ struct AugmentedModel {
   std::vector<InputStage> inputs;
   std::vector<Feedback> feedback;
   std::vector<OutputStage> outputs;
+  std::vector<ParallelPath> paths;  ///< summed into y_lin, before the output stages
   /// Empty: the model is simulated. States × outputs: the core is unstable and the model predicts one step
   /// ahead instead, its state corrected by the innovation of the whole model's output (prediction_gain).
   Eigen::MatrixXd correction;
@@ -77,8 +94,9 @@ struct AugmentedModel {
   int num_inputs() const { return static_cast<int>(inputs.size()); }
   int num_outputs() const { return static_cast<int>(outputs.size()); }
   bool predicts() const { return correction.size() > 0; }
-  /// The system through which a signal added to the core's inputs reaches its outputs: the core, or for a
-  /// predicting model its predictor (A − K C, B − K D, C, D), since the correction feeds part of it back.
+  /// The system through which a signal added to the core's inputs reaches its outputs: the core with its
+  /// parallel paths (core_with_paths), or for a predicting model its predictor (A − K C, B − K D, C, D), since
+  /// the correction feeds part of it back.
   lti::StateSpace response_core() const;
 };
 
@@ -89,7 +107,7 @@ struct AugmentedModel {
 /// core whose unstable modes the outputs do not see, or with a mode on the unit circle.
 Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::VectorXd& output_spread);
 
-/// The model's response to u (samples × inputs) from the core state `x0` (empty = 0), the record starting at
+/// The model's response to u (samples × inputs) from the state `x0` of core_with_paths (empty = 0), the record starting at
 /// sample `first_sample` of the data set (drift and sinusoids are functions of that absolute time; delayed
 /// inputs before the record's start are its first sample). A predicting model needs the `measured` outputs
 /// (samples × outputs) and returns its one-step predictions. Throws NumericalFailure for a response that
@@ -97,7 +115,7 @@ Eigen::MatrixXd prediction_gain(const lti::StateSpace& core, const Eigen::Vector
 Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eigen::Index first_sample = 0,
                          const Eigen::MatrixXd& measured = Eigen::MatrixXd(), const Eigen::VectorXd& x0 = Eigen::VectorXd());
 
-/// The core's initial state that best explains the first `horizon` samples of y (as MATLAB's compare
+/// The initial state (of core_with_paths) that best explains the first `horizon` samples of y (as MATLAB's compare
 /// estimates it, instead of discarding a start-up): Gauss–Newton on the normalised output error, the
 /// Jacobian by finite differences of simulate() from x0 = 0 (exact for a linear model, whose response is
 /// affine in x0), two steps. Zero when that does not lower the error over the horizon.
@@ -107,5 +125,12 @@ Eigen::VectorXd estimate_initial_state(const AugmentedModel& m, const Eigen::Mat
 /// Samples until the slowest mode of the model's state (its predictor's, if it predicts) has decayed to 1 %
 /// (the start-up of x = 0 that scoring skips), at most `cap`. An unstable one gives `cap`.
 Eigen::Index transient_samples(const AugmentedModel& m, Eigen::Index cap);
+
+/// The core's data inputs after the input stages, u_eff (samples × inputs), for the record u.
+Eigen::MatrixXd input_stage_outputs(const AugmentedModel& m, const Eigen::MatrixXd& u);
+
+/// The core with the parallel paths appended as states (A block-diagonal, each path's B in its input's
+/// column, its C and D added to its output's row): one LTI system that is y_lin. The core itself without paths.
+lti::StateSpace core_with_paths(const AugmentedModel& m);
 
 }  // namespace ambstudio::discrepancy
