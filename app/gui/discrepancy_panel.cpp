@@ -1,5 +1,6 @@
 #include "app/gui/discrepancy_panel.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -47,7 +48,8 @@ enum Column { kEffect, kPlausible, kWhere, kParameters, kGain, kCriterion, kVerd
 DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
     : QWidget(parent), project_(project), data_(new QComboBox), model_(new QComboBox), inputs_(new QLineEdit),
       outputs_(new QLineEdit), estimate_(new QLineEdit), validate_(new QLineEdit), fraction_(new QDoubleSpinBox),
-      order_(new QSpinBox), max_effects_(new QSpinBox), point_(new QSpinBox), effects_(new QListWidget), problems_(new_problem_label()),
+      order_(new QSpinBox), max_effects_(new QSpinBox), point_(new QSpinBox),
+      initial_state_(new QCheckBox("Estimate the initial state (score the whole validation part)")), effects_(new QListWidget), problems_(new_problem_label()),
       status_(new QLabel), errors_(new QLabel), run_(new QPushButton("Run")), cancel_(new QPushButton("Cancel")),
       reject_(new QPushButton("Reject the selected effect and run again")),
       add_model_(new QPushButton("Add linear part to Models")), export_(new QPushButton("Export HTML report\u2026")),
@@ -73,6 +75,9 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
   point_->setToolTip("With a simulator system: where the inputs (the two excitation channels x, y) were injected "
                      "(1 reference [m], 2 controller output [A], 3 output [m]); a simulation's ref_x, ref_y at point 1");
   max_effects_->setToolTip("At most this many effects are added (greedily, the best first)");
+  initial_state_->setChecked(true);
+  initial_state_->setToolTip("Each model's validation response starts from the state that fits the part's first "
+                             "samples best, as MATLAB's compare does; unticked: from zero, the start-up skipped");
   effects_->setToolTip("The effects of the library to consider; untick one to reject it (the next run goes without it)");
   effects_->setFlow(QListView::LeftToRight);
   effects_->setWrapping(true);
@@ -131,6 +136,7 @@ DiscrepancyPanel::DiscrepancyPanel(ProjectModel* project, QWidget* parent)
   form->addRow("Or samples", ranges);
   form->addRow("Effects", effects_);
   form->addRow("At most", max_effects_);
+  form->addRow(initial_state_);
   form->addRow(problems_);
   auto* run_row = new QHBoxLayout;
   run_row->addWidget(run_);
@@ -208,6 +214,7 @@ void DiscrepancyPanel::model_changed() {
   const bool simulator = system_chosen();
   point_->setEnabled(simulator);
   order_->setEnabled(!simulator);
+  initial_state_->setEnabled(!simulator);
   if (simulator != listing_simulator_effects_) {
     const QSignalBlocker block(effects_);
     effects_->clear();
@@ -261,6 +268,7 @@ reports::DiscrepancyTask DiscrepancyPanel::task() const {
   if (int(chosen.size()) < effects_->count()) t.options.effects = chosen;
   t.options.order = order_->value();
   t.options.max_effects = max_effects_->value();
+  t.options.estimate_initial_state = initial_state_->isChecked();
   return t;
 }
 

@@ -21,6 +21,7 @@
 
 #include "app/common/discrepancy_task.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -78,6 +79,7 @@ class DiscrepancyPanel : public QWidget {
   QListWidget* effects_list() const { return effects_; }
   QSpinBox* max_effects_box() const { return max_effects_; }
   QSpinBox* point_box() const { return point_; }
+  QCheckBox* initial_state_box() const { return initial_state_; }
   /// True when the chosen model is a simulator system.
   bool system_chosen() const;
   QPushButton* run_button() const { return run_; }
@@ -112,6 +114,7 @@ class DiscrepancyPanel : public QWidget {
   QLineEdit *inputs_, *outputs_, *estimate_, *validate_;
   QDoubleSpinBox* fraction_;
   QSpinBox *order_, *max_effects_, *point_;
+  QCheckBox* initial_state_;
   bool listing_simulator_effects_ = false;
   QListWidget* effects_;
   QLabel *problems_, *status_, *errors_;

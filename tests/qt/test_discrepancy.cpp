@@ -4,6 +4,7 @@
 // a rejected effect is left out of the next run, the linear part joins Models, the report exports.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QImage>
 #include <QLineEdit>
@@ -376,6 +377,12 @@ TEST(DiscrepancyPanel, RunsAsAJobShowsTheDelayAndRerunsWithoutARejectedEffect) {
   EXPECT_EQ(panel->inputs_edit()->text(), "u");
   EXPECT_EQ(panel->outputs_edit()->text(), "y");
   EXPECT_EQ(panel->chosen_effects(), discrepancy::effect_names());
+  // The initial-state choice is the command's --initial-state: estimated by default, zero when unticked.
+  ASSERT_TRUE(panel->initial_state_box()->isChecked());
+  EXPECT_TRUE(panel->task().options.estimate_initial_state);
+  panel->initial_state_box()->setChecked(false);
+  EXPECT_FALSE(panel->task().options.estimate_initial_state);
+  panel->initial_state_box()->setChecked(true);
   ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   panel->run_button()->click();
   EXPECT_NE(panel->job(), 0);
@@ -388,6 +395,7 @@ TEST(DiscrepancyPanel, RunsAsAJobShowsTheDelayAndRerunsWithoutARejectedEffect) {
   const nlohmann::json& result = w.project()->entry(ids[0])->summary;
   EXPECT_EQ(result["effects"], delay_report()["effects"]);
   EXPECT_EQ(result["final"], delay_report()["final"]);
+  EXPECT_EQ(result["initial_state"], "estimated on the validation part");
 
   ASSERT_EQ(panel->found_effects(), std::vector<std::string>{"delay"});
   EXPECT_EQ(panel->effects_table()->item(0, 2)->text(), QString::fromStdString(reports::params_text(result["effects"][0]["params"])));
