@@ -5,6 +5,7 @@
 #include <complex>
 
 #include "core/errors.hpp"
+#include "discrepancy/effect_support.hpp"
 #include "ident/innovations_model.hpp"
 #include "lti/lyapunov.hpp"
 
@@ -233,15 +234,11 @@ Eigen::MatrixXd simulate(const AugmentedModel& m, const Eigen::MatrixXd& u, Eige
 
 Eigen::VectorXd estimate_initial_state(const AugmentedModel& m, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
                                        Eigen::Index first_sample, Eigen::Index horizon) {
-  const Eigen::Index n = core_with_paths(m).num_states(), T = std::min(horizon, u.rows()), p = y.cols();
+  const Eigen::Index n = core_with_paths(m).num_states(), T = std::min(horizon, u.rows());
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
   if (n == 0 || T < n) return x0;
   const Eigen::MatrixXd uh = u.topRows(T), yh = y.topRows(T), mh = m.predicts() ? yh : Eigen::MatrixXd();
-  Eigen::VectorXd weight(p);
-  for (Eigen::Index i = 0; i < p; ++i) {
-    const double s = std::sqrt((yh.col(i).array() - yh.col(i).mean()).square().mean());
-    weight[i] = s > 0 ? 1 / s : 1.0;
-  }
+  const Eigen::VectorXd weight = support::spreads(yh).cwiseInverse();
   const auto error = [&](const Eigen::VectorXd& x) {
     const Eigen::MatrixXd e = (yh - simulate(m, uh, first_sample, mh, x)) * weight.asDiagonal();
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(e.data(), e.size()));

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "core/message_text.hpp"
+#include "discrepancy/effect_support.hpp"
 #include "ident/innovations_model.hpp"
 #include "io/model_file.hpp"
 #include "lti/conversions.hpp"
@@ -50,23 +51,13 @@ lti::StateSpace given_core(const lti::StateSpace& model, const ident::Identifica
   return in.empty() || out.empty() ? g : g.select(out, in);
 }
 
-/// Spread of each measured output (1 for a constant one): the prediction gain's measurement noise.
-VectorXd output_spread(const MatrixXd& y) {
-  VectorXd s(y.cols());
-  for (Index i = 0; i < y.cols(); ++i) {
-    const double v = std::sqrt((y.col(i).array() - y.col(i).mean()).square().mean());
-    s[i] = v > 0 ? v : 1.0;
-  }
-  return s;
-}
-
 /// An unstable core cannot be simulated (its error diverges whatever it lacks): it predicts instead, with
 /// the gain that corrects its unstable modes alone (prediction_gain), and says so in `model_source`.
 void predict_if_unstable(AugmentedModel& m, const MatrixXd& y_estimation, DiscrepancyResult& r) {
   const double radius = ident::spectral_radius(m.core.A());
   if (radius < 1) return;
   try {
-    m.correction = prediction_gain(m.core, output_spread(y_estimation));
+    m.correction = prediction_gain(m.core, support::spreads(y_estimation));  // R: each output's spread
   } catch (const NumericalFailure& e) {
     throw NumericalFailure("the model is unstable (spectral radius " + format_number(radius, 6) +
                            ") and cannot be turned into a predictor: " + e.what());

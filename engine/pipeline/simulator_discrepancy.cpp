@@ -236,6 +236,21 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
     double best_gain = std::numeric_limits<double>::infinity();
     amb::SystemParameters best_system = current;
     MatrixXd best_output;
+    // A fitted system re-simulated over the whole record and scored on the validation samples.
+    const auto score_fit = [&](discrepancy::HypothesisScore& h, const amb::SystemParameters& fitted, std::string where,
+                               int added, nlohmann::json params) {
+      const std::optional<MatrixXd> m = pr.simulate(fitted);
+      if (!m) {
+        h.verdict = "the fitted model delevitates";
+        sr.hypotheses.push_back(h);
+        return;
+      }
+      const discrepancy::ErrorMeasures after = validation_errors(*m);
+      h.fitted = true, h.where = std::move(where), h.parameters = added, h.params = std::move(params);
+      if (discrepancy::score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
+        best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_system = fitted, best_output = *m;
+      sr.hypotheses.push_back(h);
+    };
     for (size_t e = 0; e < effects.size(); ++e) {
       const SimulatorEffect& fx = effects[e];
       progress((round + static_cast<double>(e) / effects.size()) / o.max_effects, "round " + std::to_string(round + 1) + ": " + fx.name);
@@ -292,19 +307,8 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
           sr.hypotheses.push_back(h);
           continue;
         }
-        const amb::SystemParameters fitted = at(x0 + mx, y0 + my);
-        const std::optional<MatrixXd> m = pr.simulate(fitted);
-        if (!m) {
-          h.verdict = "the fitted model delevitates";
-          sr.hypotheses.push_back(h);
-          continue;
-        }
-        const discrepancy::ErrorMeasures after = validation_errors(*m);
-        h.fitted = true, h.where = "system keys " + kx + ", " + ky, h.parameters = 2;
-        h.params = {{kx, x0 + mx}, {ky, y0 + my}, {"unit", fx.unit}};
-        if (discrepancy::score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
-          best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_system = fitted, best_output = *m;
-        sr.hypotheses.push_back(h);
+        score_fit(h, at(x0 + mx, y0 + my), "system keys " + kx + ", " + ky, 2,
+                  {{kx, x0 + mx}, {ky, y0 + my}, {"unit", fx.unit}});
         continue;
       }
       if (fx.whole_samples) {  // delays of 1 … 5 control periods
@@ -330,20 +334,9 @@ SimulatorDiscrepancyResult simulator_discrepancy(const amb::SystemParameters& mo
         continue;
       }
       const amb::SystemParameters fitted = with(value);
-      const std::optional<MatrixXd> m = pr.simulate(fitted);
-      if (!m) {
-        h.verdict = "the fitted model delevitates";
-        sr.hypotheses.push_back(h);
-        continue;
-      }
-      const discrepancy::ErrorMeasures after = validation_errors(*m);
-      const int added = fx.name == "imbalance" ? 2 : 1;
-      h.fitted = true, h.where = "system key " + fx.key, h.parameters = added;
-      h.params = {{fx.key, value}, {"unit", fx.unit}};
-      if (fx.name == "imbalance") h.params["rotation_speed"] = fitted.rotation_speed;
-      if (discrepancy::score_hypothesis(h, now, after, nv, parameters, o.min_improvement) && h.gain < best_gain)
-        best = static_cast<int>(sr.hypotheses.size()), best_gain = h.gain, best_system = fitted, best_output = *m;
-      sr.hypotheses.push_back(h);
+      nlohmann::json params = {{fx.key, value}, {"unit", fx.unit}};
+      if (fx.name == "imbalance") params["rotation_speed"] = fitted.rotation_speed;
+      score_fit(h, fitted, "system key " + fx.key, fx.name == "imbalance" ? 2 : 1, std::move(params));
     }
     if (best < 0) {
       r.rounds.push_back(sr);
