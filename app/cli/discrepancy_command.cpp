@@ -24,7 +24,7 @@ namespace ambstudio::cli {
 namespace {
 
 struct DiscrepancyArgs {
-  std::string data, model, out, augmented, html, estimate, validate, method = "pem", order = "auto", focus = "simulation",
+  std::string data, model, out, augmented, linear, html, estimate, validate, method = "pem", order = "auto", focus = "simulation",
       initial_state = "estimate";
   std::vector<std::string> inputs, outputs, effects, sets;
   double rate = 0, split = 0.5;
@@ -42,7 +42,7 @@ void check_destinations(const std::vector<std::string>& paths) {
 }
 
 CommandResult run_discrepancy(const DiscrepancyArgs& a) {
-  check_destinations({a.out, a.augmented, a.html});
+  check_destinations({a.out, a.augmented, a.linear, a.html});
   io::ReadOptions ro;
   ro.rate_hz = a.rate;
   reports::DiscrepancyTask task;
@@ -81,6 +81,7 @@ CommandResult run_discrepancy(const DiscrepancyArgs& a) {
   require_finite_summary(r.summary);
   r.text = run.simulator ? reports::simulator_discrepancy_text(*run.simulator, a.model) : reports::discrepancy_text(run.result);
   // Everything is formed before the first file is written: a page that fails to render leaves no report.
+  const std::string linear = a.linear.empty() ? std::string() : io::model_to_json(reports::linear_part(run.result.model));
   std::string html;
 #ifndef AMBSTUDIO_NO_FIGURES
   if (!a.html.empty()) {
@@ -95,6 +96,10 @@ CommandResult run_discrepancy(const DiscrepancyArgs& a) {
   if (!a.augmented.empty()) {
     io::write_text_atomically(a.augmented, discrepancy::augmented_model_to_json(run.result.model).dump(2) + "\n");
     r.summary["augmented_model"] = a.augmented, r.text += "\nwrote " + a.augmented;
+  }
+  if (!a.linear.empty()) {
+    io::write_text_atomically(a.linear, linear);
+    r.summary["linear_model"] = a.linear, r.text += "\nwrote " + a.linear;
   }
   if (!a.html.empty()) {
     io::write_text_atomically(a.html, html);
@@ -157,6 +162,10 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
   cmd->add_option("--augmented-model", a->augmented,
                   "Write the augmented model (JSON, format ambstudio.augmented_model/1) to FILE")
       ->check(non_empty());
+  cmd->add_option("--linear-model", a->linear,
+                  "Write the augmented model's linear part as a state-space model file (for lti, mu, weights; what "
+                  "is not linear is listed in its meta.left_out) to FILE")
+      ->check(non_empty());
   auto* report = cmd->add_option("--report", a->html,
                                  "Write a self-contained HTML page (figures embedded) of the report to FILE.html")
                      ->check(non_empty())
@@ -168,7 +177,7 @@ void add_discrepancy_command(CLI::App& app, std::function<void(std::function<Com
     a->system = !a->model.empty() && reports::names_a_system(a->model);
     const auto given = [cmd](const char* option) { return cmd->count(option) > 0; };
     if (a->system) {
-      for (const char* lti_only : {"--method", "--order", "--focus", "--estimate", "--validate", "--augmented-model", "--initial-state"})
+      for (const char* lti_only : {"--method", "--order", "--focus", "--estimate", "--validate", "--augmented-model", "--linear-model", "--initial-state"})
         if (given(lti_only))
           throw CLI::ValidationError(lti_only, std::string("not for a simulator system (--model ") + a->model +
                                                    "): it is an option of the state-space variant; the simulator "
