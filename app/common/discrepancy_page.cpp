@@ -335,7 +335,7 @@ std::string discrepancy_html(const json& report, const std::string& where) {
                                                " samples not scored"},
       {"Validation part (effects scored)",
        "samples " + r.validate +
-           (r.skipped_validation == 0 && !r.initial_state.empty()
+           (r.initial_state.rfind("estimated", 0) == 0
                 ? ", all scored, the initial state " + r.initial_state
                 : ", start-up of " + std::to_string(r.skipped_validation) + " samples not scored") +
            (r.residual.empty() ? std::string() : "; residual: " + r.residual)},

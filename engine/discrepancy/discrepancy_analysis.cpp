@@ -148,7 +148,7 @@ DiscrepancyResult analyse_discrepancy(const ident::IdentificationData& data, con
   if (r.prediction) refit = nullptr;  // a re-estimated core would not fit the prediction gain's states
   p.skip_e = transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.estimation.samples()));
   p.skip_v = o.estimate_initial_state ? 0 : transient_samples(current, static_cast<Index>(o.max_transient_fraction * p.validation.samples()));
-  r.skip_estimation = p.skip_e, r.skip_validation = p.skip_v;
+  r.skip_estimation = p.skip_e, r.skip_validation = p.skip_v, r.initial_state_estimated = o.estimate_initial_state;
 
   // Each model's validation response starts from the core state that fits the part's first samples best.
   const auto validate = [&](const AugmentedModel& m, MatrixXd& y_model) {
@@ -306,7 +306,7 @@ nlohmann::json report_to_json(const DiscrepancyResult& r) {
           {"model", r.model_source},
           {"residual", r.prediction ? "one-step prediction" : "simulation"},
           {"skipped_start_up", {{"estimation", r.skip_estimation}, {"validation", r.skip_validation}}},
-          {"initial_state", r.skip_validation == 0 ? "estimated on the validation part" : "zero, start-up skipped"},
+          {"initial_state", r.initial_state_estimated ? "estimated on the validation part" : "zero, start-up skipped"},
           {"baseline", errors_json(r.baseline, r.output_names)},
           {"final", errors_json(r.final, r.output_names)},
           {"effects", effects},

@@ -91,6 +91,7 @@ struct DiscrepancyResult {
   ident::DataSplit split;
   std::string model_source;  ///< "given (…)" or "fitted: n4sid order 2 on samples A:B"
   bool prediction = false;   ///< the core is unstable: residuals are one-step prediction errors (model.correction)
+  bool initial_state_estimated = false;  ///< validation scored whole from estimate_initial_state (else from 0)
   Eigen::Index skip_estimation = 0, skip_validation = 0;
   ErrorMeasures baseline, final;
   ResidualSignature signature_before, signature_after;
