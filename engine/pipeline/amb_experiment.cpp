@@ -6,6 +6,21 @@
 
 namespace ambstudio::pipeline {
 
+amb::SimulationOptions injection_options(const Eigen::MatrixXd& injection, const AmbExperiment& e,
+                                         const ExperimentOptions& o) {
+  amb::SimulationOptions s;
+  s.injection = injection;
+  s.injection_rate_hz = e.excitation_rate_hz;
+  s.point = e.point;
+  s.axis = amb::InjectionAxis::XY;
+  s.duration = static_cast<double>(injection.rows()) / e.excitation_rate_hz;
+  s.output_rate_hz = o.rate_hz;
+  s.signals = o.signals;
+  s.dcm = o.dcm;
+  s.cancel = o.cancel;
+  return s;
+}
+
 ExperimentRecord run_experiment(const amb::SystemParameters& system, const AmbExperiment& e, const ExperimentOptions& o) {
   const std::string where = "experiment '" + e.name + "'";
   require(e.excitation.cols() == 2 && e.excitation.rows() > 0 && e.excitation.allFinite(), where,
@@ -15,17 +30,9 @@ ExperimentRecord run_experiment(const amb::SystemParameters& system, const AmbEx
   const auto quiet = static_cast<Eigen::Index>(std::lround(o.settle_s * o.rate_hz));
   require(quiet >= 2, where, "the settling lead-in must hold at least two recorded samples");
 
-  amb::SimulationOptions s;
-  s.injection = Eigen::MatrixXd::Zero(lead_in + e.excitation.rows(), 2);
-  s.injection.bottomRows(e.excitation.rows()) = e.excitation;
-  s.injection_rate_hz = e.excitation_rate_hz;
-  s.point = e.point;
-  s.axis = amb::InjectionAxis::XY;
-  s.duration = static_cast<double>(s.injection.rows()) / e.excitation_rate_hz;
-  s.output_rate_hz = o.rate_hz;
-  s.signals = o.signals;
-  s.dcm = o.dcm;
-  s.cancel = o.cancel;
+  Eigen::MatrixXd injection = Eigen::MatrixXd::Zero(lead_in + e.excitation.rows(), 2);
+  injection.bottomRows(e.excitation.rows()) = e.excitation;
+  const amb::SimulationOptions s = injection_options(injection, e, o);
   amb::TimeSeriesSink sink;
   ExperimentRecord r;
   r.summary = amb::simulate(system, s, sink);

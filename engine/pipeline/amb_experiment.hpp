@@ -39,6 +39,11 @@ struct ExperimentRecord {
   amb::SimulationSummary summary;   ///< levitated, delevitation_time (from the lead-in's start), …
 };
 
+/// The simulator's options for injecting `injection` (samples × 2, at the experiment's rate and point, on x
+/// and y) from the simulator's start and recording as `options` asks.
+amb::SimulationOptions injection_options(const Eigen::MatrixXd& injection, const AmbExperiment& experiment,
+                                         const ExperimentOptions& options);
+
 /// Runs `experiment` on `system`. InvalidInput for an excitation that is not two channels of finite values or
 /// a lead-in too short to hold a sample.
 ExperimentRecord run_experiment(const amb::SystemParameters& system, const AmbExperiment& experiment,

@@ -47,18 +47,8 @@ std::vector<SimulatorEffect> library() {
 /// at its point on x and y, no lead-in, absolute values at options.rate_hz.
 io::TimeSeries absolute_run(const amb::SystemParameters& system, const AmbExperiment& experiment,
                             const ExperimentOptions& options, bool& levitated) {
-  amb::SimulationOptions s;
-  s.injection = experiment.excitation;
-  s.injection_rate_hz = experiment.excitation_rate_hz;
-  s.point = experiment.point;
-  s.axis = amb::InjectionAxis::XY;
-  s.duration = static_cast<double>(experiment.excitation.rows()) / experiment.excitation_rate_hz;
-  s.output_rate_hz = options.rate_hz;
-  s.signals = options.signals;
-  s.dcm = options.dcm;
-  s.cancel = options.cancel;
   amb::TimeSeriesSink sink;
-  levitated = amb::simulate(system, s, sink).levitated;
+  levitated = amb::simulate(system, injection_options(experiment.excitation, experiment, options), sink).levitated;
   return sink.take_record();
 }
 
