@@ -56,7 +56,7 @@ ambstudio_engine_test(discrepancy SOURCES engine/test_discrepancy.cpp)
 if(AMBSTUDIO_SANITIZE)  # Silverbox's 87,000 samples take minutes instrumented
   target_compile_definitions(test_discrepancy PRIVATE AMBSTUDIO_SANITIZED_BUILD=1)
 endif()
-ambstudio_engine_test(pipeline SOURCES engine/test_pipeline.cpp engine/test_simulator_discrepancy.cpp)
+ambstudio_engine_test(pipeline SOURCES engine/test_pipeline.cpp engine/test_simulator_discrepancy.cpp engine/test_dynamic_uncertainty.cpp)
 if(AMBSTUDIO_SANITIZE)  # the self-sensing chain's 9 PEM fits take minutes instrumented; the release run has them
   target_compile_definitions(test_pipeline PRIVATE AMBSTUDIO_SANITIZED_BUILD=1)
 endif()

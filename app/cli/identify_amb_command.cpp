@@ -13,15 +13,19 @@
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "pipeline/controller_uncertainty.hpp"
+#include "pipeline/dynamic_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
 namespace ambstudio::cli {
 namespace {
 
 struct IdentifyAmbArgs {
-  std::string system = "self_sensing", out, vary, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y";
+  std::string system = "self_sensing", out, vary, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y", dynamic,
+              weight_method = "lowest-order";
   std::vector<std::string> sets;
+  std::vector<double> dynamic_band = {5, 26};
   pipeline::AmbIdentificationOptions options;
+  pipeline::DynamicUncertaintyOptions dynamic_options;
 };
 
 std::string percent(const std::optional<double>& v) {
@@ -34,7 +38,7 @@ std::string percent(const std::optional<double>& v) {
 /// The models and each check's record go into `dir` (created if absent); every file is written atomically,
 /// and only after the whole chain has run, so a failure leaves nothing.
 nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<pipeline::ControllerUncertaintyStudy>& u,
-                             nlohmann::json summary) {
+                             const std::optional<pipeline::DynamicUncertaintyStudy>& d, nlohmann::json summary) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -60,6 +64,21 @@ nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentifi
     paths["uncertain_loop_n11"] = path("uncertain_loop_n11.json");
     paths["mu"] = path("mu.json");
   }
+  if (d) {
+    io::write_model(path("dynamic_loop.json"), d->M);
+    io::write_model(path("dynamic_loop_n11.json"), d->n11());
+    io::write_text_atomically(path("dynamic_mu.json"), d->mu.dump() + "\n");
+    paths["dynamic_loop"] = path("dynamic_loop.json");
+    paths["dynamic_loop_n11"] = path("dynamic_loop_n11.json");
+    paths["dynamic_mu"] = path("dynamic_mu.json");
+    nlohmann::json etfes = nlohmann::json::array();
+    for (const auto& c : d->channels) {
+      const std::string name = "mismatch_" + c.output + "_" + c.input + ".csv";
+      io::write_text_atomically(path(name), pipeline::channel_etfe_csv(c));
+      etfes.push_back(path(name));
+    }
+    paths["mismatch_etfes"] = etfes;
+  }
   summary["models"] = paths;
   io::write_text_atomically(path("summary.json"), summary.dump(2) + "\n");
   summary["out"] = dir;
@@ -81,6 +100,14 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   a.options.cancel = polled_interrupt_token();
   const pipeline::PidGains gains = pipeline::PidGains::of(system);
   if (!a.vary.empty()) pipeline::check_pid_variations(validate::parse_variations(a.vary), gains);  // before the chain runs
+  if (!a.dynamic.empty()) {
+    a.dynamic_options.subsystem = pipeline::uncertain_subsystem_from_string(a.dynamic);
+    require(a.dynamic_band.size() == 2, "--dynamic-band", "expected two frequencies F0,F1 [Hz]");
+    a.dynamic_options.f0_hz = a.dynamic_band[0], a.dynamic_options.f1_hz = a.dynamic_band[1];
+    a.dynamic_options.fit.method = uncertainty::weight_fit_method_from_string(a.weight_method);
+    require(system.dcm_self_sensing || a.dynamic_options.subsystem == pipeline::UncertainSubsystem::Plant, "--dynamic " + a.dynamic,
+            "a sensed bearing's chain has one model, the plant");
+  }
   const pipeline::AmbIdentificationResult r = pipeline::identify_amb(system, a.options);
   CommandResult out;
   out.summary = pipeline::summary_to_json(r);
@@ -93,8 +120,17 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     out.summary["controller_uncertainty"] = pipeline::study_summary(*u);
     out.summary["controller_uncertainty"]["vary"] = a.vary;
   }
+  std::optional<pipeline::DynamicUncertaintyStudy> d;
+  if (!a.dynamic.empty()) {
+    require(r.stable, "--dynamic", "the identified loop is not stable: there is no margin to compute");
+    a.dynamic_options.experiment.dcm = std::nullopt;
+    a.dynamic_options.progress = [](double f, const std::string& m) { show_progress(std::cerr, "dynamic uncertainty: " + m, f); };
+    a.dynamic_options.cancel = polled_interrupt_token();
+    d = pipeline::dynamic_uncertainty_study(system, pipeline::loop_models(r, system), a.dynamic_options);
+    out.summary["dynamic_uncertainty"] = pipeline::summary_to_json(*d);
+  }
   require_finite_summary(out.summary);
-  if (!a.out.empty()) out.summary = write_results(a.out, r, u, out.summary);
+  if (!a.out.empty()) out.summary = write_results(a.out, r, u, d, out.summary);
   out.text = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB, closed loop " + (r.stable ? "stable" : "UNSTABLE") + "\n";
   for (const auto& s : r.subsystems)
     out.text += "  " + s.name + ": " + s.result.method + " order " + std::to_string(s.result.order) +
@@ -108,6 +144,13 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     std::snprintf(b, sizeof b, "  %s (blocks %s): mu peak %.4g at %.4g Hz, margin %.4g\n", a.vary.c_str(), u->loop.blocks.c_str(),
                   c["mu_upper_peak"].get<double>(), c["peak_frequency_hz"].get<double>(),
                   c["margin"].is_number() ? c["margin"].get<double>() : INFINITY);
+    out.text += b;
+  }
+  if (d) {
+    const nlohmann::json& c = out.summary["dynamic_uncertainty"];
+    char b[200];
+    std::snprintf(b, sizeof b, "  additive dynamic uncertainty in the %s (%zu channels): mu peak %.4g at %.4g Hz, weight scale factor %.3g\n",
+                  a.dynamic.c_str(), d->channels.size(), c["mu_upper_peak"].get<double>(), c["peak_frequency_hz"].get<double>(), d->scale_factor);
     out.text += b;
   }
   if (!a.out.empty()) out.text += "wrote " + a.out;
@@ -149,6 +192,19 @@ void add_identify_amb_command(CLI::App& app, std::function<void(std::function<Co
                   "PID gains varied on the identified loop, e.g. K_P=±80% (section 5.2): μ, margin, exact margin; with --out "
                   "also uncertain_loop.json for montecarlo --model")
       ->check(non_empty());
+  pipeline::DynamicUncertaintyOptions& du = a->dynamic_options;
+  cmd->add_option("--dynamic", a->dynamic,
+                  "Additive dynamic uncertainty in one subsystem (sections 4.4.2, 5.3, 5.4): plant, amplifier or self_sensing. "
+                  "Mismatch ETFEs of the six models of table 4.1 per channel, fitted weights, mu and the weight scale factor; "
+                  "with --out the ETFE files, dynamic_loop.json and dynamic_mu.json")
+      ->check(CLI::IsMember({"plant", "amplifier", "self_sensing"}));
+  cmd->add_option("--dynamic-amplitude", du.amplitude_m, "--dynamic: the multisine's peak at point 1 [m]")->check(finite_positive())->capture_default_str();
+  cmd->add_option("--dynamic-band", a->dynamic_band, "--dynamic: the multisine's band F0,F1 [Hz]")->delimiter(',')->expected(2)->capture_default_str();
+  cmd->add_option("--dynamic-period", du.period_s, "--dynamic: one multisine period [s] (the ETFE's line spacing is its inverse)")
+      ->check(finite_in(0.01, 100))->capture_default_str();
+  cmd->add_option("--weight-method", a->weight_method, "--dynamic: weight fitter (section 4.4.3)")
+      ->check(CLI::IsMember({"lowest-order", "thesis"}))->capture_default_str();
+  cmd->add_option("--tol-db", du.fit.tol_db, "--dynamic: the weight fitter's tolerance [dB]")->check(finite_positive())->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
   cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
 }

@@ -20,10 +20,19 @@ struct AmbLoopModels {
   std::optional<lti::StateSpace> self_sensing;
 };
 
+struct AmbLoopOptions {
+  /// Also output, after x and y, the subsystems' own signals (section 4.4.2 step 2 records them): u_x, u_y (the
+  /// controller's output plus r2) and, self-sensing, i1…i4 and y_dcm.
+  bool subsystem_signals = false;
+};
+
 /// The closed loop with inputs r1_x, r1_y (injection point 1, m), r2_x, r2_y (point 2, A) and outputs x, y
-/// [m], after any other controller inputs and outputs (beside e_x, e_y, u_x, u_y), which become the loop's first
-/// inputs and outputs (controller_uncertainty.hpp's w and z). Every model must be discrete with the controller's Ts. InvalidInput for missing ports or a
-/// self-sensing set without both amplifier and DCM model; NumericalFailure for a singular algebraic loop.
-lti::StateSpace close_amb_loop(const AmbLoopModels& models);
+/// [m]. A block's ports beyond the ones the loop wires (the controller's e_x, e_y → u_x, u_y, the amplifier's
+/// u_x, u_y, x, y → i1…i4, the plant's i1…i4 or u_x, u_y → x, y, the DCM module's i1, y → y_dcm) are an
+/// uncertainty's w and z: they become the loop's first inputs and outputs, block by block in the order
+/// controller, amplifier, plant, DCM module (controller_uncertainty.hpp, dynamic_uncertainty.hpp). Every model
+/// must be discrete with the controller's Ts. InvalidInput for missing ports or a self-sensing set without both
+/// amplifier and DCM model; NumericalFailure for a singular algebraic loop.
+lti::StateSpace close_amb_loop(const AmbLoopModels& models, const AmbLoopOptions& options = {});
 
 }  // namespace ambstudio::pipeline

@@ -248,6 +248,24 @@ Candidate spread_start(const Problem& problem, int poles, int zeros) {
   return c;
 }
 
+// Guard samples beyond the data, out to the corners' bounds: nothing to cover there (m far below), but the
+// over-bound holds against the envelope's end values (U is constant beyond the outer samples). Without them a
+// lightly damped section placed beyond the data would raise W there unseen: a peak in μ where nothing was
+// measured.
+void add_guards(Problem& p) {
+  constexpr int kGuards = 8;  // per side, log-spaced
+  const Eigen::Index n = p.log_omega.size();
+  const double floor = p.m.minCoeff() - 1000;
+  Eigen::VectorXd w(n + 2 * kGuards), m(n + 2 * kGuards), U(n + 2 * kGuards);
+  for (int k = 0; k < kGuards; ++k) {
+    const double step = kCornerMargin * (kGuards - k) / kGuards;
+    w(k) = p.log_omega(0) - step, m(k) = floor, U(k) = p.U(0);
+    w(n + 2 * kGuards - 1 - k) = p.log_omega(n - 1) + step, m(n + 2 * kGuards - 1 - k) = floor, U(n + 2 * kGuards - 1 - k) = p.U(n - 1);
+  }
+  w.segment(kGuards, n) = p.log_omega, m.segment(kGuards, n) = p.m, U.segment(kGuards, n) = p.U;
+  p.log_omega = w, p.m = m, p.U = U;
+}
+
 lti::ZeroPoleGain zero_pole_gain(const Problem& problem, const Candidate& c) {
   // W = K·Π zero sections / Π pole sections with K covering every sample: 20·log10 K = max_k(m_k − F_k).
   // A section 1 + s/a = (s + a)/a, 1 + 2ζs/ω₀ + s²/ω₀² = (s² + 2ζω₀s + ω₀²)/ω₀²: gain = K·Π(pole a, ω₀²)/Π(zero …).
@@ -294,6 +312,7 @@ WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWe
   const double lo = problem.log_omega(0), hi = problem.log_omega(problem.log_omega.size() - 1);
   problem.centre = (lo + hi) / 2;
   problem.half = (hi - lo) / 2 + kCornerMargin;
+  add_guards(problem);
   const Problem fast = reduced(problem);
 
   // best[z]: the best fit with the current number of poles and z zeros.
