@@ -105,6 +105,7 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     require(a.dynamic_band.size() == 2, "--dynamic-band", "expected two frequencies F0,F1 [Hz]");
     a.dynamic_options.f0_hz = a.dynamic_band[0], a.dynamic_options.f1_hz = a.dynamic_band[1];
     a.dynamic_options.fit.method = uncertainty::weight_fit_method_from_string(a.weight_method);
+    pipeline::check_dynamic_uncertainty_options(a.dynamic_options);
     require(system.dcm_self_sensing || a.dynamic_options.subsystem == pipeline::UncertainSubsystem::Plant, "--dynamic " + a.dynamic,
             "a sensed bearing's chain has one model, the plant");
   }

@@ -25,7 +25,7 @@ QDoubleSpinBox* spin(double lo, double hi, double value, const QString& suffix, 
 
 AmbChainPanel::AmbChainPanel(QWidget* parent)
     : QWidget(parent), system_(new QComboBox), amplifier_inputs_(new QComboBox), dcm_inputs_(new QComboBox),
-      vary_(new QLineEdit), problems_(new_problem_label()), run_(new QPushButton("Run")) {
+      dynamic_(new QComboBox), vary_(new QLineEdit), problems_(new_problem_label()), run_(new QPushButton("Run")) {
   const pipeline::AmbIdentificationOptions d;
   system_->setEditable(true);
   for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
@@ -43,6 +43,10 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   vary_->setPlaceholderText("e.g. K_D=±80% (optional)");
   vary_->setToolTip("PID gains varied on the identified loop (section 5.2): μ, margin and exact margin, and the uncertain loop "
                     "for the Monte Carlo dock");
+  dynamic_->addItems({"none", "plant", "amplifier", "self_sensing"});
+  dynamic_->setToolTip("Additive dynamic uncertainty in one subsystem (sections 4.4.2, 5.3, 5.4): a 100 µm, 5–26 Hz multisine on "
+                       "each axis, the mismatch ETFE of every channel against both fitters' weights, the weighted loop and its μ "
+                       "with the weight scale factor");
   run_->setToolTip("Run the chain as a job: the models, their closed loop and the validation records join the project");
   auto* form = new QFormLayout(this);
   form->addRow("System", system_);
@@ -53,10 +57,12 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   form->addRow("Amplifier inputs", amplifier_inputs_);
   form->addRow("DCM inputs", dcm_inputs_);
   form->addRow("Vary", vary_);
+  form->addRow("Dynamic uncertainty", dynamic_);
   form->addRow(problems_);
   form->addRow(run_);
   connect(system_, &QComboBox::currentTextChanged, this, &AmbChainPanel::check);
   connect(vary_, &QLineEdit::textChanged, this, &AmbChainPanel::check);
+  connect(dynamic_, &QComboBox::currentTextChanged, this, &AmbChainPanel::check);
   connect(run_, &QPushButton::clicked, this, [this] { Q_EMIT run_requested(task()); });
   check();
 }
@@ -65,6 +71,7 @@ AmbChainTask AmbChainPanel::task() const {
   AmbChainTask t;
   t.system = system_->currentText().trimmed().toStdString();
   t.vary = vary_->text().trimmed().toStdString();
+  if (dynamic_->currentIndex() > 0) t.dynamic = dynamic_->currentText().toStdString();
   pipeline::AmbIdentificationOptions& o = t.options;
   o.square_amplitude_a = square_->value();
   o.multisine_amplitude_a = multisine_->value();
@@ -76,8 +83,8 @@ AmbChainTask AmbChainPanel::task() const {
   return t;
 }
 
-// The system must load and use the PID, and the varied gains must be its gains; the spin boxes hold only
-// valid values.
+// The system must load and use the PID, a sensed bearing has no amplifier or DCM model to make uncertain, and
+// the varied gains must be its gains; the spin boxes hold only valid values.
 void AmbChainPanel::check() {
   QString problem;
   QWidget* field = system_;
@@ -85,7 +92,10 @@ void AmbChainPanel::check() {
     const AmbChainTask t = task();
     const amb::SystemParameters p = amb::load_system(t.system);
     if (p.controller != "pid") problem = "System: the chain closes the loop with the PID; this system uses " + QString::fromStdString(p.controller);
-    else if (!t.vary.empty()) {
+    else if (!p.dcm_self_sensing && !t.dynamic.empty() && t.dynamic != "plant") {
+      field = dynamic_;
+      problem = "Dynamic uncertainty: a sensed bearing's chain has one model, the plant (its amplifiers included)";
+    } else if (!t.vary.empty()) {
       field = vary_;
       try {
         pipeline::check_pid_variations(validate::parse_variations(t.vary), pipeline::PidGains::of(p));
@@ -99,6 +109,7 @@ void AmbChainPanel::check() {
   show_problem(problems_, problem);
   mark_field(system_, !problem.isEmpty() && field == system_);
   mark_field(vary_, !problem.isEmpty() && field == vary_);
+  mark_field(dynamic_, !problem.isEmpty() && field == dynamic_);
   run_->setEnabled(problem.isEmpty());
 }
 

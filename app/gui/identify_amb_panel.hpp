@@ -4,7 +4,9 @@
 // amplitudes, duration), the validation duration and the structures of the amplifier and DCM models. Run
 // hands the task to the window, which runs the chain as a job (engine/pipeline, reference sections 3.4, 5.1)
 // and adds the subsystem models, their closed loop and the three validation records to the project; with PID
-// gains to vary, also the uncertain loop and its μ study (section 5.2).
+// gains to vary, also the uncertain loop and its μ study (section 5.2); with a subsystem under dynamic
+// uncertainty, its mismatch ETFEs against both fitters' weights, the weighted loop and its μ study (sections
+// 4.4.2, 5.3, 5.4).
 #include <QWidget>
 
 #include "pipeline/subsystem_identification.hpp"
@@ -20,6 +22,7 @@ namespace ambstudio::gui {
 struct AmbChainTask {
   std::string system = "self_sensing";
   std::string vary;  ///< PID gains varied on the identified loop ("K_D=±80%"; section 5.2); empty = none
+  std::string dynamic;  ///< subsystem under additive dynamic uncertainty ("plant", "amplifier", "self_sensing"); empty = none
   pipeline::AmbIdentificationOptions options;
 };
 
@@ -33,6 +36,7 @@ class AmbChainPanel : public QWidget {
   QComboBox* system_box() const { return system_; }
   QComboBox* dcm_inputs_box() const { return dcm_inputs_; }
   QLineEdit* vary_edit() const { return vary_; }
+  QComboBox* dynamic_box() const { return dynamic_; }
   QDoubleSpinBox* duration_box() const { return duration_; }
   QDoubleSpinBox* validation_duration_box() const { return validation_duration_; }
   QPushButton* run_button() const { return run_; }
@@ -42,7 +46,7 @@ class AmbChainPanel : public QWidget {
   void run_requested(const AmbChainTask& task);
 
  private:
-  QComboBox *system_, *amplifier_inputs_, *dcm_inputs_;
+  QComboBox *system_, *amplifier_inputs_, *dcm_inputs_, *dynamic_;
   QDoubleSpinBox *square_, *multisine_, *duration_, *validation_duration_;
   QLineEdit* vary_;
   QLabel* problems_;

@@ -15,6 +15,7 @@
 #include "app/gui/weights_panel.hpp"
 #include "core/message_text.hpp"
 #include "pipeline/controller_uncertainty.hpp"
+#include "pipeline/dynamic_uncertainty.hpp"
 
 namespace ambstudio::gui {
 namespace {
@@ -52,6 +53,15 @@ QString chain_message(const QString& name, const nlohmann::json& s) {
   QString m = QString("%1: closed loop %2").arg(name, s["stable"].get<bool>() ? "stable" : "unstable");
   for (const char* check : {"a", "b", "c"})
     m += QString(", (%1) R\u00b2 x %2 y %3").arg(check, percent(s["closed_loop_r2"][check]["x"]), percent(s["closed_loop_r2"][check]["y"]));
+  if (s.contains("dynamic_uncertainty")) {
+    const nlohmann::json& d = s["dynamic_uncertainty"];
+    m += QString("; dynamic uncertainty in the %1: \u03bc peak %2 at %3 Hz (%4 in the measured band), weight scale factor %5")
+             .arg(QString::fromStdString(d["subsystem"].get<std::string>()))
+             .arg(d["mu_upper_peak"].get<double>(), 0, 'g', 4)
+             .arg(d["peak_frequency_hz"].get<double>(), 0, 'g', 4)
+             .arg(d["mu_peak_in_band"].get<double>(), 0, 'g', 4)
+             .arg(d["scale_factor"].is_number() ? d["scale_factor"].get<double>() : INFINITY, 0, 'g', 3);
+  }
   return m;
 }
 
@@ -206,6 +216,27 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       entries.push_back(model_entry(name + " uncertain loop N11", what, u.loop.n11(), summary["controller_uncertainty"]));
       entries.push_back(analysis_entry("\u03bc " + name + " " + QString::fromStdString(task.vary), what, u.mu));
     }
+    if (!task.dynamic.empty() && r.stable) {
+      pipeline::DynamicUncertaintyOptions d;
+      d.subsystem = pipeline::uncertain_subsystem_from_string(task.dynamic);
+      d.cancel = cancel, d.progress = progress;
+      const pipeline::DynamicUncertaintyStudy u = pipeline::dynamic_uncertainty_study(system, pipeline::loop_models(r, system), d);
+      summary["dynamic_uncertainty"] = pipeline::summary_to_json(u);
+      const QString label = name + " dynamic " + QString::fromStdString(task.dynamic);
+      for (const auto& c : u.channels) {  // the ETFE against both fitters' weights, as the weights dock shows them
+        WeightsTask w;
+        w.etfe = c.input + " → " + c.output;
+        w.data = std::make_shared<const uncertainty::MagnitudeData>(
+            uncertainty::MagnitudeData{Eigen::Map<const Eigen::VectorXd>(c.frequency_hz.data(), static_cast<Eigen::Index>(c.frequency_hz.size())),
+                                       c.mismatch[0]});
+        w.methods = {uncertainty::WeightFitMethod::LowestOrder, uncertainty::WeightFitMethod::Thesis};
+        w.options = d.fit;
+        entries.push_back(analysis_entry("weights " + label + " " + QString::fromStdString(w.etfe), what, gui::run_weights(w, cancel)));
+      }
+      entries.push_back(model_entry(label + " loop", what, u.M, summary["dynamic_uncertainty"]));
+      entries.push_back(model_entry(label + " loop N11", what, u.n11(), summary["dynamic_uncertainty"]));
+      entries.push_back(analysis_entry("\u03bc " + label, what, u.mu));
+    }
     entries.push_back(model_entry(name + " closed loop", what, r.closed_loop, summary));
     for (const auto& c : r.checks) {
       if (c.record.samples() == 0) continue;
@@ -218,7 +249,7 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       entries.push_back(d);
     }
     return JobRunner::Completion{chain_message(name, summary), [this, entries] {
-                                   int last = 0, shown = 0;  // the μ study if there is one, else check (a)
+                                   int last = 0, shown = 0;  // the last μ study if there is one, else check (a)
                                    for (const auto& e : entries) {
                                      const EntryKind kind = e->kind;
                                      last = project_->add(std::move(*e));

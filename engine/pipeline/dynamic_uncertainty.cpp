@@ -25,7 +25,9 @@ Strings names_of(const std::vector<lti::Signal>& signals) {
   return n;
 }
 
-void check_options(const DynamicUncertaintyOptions& o) {
+}  // namespace
+
+void check_dynamic_uncertainty_options(const DynamicUncertaintyOptions& o) {
   require(std::isfinite(o.amplitude_m) && o.amplitude_m > 0, "amplitude_m", "expected a positive amplitude in metres");
   require(std::isfinite(o.f0_hz) && o.f0_hz > 0, "f0_hz", "expected a positive frequency");
   require(std::isfinite(o.f1_hz) && o.f1_hz > o.f0_hz, "f1_hz", "expected a band top above f0_hz");
@@ -36,6 +38,8 @@ void check_options(const DynamicUncertaintyOptions& o) {
   require(std::isfinite(o.mu_fmin_hz) && o.mu_fmin_hz > 0, "mu_fmin_hz", "expected a positive frequency");
   require(o.mu_points >= 2, "mu_points", "expected at least 2 grid points");
 }
+
+namespace {
 
 /// The subsystem's model inside the loop, read and written in place.
 lti::StateSpace& subsystem_model(AmbLoopModels& m, UncertainSubsystem s) {
@@ -207,8 +211,14 @@ lti::StateSpace with_additive_weights(const lti::StateSpace& G, const std::vecto
   for (const ChannelMismatch& c : channels) {
     lti::ConversionOptions tustin;
     tustin.method = lti::Discretization::Tustin;
-    W.push_back(G.Ts() > 0 ? lti::c2d(uncertainty::weight_state_space(c.weight), G.Ts(), tustin)
-                           : uncertainty::weight_state_space(c.weight));
+    try {
+      const lti::StateSpace w = uncertainty::weight_state_space(c.weight);
+      W.push_back(G.Ts() > 0 ? lti::c2d(w, G.Ts(), tustin) : w);
+    } catch (const std::runtime_error& e) {  // an improper weight, or one of hundreds of factors (the thesis fitter's)
+      throw NumericalFailure("the weight of channel " + c.input + " → " + c.output + " (" + std::to_string(c.weight.order_num) +
+                             " zeros, " + std::to_string(c.weight.order_den) + " poles) has no usable state-space model: " + e.what() +
+                             "; fit it with the lowest-order method");
+    }
     n += W.back().num_states();
   }
   const Eigen::Index K = static_cast<Eigen::Index>(channels.size()), ni = G.num_inputs(), no = G.num_outputs();
@@ -244,7 +254,7 @@ lti::StateSpace with_additive_weights(const lti::StateSpace& G, const std::vecto
 
 DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& system, const AmbLoopModels& models,
                                                   const DynamicUncertaintyOptions& o) {
-  check_options(o);
+  check_dynamic_uncertainty_options(o);
   const auto report = [&](double f, const std::string& m) {
     o.cancel.throw_if_cancelled();
     if (o.progress) o.progress(f, m);

@@ -108,6 +108,10 @@ struct DynamicUncertaintyStudy {
   lti::StateSpace n11() const;
 };
 
+/// InvalidInput naming the option unless every option is in range (what dynamic_uncertainty_study checks first;
+/// callers check before a long chain runs).
+void check_dynamic_uncertainty_options(const DynamicUncertaintyOptions& options);
+
 /// Runs the procedure above on `system` with the identified loop `models` (loop_models of identify_amb).
 /// InvalidInput for bad options, a subsystem the loop does not have (amplifier or DCM module of a sensed bearing)
 /// or a run that delevitates; NumericalFailure for an unstable nominal loop (there is no margin) or a weight

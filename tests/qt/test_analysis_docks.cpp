@@ -14,6 +14,7 @@
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/analysis_views.hpp"
 #include "app/gui/identify_amb_panel.hpp"
+#include "pipeline/dynamic_uncertainty.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
@@ -309,6 +310,7 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   panel->duration_box()->setValue(0.5);
   panel->validation_duration_box()->setValue(0.3);
   panel->vary_edit()->setText("K_D=\u00b180%");
+  panel->dynamic_box()->setCurrentText("plant");
   ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   const gui::AmbChainTask task = panel->task();
   panel->run_button()->click();
@@ -316,13 +318,17 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   QCoreApplication::processEvents();
   const auto models = w.project()->ids(gui::EntryKind::Model);
   const auto data = w.project()->ids(gui::EntryKind::DataSet);
-  ASSERT_EQ(models.size(), 4u) << w.log_text().toStdString();  // plant, uncertain loop and its N11, closed loop
+  // plant, uncertain loop and its N11, dynamic loop and its N11, closed loop
+  ASSERT_EQ(models.size(), 6u) << w.log_text().toStdString();
   ASSERT_EQ(data.size(), 3u);
-  const nlohmann::json& summary = w.project()->entry(models[3])->summary;
+  const nlohmann::json& summary = w.project()->entry(models[5])->summary;
   const auto analyses = w.project()->ids(gui::EntryKind::Analysis);
-  ASSERT_EQ(analyses.size(), 1u);
+  ASSERT_EQ(analyses.size(), 6u);  // μ of K_D, the weights of the four channels u_x, u_y → x, y, μ of the dynamic uncertainty
   EXPECT_EQ(w.project()->entry(analyses[0])->summary["format"], "ambstudio.mu/1");
-  EXPECT_NE(qobject_cast<gui::MuView*>(w.workspace()->current_view()), nullptr);  // the μ study opens
+  EXPECT_EQ(w.project()->entry(analyses[1])->summary["format"], gui::kWeightStudyFormat);
+  EXPECT_EQ(w.project()->entry(analyses[1])->summary["fits"].size(), 2u);  // both fitters
+  EXPECT_EQ(w.project()->entry(analyses[5])->summary["format"], "ambstudio.mu/1");
+  EXPECT_NE(qobject_cast<gui::MuView*>(w.workspace()->current_view()), nullptr);  // the last μ study opens
 
   pipeline::AmbIdentificationOptions o = task.options;
   o.experiment.rate_hz = 10000;
@@ -335,6 +341,11 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   const pipeline::ControllerUncertaintyStudy study = pipeline::controller_uncertainty_study(
       pipeline::loop_models(direct, amb::load_system("sensed")), {20000, 0, 38, 1e-4}, {{"kd", 0.8}}, "test", {});
   EXPECT_EQ(summary["controller_uncertainty"]["mu_upper_peak"].get<double>(), study.mu["mu_upper_peak"].get<double>());
+  // Dynamic uncertainty in the plant, as pipeline::dynamic_uncertainty_study gives it for the direct run's loop.
+  const pipeline::DynamicUncertaintyStudy dynamic = pipeline::dynamic_uncertainty_study(
+      amb::load_system("sensed"), pipeline::loop_models(direct, amb::load_system("sensed")), pipeline::DynamicUncertaintyOptions{});
+  EXPECT_EQ(summary["dynamic_uncertainty"]["mu_upper_peak"].get<double>(), dynamic.mu["mu_upper_peak"].get<double>());
+  EXPECT_EQ(summary["dynamic_uncertainty"]["scale_factor"].get<double>(), dynamic.scale_factor);
   EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_model");
 }
 
@@ -351,4 +362,7 @@ TEST(AmbChainPanel, ASystemThatDoesNotLoadOrGainsThatAreNotItsDisableRun) {
   EXPECT_TRUE(panel->problems_text().contains("PD")) << panel->problems_text().toStdString();
   panel->vary_edit()->setText("K_D=\u00b180%");
   EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+  panel->dynamic_box()->setCurrentText("self_sensing");  // a sensed bearing has no DCM module
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().contains("one model, the plant")) << panel->problems_text().toStdString();
 }
