@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
+#include "pipeline/augmented_sweep.hpp"
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
@@ -23,9 +24,10 @@ struct IdentifyAmbArgs {
   std::string system = "self_sensing", out, vary, dcm_inputs = "i1,y", amplifier_inputs = "u_x,u_y,x,y", dynamic,
               weight_method = "lowest-order";
   std::vector<std::string> sets;
-  std::vector<double> dynamic_band = {5, 26};
+  std::vector<double> dynamic_band = {5, 26}, sweep_band = {11, 34};
   pipeline::AmbIdentificationOptions options;
   pipeline::DynamicUncertaintyOptions dynamic_options;
+  pipeline::AugmentedSweepOptions sweep_options;
 };
 
 std::string percent(const std::optional<double>& v) {
@@ -38,7 +40,8 @@ std::string percent(const std::optional<double>& v) {
 /// The models and each check's record go into `dir` (created if absent); every file is written atomically,
 /// and only after the whole chain has run, so a failure leaves nothing.
 nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<pipeline::ControllerUncertaintyStudy>& u,
-                             const std::optional<pipeline::DynamicUncertaintyStudy>& d, nlohmann::json summary) {
+                             const std::optional<pipeline::DynamicUncertaintyStudy>& d,
+                             const std::optional<pipeline::AugmentedSweep>& sweep, nlohmann::json summary) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -79,6 +82,10 @@ nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentifi
     }
     paths["mismatch_etfes"] = etfes;
   }
+  if (sweep) {
+    io::write_time_series(path("augmented_sweep.csv"), sweep->record);
+    paths["augmented_sweep"] = path("augmented_sweep.csv");
+  }
   summary["models"] = paths;
   io::write_text_atomically(path("summary.json"), summary.dump(2) + "\n");
   summary["out"] = dir;
@@ -106,6 +113,8 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     a.dynamic_options.f0_hz = a.dynamic_band[0], a.dynamic_options.f1_hz = a.dynamic_band[1];
     a.dynamic_options.fit.method = uncertainty::weight_fit_method_from_string(a.weight_method);
     pipeline::check_dynamic_uncertainty_options(a.dynamic_options);
+    require(a.sweep_band.size() == 2 && a.sweep_band[1] > a.sweep_band[0], "--sweep-band", "expected two frequencies F0,F1 [Hz] with F1 > F0");
+    a.sweep_options.f0_hz = a.sweep_band[0], a.sweep_options.f1_hz = a.sweep_band[1];
     require(system.dcm_self_sensing || a.dynamic_options.subsystem == pipeline::UncertainSubsystem::Plant, "--dynamic " + a.dynamic,
             "a sensed bearing's chain has one model, the plant");
   }
@@ -122,6 +131,7 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     out.summary["controller_uncertainty"]["vary"] = a.vary;
   }
   std::optional<pipeline::DynamicUncertaintyStudy> d;
+  std::optional<pipeline::AugmentedSweep> sweep;
   if (!a.dynamic.empty()) {
     require(r.stable, "--dynamic", "the identified loop is not stable: there is no margin to compute");
     a.dynamic_options.experiment.dcm = std::nullopt;
@@ -129,9 +139,11 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     a.dynamic_options.cancel = polled_interrupt_token();
     d = pipeline::dynamic_uncertainty_study(system, pipeline::loop_models(r, system), a.dynamic_options);
     out.summary["dynamic_uncertainty"] = pipeline::summary_to_json(*d);
+    sweep = pipeline::augmented_sweep(system, pipeline::loop_models(r, system), *d, a.sweep_options, polled_interrupt_token());
+    out.summary["augmented_sweep"] = pipeline::summary_to_json(*sweep);
   }
   require_finite_summary(out.summary);
-  if (!a.out.empty()) out.summary = write_results(a.out, r, u, d, out.summary);
+  if (!a.out.empty()) out.summary = write_results(a.out, r, u, d, sweep, out.summary);
   out.text = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB, closed loop " + (r.stable ? "stable" : "UNSTABLE") + "\n";
   for (const auto& s : r.subsystems)
     out.text += "  " + s.name + ": " + s.result.method + " order " + std::to_string(s.result.order) +
@@ -153,6 +165,14 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     std::snprintf(b, sizeof b, "  additive dynamic uncertainty in the %s (%zu channels): mu peak %.4g at %.4g Hz, weight scale factor %.3g\n",
                   a.dynamic.c_str(), d->channels.size(), c["mu_upper_peak"].get<double>(), c["peak_frequency_hz"].get<double>(), d->scale_factor);
     out.text += b;
+    const auto outcome = [](const char* what, const pipeline::SweepOutcome& o) {
+      char line[160];
+      if (o.levitated) std::snprintf(line, sizeof line, "    %s: levitated (max %.3g m)\n", what, o.max_radial_m);
+      else std::snprintf(line, sizeof line, "    %s: delevitated at %.4g s (%.4g Hz)\n", what, o.delevitation_time_s, *o.delevitation_hz);
+      return std::string(line);
+    };
+    out.text += "  augmented-model sweep (" + sweep->description + "):\n" + outcome("simulator", sweep->simulator) +
+                outcome("nominal LTI loop", sweep->nominal) + outcome("augmented model", sweep->augmented);
   }
   if (!a.out.empty()) out.text += "wrote " + a.out;
   return out;
@@ -206,6 +226,13 @@ void add_identify_amb_command(CLI::App& app, std::function<void(std::function<Co
   cmd->add_option("--weight-method", a->weight_method, "--dynamic: weight fitter (section 4.4.3)")
       ->check(CLI::IsMember({"lowest-order", "thesis"}))->capture_default_str();
   cmd->add_option("--tol-db", du.fit.tol_db, "--dynamic: the weight fitter's tolerance [dB]")->check(finite_positive())->capture_default_str();
+  pipeline::AugmentedSweepOptions& so = a->sweep_options;
+  cmd->add_option("--sweep-amplitude", so.amplitude_m, "--dynamic: the augmented-model sweep's amplitude at point 1 [m] (section 5.3.1)")
+      ->check(finite_positive())->capture_default_str();
+  cmd->add_option("--sweep-band", a->sweep_band, "--dynamic: its band F0,F1 [Hz], linear in time")->delimiter(',')->expected(2)->capture_default_str();
+  cmd->add_option("--sweep-duration", so.duration_s, "--dynamic: its duration [s]")->check(finite_in(0.01, 100))->capture_default_str();
+  cmd->add_option("--sweep-scale", so.weight_scale, "--dynamic: the weights' scaling in the augmented model (1 = as fitted)")
+      ->check(finite_in(0, 1e12))->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
   cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
 }

@@ -14,6 +14,7 @@
 #include "app/gui/mu_panel.hpp"
 #include "app/gui/weights_panel.hpp"
 #include "core/message_text.hpp"
+#include "pipeline/augmented_sweep.hpp"
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
 
@@ -72,6 +73,16 @@ std::shared_ptr<ProjectEntry> model_entry(const QString& name, const QString& so
   e->name = name, e->source = source;
   e->model = std::make_shared<const lti::StateSpace>(model);
   e->summary = std::move(summary);
+  return e;
+}
+
+std::shared_ptr<ProjectEntry> data_entry(const QString& name, const QString& source, const io::TimeSeries& record,
+                                         std::vector<std::string> inputs, std::vector<std::string> outputs) {
+  auto e = std::make_shared<ProjectEntry>();
+  e->kind = EntryKind::DataSet;
+  e->name = name, e->source = source;
+  e->record = std::make_shared<const io::TimeSeries>(record);
+  e->inputs = std::move(inputs), e->outputs = std::move(outputs);
   return e;
 }
 
@@ -236,17 +247,16 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       entries.push_back(model_entry(label + " loop", what, u.M, summary["dynamic_uncertainty"]));
       entries.push_back(model_entry(label + " loop N11", what, u.n11(), summary["dynamic_uncertainty"]));
       entries.push_back(analysis_entry("\u03bc " + label, what, u.mu));
+      const pipeline::AugmentedSweep sweep = pipeline::augmented_sweep(system, pipeline::loop_models(r, system), u, {}, cancel);
+      summary["augmented_sweep"] = pipeline::summary_to_json(sweep);  // figure 4.9: the weights with Δ = 1 on a sine sweep
+      entries.push_back(data_entry(label + " augmented sweep", QString::fromStdString(sweep.description), sweep.record, {"ref_x", "ref_y"},
+                                   {"x", "y", "x_nominal", "y_nominal", "x_augmented", "y_augmented"}));
     }
     entries.push_back(model_entry(name + " closed loop", what, r.closed_loop, summary));
     for (const auto& c : r.checks) {
       if (c.record.samples() == 0) continue;
-      auto d = std::make_shared<ProjectEntry>();
-      d->kind = EntryKind::DataSet;
-      d->name = name + " check " + QString::fromStdString(c.name);
-      d->source = QString::fromStdString(c.description);
-      d->record = std::make_shared<const io::TimeSeries>(c.record);
-      d->inputs = {"ref_x", "ref_y"}, d->outputs = {"x", "y", "x_model", "y_model"};
-      entries.push_back(d);
+      entries.push_back(data_entry(name + " check " + QString::fromStdString(c.name), QString::fromStdString(c.description), c.record,
+                                   {"ref_x", "ref_y"}, {"x", "y", "x_model", "y_model"}));
     }
     return JobRunner::Completion{chain_message(name, summary), [this, entries] {
                                    int last = 0, shown = 0;  // the last μ study if there is one, else check (a)

@@ -260,7 +260,7 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
     if (o.progress) o.progress(f, m);
   };
   AmbLoopModels m = models;
-  const lti::StateSpace nominal = subsystem_model(m, o.subsystem);
+  const lti::StateSpace nominal = subsystem_model(m, o.subsystem);  // refuses a subsystem the loop does not have
   const lti::StateSpace probed = close_amb_loop(models, AmbLoopOptions{true});
   if (!lti::is_stable(probed))
     throw NumericalFailure("dynamic uncertainty: the nominal loop is not stable, so it has no stability margin");
@@ -284,8 +284,7 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
   report(0.65, "ETFEs and weights per channel");
   for (const auto& out : nominal.outputs())
     for (const auto& in : nominal.inputs()) s.channels.push_back(channel_mismatch(spectra, in.name, out.name, lines, o.fit));
-  subsystem_model(m, o.subsystem) = with_additive_weights(nominal, s.channels);
-  s.M = close_amb_loop(m);
+  s.M = close_amb_loop(weighted_loop_models(models, s));
   for (std::size_t k = 0; k < s.channels.size(); ++k) s.blocks += (k ? ",c1" : "c1");
   report(0.75, "mu sweep");
   mu::MuSweepOptions mo;
@@ -301,6 +300,13 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
   s.mu["source"] = s.description;
   report(1, "done");
   return s;
+}
+
+AmbLoopModels weighted_loop_models(const AmbLoopModels& models, const DynamicUncertaintyStudy& study, double scale) {
+  AmbLoopModels m = models;
+  lti::StateSpace& g = subsystem_model(m, study.subsystem);
+  g = with_additive_weights(g, study.channels, scale);
+  return m;
 }
 
 nlohmann::json summary_to_json(const DynamicUncertaintyStudy& s) {

@@ -124,6 +124,10 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
 lti::StateSpace with_additive_weights(const lti::StateSpace& subsystem, const std::vector<ChannelMismatch>& channels,
                                       double scale = 1);
 
+/// `models` with the study's subsystem replaced by with_additive_weights(subsystem, study.channels, scale): what
+/// close_amb_loop makes the study's M of (scale 1), or the augmented model of (with Δ = 1, augmented_sweep.hpp).
+AmbLoopModels weighted_loop_models(const AmbLoopModels& models, const DynamicUncertaintyStudy& study, double scale = 1);
+
 /// `subsystem`, `channels` [{`input`, `output`, `excited_axis`, `order_num`, `order_den`, `max_under_db`,
 /// `max_over_db`, `within_tolerance`, `peak_additive`, `peak_additive_hz`}], `blocks`, `scale_factor`, `band_hz`
 /// [f0, f1], `mu_peak_in_band`, `peak_in_band_hz`, `scale_factor_in_band`, `description`, and the μ study's

@@ -1,5 +1,6 @@
 // Dynamic uncertainty in a subsystem of the identified AMB loop (engine/pipeline/dynamic_uncertainty.hpp,
-// reference sections 4.4.2, 5.3): each test names its independent reference.
+// reference sections 4.4.2, 5.3) and its augmented model (augmented_sweep.hpp, sections 4.4.4, 4.5): each test
+// names its independent reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "lti/interconnect.hpp"
 #include "mu/block_structure.hpp"
 #include "mu/upper_bound.hpp"
+#include "pipeline/augmented_sweep.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
@@ -187,4 +189,36 @@ TEST(DynamicUncertainty, BadRequestsAreRefusedWithTheirField) {
   EXPECT_NE(message([](auto& o) { o.subsystem = UncertainSubsystem::SelfSensing; }).find("sensed bearing"), std::string::npos);
   EXPECT_NE(invalid_input_message([] { uncertain_subsystem_from_string("rotor"); }).find("expected amplifier, plant or self_sensing"),
             std::string::npos);
+}
+
+// The augmented model of figure 4.9 on the sensed chain. Δ = 1 is one admissible perturbation of the μ study,
+// so the augmented loop must stay stable for every weight scaling below 1/μ_peak (μ's guarantee, an
+// independent fact about μ): the bisected stability limit is at least the scale factor, the loop is stable
+// just below that limit and unstable just above it, and with the weights scaled to 0 the augmented model is
+// the nominal loop (the same response to 1e-12).
+TEST(AugmentedSweep, SensedPlantRespectsMusGuaranteeAndReducesToTheNominalLoop) {
+#ifdef AMBSTUDIO_SANITIZED_BUILD
+  GTEST_SKIP() << "the sensed chain's PEM fits and the simulator runs: run in the release build";
+#endif
+  const DynamicUncertaintyStudy& s = sensed_study();
+  AugmentedSweepOptions o;
+  o.duration_s = 0.5;
+  const AugmentedSweep at_one = augmented_sweep(sensed(), sensed_chain(), s, o);
+  ASSERT_TRUE(at_one.stable_up_to_scale.has_value());
+  const double limit = *at_one.stable_up_to_scale;
+  EXPECT_GE(limit, s.scale_factor * (1 - 1e-9));
+  EXPECT_TRUE(lti::is_stable(augmented_loop(sensed_chain(), s, 0.99 * limit)));
+  EXPECT_FALSE(lti::is_stable(augmented_loop(sensed_chain(), s, 1.01 * limit)));
+  EXPECT_EQ(at_one.record.names.back(), "y_augmented");
+  EXPECT_TRUE(at_one.record.values.allFinite());
+
+  o.weight_scale = 0;
+  const AugmentedSweep at_zero = augmented_sweep(sensed(), sensed_chain(), s, o);
+  const Eigen::MatrixXd nominal = at_zero.record.columns({"x_nominal", "y_nominal"});
+  const Eigen::MatrixXd augmented = at_zero.record.columns({"x_augmented", "y_augmented"});
+  EXPECT_LT((nominal - augmented).cwiseAbs().maxCoeff(), 1e-12 * nominal.cwiseAbs().maxCoeff());
+  EXPECT_EQ(at_zero.simulator.levitated, at_one.simulator.levitated);  // the simulator does not see the weights
+
+  o.f1_hz = o.f0_hz;
+  EXPECT_NE(invalid_input_message([&] { augmented_sweep(sensed(), sensed_chain(), s, o); }).find("sweep f1_hz"), std::string::npos);
 }

@@ -14,6 +14,7 @@
 #include "app/gui/analysis_tasks.hpp"
 #include "app/gui/analysis_views.hpp"
 #include "app/gui/identify_amb_panel.hpp"
+#include "pipeline/augmented_sweep.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/main_window.hpp"
@@ -320,7 +321,7 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   const auto data = w.project()->ids(gui::EntryKind::DataSet);
   // plant, uncertain loop and its N11, dynamic loop and its N11, closed loop
   ASSERT_EQ(models.size(), 6u) << w.log_text().toStdString();
-  ASSERT_EQ(data.size(), 3u);
+  ASSERT_EQ(data.size(), 4u);  // the augmented-model sweep and the three checks
   const nlohmann::json& summary = w.project()->entry(models[5])->summary;
   const auto analyses = w.project()->ids(gui::EntryKind::Analysis);
   ASSERT_EQ(analyses.size(), 6u);  // μ of K_D, the weights of the four channels u_x, u_y → x, y, μ of the dynamic uncertainty
@@ -346,7 +347,11 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
       amb::load_system("sensed"), pipeline::loop_models(direct, amb::load_system("sensed")), pipeline::DynamicUncertaintyOptions{});
   EXPECT_EQ(summary["dynamic_uncertainty"]["mu_upper_peak"].get<double>(), dynamic.mu["mu_upper_peak"].get<double>());
   EXPECT_EQ(summary["dynamic_uncertainty"]["scale_factor"].get<double>(), dynamic.scale_factor);
-  EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_model");
+  EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_augmented");  // the sweep, then the checks
+  EXPECT_EQ(w.project()->entry(data[1])->record->names.back(), "y_model");
+  EXPECT_EQ(summary["augmented_sweep"]["stable_up_to_scale"].get<double>(),
+            *pipeline::augmented_sweep(amb::load_system("sensed"), pipeline::loop_models(direct, amb::load_system("sensed")), dynamic, {})
+                 .stable_up_to_scale);
 }
 
 TEST(AmbChainPanel, ASystemThatDoesNotLoadOrGainsThatAreNotItsDisableRun) {
