@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 
 namespace ambstudio::amb {
 
 DcmEstimator::DcmEstimator(const SystemParameters& p, std::optional<DcmCalibration> calibration)
     : self_sensing_(p.dcm_self_sensing), mu0_turns_(kMu0 * p.turns_per_magnet()), two_gap_m_(2 * p.nominal_air_gap()),
+      smoothing_(p.dcm_bandwidth > 0 ? -std::expm1(-2 * std::numbers::pi * p.dcm_bandwidth * 2 / p.switching_frequency) : 1.0),
       calibration_(std::move(calibration)) {}
 
 void DcmEstimator::begin_period(long k) {
@@ -22,7 +25,8 @@ void DcmEstimator::finish_measurement() {
   b_hat_ = mu0_turns_ * mean / two_gap_m_;
   if (calibration_) {
     const DcmCalibration& c = *calibration_;
-    y_dcm_ = (i_max_ - (c.k2 * b_hat_ * b_hat_ + c.k1 * b_hat_ + c.k0)) / c.k_dcm;
+    const double raw = (i_max_ - (c.k2 * b_hat_ * b_hat_ + c.k1 * b_hat_ + c.k0)) / c.k_dcm;
+    y_dcm_ = smoothing_ == 1.0 ? raw : y_dcm_ + smoothing_ * (raw - y_dcm_);  // off: ŷ exactly as (2.7) gives it
   }
   ripple_integral_ = ripple_duration_ = 0, ripple_max_ = -1e300;
 }

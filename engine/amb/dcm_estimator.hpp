@@ -1,7 +1,8 @@
 #pragma once
 // DCM self-sensing of the y axis (reference section 2.1.4): odd switching periods are measurement periods
 // for coils 1 and 3 (fixed 50 % duty); over each, coil 1's current ripple gives i_max (2.8) and its mean
-// the flux density estimate B̂, and (2.7) converts them into the position estimate ŷ.
+// the flux density estimate B̂, and (2.7) converts them into the position estimate ŷ. With dcm_bandwidth > 0,
+// ŷ is low-passed (first order, exact for a held input: a = 1 − e^(−2π f_c Δt) per measurement Δt = 2/f_sw apart).
 #include <optional>
 
 #include "amb/dense_trajectory.hpp"
@@ -35,6 +36,7 @@ class DcmEstimator {
 
   bool self_sensing_;
   double mu0_turns_, two_gap_m_;  ///< μ0 N and 2 g0 of B̂ = μ0 N ī / (2 g0)
+  double smoothing_;              ///< a of ŷ ← ŷ + a (ŷ_raw − ŷ); 1 without a low-pass
   std::optional<DcmCalibration> calibration_;
   bool measuring_ = false;
   double ripple_integral_ = 0, ripple_duration_ = 0, ripple_max_ = -1e300;

@@ -67,6 +67,7 @@ const std::vector<NumberKey>& number_keys() {
       {"coercive_field", &P::coercive_field, 0, 1e6, "A/m", "hysteresis: coercive field of the iron"},
       {"hysteresis_width", &P::hysteresis_width, 0, 10, "T", "hysteresis: change of B over which the loop switches branch"},
       {"sensor_delay", &P::sensor_delay, 0, 0.1, "s", "delay of both position sensors (0 = none)"},
+      {"dcm_bandwidth", &P::dcm_bandwidth, 0, 1e6, "Hz", "first-order low-pass of the DCM position estimate (0 = none)"},
       {"sensor_noise", &P::sensor_noise, 0, 1e-3, "m", "rms white noise per position-sensor sample (seeded)"},
       {"sensor_gain_error", &P::sensor_gain_error, -0.9, 10, "1", "relative gain error of the position sensors"},
       {"sensor_offset", &P::sensor_offset, -1e-3, 1e-3, "m", "offset of the position sensors"},

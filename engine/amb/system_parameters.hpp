@@ -49,6 +49,9 @@ struct SystemParameters {
   // Effects the nominal parameter sets do not declare (0 = absent), for "measured" data with something in
   // it that a model lacks.
   double sensor_delay = 0;         ///< s, both position sensors
+  /// Hz, first-order low-pass of the DCM position estimate, updated at each measurement (0 = none): the
+  /// self-sensing module's bandwidth, an experiment switch for the late delevitation (issue 14)
+  double dcm_bandwidth = 0;
   double sensor_noise = 0;         ///< m rms, white, per sensor sample (seeded by SimulationOptions::seed)
   double sensor_gain_error = 0;    ///< relative: reading = (1 + error)·position + offset
   double sensor_offset = 0;        ///< m

@@ -390,6 +390,35 @@ TEST(DcmSelfSensing, EstimateTracksTheRotorInRegionA) {
   EXPECT_GT(y.maxCoeff() - y.minCoeff(), 10e-6);  // the rotor really moved
 }
 
+// dcm_bandwidth (issue 14's experiment switch): the recorded ŷ must be the first-order low-pass of the raw
+// estimate (2.7), which a second method rebuilds from the recorded i_max and B̂ at each new measurement (at
+// 1 MHz every 66.7 µs measurement shows as a change of i_max) and filters offline with a = 1 − e^(−2π f_c Δt).
+TEST(DcmSelfSensing, BandwidthLowPassesTheEstimateAsAFirstOrderFilter) {
+  const SystemParameters p = load_system("self_sensing", {{"dcm_bandwidth", "300"}});
+  SimulationOptions o;
+  o.duration = 0.02;
+  o.output_rate_hz = 1e6;
+  o.signals = {"dcm_i_max", "dcm_b_hat", "y_dcm"};
+  o.dcm = calibrate_dcm(p);
+  TimeSeriesSink rec;
+  ASSERT_TRUE(simulate(p, o, rec).levitated);
+  const Eigen::VectorXd i_max = rec.record().signal("dcm_i_max"), b = rec.record().signal("dcm_b_hat"), y = rec.record().signal("y_dcm");
+  const DcmCalibration& c = *o.dcm;
+  const double a = -std::expm1(-2 * M_PI * 300 * 2 / p.switching_frequency);
+  double filtered = 0, worst = 0;
+  int updates = 0;
+  for (Eigen::Index k = 1; k < i_max.size(); ++k) {
+    if (i_max(k) == i_max(k - 1)) continue;
+    filtered += a * ((i_max(k) - (c.k2 * b(k) * b(k) + c.k1 * b(k) + c.k0)) / c.k_dcm - filtered);
+    worst = std::max(worst, std::abs(filtered - y(k)));
+    ++updates;
+  }
+  EXPECT_NEAR(updates, 0.02 * p.switching_frequency / 2, 2);  // one measurement every second period
+  EXPECT_LT(worst, 1e-12);  // metres: the same arithmetic in another order
+  // Off (the default), ŷ is (2.7) itself, bit for bit as before the switch existed.
+  EXPECT_EQ(load_system("self_sensing").dcm_bandwidth, 0.0);
+}
+
 // Figures 3.6/3.7: a reference sweep of 100 µm from 5 to 600 Hz (DESIGN.md's example) drives the sensed
 // AMB through a drifting bias (the mean position walks away from the gravity sag) into delevitation at a
 // few hundred hertz, while the same amplitude at low frequency is tolerated.
