@@ -296,25 +296,36 @@ lti::ZeroPoleGain zero_pole_gain(const Problem& problem, const Candidate& c) {
   return w;
 }
 
-}  // namespace
+// U at ln ω: linear in ln ω between the samples (guards included), constant beyond them.
+double envelope_at(const Problem& p, double w) {
+  const Eigen::Index n = p.log_omega.size();
+  if (w <= p.log_omega(0)) return p.U(0);
+  if (w >= p.log_omega(n - 1)) return p.U(n - 1);
+  const Eigen::Index k = std::upper_bound(p.log_omega.data(), p.log_omega.data() + n, w) - p.log_omega.data();
+  const double t = (w - p.log_omega(k - 1)) / (p.log_omega(k) - p.log_omega(k - 1));
+  return p.U(k - 1) + t * (p.U(k) - p.U(k - 1));
+}
 
-WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWeightFitOptions& options) {
-  check_magnitude_data(data, "ETFE");
-  require(std::isfinite(options.tol_db) && options.tol_db > 0, "tol_db",
-          "is " + format_number(options.tol_db) + ", expected a finite number of dB > 0");
-  std::string orders = "is ";
-  orders += std::to_string(options.max_order);
-  require(options.max_order >= 1 && options.max_order <= 20, "max_order", orders + ", expected 1 … 20 poles");
-  Problem problem;
-  problem.log_omega = (2.0 * std::numbers::pi * data.frequency_hz).array().log();
-  problem.m = magnitude_db(data);
-  problem.U = upper_envelope(data, options.peaks);
-  const double lo = problem.log_omega(0), hi = problem.log_omega(problem.log_omega.size() - 1);
-  problem.centre = (lo + hi) / 2;
-  problem.half = (hi - lo) / 2 + kCornerMargin;
-  add_guards(problem);
-  const Problem fast = reduced(problem);
+// One more sample at ln ω, in order: nothing to cover there (m far below), the envelope interpolated.
+void add_sample(Problem& p, double w) {
+  const Eigen::Index n = p.log_omega.size();
+  const Eigen::Index k = std::upper_bound(p.log_omega.data(), p.log_omega.data() + n, w) - p.log_omega.data();
+  const double u = envelope_at(p, w), floor = p.m.minCoeff();
+  const auto insert = [k, n](Eigen::VectorXd& v, double value) {
+    Eigen::VectorXd r(n + 1);
+    r << v.head(k), value, v.tail(n - k);
+    v = r;
+  };
+  insert(p.log_omega, w), insert(p.U, u), insert(p.m, floor);
+}
 
+// The search over orders (the lowest n whose best J ≤ tol_db, the zero counts 0 … n at each), on `problem`.
+struct SearchResult {
+  Candidate chosen;
+  int iterations = 0, fits = 0;
+};
+
+SearchResult search_orders(const Problem& problem, const Problem& fast, const LowestOrderWeightFitOptions& options, double hi) {
   // best[z]: the best fit with the current number of poles and z zeros.
   std::vector<Candidate> previous, best;
   int iterations = 0, fits = 0;
@@ -355,6 +366,56 @@ WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWe
     if (winner->over_db <= options.tol_db) break;
     previous = std::move(best);
   }
+  return {*chosen, iterations, fits};
+}
+
+// 20·log10|W| − U at the resonance ω₀√(1 − 2ζ²) of each pole pair with ζ < 1/√2, where the samples may not
+// look: a lightly damped pair between two samples or beyond the guards rises unseen (a 54 dB spike 0.35 Hz
+// below a mismatch ETFE's first line was found this way). The frequencies (ln ω) where it exceeds tol_db.
+std::vector<double> unseen_resonances(const Problem& problem, const Candidate& c, double tol_db) {
+  const Eigen::VectorXd theta = problem.parameters(c);
+  const double gain_db = (problem.m - c.shape_db).maxCoeff();
+  std::vector<double> out;
+  for (const Section& s : c.poles.sections) {
+    if (!s.second_order() || s.zeta >= std::sqrt(0.5)) continue;
+    Problem at = problem;
+    at.log_omega = Eigen::VectorXd::Constant(1, std::log(s.omega0 * std::sqrt(1 - 2 * s.zeta * s.zeta)));
+    const double w = at.log_omega(0);
+    if (at.shape(c, theta, nullptr)(0) + gain_db - envelope_at(problem, w) > tol_db) out.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace
+
+WeightFit fit_weight_lowest_order(const MagnitudeData& data, const LowestOrderWeightFitOptions& options) {
+  check_magnitude_data(data, "ETFE");
+  require(std::isfinite(options.tol_db) && options.tol_db > 0, "tol_db",
+          "is " + format_number(options.tol_db) + ", expected a finite number of dB > 0");
+  std::string orders = "is ";
+  orders += std::to_string(options.max_order);
+  require(options.max_order >= 1 && options.max_order <= 20, "max_order", orders + ", expected 1 … 20 poles");
+  Problem problem;
+  problem.log_omega = (2.0 * std::numbers::pi * data.frequency_hz).array().log();
+  problem.m = magnitude_db(data);
+  problem.U = upper_envelope(data, options.peaks);
+  const double lo = problem.log_omega(0), hi = problem.log_omega(problem.log_omega.size() - 1);
+  problem.centre = (lo + hi) / 2;
+  problem.half = (hi - lo) / 2 + kCornerMargin;
+  add_guards(problem);
+  Problem fast = reduced(problem);
+
+  SearchResult found = search_orders(problem, fast, options, hi);
+  for (int round = 0; round < 3; ++round) {  // until no pole pair peaks unseen
+    const std::vector<double> unseen = unseen_resonances(problem, found.chosen, options.tol_db);
+    if (unseen.empty()) break;
+    for (const double w : unseen) add_sample(problem, w);
+    fast = reduced(problem);
+    const SearchResult again = search_orders(problem, fast, options, hi);
+    found = {again.chosen, found.iterations + again.iterations, found.fits + again.fits};
+  }
+  const Candidate* chosen = &found.chosen;
+  const int iterations = found.iterations, fits = found.fits;
 
   WeightFit fit;
   fit.method = WeightFitMethod::LowestOrder;

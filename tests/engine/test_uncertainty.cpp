@@ -3,6 +3,7 @@
 // of the preprocessing and of first-order Bode asymptotes, and the bad inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -176,6 +177,35 @@ TEST(ThesisWeightFit, StepAccelerationAndUnequalThresholds) {
 
 // Reference: a noise-free resonance 1/(1 + 2ζs/ω₀ + s²/ω₀²), ζ = 0.2 at 100 Hz (an 8 dB peak): one pole cannot
 // follow it within 0.5 dB, two can exactly, so the fitter stops at order 2 near the true poles.
+// A real mismatch ETFE (the self-sensing DCM module, 85 lines 5–26 Hz): the weight, evaluated on a dense grid
+// of 200,001 points from a decade below to a decade above the data (a second method: the fitter sees only its
+// samples, guards and resonances), never rises more than the tolerance above the upper envelope U extended as
+// the README defines it (linear in log f between samples, constant beyond). Before the resonance check, a pole
+// pair of ζ = 10⁻³ at 4.352 Hz rose 46 dB above the data there, unseen.
+TEST(LowestOrderWeightFit, NoPolePairRisesUnseenBetweenOrBeyondTheSamples) {
+  const MagnitudeData d = read_magnitude_data(std::string(AMBSTUDIO_SOURCE_DIR) + "/tests/fixtures/uncertainty/dcm_mismatch_i1.csv");
+  const WeightFit fit = fit_weight_lowest_order(d, {});
+  const Eigen::VectorXd U = upper_envelope(d, 12);
+  const Eigen::Index n = d.frequency_hz.size();
+  const double f0 = d.frequency_hz(0) / 10, f1 = 10 * d.frequency_hz(n - 1);
+  Eigen::VectorXd f(200001);
+  for (Eigen::Index k = 0; k < f.size(); ++k) f(k) = f0 * std::pow(f1 / f0, static_cast<double>(k) / 200000);
+  const Eigen::VectorXd W = weight_magnitude_db(fit.weight, f);
+  double worst = -1e300;
+  for (Eigen::Index k = 0; k < f.size(); ++k) {
+    double u = U(0);
+    if (f(k) >= d.frequency_hz(n - 1)) u = U(n - 1);
+    else if (f(k) > d.frequency_hz(0)) {
+      const Eigen::Index j = std::upper_bound(d.frequency_hz.data(), d.frequency_hz.data() + n, f(k)) - d.frequency_hz.data();
+      const double t = std::log(f(k) / d.frequency_hz(j - 1)) / std::log(d.frequency_hz(j) / d.frequency_hz(j - 1));
+      u = U(j - 1) + t * (U(j) - U(j - 1));
+    }
+    worst = std::max(worst, W(k) - u);
+  }
+  EXPECT_LE(worst, 3.0 + 0.05) << fit.description;  // the tolerance, to the dense grid's resolution
+  EXPECT_LE(fit.deviation.max_under_db, 1e-9);
+}
+
 TEST(LowestOrderWeightFit, NoiseFreeResonanceIsFoundAtOrderTwo) {
   const std::vector<cd> poles = pair(100, 0.2);
   const MagnitudeData d = sampled({{}, poles, std::norm(poles[0])}, 1, 1e4, 300);
