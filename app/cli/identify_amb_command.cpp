@@ -15,6 +15,7 @@
 #include "pipeline/augmented_sweep.hpp"
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
+#include "pipeline/position_information.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
 namespace ambstudio::cli {
@@ -28,6 +29,8 @@ struct IdentifyAmbArgs {
   pipeline::AmbIdentificationOptions options;
   pipeline::DynamicUncertaintyOptions dynamic_options;
   pipeline::AugmentedSweepOptions sweep_options;
+  bool position_check = false;
+  pipeline::PositionInformationOptions position_options;
 };
 
 std::string percent(const std::optional<double>& v) {
@@ -41,7 +44,8 @@ std::string percent(const std::optional<double>& v) {
 /// and only after the whole chain has run, so a failure leaves nothing.
 nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentificationResult& r, const std::optional<pipeline::ControllerUncertaintyStudy>& u,
                              const std::optional<pipeline::DynamicUncertaintyStudy>& d,
-                             const std::optional<pipeline::AugmentedSweep>& sweep, nlohmann::json summary) {
+                             const std::optional<pipeline::AugmentedSweep>& sweep,
+                             const std::optional<pipeline::PositionInformationCheck>& position, nlohmann::json summary) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -85,6 +89,10 @@ nlohmann::json write_results(const std::string& dir, const pipeline::AmbIdentifi
   if (sweep) {
     io::write_time_series(path("augmented_sweep.csv"), sweep->record);
     paths["augmented_sweep"] = path("augmented_sweep.csv");
+  }
+  if (position) {
+    io::write_time_series(path("position_information.csv"), position->record);
+    paths["position_information"] = path("position_information.csv");
   }
   summary["models"] = paths;
   io::write_text_atomically(path("summary.json"), summary.dump(2) + "\n");
@@ -142,8 +150,14 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     sweep = pipeline::augmented_sweep(system, pipeline::loop_models(r, system), *d, a.sweep_options, polled_interrupt_token());
     out.summary["augmented_sweep"] = pipeline::summary_to_json(*sweep);
   }
+  std::optional<pipeline::PositionInformationCheck> position;
+  if (a.position_check) {
+    a.position_options.experiment.cancel = polled_interrupt_token();
+    position = pipeline::position_information_check(system, a.position_options);
+    out.summary["position_information"] = pipeline::summary_to_json(*position);
+  }
   require_finite_summary(out.summary);
-  if (!a.out.empty()) out.summary = write_results(a.out, r, u, d, sweep, out.summary);
+  if (!a.out.empty()) out.summary = write_results(a.out, r, u, d, sweep, position, out.summary);
   out.text = std::string(r.self_sensing ? "self-sensing" : "sensed") + " AMB, closed loop " + (r.stable ? "stable" : "UNSTABLE") + "\n";
   for (const auto& s : r.subsystems)
     out.text += "  " + s.name + ": " + s.result.method + " order " + std::to_string(s.result.order) +
@@ -173,6 +187,15 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
     };
     out.text += "  augmented-model sweep (" + sweep->description + "):\n" + outcome("simulator", sweep->simulator) +
                 outcome("nominal LTI loop", sweep->nominal) + outcome("augmented model", sweep->augmented);
+  }
+  if (position) {
+    out.text += "  position information (figure 3.15), demodulated at the switching frequency, slope per coil [A/m] simulator / model:\n";
+    for (const auto& c : position->coils) {
+      char line[160];
+      std::snprintf(line, sizeof line, "    %s vs %s: %.4g (R² %.3f) / %.4g (R² %.3f)\n", c.coil.c_str(), c.position.c_str(), c.slope_simulator,
+                    c.r2_simulator, c.slope_model, c.r2_model);
+      out.text += line;
+    }
   }
   if (!a.out.empty()) out.text += "wrote " + a.out;
   return out;
@@ -233,6 +256,13 @@ void add_identify_amb_command(CLI::App& app, std::function<void(std::function<Co
   cmd->add_option("--sweep-duration", so.duration_s, "--dynamic: its duration [s]")->check(finite_in(0.01, 100))->capture_default_str();
   cmd->add_option("--sweep-scale", so.weight_scale, "--dynamic: the weights' scaling in the augmented model (1 = as fitted)")
       ->check(finite_in(0, 1e12))->capture_default_str();
+  cmd->add_flag("--position-check", a->position_check,
+                "The position-information check of figure 3.15: an amplifier model identified at --position-rate, its and the "
+                "simulator's coil currents demodulated at the switching frequency and regressed on the position");
+  cmd->add_option("--position-rate", a->position_options.rate_hz, "--position-check: the recorded and identified rate [Hz]")
+      ->check(finite_positive())->capture_default_str();
+  cmd->add_option("--position-order", a->position_options.order, "--position-check: the amplifier model's order")
+      ->check(CLI::Range(1, 40))->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
   cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
 }

@@ -1,5 +1,6 @@
 #include "app/gui/identify_amb_panel.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -25,7 +26,7 @@ QDoubleSpinBox* spin(double lo, double hi, double value, const QString& suffix, 
 
 AmbChainPanel::AmbChainPanel(QWidget* parent)
     : QWidget(parent), system_(new QComboBox), amplifier_inputs_(new QComboBox), dcm_inputs_(new QComboBox),
-      dynamic_(new QComboBox), vary_(new QLineEdit), problems_(new_problem_label()), run_(new QPushButton("Run")) {
+      dynamic_(new QComboBox), vary_(new QLineEdit), position_check_(new QCheckBox("Position-information check (figure 3.15)")), problems_(new_problem_label()), run_(new QPushButton("Run")) {
   const pipeline::AmbIdentificationOptions d;
   system_->setEditable(true);
   for (const auto& name : amb::bundled_system_names()) system_->addItem(QString::fromStdString(name));
@@ -47,6 +48,8 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   dynamic_->setToolTip("Additive dynamic uncertainty in one subsystem (sections 4.4.2, 5.3, 5.4): a 100 µm, 5–26 Hz multisine on "
                        "each axis, the mismatch ETFE of every channel against both fitters' weights, the weighted loop and its μ "
                        "with the weight scale factor");
+  position_check_->setToolTip("An amplifier model identified at 250 kHz: its and the simulator's coil currents demodulated at the "
+                              "switching frequency and regressed on the position along each coil's axis (section 3.4)");
   run_->setToolTip("Run the chain as a job: the models, their closed loop and the validation records join the project");
   auto* form = new QFormLayout(this);
   form->addRow("System", system_);
@@ -58,6 +61,7 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   form->addRow("DCM inputs", dcm_inputs_);
   form->addRow("Vary", vary_);
   form->addRow("Dynamic uncertainty", dynamic_);
+  form->addRow(position_check_);
   form->addRow(problems_);
   form->addRow(run_);
   connect(system_, &QComboBox::currentTextChanged, this, &AmbChainPanel::check);
@@ -72,6 +76,7 @@ AmbChainTask AmbChainPanel::task() const {
   t.system = system_->currentText().trimmed().toStdString();
   t.vary = vary_->text().trimmed().toStdString();
   if (dynamic_->currentIndex() > 0) t.dynamic = dynamic_->currentText().toStdString();
+  t.position_check = position_check_->isChecked();
   pipeline::AmbIdentificationOptions& o = t.options;
   o.square_amplitude_a = square_->value();
   o.multisine_amplitude_a = multisine_->value();

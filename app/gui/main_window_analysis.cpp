@@ -17,6 +17,7 @@
 #include "pipeline/augmented_sweep.hpp"
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
+#include "pipeline/position_information.hpp"
 
 namespace ambstudio::gui {
 namespace {
@@ -251,6 +252,16 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       summary["augmented_sweep"] = pipeline::summary_to_json(sweep);  // figure 4.9: the weights with Δ = 1 on a sine sweep
       entries.push_back(data_entry(label + " augmented sweep", QString::fromStdString(sweep.description), sweep.record, {"ref_x", "ref_y"},
                                    {"x", "y", "x_nominal", "y_nominal", "x_augmented", "y_augmented"}));
+    }
+    if (task.position_check) {
+      pipeline::PositionInformationOptions po;
+      po.experiment.cancel = cancel;
+      const pipeline::PositionInformationCheck check = pipeline::position_information_check(system, po);
+      summary["position_information"] = pipeline::summary_to_json(check);
+      std::vector<std::string> envelopes;
+      for (const auto& c : check.coils) envelopes.insert(envelopes.end(), {"env_" + c.coil, "env_" + c.coil + "_model"});
+      entries.push_back(data_entry(name + " position information", QString::fromStdString(check.description), check.record, {"x", "y"},
+                                   envelopes));
     }
     entries.push_back(model_entry(name + " closed loop", what, r.closed_loop, summary));
     for (const auto& c : r.checks) {

@@ -4,6 +4,6 @@
 # uncertainty the ETFEs and weights of dynamic uncertainty. nlohmann_json (through ident): the summary.
 ambstudio_module(NAME pipeline
   SOURCES amb_experiment.cpp amb_loop_model.cpp subsystem_identification.cpp controller_uncertainty.cpp
-          simulator_discrepancy.cpp dynamic_uncertainty.cpp augmented_sweep.cpp
+          simulator_discrepancy.cpp dynamic_uncertainty.cpp augmented_sweep.cpp position_information.cpp
   DEPENDS core io jobs lti signals spectral stats ident amb mu uncertainty validate discrepancy
   LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -6,6 +6,23 @@
 
 namespace ambstudio::pipeline {
 
+Eigen::MatrixXd square_orbit(double amplitude, double frequency_hz, const signals::Timing& timing) {
+  signals::RectangularOptions o;
+  o.amplitude = amplitude, o.frequency_hz = frequency_hz, o.timing = timing, o.square_orbit = true;
+  return signals::rectangular(o).values;
+}
+
+Eigen::MatrixXd multisine_pair(double amplitude, double f0_hz, double f1_hz, const signals::Timing& timing, std::uint64_t seed) {
+  signals::MultisineOptions o;
+  o.amplitude = amplitude, o.f0_hz = f0_hz, o.f1_hz = f1_hz, o.timing = timing, o.seed = seed;
+  const Eigen::VectorXd x = signals::multisine(o).values.col(0);
+  o.seed = seed + 1;
+  const Eigen::VectorXd y = signals::multisine(o).values.col(0);
+  Eigen::MatrixXd m(x.size(), 2);
+  m << x, y;
+  return m;
+}
+
 amb::SimulationOptions injection_options(const Eigen::MatrixXd& injection, const AmbExperiment& e,
                                          const ExperimentOptions& o) {
   amb::SimulationOptions s;

@@ -6,6 +6,7 @@
 // deviations are what an LTI model of the loop describes; subtracting the operating point is not
 // detrending (section 3.4 warns against removing the data's means, which differ from it).
 #include <Eigen/Dense>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "amb/simulator.hpp"
 #include "io/time_series.hpp"
 #include "jobs/cancellation.hpp"
+#include "signals/excitation.hpp"
 
 namespace ambstudio::pipeline {
 
@@ -38,6 +40,13 @@ struct ExperimentRecord {
   Eigen::VectorXd operating_point;  ///< per recorded signal: its mean over the settled lead-in
   amb::SimulationSummary summary;   ///< levitated, delevitation_time (from the lead-in's start), …
 };
+
+/// A square orbit (a rectangular wave on x, y a quarter period behind) of `amplitude` at `frequency_hz` (section
+/// 5.1.1's estimation signal), samples × 2.
+Eigen::MatrixXd square_orbit(double amplitude, double frequency_hz, const signals::Timing& timing);
+
+/// Independent random-phase multisines on x and y (seeds `seed`, `seed` + 1), samples × 2.
+Eigen::MatrixXd multisine_pair(double amplitude, double f0_hz, double f1_hz, const signals::Timing& timing, std::uint64_t seed);
 
 /// The simulator's options for injecting `injection` (samples × 2, at the experiment's rate and point, on x
 /// and y) from the simulator's start and recording as `options` asks.

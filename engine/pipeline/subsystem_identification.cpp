@@ -26,24 +26,6 @@ signals::Timing timing(double duration, double rate) {
   return t;
 }
 
-Eigen::MatrixXd square_orbit(double amplitude, double frequency, const signals::Timing& t) {
-  signals::RectangularOptions o;
-  o.amplitude = amplitude, o.frequency_hz = frequency, o.timing = t, o.square_orbit = true;
-  return signals::rectangular(o).values;
-}
-
-/// Independent random-phase multisines on x and y (seeds `seed`, `seed` + 1).
-Eigen::MatrixXd multisine_pair(double amplitude, double f0, double f1, const signals::Timing& t, std::uint64_t seed) {
-  signals::MultisineOptions o;
-  o.amplitude = amplitude, o.f0_hz = f0, o.f1_hz = f1, o.timing = t, o.seed = seed;
-  const Eigen::VectorXd x = signals::multisine(o).values.col(0);
-  o.seed = seed + 1;
-  const Eigen::VectorXd y = signals::multisine(o).values.col(0);
-  Eigen::MatrixXd m(x.size(), 2);
-  m << x, y;
-  return m;
-}
-
 void check_options(const AmbIdentificationOptions& o) {
   const std::vector<std::pair<const char*, double>> positive = {
       {"square_amplitude_a", o.square_amplitude_a}, {"square_frequency_hz", o.square_frequency_hz},

@@ -1,6 +1,7 @@
 // Dynamic uncertainty in a subsystem of the identified AMB loop (engine/pipeline/dynamic_uncertainty.hpp,
-// reference sections 4.4.2, 5.3) and its augmented model (augmented_sweep.hpp, sections 4.4.4, 4.5): each test
-// names its independent reference.
+// reference sections 4.4.2, 5.3), its augmented model (augmented_sweep.hpp, sections 4.4.4, 4.5) and the
+// position-information check of the amplifier model (position_information.hpp, figure 3.15): each test names
+// its independent reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "mu/upper_bound.hpp"
 #include "pipeline/augmented_sweep.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
+#include "pipeline/position_information.hpp"
 #include "pipeline/subsystem_identification.hpp"
 
 using namespace ambstudio;
@@ -221,4 +223,37 @@ TEST(AugmentedSweep, SensedPlantRespectsMusGuaranteeAndReducesToTheNominalLoop) 
 
   o.f1_hz = o.f0_hz;
   EXPECT_NE(invalid_input_message([&] { augmented_sweep(sensed(), sensed_chain(), s, o); }).find("sweep f1_hz"), std::string::npos);
+}
+
+// Figure 3.15's check on the sensed bearing. Closed form for the simulator's side: at a duty near 50 % a coil's
+// ripple is a triangle of half height i_max = (V − R i0) T/(4 L), with 1/L = 2 (g0 − y cos α)/(μ0 N² A) (two gaps,
+// iron neglected), so d i_max/dy = −(V − R i0) T cos α/(2 μ0 N² A) (as the DCM calibration test), and the
+// demodulated fundamental of a triangle is 8/π² of its half height: the top coil's envelope slope is
+// (8/π²) d i_max/dy, the bottom coil's its negative. The LTI amplifier model's envelope is not explained by the
+// position at all (R² < 0.05): it carries no position information at the switching frequency.
+TEST(PositionInformation, SimulatorRippleFollowsTheGapAndTheLtiAmplifierModelsDoesNot) {
+#ifdef AMBSTUDIO_SANITIZED_BUILD
+  GTEST_SKIP() << "a 0.6 s simulator run at 250 kHz and an N4SID fit on 10⁵ samples: run in the release build";
+#endif
+  const amb::SystemParameters& p = sensed();
+  const PositionInformationCheck c = position_information_check(p, PositionInformationOptions{});
+  ASSERT_EQ(c.coils.size(), 4u);
+  const double N = p.turns_per_magnet(), A = p.pole_width * p.axial_length;
+  const double di_dy = -(p.supply_voltage - p.coil_resistance * p.bias_current) / p.switching_frequency * std::cos(std::numbers::pi / 8) /
+                       (2 * 4e-7 * std::numbers::pi * N * N * A);
+  const double expected = 8 / (std::numbers::pi * std::numbers::pi) * di_dy;  // −107.8 A/m
+  EXPECT_EQ(c.coils[0].position, "y");
+  EXPECT_NEAR(c.coils[0].slope_simulator, expected, 0.05 * std::abs(expected));   // i1, top
+  EXPECT_NEAR(c.coils[2].slope_simulator, -expected, 0.05 * std::abs(expected));  // i3, bottom
+  EXPECT_NEAR(c.coils[1].slope_simulator, expected, 0.05 * std::abs(expected));   // i2, right, against x
+  for (const CoilInformation& k : c.coils) {
+    EXPECT_GT(k.r2_simulator, 0.8) << k.coil;
+    EXPECT_LT(k.r2_model, 0.05) << k.coil;
+  }
+  EXPECT_NE(invalid_input_message([&] {
+              PositionInformationOptions o;
+              o.rate_hz = 50000;  // 2.5 samples per 20 kHz period
+              position_information_check(p, o);
+            }).find("rate_hz"),
+            std::string::npos);
 }

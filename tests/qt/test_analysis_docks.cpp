@@ -3,6 +3,7 @@
 // follow re-fits and which save and reopen with the project; bad input disables Run with a named problem.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
@@ -16,6 +17,7 @@
 #include "app/gui/identify_amb_panel.hpp"
 #include "pipeline/augmented_sweep.hpp"
 #include "pipeline/dynamic_uncertainty.hpp"
+#include "pipeline/position_information.hpp"
 #include "app/gui/jobs_panel.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/montecarlo_panel.hpp"
@@ -312,6 +314,7 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   panel->validation_duration_box()->setValue(0.3);
   panel->vary_edit()->setText("K_D=\u00b180%");
   panel->dynamic_box()->setCurrentText("plant");
+  panel->position_check_box()->setChecked(true);
   ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   const gui::AmbChainTask task = panel->task();
   panel->run_button()->click();
@@ -321,7 +324,7 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   const auto data = w.project()->ids(gui::EntryKind::DataSet);
   // plant, uncertain loop and its N11, dynamic loop and its N11, closed loop
   ASSERT_EQ(models.size(), 6u) << w.log_text().toStdString();
-  ASSERT_EQ(data.size(), 4u);  // the augmented-model sweep and the three checks
+  ASSERT_EQ(data.size(), 5u);  // the augmented-model sweep, the position information and the three checks
   const nlohmann::json& summary = w.project()->entry(models[5])->summary;
   const auto analyses = w.project()->ids(gui::EntryKind::Analysis);
   ASSERT_EQ(analyses.size(), 6u);  // μ of K_D, the weights of the four channels u_x, u_y → x, y, μ of the dynamic uncertainty
@@ -348,7 +351,10 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   EXPECT_EQ(summary["dynamic_uncertainty"]["mu_upper_peak"].get<double>(), dynamic.mu["mu_upper_peak"].get<double>());
   EXPECT_EQ(summary["dynamic_uncertainty"]["scale_factor"].get<double>(), dynamic.scale_factor);
   EXPECT_EQ(w.project()->entry(data[0])->record->names.back(), "y_augmented");  // the sweep, then the checks
-  EXPECT_EQ(w.project()->entry(data[1])->record->names.back(), "y_model");
+  EXPECT_EQ(w.project()->entry(data[1])->record->names.back(), "env_i4_model");
+  EXPECT_EQ(w.project()->entry(data[2])->record->names.back(), "y_model");
+  EXPECT_EQ(summary["position_information"]["coils"][0]["slope_simulator"].get<double>(),
+            pipeline::position_information_check(amb::load_system("sensed"), {}).coils[0].slope_simulator);
   EXPECT_EQ(summary["augmented_sweep"]["stable_up_to_scale"].get<double>(),
             *pipeline::augmented_sweep(amb::load_system("sensed"), pipeline::loop_models(direct, amb::load_system("sensed")), dynamic, {})
                  .stable_up_to_scale);
