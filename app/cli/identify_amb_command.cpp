@@ -10,6 +10,7 @@
 #include "app/cli/cli_app.hpp"
 #include "app/cli/option_checks.hpp"
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/model_file.hpp"
 #include "pipeline/augmented_sweep.hpp"
@@ -115,6 +116,8 @@ CommandResult run_identify_amb(IdentifyAmbArgs a) {
   a.options.cancel = polled_interrupt_token();
   const pipeline::PidGains gains = pipeline::PidGains::of(system);
   if (!a.vary.empty()) pipeline::check_pid_variations(validate::parse_variations(a.vary), gains);  // before the chain runs
+  require(!a.position_check || a.position_options.rate_hz >= 4 * system.switching_frequency, "--position-rate",
+          "expected at least 4 samples per switching period (≥ " + format_number(4 * system.switching_frequency) + " Hz)");
   if (!a.dynamic.empty()) {
     a.dynamic_options.subsystem = pipeline::uncertain_subsystem_from_string(a.dynamic);
     require(a.dynamic_band.size() == 2, "--dynamic-band", "expected two frequencies F0,F1 [Hz]");
