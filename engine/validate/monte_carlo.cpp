@@ -57,6 +57,37 @@ class ProgressReport {
   long last_ = -1;
 };
 
+// The running estimate over the longest run of finished trials from the run's first (index order), reported
+// when it reaches a new whole percent of the run or a power of two (MonteCarloOptions::running).
+class RunningReport {
+ public:
+  RunningReport(const EstimateCallback& callback, std::size_t total)
+      : callback_(callback), total_(total), state_(callback ? total : 0, kPending) {}
+  /// Trial `k` of the run (0-based) finished; report() tells (both serialized by the caller).
+  void finished(std::size_t k, bool unstable) {
+    if (callback_) state_[k] = unstable ? kUnstable : kHeld;
+  }
+  void report() {
+    if (!callback_) return;
+    while (prefix_ < total_ && state_[prefix_] != kPending) unstable_ += state_[prefix_++] == kUnstable;
+    const long percent = long(100 * prefix_ / total_);
+    if (prefix_ == 0 || (percent == last_ && prefix_ < next_power_)) return;
+    last_ = percent;
+    while (next_power_ <= prefix_) next_power_ *= 2;
+    callback_(estimate_of_counts(prefix_, unstable_));
+  }
+
+ private:
+  static constexpr unsigned char kPending = 0, kHeld = 1, kUnstable = 2;
+  const EstimateCallback& callback_;
+  std::size_t total_;
+  std::vector<unsigned char> state_;  ///< per trial of the run, only with a callback
+  std::size_t prefix_ = 0;            ///< trials 0 … prefix_ − 1 have finished
+  std::uint64_t unstable_ = 0;        ///< among them
+  long last_ = -1;
+  std::size_t next_power_ = 1;  ///< the smallest power of two above the last reported prefix
+};
+
 void require_trials(const MonteCarloOptions& o) {
   std::string range = "must lie in 1 … ";
   range += std::to_string(kMaxTrials);
@@ -264,12 +295,18 @@ const char* outcome_name(TrialOutcome outcome) {
 }
 
 ProbabilityEstimate estimate(const std::vector<Trial>& trials) {
+  std::uint64_t unstable = 0;
+  for (const Trial& t : trials) unstable += counts_as_unstable(t.outcome);
+  return estimate_of_counts(trials.size(), unstable);
+}
+
+ProbabilityEstimate estimate_of_counts(std::uint64_t trials, std::uint64_t unstable) {
   ProbabilityEstimate e;
-  e.trials = trials.size();
-  for (const Trial& t : trials) e.unstable += counts_as_unstable(t.outcome);
-  if (e.trials > 0) {
-    e.p = double(e.unstable) / double(e.trials);
-    e.ci95 = stats::clopper_pearson((long long)e.unstable, (long long)e.trials);
+  e.trials = trials;
+  e.unstable = unstable;
+  if (trials > 0) {
+    e.p = double(unstable) / double(trials);
+    e.ci95 = stats::clopper_pearson((long long)unstable, (long long)trials);
   }
   return e;
 }
@@ -289,12 +326,7 @@ std::vector<ProbabilityEstimate> running_estimate(const std::vector<Trial>& tria
   for (std::size_t i = 0, j = 1; i < n; ++i) {
     unstable += counts_as_unstable(trials[i].outcome);
     if (i + 1 < next) continue;
-    ProbabilityEstimate e;
-    e.trials = i + 1;
-    e.unstable = unstable;
-    e.p = double(unstable) / double(i + 1);
-    e.ci95 = stats::clopper_pearson((long long)unstable, (long long)(i + 1));
-    out.push_back(e);
+    out.push_back(estimate_of_counts(i + 1, unstable));
     ++j;
     next = (j * n + points - 1) / points;
   }
@@ -314,6 +346,7 @@ MonteCarloResult run_lti_monte_carlo(const LtiStudy& study, const MonteCarloOpti
   std::mutex report;
   std::size_t done = 0;
   ProgressReport progress(options.progress, std::size_t(end - first));
+  RunningReport running(options.running, std::size_t(end - first));
   std::vector<Trial> trials = pool.map(
       std::size_t(end - first),
       [&](std::size_t k) {
@@ -321,6 +354,8 @@ MonteCarloResult run_lti_monte_carlo(const LtiStudy& study, const MonteCarloOpti
         run_lti_trial(study, t);
         const std::lock_guard lock(report);
         progress.at(++done);
+        running.finished(k, counts_as_unstable(t.outcome));
+        running.report();
         return t;
       },
       batch);
@@ -348,9 +383,14 @@ MonteCarloResult run_nonlinear_monte_carlo(const NonlinearStudy& study, const Mo
   std::vector<Trial> trials;
   for (std::uint64_t i = first; i < end; ++i) trials.push_back(new_trial(options, description.parameters, i));
   ProgressReport progress(options.progress, trials.size());
+  RunningReport running(options.running, trials.size());
   for (std::size_t k = 0; k < trials.size(); k += kChunk) {
     options.cancel.throw_if_cancelled();
-    run_chunk(nominal, description.parameters, options, pool, trials, k, std::min(kChunk, trials.size() - k), progress);
+    const std::size_t count = std::min(kChunk, trials.size() - k);
+    run_chunk(nominal, description.parameters, options, pool, trials, k, count, progress);
+    // The batch runner hands back the chunk's outcomes together, so the running estimate moves a chunk at a time.
+    for (std::size_t j = k; j < k + count; ++j) running.finished(j, counts_as_unstable(trials[j].outcome));
+    running.report();
   }
   return finished(std::move(description), options, std::move(trials), started);
 }

@@ -14,6 +14,7 @@
 // the thread count, on the shard that runs it or on the other trials: shards merge into exactly the result
 // of the whole study (monte_carlo_json.hpp, merge_shards).
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -83,6 +84,12 @@ struct ProbabilityEstimate {
   stats::BinomialInterval ci95;
 };
 ProbabilityEstimate estimate(const std::vector<Trial>& trials);
+/// The same from counts: p̂ = unstable/trials and stats::clopper_pearson(unstable, trials) at 95 %; for no
+/// trials p̂ = 0 and the interval [0, 1] (nothing is known yet). unstable ≤ trials.
+ProbabilityEstimate estimate_of_counts(std::uint64_t trials, std::uint64_t unstable);
+
+/// Receives a running estimate while a study runs (MonteCarloOptions::running).
+using EstimateCallback = std::function<void(const ProbabilityEstimate&)>;
 
 struct MonteCarloResult {
   StudyDescription study;
@@ -98,6 +105,17 @@ struct MonteCarloOptions {
   Shard shard;                 ///< which of the N trials this run computes (default: all)
   jobs::ProgressCallback progress;  ///< fraction of this run's trials done (serialized; a worker thread)
   jobs::CancellationToken cancel;
+  /// The running estimate while the run goes on, for a live plot; none by default. It is p̂ and its interval
+  /// over the run's first n trials in index order (estimate_of_counts), reported when n reaches a power of two
+  /// or ⌊100 n/N⌋ a new value (N the run's trials): log-spaced over the first trials, where the estimate
+  /// moves most, then a percent apart; at most 101 + log₂N + 1 times. The last report has all N and equals the
+  /// result's estimate. Index order, not finishing order, because quick trials (an ill-posed loop, an early
+  /// delevitation) finish first and would bias the estimate; so every value reported is the one
+  /// running_estimate gives at that n, and a cancelled run's last value is that of a study of n trials with
+  /// the same seed. The counts are this run's (its shard's), not the whole study's. Serialized, on a worker
+  /// thread. LTI: as trials finish; nonlinear: after each batch of up to 64 simulations (the batch runner
+  /// returns their outcomes together).
+  EstimateCallback running;
 };
 
 struct LtiStudy {

@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "jobs/cancellation.hpp"
 #include "invalid_input.hpp"
+#include "stats/binomial_interval.hpp"
 #include "validate/monte_carlo.hpp"
 #include "validate/monte_carlo_json.hpp"
 
@@ -86,6 +87,29 @@ MonteCarloOptions options(std::int64_t trials, std::uint64_t seed, Shard shard =
   o.seed = seed;
   o.shard = shard;
   return o;
+}
+
+// Every running update (MonteCarloOptions::running) is the estimate over the first n of `trials` in index
+// order — its counts checked against the trials' outcomes counted here, its interval against
+// stats::clopper_pearson of those counts — n grows, at most 101 + log₂N + 1 updates come (the percents and
+// the powers of two), and the last has every trial.
+void expect_prefix_estimates(const std::vector<ProbabilityEstimate>& updates, const std::vector<Trial>& trials) {
+  ASSERT_FALSE(updates.empty());
+  EXPECT_LE(double(updates.size()), 102 + std::log2(double(trials.size())));
+  std::uint64_t previous = 0;
+  for (const ProbabilityEstimate& u : updates) {
+    ASSERT_GT(u.trials, previous);
+    ASSERT_LE(u.trials, trials.size());
+    previous = u.trials;
+    const auto unstable = std::count_if(trials.begin(), trials.begin() + std::ptrdiff_t(u.trials),
+                                        [](const Trial& t) { return counts_as_unstable(t.outcome); });
+    EXPECT_EQ(u.unstable, std::uint64_t(unstable)) << "n = " << u.trials;
+    EXPECT_EQ(u.p, double(unstable) / double(u.trials));
+    const stats::BinomialInterval ci = stats::clopper_pearson((long long)unstable, (long long)u.trials);
+    EXPECT_EQ(u.ci95.lower, ci.lower) << "n = " << u.trials;
+    EXPECT_EQ(u.ci95.upper, ci.upper) << "n = " << u.trials;
+  }
+  EXPECT_EQ(updates.back().trials, trials.size());
 }
 
 MonteCarloResult reread(const MonteCarloResult& r) {
@@ -180,6 +204,82 @@ TEST(MonteCarloLti, CancelledAndProgress) {
   EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
   o.cancel.cancel();
   EXPECT_THROW(run_lti_monte_carlo(s, o, pool), Cancelled);
+}
+
+// The running estimate of the appendix C study on two threads (trials finish out of index order): each
+// update is the prefix estimate of the result, the last the result's own; a shard's counts are its own.
+TEST(MonteCarloRunning, LtiUpdatesAreThePrefixEstimatesAndTheLastIsTheResults) {
+  jobs::ThreadPool pool(2);
+  const LtiStudy s = lti_study(appendix_c_loop(2, 0.5), "r1");
+  MonteCarloOptions o = options(2000, 7);
+  std::vector<ProbabilityEstimate> updates;
+  o.running = [&](const ProbabilityEstimate& e) { updates.push_back(e); };
+  const MonteCarloResult r = run_lti_monte_carlo(s, o, pool);
+  expect_prefix_estimates(updates, r.trials);
+  EXPECT_EQ(updates.back().unstable, r.estimate.unstable);
+  EXPECT_EQ(updates.back().p, r.estimate.p);
+  EXPECT_EQ(updates.back().ci95.lower, r.estimate.ci95.lower);
+  EXPECT_EQ(updates.back().ci95.upper, r.estimate.ci95.upper);
+  // Without a callback the result is the same bits.
+  EXPECT_EQ(result_text(r), result_text(run_lti_monte_carlo(s, options(2000, 7), pool)));
+
+  // On one thread the trials finish in index order: an update at every power of two and every percent of the
+  // 2000 trials (a multiple of 20), none else.
+  jobs::ThreadPool one(1);
+  updates.clear();
+  run_lti_monte_carlo(s, o, one);
+  std::vector<std::uint64_t> expected, got;
+  for (std::uint64_t n = 1; n <= 2000; ++n)
+    if ((n & (n - 1)) == 0 || n % 20 == 0) expected.push_back(n);
+  for (const ProbabilityEstimate& u : updates) got.push_back(u.trials);
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(expected.size(), 111u);  // 1, 2, 4, … 1024 and 20, 40, … 2000
+
+  updates.clear();
+  o.shard = {2, 3};
+  const MonteCarloResult part = run_lti_monte_carlo(s, o, pool);
+  expect_prefix_estimates(updates, part.trials);
+  EXPECT_EQ(updates.back().trials, 667u);  // trials 666 … 1332
+  EXPECT_EQ(updates.back().unstable, part.estimate.unstable);
+}
+
+// Cancelled from its own callback: the last update is the estimate of the study of that many trials with the
+// same seed (trial i depends on (seed, i) alone), so a plot of the updates ends where the run stopped.
+TEST(MonteCarloRunning, ACancelledRunsLastUpdateIsTheShorterStudysEstimate) {
+  jobs::ThreadPool pool(2);
+  const LtiStudy s = lti_study(appendix_c_loop(2, 0.5), "r1");
+  MonteCarloOptions o = options(20000, 3);
+  std::vector<ProbabilityEstimate> updates;
+  o.running = [&](const ProbabilityEstimate& e) {
+    updates.push_back(e);
+    if (e.trials >= 5000) o.cancel.cancel();
+  };
+  EXPECT_THROW(run_lti_monte_carlo(s, o, pool), Cancelled);
+  ASSERT_FALSE(updates.empty());
+  const std::uint64_t n = updates.back().trials;
+  EXPECT_GE(n, 5000u);
+  EXPECT_LT(n, 20000u);
+  const MonteCarloResult shorter = run_lti_monte_carlo(s, options(std::int64_t(n), 3), pool);
+  expect_prefix_estimates(updates, shorter.trials);
+  EXPECT_EQ(updates.back().unstable, shorter.estimate.unstable);
+}
+
+// The nonlinear form learns its outcomes a batch of 64 simulations at a time: 70 trials report at 64 and 70.
+TEST(MonteCarloRunning, NonlinearReportsAfterEachBatchOfSimulations) {
+  NonlinearStudy s;
+  s.trial.system = "sensed";
+  s.trial.duration_s = 0.05;
+  s.vary = parse_variations("K_P=±90%");
+  jobs::ThreadPool pool(2);
+  MonteCarloOptions o = options(70, 4);
+  std::vector<ProbabilityEstimate> updates;
+  o.running = [&](const ProbabilityEstimate& e) { updates.push_back(e); };
+  const MonteCarloResult r = run_nonlinear_monte_carlo(s, o, pool);
+  expect_prefix_estimates(updates, r.trials);
+  ASSERT_EQ(updates.size(), 2u);
+  EXPECT_EQ(updates[0].trials, 64u);
+  EXPECT_EQ(updates.back().unstable, r.estimate.unstable);
+  EXPECT_GT(r.estimate.unstable, 0u);  // kp down to 2000 A/m delevitates: the counts are not all zero
 }
 
 TEST(MonteCarloShards, MergeGivesTheWholeStudyByteForByte) {
