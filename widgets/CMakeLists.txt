@@ -8,6 +8,7 @@ add_library(ambwidgets
   time_series_plot.cpp
   frequency_amplitude_plot.cpp
   monte_carlo_plot.cpp
+  running_estimate_plot.cpp
   weight_plot.cpp
   diagnosis_plot.cpp
   mu_plot.cpp

@@ -3,7 +3,6 @@
 #include <qwt_legend.h>
 #include <qwt_plot.h>
 #include <qwt_plot_curve.h>
-#include <qwt_plot_intervalcurve.h>
 #include <qwt_symbol.h>
 
 #include <QVBoxLayout>
@@ -11,6 +10,7 @@
 
 #include "widgets/display_units.hpp"
 #include "widgets/plot_style.hpp"
+#include "widgets/running_estimate_plot.hpp"
 
 namespace ambstudio::widgets {
 namespace {
@@ -44,50 +44,27 @@ void home_of(PlotInteraction* interaction, double x0, double x1, double y0, doub
 }  // namespace
 
 MonteCarloPlot::MonteCarloPlot(QWidget* parent)
-    : PlotView(parent),
-      estimate_(styled_plot(this, "Running estimate")),
-      draws_(styled_plot(this, "Drawn parameters")) {
+    : PlotView(parent), estimate_(new RunningEstimatePlot(this)), draws_(styled_plot(this, "Drawn parameters")) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(estimate_);
   layout->addWidget(draws_);
-  estimate_->setAxisTitle(QwtPlot::xBottom, "Trials");
-  estimate_interaction_ = install_interaction(estimate_, {"n", ""}, {"p", ""});
   draws_interaction_ = install_interaction(draws_, {"x", ""}, {"y", ""});
+  // A double-click or Home on the estimate resets both plots, as on the draws (PlotView::reset_view).
+  connect(interaction_of(estimate_->plot()), &PlotInteraction::reset_requested, this, &PlotView::reset_view);
 }
 
+QwtPlot* MonteCarloPlot::estimate_plot() const { return estimate_->plot(); }
+
 void MonteCarloPlot::set_result(const validate::MonteCarloResult& r) {
-  estimate_->detachItems(QwtPlotItem::Rtti_PlotCurve);
-  estimate_->detachItems(QwtPlotItem::Rtti_PlotIntervalCurve);
   draws_->detachItems(QwtPlotItem::Rtti_PlotCurve);
   const bool lti = r.study.form == validate::StudyForm::Lti;
   const QString failed = lti ? "unstable" : "delevitated", held = lti ? "stable" : "levitated";
-  estimate_->setTitle(lti ? "Probability of instability" : "Probability of delevitation");
-  estimate_->setAxisTitle(QwtPlot::yLeft, lti ? "P(unstable)" : "P(delevitation)");
 
   // Top: p̂(n) and its band. The trials' index is their place in the study; a shard's start there.
   const double offset = r.trials.empty() ? 0.0 : double(r.trials.front().index);
-  QVector<QPointF> p;
-  QVector<QwtIntervalSample> band;
-  for (const validate::ProbabilityEstimate& e : validate::running_estimate(r.trials)) {
-    const double n = offset + double(e.trials);
-    p.push_back(QPointF(n, e.p));
-    band.push_back(QwtIntervalSample(n, e.ci95.lower, e.ci95.upper));
-  }
-  auto* interval = new QwtPlotIntervalCurve("95 % Clopper-Pearson");
-  QColor fill = curve_colour(0);
-  fill.setAlpha(60);
-  interval->setBrush(fill);
-  interval->setPen(QPen(Qt::NoPen));
-  interval->setStyle(QwtPlotIntervalCurve::Tube);
-  interval->setSamples(band);
-  interval->attach(estimate_);
-  auto* estimate = new QwtPlotCurve("estimate");
-  estimate->setRenderHint(QwtPlotItem::RenderAntialiased);
-  estimate->setPen(QPen(curve_colour(0), 1.6));
-  estimate->setSamples(p);
-  estimate->attach(estimate_);
-  home_of(estimate_interaction_, offset, p.isEmpty() ? offset + 1 : p.back().x(), 0.0, 1.0);
+  estimate_->set_form(r.study.form);
+  estimate_->set_estimates(validate::running_estimate(r.trials), offset);
 
   // Bottom: the draws by outcome.
   const bool pair = r.study.parameters.size() >= 2;
@@ -114,7 +91,6 @@ void MonteCarloPlot::set_result(const validate::MonteCarloResult& r) {
   const double x0 = pair ? ax.factor * r.study.parameters[0].low : offset;
   const double x1 = pair ? ax.factor * r.study.parameters[0].high : (r.trials.empty() ? offset + 1 : double(r.trials.back().index));
   home_of(draws_interaction_, x0, x1, ay.factor * py.low, ay.factor * py.high);
-  estimate_->replot();
   draws_->replot();
 }
 

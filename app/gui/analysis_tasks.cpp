@@ -159,7 +159,7 @@ std::string estimate_text(const validate::ProbabilityEstimate& e) {
 }
 
 json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jobs::ProgressCallback& progress,
-                    const jobs::CancellationToken& cancel) {
+                    const jobs::CancellationToken& cancel, const validate::EstimateCallback& running) {
   require(task.trials >= 1, "Trials", "expected at least 1");
   // Parts big enough to keep every worker busy, at most 50 of them (each nonlinear part prepares its system).
   const std::uint64_t n = std::uint64_t(task.trials);
@@ -168,7 +168,8 @@ json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jo
   std::vector<validate::MonteCarloResult> done;
   std::vector<std::string> names;
   std::vector<validate::Trial> so_far;
-  std::string running = "Monte Carlo";
+  validate::ProbabilityEstimate before;  // over the parts done, which precede the running part's trials
+  std::string running_text = "Monte Carlo";
   for (std::uint64_t k = 1; k <= parts; ++k) {
     validate::MonteCarloOptions o;
     o.trials = task.trials;
@@ -176,13 +177,19 @@ json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jo
     o.shard = {k, parts};
     o.cancel = cancel;
     const double first = double(o.shard.first_trial(n)), size = double(o.shard.end_trial(n)) - first;
-    if (progress) o.progress = [&](double f, const std::string&) { progress((first + f * size) / double(n), running); };
+    if (progress)
+      o.progress = [&](double f, const std::string&) { progress((first + f * size) / double(n), running_text); };
+    if (running)
+      o.running = [&](const validate::ProbabilityEstimate& e) {
+        running(validate::estimate_of_counts(before.trials + e.trials, before.unstable + e.unstable));
+      };
     done.push_back(task.lti ? validate::run_lti_monte_carlo(task.lti_study, o, pool)
                             : validate::run_nonlinear_monte_carlo(task.nonlinear, o, pool));
     names.push_back("part " + o.shard.text());
     so_far.insert(so_far.end(), done.back().trials.begin(), done.back().trials.end());
-    running = estimate_text(validate::estimate(so_far));
-    if (progress) progress(double(so_far.size()) / double(n), running);
+    before = validate::estimate(so_far);
+    running_text = estimate_text(before);
+    if (progress) progress(double(so_far.size()) / double(n), running_text);
   }
   validate::MonteCarloResult whole = parts == 1 ? std::move(done.front()) : validate::merge_shards(done, names);
   return validate::result_to_json(whole);

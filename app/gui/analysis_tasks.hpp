@@ -95,9 +95,12 @@ struct MonteCarloTask {
 /// The study run in consecutive shards of itself (validate::Shard, the same seeds as one run) and merged
 /// (validate::merge_shards, identical to the whole study's result), so that `progress` carries the running
 /// estimate and its 95 % interval after each part: "p = 0.12 (3 of 25 trials), 95 % [0.025, 0.31]".
-/// Returns validate::result_to_json (format ambstudio.montecarlo/1).
-nlohmann::json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool, const jobs::ProgressCallback& progress,
-                              const jobs::CancellationToken& cancel);
+/// `running` (optional) gets the same estimate structured, within parts too: the whole study's first n
+/// trials in index order (the parts done and the running part's MonteCarloOptions::running), on the job's
+/// thread; its last call has every trial. Returns validate::result_to_json (format ambstudio.montecarlo/1).
+nlohmann::json run_montecarlo(const MonteCarloTask& task, jobs::ThreadPool& pool,
+                              const jobs::ProgressCallback& progress, const jobs::CancellationToken& cancel,
+                              const validate::EstimateCallback& running = {});
 /// The running-estimate text of `progress` for an estimate.
 std::string estimate_text(const validate::ProbabilityEstimate& e);
 

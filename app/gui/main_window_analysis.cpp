@@ -169,10 +169,14 @@ int MainWindow::retune_weights(const WeightsTask& task) {
 int MainWindow::run_montecarlo(const MonteCarloTask& task) {
   const QString what = QString::fromStdString(task.lti ? task.lti_study.model_file : task.nonlinear.trial.system);
   const QString name = QString("Monte Carlo %1 %2").arg(QFileInfo(what).completeBaseName()).arg(++analyses_);
-  return jobs_->start("Monte Carlo of " + what, [this, task, name, what](const jobs::ProgressCallback& progress,
-                                                                         const jobs::CancellationToken& cancel) {
+  // The running estimates go to the dock's live plot through a mailbox it empties on the GUI thread.
+  auto estimates = std::make_shared<RunningEstimates>();
+  const int id = jobs_->start("Monte Carlo of " + what, [this, task, name, what, estimates](
+                                                            const jobs::ProgressCallback& progress,
+                                                            const jobs::CancellationToken& cancel) {
     jobs::ThreadPool pool;  // the trials on every core, beside the job's own thread
-    nlohmann::json result = gui::run_montecarlo(task, pool, progress, cancel);
+    const auto running = [estimates](const validate::ProbabilityEstimate& e) { estimates->add(e); };
+    nlohmann::json result = gui::run_montecarlo(task, pool, progress, cancel, running);
     const nlohmann::json& e = result["summary"];
     const QString message = QString("%1: p = %2 (%3 of %4), 95 % [%5, %6]")
                                 .arg(name)
@@ -183,6 +187,8 @@ int MainWindow::run_montecarlo(const MonteCarloTask& task) {
                                 .arg(e["ci95"][1].get<double>(), 0, 'g', 3);
     return result_completion(message, analysis_entry(name, what, std::move(result)), {});
   });
+  montecarlo_panel_->follow_job(jobs_, id, task, estimates);
+  return id;
 }
 
 int MainWindow::run_amb_chain(const AmbChainTask& task) {

@@ -2,12 +2,16 @@
 // give the engine's numbers when it is called directly; their results are Analysis entries whose views
 // follow re-fits and which save and reopen with the project; bad input disables Run with a named problem.
 #include <gtest/gtest.h>
+#include <qwt_plot_curve.h>
+#include <qwt_plot_intervalcurve.h>
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <algorithm>
 #include <filesystem>
 #include <unistd.h>
 
@@ -29,10 +33,12 @@
 #include "pipeline/controller_uncertainty.hpp"
 #include "pipeline/subsystem_identification.hpp"
 #include "qt/qt_test_support.hpp"
+#include "stats/binomial_interval.hpp"
 #include "uncertainty/weight_fit.hpp"
 #include "validate/monte_carlo.hpp"
 #include "validate/monte_carlo_json.hpp"
 #include "widgets/mu_plot.hpp"
+#include "widgets/running_estimate_plot.hpp"
 
 using namespace ambstudio;
 using qt_tests::process_events_until;
@@ -57,6 +63,67 @@ std::vector<int> analyses_after_jobs(gui::MainWindow& w, int timeout_ms = 120000
   process_events_until([&] { return w.jobs()->running() == 0; }, timeout_ms);
   QCoreApplication::processEvents();
   return w.project()->ids(gui::EntryKind::Analysis);
+}
+
+// The appendix C loop with K = 2 + δ (resources/examples/appendix_c_gain_uncertainty.json) in the Monte Carlo
+// dock, ready to run `trials` trials with `seed`.
+void set_up_appendix_c_study(gui::MainWindow& w, int trials, int seed) {
+  ASSERT_TRUE(w.open_model(QString::fromStdString(kExamples + "appendix_c_gain_uncertainty.json")));
+  gui::MonteCarloPanel* panel = w.montecarlo_panel();
+  panel->blocks_edit()->setText("r1");
+  panel->trials_box()->setValue(trials);
+  panel->seed_box()->setValue(seed);
+  ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
+}
+
+// The same study run by the engine directly, on `trials` trials: trial i depends on (seed, i) alone, so its
+// first n trials are those of any longer study with that seed.
+validate::MonteCarloResult appendix_c_direct(std::int64_t trials, std::uint64_t seed) {
+  validate::LtiStudy study;
+  study.model = io::read_model(kExamples + "appendix_c_gain_uncertainty.json");
+  study.blocks = mu::BlockStructure::parse("r1");
+  validate::MonteCarloOptions o;
+  o.trials = trials;
+  o.seed = seed;
+  jobs::ThreadPool pool(2);
+  return validate::run_lti_monte_carlo(study, o, pool);
+}
+
+// Every point of the live plot is the estimate over the first n of `trials` (index order): its counts against
+// the outcomes counted here, its interval against stats::clopper_pearson of those counts; n grows.
+void expect_prefix_points(const std::vector<validate::ProbabilityEstimate>& points,
+                          const std::vector<validate::Trial>& trials) {
+  std::uint64_t previous = 0;
+  for (const validate::ProbabilityEstimate& e : points) {
+    ASSERT_GT(e.trials, previous);
+    ASSERT_LE(e.trials, trials.size());
+    previous = e.trials;
+    const auto unstable =
+        std::count_if(trials.begin(), trials.begin() + std::ptrdiff_t(e.trials),
+                      [](const validate::Trial& t) { return validate::counts_as_unstable(t.outcome); });
+    EXPECT_EQ(e.unstable, std::uint64_t(unstable)) << "n = " << e.trials;
+    const stats::BinomialInterval ci = stats::clopper_pearson((long long)unstable, (long long)e.trials);
+    EXPECT_EQ(e.ci95.lower, ci.lower) << "n = " << e.trials;
+    EXPECT_EQ(e.ci95.upper, ci.upper) << "n = " << e.trials;
+  }
+}
+
+// The curve and band as drawn end at `last`.
+void expect_drawn_to(const widgets::RunningEstimatePlot& plot, const validate::ProbabilityEstimate& last) {
+  const QwtPlotItemList curves = plot.plot()->itemList(QwtPlotItem::Rtti_PlotCurve);
+  const QwtPlotItemList bands = plot.plot()->itemList(QwtPlotItem::Rtti_PlotIntervalCurve);
+  ASSERT_EQ(curves.size(), 1);
+  ASSERT_EQ(bands.size(), 1);
+  const auto* curve = static_cast<const QwtPlotCurve*>(curves[0]);
+  const auto* band = static_cast<const QwtPlotIntervalCurve*>(bands[0]);
+  ASSERT_EQ(curve->dataSize(), plot.estimates().size());
+  const QPointF end = curve->sample(int(curve->dataSize()) - 1);
+  EXPECT_EQ(end.x(), double(last.trials));
+  EXPECT_EQ(end.y(), last.p);
+  const QwtIntervalSample interval = band->sample(int(band->dataSize()) - 1);
+  EXPECT_EQ(interval.value, double(last.trials));
+  EXPECT_EQ(interval.interval.minValue(), last.ci95.lower);
+  EXPECT_EQ(interval.interval.maxValue(), last.ci95.upper);
 }
 
 }  // namespace
@@ -218,6 +285,77 @@ TEST(MonteCarloPanel, RunsAnLtiStudyAsAJobWithTheRunningEstimateAndValidatesNumb
   auto* view = qobject_cast<gui::MonteCarloView*>(w.workspace()->current_view());
   ASSERT_NE(view, nullptr);
   EXPECT_TRUE(view->text().contains(QString::fromStdString(gui::estimate_text(direct.estimate)))) << view->text().toStdString();
+}
+
+// The dock's live plot while a 20 000-trial study runs: it gets the running estimate in many steps, redraws at
+// most 10 times a second, and ends at the study's result (the entry's p̂ and interval, which the first test
+// checks against validate); every point is the estimate of the result's first n trials.
+TEST(MonteCarloPanel, LivePlotFollowsTheRunningEstimateToTheStudysValue) {
+  gui::MainWindow w;
+  set_up_appendix_c_study(w, 20000, 9);
+  gui::MonteCarloPanel* panel = w.montecarlo_panel();
+  QElapsedTimer clock;
+  clock.start();
+  panel->run_button()->click();
+  EXPECT_FALSE(panel->run_button()->isEnabled());  // one study at a time in the dock
+  EXPECT_TRUE(panel->cancel_button()->isEnabled());
+  const auto ids = analyses_after_jobs(w);
+  const qint64 elapsed_ms = clock.elapsed();
+  ASSERT_EQ(ids.size(), 1u) << w.log_text().toStdString();
+  const validate::MonteCarloResult r = validate::result_from_json(w.project()->entry(ids[0])->summary, "entry");
+
+  const widgets::RunningEstimatePlot& plot = *panel->live_plot();
+  const std::vector<validate::ProbabilityEstimate>& points = plot.estimates();
+  ASSERT_GT(points.size(), 50u);  // 50 parts of 400 trials, each reporting as it goes
+  expect_prefix_points(points, r.trials);
+  EXPECT_EQ(points.back().trials, 20000u);
+  EXPECT_EQ(points.back().unstable, r.estimate.unstable);
+  EXPECT_EQ(points.back().p, r.estimate.p);
+  EXPECT_EQ(points.back().ci95.lower, r.estimate.ci95.lower);
+  EXPECT_EQ(points.back().ci95.upper, r.estimate.ci95.upper);
+  expect_drawn_to(plot, points.back());
+  // Throttled: the start, one redraw per 100 ms tick with news, and the last take at the end.
+  EXPECT_GE(plot.redraws(), 2);
+  EXPECT_LE(plot.redraws(), elapsed_ms / 100 + 3) << elapsed_ms << " ms";
+  EXPECT_TRUE(plot.stop_text().isEmpty());
+  EXPECT_TRUE(panel->status_text().startsWith(
+      QString("Finished: 20000 of 20000 trials, %1 unstable\np = ").arg(r.estimate.unstable)))
+      << panel->status_text().toStdString();
+  EXPECT_TRUE(panel->run_button()->isEnabled());
+  EXPECT_FALSE(panel->cancel_button()->isEnabled());
+}
+
+// Cancelled from the dock once the plot shows 10 000 trials of a million: no result, and the plot ends at its
+// last estimate, marked, which is the estimate of the study of that many trials run by the engine directly.
+TEST(MonteCarloPanel, CancelMidRunLeavesThePlotEndingAtTheLastEstimate) {
+  gui::MainWindow w;
+  set_up_appendix_c_study(w, 1000000, 4);
+  gui::MonteCarloPanel* panel = w.montecarlo_panel();
+  panel->run_button()->click();
+  const widgets::RunningEstimatePlot& plot = *panel->live_plot();
+  process_events_until([&] { return !plot.estimates().empty() && plot.estimates().back().trials >= 10000; }, 60000);
+  ASSERT_FALSE(plot.estimates().empty());
+  panel->cancel_button()->click();
+  process_events_until([&] { return panel->job() == 0; }, 60000);
+  ASSERT_EQ(panel->job(), 0);
+  EXPECT_TRUE(w.project()->ids(gui::EntryKind::Analysis).empty());
+  const std::size_t points = plot.estimates().size();
+  process_events_until([] { return false; }, 300);  // nothing arrives after the end
+  ASSERT_EQ(plot.estimates().size(), points);
+
+  const validate::ProbabilityEstimate last = plot.estimates().back();
+  ASSERT_LT(last.trials, 1000000u);
+  const validate::MonteCarloResult shorter = appendix_c_direct(std::int64_t(last.trials), 4);
+  expect_prefix_points(plot.estimates(), shorter.trials);
+  EXPECT_EQ(last.unstable, shorter.estimate.unstable);
+  EXPECT_EQ(last.ci95.lower, shorter.estimate.ci95.lower);
+  EXPECT_EQ(last.ci95.upper, shorter.estimate.ci95.upper);
+  expect_drawn_to(plot, last);
+  EXPECT_EQ(plot.stop_text(), QString("cancelled at %1 of 1000000 trials").arg(last.trials));
+  EXPECT_TRUE(panel->status_text().startsWith(
+      QString("Cancelled: %1 of 1000000 trials, %2 unstable\np = ").arg(last.trials).arg(shorter.estimate.unstable)))
+      << panel->status_text().toStdString();
+  EXPECT_TRUE(panel->run_button()->isEnabled());
 }
 
 TEST(MonteCarloPanel, BadInputDisablesRunWithANamedProblem) {
