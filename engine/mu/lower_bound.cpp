@@ -38,6 +38,67 @@ MatrixXcd starting_direction(const detail::SquareStructure& s, int start, std::m
   return Q;
 }
 
+// What every search at one M shares: the square structure, M padded to it, and which eigenvalues of M Q
+// are admissible (real ones, up to the tolerance, when there are real blocks).
+struct Problem {
+  Problem(const MatrixXcd& M_, const BlockStructure& structure_, double real_tolerance_)
+      : M(M_), structure(structure_), s(structure_), Ms(s.pad(M_)), has_real(structure_.has_real_blocks()),
+        real_tolerance(real_tolerance_) {}
+
+  /// ‖Q‖ in μ's sense (the largest σ̄ of its blocks); a 1×1 block's σ̄ is its modulus.
+  double block_norm(const MatrixXcd& Q) const {
+    double largest = 0;
+    for (const auto& b : s.blocks)
+      largest = std::max(largest, b.size == 1 ? std::abs(Q(b.offset, b.offset))
+                                              : Eigen::JacobiSVD<MatrixXcd>(Q.block(b.offset, b.offset, b.size, b.size)).singularValues()(0));
+    return largest;
+  }
+
+  const MatrixXcd& M;
+  const BlockStructure& structure;
+  detail::SquareStructure s;
+  MatrixXcd Ms;
+  bool has_real;
+  double real_tolerance;
+};
+
+// Q is kept in `best` if it certifies more than `best` does: for λ the admissible eigenvalue of M Q of
+// largest modulus, Δ = Q/λ singularises I − M Δ with ‖Δ‖ = ‖Q‖/|λ|, so |λ|/‖Q‖ is a lower bound. Without
+// real blocks λ's phase goes into Δ; with them λ is real up to the tolerance and its real part is used.
+// `eigenvalues` are those of M Q (the caller has them from its own step).
+void offer(const Problem& p, const MatrixXcd& Q, const VectorXcd& eigenvalues, LowerBound& best) {
+  const double q_norm = p.block_norm(Q);
+  if (!(q_norm > 0)) return;
+  cd top(0, 0);
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    const cd l = eigenvalues(i);
+    if (p.has_real && std::abs(l.imag()) > p.real_tolerance * std::abs(l)) continue;
+    if (std::abs(l) > std::abs(top)) top = l;
+  }
+  if (std::abs(top) == 0) return;
+  const cd lambda = p.has_real ? cd(top.real(), 0) : top;
+  const double value = std::abs(lambda) / q_norm;
+  if (!(value > best.value)) return;
+  const MatrixXcd square_delta = Q / lambda;
+  best.value = value;
+  best.direction = Q;
+  best.perturbation = p.s.unpad(square_delta / (p.block_norm(square_delta) * value));
+}
+
+void offer(const Problem& p, const MatrixXcd& Q, LowerBound& best) {
+  const Eigen::ComplexEigenSolver<MatrixXcd> eig(p.Ms * Q, false);
+  offer(p, Q, eig.eigenvalues(), best);
+}
+
+// The certificate's check, once for the bound returned: σ_min(I − M Δ), 0 in exact arithmetic.
+LowerBound finished(const Problem& p, LowerBound b) {
+  if (b.value > 0) {
+    const MatrixXcd I_minus = MatrixXcd::Identity(p.M.rows(), p.M.rows()) - p.M * b.perturbation;
+    b.singularity_residual = Eigen::JacobiSVD<MatrixXcd>(I_minus).singularValues().tail(1)(0);
+  }
+  return b;
+}
+
 // The eigenvalue of M Q the ascent pursues (the largest in modulus when every block is complex, which a
 // common phase rotation can make real; otherwise the one with the largest real part), with its right and
 // left eigenvectors.
@@ -46,14 +107,13 @@ struct Eigenpair {
   VectorXcd right, left;
 };
 
-Eigenpair target_eigenpair(const MatrixXcd& MQ, bool has_real) {
-  Eigen::ComplexEigenSolver<MatrixXcd> eig(MQ);
+Eigenpair target_eigenpair(const Eigen::ComplexEigenSolver<MatrixXcd>& eig, bool has_real) {
   Eigen::Index best = 0;
-  for (Eigen::Index i = 1; i < MQ.rows(); ++i) {
+  for (Eigen::Index i = 1; i < eig.eigenvalues().size(); ++i) {
     const cd a = eig.eigenvalues()(i), b = eig.eigenvalues()(best);
     if (has_real ? a.real() > b.real() : std::abs(a) > std::abs(b)) best = i;
   }
-  const MatrixXcd V = eig.eigenvectors();
+  const MatrixXcd& V = eig.eigenvectors();
   Eigenpair p{eig.eigenvalues()(best), V.col(best), VectorXcd()};
   p.left = detail::left_eigenvector(V, best);
   return p;
@@ -97,11 +157,9 @@ MatrixXcd rotate_complex_blocks(const detail::SquareStructure& s, const MatrixXc
 
 // Mixed structures: the common phase θ of the complex blocks at which the top eigenvalue of M Q(θ) turns
 // real (a sign change of its imaginary part over a 48-point circle, then bisection), certified there.
-LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
-                        const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance) {
-  LowerBound best;
+void phase_search(const Problem& p, const MatrixXcd& Q, LowerBound& best) {
   const int samples = 48;
-  auto im = [&](double theta) { return detail::top_eigenvalue(Ms * rotate_complex_blocks(s, Q, theta)).imag(); };
+  auto im = [&](double theta) { return detail::top_eigenvalue(p.Ms * rotate_complex_blocks(p.s, Q, theta)).imag(); };
   double prev = im(0);
   for (int k = 1; k <= samples; ++k) {
     double lo = 2 * M_PI * (k - 1) / samples, hi = 2 * M_PI * k / samples;
@@ -113,12 +171,10 @@ LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, con
         if ((v > 0) == (im_lo > 0)) lo = mid, im_lo = v;
         else hi = mid;
       }
-      const LowerBound c = certify_direction(M, structure, rotate_complex_blocks(s, Q, 0.5 * (lo + hi)), real_tolerance);
-      if (c.value > best.value) best = c;
+      offer(p, rotate_complex_blocks(p.s, Q, 0.5 * (lo + hi)), best);
     }
     prev = cur;
   }
-  return best;
 }
 
 // Newton's method on the equation λ(d) = 1 for an eigenvalue λ of M Δ(d), Δ = diag(d_b U_b) with
@@ -126,82 +182,137 @@ LowerBound phase_search(const MatrixXcd& M, const BlockStructure& structure, con
 // otherwise: the minimum-norm step through the two real equations Re, Im (∂λ/∂d_b = y* M E_b U_b x / y* x,
 // times j for an imaginary part); then shrinking max |d_b| while re-projecting. Any point on that set
 // certifies 1/max |d_b|. This is what finds real (and mixed) μ, where no eigenvalue of M Q is real at the
-// vertices the power iteration visits.
-LowerBound singular_set_projection(const MatrixXcd& M, const BlockStructure& structure, const detail::SquareStructure& s,
-                                   const MatrixXcd& Ms, const MatrixXcd& Q, double real_tolerance, int shrink_steps) {
-  const int k = int(s.blocks.size());
-  std::vector<MatrixXcd> shape(k);
-  VectorXcd d(k);
-  for (int i = 0; i < k; ++i) {
-    const auto& b = s.blocks[i];
-    const MatrixXcd q = Q.block(b.offset, b.offset, b.size, b.size);
-    const bool full = b.kind == BlockKind::FullComplex;
-    shape[i] = full ? q : MatrixXcd::Identity(b.size, b.size);
-    d(i) = full ? cd(1, 0) : (b.kind == BlockKind::RepeatedReal ? cd(q(0, 0).real(), 0) : q(0, 0));
+// vertices the power iteration visits. The solver and matrices are kept across the few hundred Newton
+// steps of one search.
+// N: the side of the square M when small (fixed-size matrices: no allocation in the eigenvalue problems),
+// else Eigen::Dynamic.
+template <int N>
+class SingularSetSearch {
+  using Mat = Eigen::Matrix<cd, N, N>;
+  using Vec = Eigen::Matrix<cd, N, 1>;
+
+ public:
+  SingularSetSearch(const Problem& p, const MatrixXcd& Q) : p_(p), Ms_(p.Ms), k_(int(p.s.blocks.size())), d_(k_) {
+    for (int i = 0; i < k_; ++i) {
+      const auto& b = p.s.blocks[i];
+      const MatrixXcd q = Q.block(b.offset, b.offset, b.size, b.size);
+      const bool full = b.kind == BlockKind::FullComplex;
+      shape_.push_back(full ? q : MatrixXcd::Identity(b.size, b.size));
+      d_(i) = full ? cd(1, 0) : (b.kind == BlockKind::RepeatedReal ? cd(q(0, 0).real(), 0) : q(0, 0));
+      column_.push_back(columns_);  // first Jacobian column of each block (real: one, complex: two)
+      columns_ += b.kind == BlockKind::RepeatedReal ? 1 : 2;
+    }
+    J_.resize(2, columns_);
+    delta_.setZero(p.s.n, p.s.n);
   }
-  auto delta_of = [&](const VectorXcd& v) {
-    MatrixXcd D = MatrixXcd::Zero(s.n, s.n);
-    for (int i = 0; i < k; ++i) D.block(s.blocks[i].offset, s.blocks[i].offset, s.blocks[i].size, s.blocks[i].size) = v(i) * shape[i];
-    return D;
-  };
-  std::vector<int> column;  // first Jacobian column of each block (real: one, complex: two)
-  int columns = 0;
-  for (int i = 0; i < k; ++i) column.push_back(columns), columns += s.blocks[i].kind == BlockKind::RepeatedReal ? 1 : 2;
-  // Moves v onto the singular set; false if Newton does not converge.
-  auto project = [&](VectorXcd& v) {
-    for (int it = 0; it < 40; ++it) {
-      Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * delta_of(v));
-      Eigen::Index near = 0;
-      for (Eigen::Index i = 1; i < s.n; ++i)
-        if (std::abs(eig.eigenvalues()(i) - 1.0) < std::abs(eig.eigenvalues()(near) - 1.0)) near = i;
-      const cd residual = 1.0 - eig.eigenvalues()(near);
-      if (std::abs(residual) < 1e-13) return true;
-      const MatrixXcd V = eig.eigenvectors();
-      const VectorXcd x = V.col(near), y = detail::left_eigenvector(V, near);
-      const cd yx = y.dot(x);
-      Eigen::MatrixXd J(2, columns);
-      for (int i = 0; i < k; ++i) {
-        const auto& b = s.blocks[i];
-        const cd c = y.dot(Ms.middleCols(b.offset, b.size) * (shape[i] * x.segment(b.offset, b.size))) / yx;
-        J(0, column[i]) = c.real(), J(1, column[i]) = c.imag();
-        if (b.kind != BlockKind::RepeatedReal) J(0, column[i] + 1) = -c.imag(), J(1, column[i] + 1) = c.real();  // j·c
+
+  void run(int shrink_steps, LowerBound& best) {
+    // Scaled so that the top eigenvalue has modulus 1: Newton starts near the set.
+    const double top = std::abs(detail::top_eigenvalue(p_.Ms * MatrixXcd(delta_of(d_))));
+    if (!(top > 0)) return;
+    d_ /= top;
+    if (!project(d_)) return;
+    certify(d_, best);
+    double shrink = 0.9;
+    for (int step = 0; step < shrink_steps && shrink < 0.9999; ++step) {
+      VectorXcd trial = d_;
+      const double norm = trial.cwiseAbs().maxCoeff();
+      for (int i = 0; i < k_; ++i)  // clip the largest entries to shrink·norm
+        if (std::abs(trial(i)) > shrink * norm) trial(i) *= shrink * norm / std::abs(trial(i));
+      if (project(trial) && trial.cwiseAbs().maxCoeff() < norm) {
+        d_ = trial;
+        certify(d_, best);
+      } else {
+        shrink = 1 - 0.5 * (1 - shrink);  // a gentler clip
       }
-      Eigen::VectorXd step = J.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(Eigen::Vector2d(residual.real(), residual.imag()));
+    }
+  }
+
+ private:
+  const Mat& delta_of(const VectorXcd& v) {
+    for (int i = 0; i < k_; ++i) {
+      const auto& b = p_.s.blocks[i];
+      delta_.block(b.offset, b.offset, b.size, b.size) = v(i) * shape_[i];
+    }
+    return delta_;
+  }
+
+  // Moves v onto the singular set; false if Newton does not converge. On success eig_ holds the
+  // eigenvalues of M Δ(v), one of them 1.
+  bool project(VectorXcd& v) {
+    for (int it = 0; it < 40; ++it) {
+      eig_.compute(Ms_ * delta_of(v));
+      const auto& lambda = eig_.eigenvalues();
+      Eigen::Index near = 0;
+      for (Eigen::Index i = 1; i < lambda.size(); ++i)
+        if (std::abs(lambda(i) - 1.0) < std::abs(lambda(near) - 1.0)) near = i;
+      const cd residual = 1.0 - lambda(near);
+      if (std::abs(residual) < 1e-13) return true;
+      const Mat& V = eig_.eigenvectors();
+      const Vec x = V.col(near), y = left_eigenvector(V, near);
+      const cd yx = y.dot(x);
+      for (int i = 0; i < k_; ++i) {
+        const auto& b = p_.s.blocks[i];
+        const cd c = y.dot(Ms_.middleCols(b.offset, b.size) * (shape_[i] * x.segment(b.offset, b.size))) / yx;
+        J_(0, column_[i]) = c.real(), J_(1, column_[i]) = c.imag();
+        if (b.kind != BlockKind::RepeatedReal) J_(0, column_[i] + 1) = -c.imag(), J_(1, column_[i] + 1) = c.real();  // j·c
+      }
+      Eigen::VectorXd step = minimum_norm_step(Eigen::Vector2d(residual.real(), residual.imag()));
       if (!step.allFinite()) return false;
       const double cap = 0.5 * std::max(1.0, v.norm());
       if (step.norm() > cap) step *= cap / step.norm();
-      for (int i = 0; i < k; ++i)
-        v(i) += s.blocks[i].kind == BlockKind::RepeatedReal ? cd(step(column[i]), 0) : cd(step(column[i]), step(column[i] + 1));
+      for (int i = 0; i < k_; ++i)
+        v(i) += p_.s.blocks[i].kind == BlockKind::RepeatedReal ? cd(step(column_[i]), 0) : cd(step(column_[i]), step(column_[i] + 1));
     }
     return false;
-  };
-  LowerBound best;
-  // Scaled so that the top eigenvalue has modulus 1: Newton starts near the set.
-  const double top = std::abs(detail::top_eigenvalue(Ms * delta_of(d)));
-  if (!(top > 0)) return best;
-  d /= top;
-  if (!project(d)) return best;
-  auto certify = [&](const VectorXcd& on_set) {
+  }
+
+  // The minimum-norm solution of J s = r: Jᵀ (J Jᵀ)⁻¹ r while J has full row rank (a 2×2 solve), else the
+  // SVD's least-squares one.
+  Eigen::VectorXd minimum_norm_step(const Eigen::Vector2d& r) const {
+    const Eigen::Matrix2d JJt = J_ * J_.transpose();
+    const double det = JJt.determinant(), scale = JJt.trace();
+    if (det > 1e-10 * scale * scale) return J_.transpose() * JJt.inverse() * r;
+    return J_.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(r);
+  }
+
+  // A point on the set certifies 1/max|d_b|: Q = Δ(d)/max|d_b|, whose M Q has eig_'s eigenvalues scaled.
+  void certify(const VectorXcd& on_set, LowerBound& best) {
     const double norm = on_set.cwiseAbs().maxCoeff();
     if (!(norm > 0)) return;
-    const LowerBound c = certify_direction(M, structure, delta_of(on_set / norm), real_tolerance);
-    if (c.value > best.value) best = c;
-  };
-  certify(d);
-  double shrink = 0.9;
-  for (int step = 0; step < shrink_steps && shrink < 0.9999; ++step) {
-    VectorXcd trial = d;
-    const double norm = trial.cwiseAbs().maxCoeff();
-    for (int i = 0; i < k; ++i)  // clip the largest entries to shrink·norm
-      if (std::abs(trial(i)) > shrink * norm) trial(i) *= shrink * norm / std::abs(trial(i));
-    if (project(trial) && trial.cwiseAbs().maxCoeff() < norm) {
-      d = trial;
-      certify(d);
-    } else {
-      shrink = 1 - 0.5 * (1 - shrink);  // a gentler clip
-    }
+    const VectorXcd eigenvalues = eig_.eigenvalues() / norm;
+    offer(p_, MatrixXcd(delta_of(on_set) / norm), eigenvalues, best);
   }
-  return best;
+
+  // Row k of V⁻¹ (y* A = λ_k y*), as detail::left_eigenvector does.
+  Vec left_eigenvector(const Mat& V, Eigen::Index k) {
+    Vec e = Vec::Zero(V.rows());
+    e(k) = 1.0;
+    lu_.compute(V.transpose());
+    return lu_.solve(e).conjugate();
+  }
+
+  const Problem& p_;
+  const Mat Ms_;
+  int k_, columns_ = 0;
+  std::vector<MatrixXcd> shape_;
+  std::vector<int> column_;
+  VectorXcd d_;
+  Eigen::MatrixXd J_;
+  Mat delta_;
+  Eigen::ComplexEigenSolver<Mat> eig_;
+  Eigen::PartialPivLU<Mat> lu_;
+};
+
+// The search above from Q with its matrices sized at compile time for the small squares.
+void singular_set_search(const Problem& p, const MatrixXcd& Q, int shrink_steps, LowerBound& best) {
+  switch (p.s.n) {
+    case 1: SingularSetSearch<1>(p, Q).run(shrink_steps, best); break;
+    case 2: SingularSetSearch<2>(p, Q).run(shrink_steps, best); break;
+    case 3: SingularSetSearch<3>(p, Q).run(shrink_steps, best); break;
+    case 4: SingularSetSearch<4>(p, Q).run(shrink_steps, best); break;
+    default: SingularSetSearch<Eigen::Dynamic>(p, Q).run(shrink_steps, best);
+  }
 }
 
 // The power iteration of Packard & Doyle for the complex blocks (real ones take the sign of the
@@ -247,105 +358,85 @@ MatrixXcd power_iteration(const detail::SquareStructure& s, const MatrixXcd& M, 
 
 LowerBound certify_direction(const MatrixXcd& M, const BlockStructure& structure, const MatrixXcd& Q,
                              double real_tolerance) {
-  const detail::SquareStructure s(structure);
-  const MatrixXcd Ms = s.pad(M);
+  const Problem p(M, structure, real_tolerance);
   LowerBound out;
   out.direction = Q;
-  const double q_norm = s.block_norm(Q);
-  if (!(q_norm > 0)) return out;
-  Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * Q, false);
-  const bool has_real = structure.has_real_blocks();
-  cd best(0, 0);
-  for (Eigen::Index i = 0; i < Ms.rows(); ++i) {
-    const cd l = eig.eigenvalues()(i);
-    if (has_real && std::abs(l.imag()) > real_tolerance * std::abs(l)) continue;
-    if (std::abs(l) > std::abs(best)) best = l;
-  }
-  if (std::abs(best) == 0) return out;
-  // Δ = Q/λ singularises I − M Δ (λ is an eigenvalue of M Q). Without real blocks λ's phase goes into Δ;
-  // with them λ is real up to the tolerance and its real part is used.
-  const cd lambda = has_real ? cd(best.real(), 0) : best;
-  const MatrixXcd square_delta = Q / lambda;
-  out.value = std::abs(lambda) / q_norm;
-  out.perturbation = s.unpad(square_delta / (s.block_norm(square_delta) * out.value));
-  const MatrixXcd I_minus = MatrixXcd::Identity(M.rows(), M.rows()) - M * out.perturbation;
-  out.singularity_residual = Eigen::JacobiSVD<MatrixXcd>(I_minus).singularValues().tail(1)(0);
-  return out;
+  offer(p, Q, out);
+  return finished(p, out);
 }
+
+namespace {
+
+// One start of the multi-start search: the ascent from Q, then the power iteration (complex blocks), the
+// phase search (mixed structures) and the singular-set projection (real blocks) from where it ended.
+void one_start(const Problem& p, MatrixXcd Q, int start, const LowerBoundOptions& options, std::mt19937_64& rng,
+               LowerBound& best) {
+  const detail::SquareStructure& s = p.s;
+  Eigen::ComplexEigenSolver<MatrixXcd> eig;
+  for (int it = 0; it < options.iterations; ++it) {
+    eig.compute(p.Ms * Q);
+    offer(p, Q, eig.eigenvalues(), best);
+    const Eigenpair e = target_eigenpair(eig, p.has_real);
+    if (std::abs(e.value) == 0 || !e.left.allFinite() || !e.right.allFinite()) break;
+    // Pursue λ's growth along its own phase when a rotation can make it real, else along +Re.
+    const cd c = p.has_real ? cd(1, 0) : std::conj(e.value) / std::abs(e.value);
+    const MatrixXcd next = ascent_step(s, p.Ms, e, c);
+    if ((next - Q).norm() <= 1e-13 * s.n) break;
+    Q = next;
+  }
+  if (!p.structure.all_real()) {
+    VectorXcd b(s.n);
+    for (int i = 0; i < s.n; ++i) b(i) = cd(std::normal_distribution<double>()(rng), std::normal_distribution<double>()(rng));
+    const MatrixXcd Qp = power_iteration(s, p.Ms, b.normalized(), 5 * options.iterations);
+    if (p.has_real) phase_search(p, Qp, best);
+    else offer(p, Qp, best);
+  }
+  if (p.has_real && !p.structure.all_real()) phase_search(p, Q, best);
+  if (p.has_real) {
+    // From the ascent's end point (a vertex for the real blocks) and, for the later starts, a random
+    // point of the box for them.
+    MatrixXcd from = Q;
+    for (const auto& b : s.blocks)
+      if (start >= 2 && b.kind == BlockKind::RepeatedReal)
+        from.block(b.offset, b.offset, b.size, b.size) =
+            MatrixXcd::Identity(b.size, b.size) * std::uniform_real_distribution<double>(-1, 1)(rng);
+    singular_set_search(p, from, 300, best);
+  }
+}
+
+}  // namespace
 
 LowerBound mu_lower_bound(const MatrixXcd& M, const BlockStructure& structure, const LowerBoundOptions& options) {
   structure.require_fits(int(M.rows()), int(M.cols()), "mu_lower_bound: M");
   if (!M.allFinite()) throw InvalidInput("mu_lower_bound: M has a non-finite entry; expected finite numbers");
-  const detail::SquareStructure s(structure);
-  const MatrixXcd Ms = s.pad(M);
-  const bool has_real = structure.has_real_blocks();
+  const Problem p(M, structure, options.real_tolerance);
   std::mt19937_64 rng(options.seed);
   LowerBound best;
-  best.direction = starting_direction(s, 0, rng);
-  for (int start = 0; start < options.starts; ++start) {
-    MatrixXcd Q = starting_direction(s, start, rng);
-    for (int it = 0; it < options.iterations; ++it) {
-      const LowerBound candidate = certify_direction(M, structure, Q, options.real_tolerance);
-      if (candidate.value > best.value) best = candidate;
-      const Eigenpair p = target_eigenpair(Ms * Q, has_real);
-      if (std::abs(p.value) == 0 || !p.left.allFinite() || !p.right.allFinite()) break;
-      // Pursue λ's growth along its own phase when a rotation can make it real, else along +Re.
-      const cd c = has_real ? cd(1, 0) : std::conj(p.value) / std::abs(p.value);
-      const MatrixXcd next = ascent_step(s, Ms, p, c);
-      if ((next - Q).norm() <= 1e-13 * s.n) break;
-      Q = next;
-    }
-    if (!structure.all_real()) {
-      VectorXcd b(s.n);
-      for (int i = 0; i < s.n; ++i) b(i) = cd(std::normal_distribution<double>()(rng), std::normal_distribution<double>()(rng));
-      const MatrixXcd Qp = power_iteration(s, Ms, b.normalized(), 5 * options.iterations);
-      const LowerBound c = has_real ? phase_search(M, structure, s, Ms, Qp, options.real_tolerance)
-                                    : certify_direction(M, structure, Qp, options.real_tolerance);
-      if (c.value > best.value) best = c;
-    }
-    if (has_real && !structure.all_real()) {
-      const LowerBound c = phase_search(M, structure, s, Ms, Q, options.real_tolerance);
-      if (c.value > best.value) best = c;
-    }
-    if (has_real) {
-      // From the ascent's end point (a vertex for the real blocks) and, for the later starts, a random
-      // point of the box for them.
-      MatrixXcd from = Q;
-      for (const auto& b : s.blocks)
-        if (start >= 2 && b.kind == BlockKind::RepeatedReal)
-          from.block(b.offset, b.offset, b.size, b.size) =
-              MatrixXcd::Identity(b.size, b.size) * std::uniform_real_distribution<double>(-1, 1)(rng);
-      const LowerBound c = singular_set_projection(M, structure, s, Ms, from, options.real_tolerance, 300);
-      if (c.value > best.value) best = c;
-    }
-  }
-  return best;
+  best.direction = starting_direction(p.s, 0, rng);
+  for (int start = 0; start < options.starts; ++start) one_start(p, starting_direction(p.s, start, rng), start, options, rng, best);
+  return finished(p, best);
 }
 
 LowerBound mu_lower_bound_from(const MatrixXcd& M, const BlockStructure& structure, const MatrixXcd& Q,
                                const LowerBoundOptions& options) {
   structure.require_fits(int(M.rows()), int(M.cols()), "mu_lower_bound_from: M");
-  const detail::SquareStructure s(structure);
-  const MatrixXcd Ms = s.pad(M);
-  LowerBound best = certify_direction(M, structure, Q, options.real_tolerance);
-  if (structure.has_real_blocks()) {
+  const Problem p(M, structure, options.real_tolerance);
+  LowerBound best;
+  best.direction = Q;
+  offer(p, Q, best);
+  if (p.has_real) {
     // The neighbour's point was shrunk already: a few steps follow it.
-    const LowerBound c = singular_set_projection(M, structure, s, Ms, Q, options.real_tolerance, 8);
-    if (c.value > best.value) best = c;
+    singular_set_search(p, Q, 8, best);
   } else {
     // The power iteration from the right vector of Q's top eigenvalue.
-    Eigen::ComplexEigenSolver<MatrixXcd> eig(Ms * Q);
+    Eigen::ComplexEigenSolver<MatrixXcd> eig(p.Ms * Q);
     Eigen::Index top = 0;
-    for (Eigen::Index i = 1; i < s.n; ++i)
+    for (Eigen::Index i = 1; i < p.s.n; ++i)
       if (std::abs(eig.eigenvalues()(i)) > std::abs(eig.eigenvalues()(top))) top = i;
     const VectorXcd b = Q * eig.eigenvectors().col(top);
-    if (b.norm() > 0) {
-      const LowerBound c = certify_direction(M, structure, power_iteration(s, Ms, b.normalized(), 5 * options.iterations),
-                                             options.real_tolerance);
-      if (c.value > best.value) best = c;
-    }
+    if (b.norm() > 0) offer(p, power_iteration(p.s, p.Ms, b.normalized(), 5 * options.iterations), best);
   }
-  return best;
+  return finished(p, best);
 }
 
 }  // namespace ambstudio::mu

@@ -21,58 +21,236 @@ struct Evaluated {
   std::vector<double> scalings;
 };
 
+// The bounds at one frequency, in the pieces the sweep schedules separately: the upper bound (warm-started
+// from a neighbour's scalings), the multi-start lower bound, and the one local search that continues a
+// neighbour's worst perturbation.
 class PointEvaluator {
  public:
   PointEvaluator(const lti::StateSpace& M, const BlockStructure& s, const MuSweepOptions& o)
-      : tf_(M), s_(s), o_(o) {}
+      : tf_(M), s_(s), o_(o), sq_(s) {}
 
   MatrixXcd matrix(double f_hz) const { return tf_.at_frequency(f_hz); }
+  const detail::SquareStructure& square() const { return sq_; }
 
-  Evaluated evaluate(double f_hz, const Evaluated* neighbour, bool full_lower_bound = true) const {
-    const MatrixXcd Mf = matrix(f_hz);
-    Evaluated e;
-    e.point.frequency_hz = f_hz;
-    const UpperBound ub = mu_upper_bound(Mf, s_, o_.upper, neighbour ? neighbour->scalings : std::vector<double>{});
+  void upper(const MatrixXcd& Mf, const Evaluated* warm, Evaluated& e) const {
+    const UpperBound ub = mu_upper_bound(Mf, s_, o_.upper, warm ? warm->scalings : std::vector<double>{});
     e.scalings = ub.scaling_parameters;
-    if (full_lower_bound || !neighbour || neighbour->lower.value == 0) e.lower = mu_lower_bound(Mf, s_, o_.lower);
-    // The neighbour's worst direction is often still the worst one here: continue it too.
-    if (neighbour && neighbour->lower.value > 0) {
-      LowerBound again = mu_lower_bound_from(Mf, s_, neighbour->lower.direction, o_.lower);
-      if (again.value > e.lower.value) e.lower = again;
-    }
     e.point.upper = ub.value;
-    // Rounding can leave a certified lower bound a hair above the optimised upper one; the lower is exact.
-    e.point.lower = std::min(e.lower.value, ub.value * (1 + 1e-9));
-    e.point.upper = std::max(ub.value, e.point.lower);
-    return e;
+  }
+  void multi_start(const MatrixXcd& Mf, Evaluated& e) const { multi_start(Mf, e, o_.lower.starts); }
+  void multi_start(const MatrixXcd& Mf, Evaluated& e, int starts) const {
+    if (starts <= 0) return;
+    LowerBoundOptions lower = o_.lower;
+    lower.starts = starts;
+    keep_better(e, mu_lower_bound(Mf, s_, lower));
+  }
+  void continued(const MatrixXcd& Mf, const MatrixXcd& direction, Evaluated& e) const {
+    keep_better(e, mu_lower_bound_from(Mf, s_, direction, o_.lower));
+  }
+
+  static void keep_better(Evaluated& e, LowerBound candidate) {
+    if (candidate.value > e.lower.value) e.lower = std::move(candidate);
+  }
+  // Rounding can leave a certified lower bound a hair above the optimised upper one; the lower is exact.
+  static void reconcile(Evaluated& e) {
+    e.point.lower = std::min(e.lower.value, e.point.upper * (1 + 1e-9));
+    e.point.upper = std::max(e.point.upper, e.point.lower);
   }
 
  private:
   lti::TransferMatrixEvaluator tf_;
   const BlockStructure& s_;
   const MuSweepOptions& o_;
+  detail::SquareStructure sq_;
 };
 
 // The eigenvalue of M(f) Q with the largest modulus: its imaginary part changes sign where a real
 // perturbation along Q makes I − M Δ singular.
 cd top_eigenvalue(const MatrixXcd& Ms, const MatrixXcd& Q) { return detail::top_eigenvalue(Ms * Q); }
 
-// Between two grid frequencies, the frequency at which Im λ_top(M(f) Q) = 0, by bisection on log f.
-double real_crossing(const PointEvaluator& ev, const detail::SquareStructure& sq, const MatrixXcd& Q, double f_lo,
-                     double f_hi) {
-  double im_lo = top_eigenvalue(sq.pad(ev.matrix(f_lo)), Q).imag();
-  for (int it = 0; it < 60; ++it) {
-    const double f = f_lo > 0 ? std::sqrt(f_lo * f_hi) : 0.5 * (f_lo + f_hi);
-    const double im = top_eigenvalue(sq.pad(ev.matrix(f)), Q).imag();
-    if ((im > 0) == (im_lo > 0)) f_lo = f, im_lo = im;
-    else f_hi = f;
+// Between two grid frequencies whose Im λ_top(M(f) Q) differ in sign, the frequency where it is 0: the
+// Illinois variant of regula falsi on x = log f (on f itself from DC), which keeps the bracket as bisection
+// does but converges superlinearly where Im λ_top is smooth (Dowell & Jarratt 1971); where λ_top jumps
+// (two eigenvalues trading the largest modulus) it closes on the jump, which certifies nothing.
+double real_crossing(const PointEvaluator& ev, const MatrixXcd& Q, double f_lo, double f_hi, double im_lo, double im_hi) {
+  const bool log_axis = f_lo > 0;
+  auto to_f = [&](double x) { return log_axis ? std::exp(x) : x; };
+  double a = log_axis ? std::log(f_lo) : f_lo, b = log_axis ? std::log(f_hi) : f_hi;
+  double fa = im_lo, fb = im_hi;
+  int side = 0;  // which end was kept last: halve its value when it is kept twice (Illinois)
+  for (int it = 0; it < 100 && std::abs(b - a) > 1e-15 * std::max(1.0, std::abs(a) + std::abs(b)); ++it) {
+    double x = (a * fb - b * fa) / (fb - fa);
+    if (!(x > std::min(a, b) && x < std::max(a, b))) x = 0.5 * (a + b);
+    const double fx = top_eigenvalue(ev.square().pad(ev.matrix(to_f(x))), Q).imag();
+    if (fx == 0) return to_f(x);
+    if ((fx > 0) == (fa > 0)) {
+      a = x, fa = fx;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = x, fb = fx;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
   }
-  return f_lo > 0 ? std::sqrt(f_lo * f_hi) : 0.5 * (f_lo + f_hi);
+  return to_f(0.5 * (a + b));
 }
 
 std::vector<MatrixXcd> unit_directions(const detail::SquareStructure& sq) {
   const MatrixXcd I = MatrixXcd::Identity(sq.n, sq.n);
   return {I, -I};
+}
+
+// The index of the largest upper bound.
+std::size_t upper_peak(const std::vector<Evaluated>& evaluated) {
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < evaluated.size(); ++i)
+    if (evaluated[i].point.upper > evaluated[k].point.upper) k = i;
+  return k;
+}
+
+// Pass 1: the upper bound at every grid point, each warm-started from the previous one's scalings. The
+// optimiser has more than one basin where the scalings of the previous frequency are a trap (the chain can
+// stay on a branch that a neutral start leaves, 40 % above it near 1.3 Hz on the 30-state benchmark), so every
+// full_lower_bound_every-th point is also started neutrally; where that is better, the chain goes on from
+// it and walks back over the points before it while it improves them.
+std::vector<Evaluated> upper_bounds(const PointEvaluator& ev, const std::vector<double>& grid,
+                                    const std::vector<MatrixXcd>& matrices, const MuSweepOptions& o) {
+  const std::size_t stride = std::size_t(std::max(o.full_lower_bound_every, 1));
+  std::vector<Evaluated> evaluated(grid.size());
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    o.cancel.throw_if_cancelled();
+    Evaluated& e = evaluated[k];
+    e.point.frequency_hz = grid[k];
+    ev.upper(matrices[k], k ? &evaluated[k - 1] : nullptr, e);
+    if (k == 0 || k % stride != 0) continue;
+    Evaluated cold = e;
+    ev.upper(matrices[k], nullptr, cold);
+    if (!(cold.point.upper < e.point.upper * (1 - 1e-9))) continue;
+    e = std::move(cold);
+    for (std::size_t i = k; i-- > k - stride;) {
+      Evaluated back = evaluated[i];
+      ev.upper(matrices[i], &evaluated[i + 1], back);
+      if (!(back.point.upper < evaluated[i].point.upper * (1 - 1e-9))) break;
+      evaluated[i] = std::move(back);
+    }
+  }
+  if (o.progress) o.progress(0.45, "μ upper bound done");
+  return evaluated;
+}
+
+// Pass 2: the lower bounds. First the multi-start at the upper bound's grid peak and its neighbours, which
+// gives a certified lower bound β_L early; then in grid order each point continues the last perturbation
+// found (one local search), and every full_lower_bound_every-th point (and one with nothing to continue)
+// also runs the multi-start, with all its starts only where its upper bound exceeds β_L so far: elsewhere μ
+// is at most β_L, the point cannot hold the peak, and below_peak_starts starts keep its curve. Where the
+// upper bound is 0, μ = 0 exactly and nothing is searched.
+void lower_bounds(const PointEvaluator& ev, const std::vector<MatrixXcd>& matrices, std::vector<Evaluated>& evaluated,
+                  const MuSweepOptions& o) {
+  const std::size_t peak = upper_peak(evaluated), last = evaluated.size() - 1;
+  double best = 0;
+  std::vector<bool> searched(evaluated.size(), false);
+  for (std::size_t i = peak > 0 ? peak - 1 : 0; i <= std::min(peak + 1, last); ++i) {
+    ev.multi_start(matrices[i], evaluated[i]);
+    searched[i] = true;
+    best = std::max(best, evaluated[i].lower.value);
+  }
+  const LowerBound* from = evaluated[peak].lower.value > 0 ? &evaluated[peak].lower : nullptr;
+  for (std::size_t k = 0; k <= last; ++k) {
+    o.cancel.throw_if_cancelled();
+    Evaluated& e = evaluated[k];
+    if (e.point.upper > 0) {
+      if (from) ev.continued(matrices[k], from->direction, e);
+      const bool stride = o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
+      const bool may_hold_peak = e.point.upper > best;
+      if (!searched[k] && (stride || !from)) ev.multi_start(matrices[k], e, may_hold_peak ? o.lower.starts : o.below_peak_starts);
+      if (e.lower.value > 0) from = &e.lower;
+      best = std::max(best, e.lower.value);
+    }
+    PointEvaluator::reconcile(e);
+    if (o.progress && k % 50 == 0) o.progress(0.45 + 0.35 * double(k) / double(evaluated.size()), "μ lower bound at " + std::to_string(e.point.frequency_hz) + " Hz");
+  }
+}
+
+// Real-μ spikes: wherever the top eigenvalue of M(f)Q crosses the real axis between two grid points, for Q
+// the worst directions found there and ±I, the direction is certified at the crossing. A crossing is kept
+// (with its upper bound and the neighbour's continued search) only where it beats both grid neighbours.
+std::vector<Evaluated> real_crossings(const PointEvaluator& ev, const BlockStructure& structure,
+                                      const std::vector<MatrixXcd>& matrices, const std::vector<Evaluated>& evaluated,
+                                      const MuSweepOptions& o) {
+  const detail::SquareStructure& sq = ev.square();
+  std::vector<MatrixXcd> padded;
+  padded.reserve(matrices.size());
+  for (const auto& m : matrices) padded.push_back(sq.pad(m));
+  std::vector<Evaluated> added;
+  for (std::size_t k = 0; k + 1 < evaluated.size(); ++k) {
+    o.cancel.throw_if_cancelled();
+    std::vector<MatrixXcd> directions = unit_directions(sq);
+    for (const auto* e : {&evaluated[k], &evaluated[k + 1]})
+      if (e->lower.value > 0) directions.push_back(e->lower.direction);
+    const double f_lo = evaluated[k].point.frequency_hz, f_hi = evaluated[k + 1].point.frequency_hz;
+    const double neighbours = std::max(evaluated[k].lower.value, evaluated[k + 1].lower.value);
+    for (const auto& Q : directions) {
+      const cd a = top_eigenvalue(padded[k], Q), b = top_eigenvalue(padded[k + 1], Q);
+      if (a.imag() == 0 || b.imag() == 0 || (a.imag() > 0) == (b.imag() > 0)) continue;
+      const double f = real_crossing(ev, Q, f_lo, f_hi, a.imag(), b.imag());
+      const MatrixXcd Mf = ev.matrix(f);
+      Evaluated e;
+      e.point.frequency_hz = f;
+      e.point.refined = true;
+      PointEvaluator::keep_better(e, certify_direction(Mf, structure, Q, 1e-6));
+      const bool known = std::any_of(added.begin(), added.end(), [f](const Evaluated& x) {
+        return std::abs(x.point.frequency_hz - f) <= 1e-9 * f;
+      });
+      if (known || !(e.lower.value > neighbours)) continue;
+      if (evaluated[k].lower.value > 0) ev.continued(Mf, evaluated[k].lower.direction, e);
+      ev.upper(Mf, &evaluated[k], e);
+      PointEvaluator::reconcile(e);
+      added.push_back(std::move(e));
+    }
+  }
+  return added;
+}
+
+// The upper bound's grid peak k: a golden-section search on log f between its neighbours (one new upper
+// bound per step), then the lower bounds at the best point found. Returns false if the grid point stays best.
+bool refine_peak(const PointEvaluator& ev, const std::vector<Evaluated>& evaluated, Evaluated& best_out) {
+  const std::size_t k = upper_peak(evaluated);
+  if (k == 0 || k + 1 >= evaluated.size() || evaluated[k - 1].point.frequency_hz <= 0) return false;
+  const Evaluated& centre = evaluated[k];
+  auto upper_at = [&](double x) {
+    Evaluated e;
+    e.point.frequency_hz = std::exp(x);
+    ev.upper(ev.matrix(e.point.frequency_hz), &centre, e);
+    return e;
+  };
+  const double r = 0.5 * (std::sqrt(5.0) - 1);
+  double a = std::log(evaluated[k - 1].point.frequency_hz), b = std::log(evaluated[k + 1].point.frequency_hz);
+  Evaluated e1 = upper_at(b - r * (b - a)), e2 = upper_at(a + r * (b - a));
+  Evaluated best = centre;
+  auto keep = [&best](const Evaluated& e) {
+    if (e.point.upper > best.point.upper) best = e;
+  };
+  keep(e1), keep(e2);
+  for (int it = 0; it < 25; ++it) {
+    // The golden ratio makes the surviving interior point the next step's other one.
+    if (e1.point.upper >= e2.point.upper) {
+      b = std::log(e2.point.frequency_hz), e2 = std::move(e1), e1 = upper_at(b - r * (b - a));
+      keep(e1);
+    } else {
+      a = std::log(e1.point.frequency_hz), e1 = std::move(e2), e2 = upper_at(a + r * (b - a));
+      keep(e2);
+    }
+  }
+  if (best.point.frequency_hz == centre.point.frequency_hz) return false;
+  const MatrixXcd Mf = ev.matrix(best.point.frequency_hz);
+  best.lower = LowerBound();
+  if (centre.lower.value > 0) ev.continued(Mf, centre.lower.direction, best);
+  ev.multi_start(Mf, best);
+  PointEvaluator::reconcile(best);
+  best.point.refined = true;
+  best_out = std::move(best);
+  return true;
 }
 
 PeakVerification verify(const lti::StateSpace& M, const MatrixXcd& Delta, double f_hz) {
@@ -108,6 +286,7 @@ std::vector<std::complex<double>> closed_loop_poles(const lti::StateSpace& M, co
 MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, const MuSweepOptions& o) {
   structure.require_fits(M.num_outputs(), M.num_inputs(), "mu: the system M");
   require(o.points >= 2, "mu: --grid", "expected at least 2 frequencies");
+  require(o.below_peak_starts >= 0, "mu: below_peak_starts", "expected 0 or more starts");
   require(std::isfinite(o.fmin_hz) && std::isfinite(o.fmax_hz) && o.fmin_hz > 0 && o.fmax_hz > o.fmin_hz, "mu: the grid",
           "expected 0 < fmin < fmax (hertz)");
   double fmax = o.fmax_hz;
@@ -123,69 +302,18 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
   const PointEvaluator ev(M, structure, o);
   std::vector<double> grid = lti::logspace_hz(o.fmin_hz, fmax, o.points);
   if (o.include_dc) grid.insert(grid.begin(), 0.0);
-  std::vector<Evaluated> evaluated;
-  evaluated.reserve(grid.size());
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    o.cancel.throw_if_cancelled();
-    const bool full = o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
-    evaluated.push_back(ev.evaluate(grid[k], k ? &evaluated.back() : nullptr, full));
-    if (o.progress && k % 50 == 0) o.progress(0.9 * double(k) / double(grid.size()), "μ at " + std::to_string(grid[k]) + " Hz");
-  }
+  std::vector<MatrixXcd> matrices;
+  matrices.reserve(grid.size());
+  for (const double f : grid) matrices.push_back(ev.matrix(f));
+  std::vector<Evaluated> evaluated = upper_bounds(ev, grid, matrices, o);
+  lower_bounds(ev, matrices, evaluated, o);
 
   std::vector<Evaluated> added;
   if (o.refine) {
-    const detail::SquareStructure sq(structure);
-    if (structure.has_real_blocks()) {
-      // Real-μ spikes: wherever the top eigenvalue of M(f)Q crosses the real axis between two grid points,
-      // for Q the worst directions found there and ±I.
-      for (std::size_t k = 0; k + 1 < evaluated.size(); ++k) {
-        o.cancel.throw_if_cancelled();
-        std::vector<MatrixXcd> directions = unit_directions(sq);
-        for (const auto* e : {&evaluated[k], &evaluated[k + 1]})
-          if (e->lower.value > 0) directions.push_back(e->lower.direction);
-        const MatrixXcd M_lo = sq.pad(ev.matrix(grid[k])), M_hi = sq.pad(ev.matrix(grid[k + 1]));
-        for (const auto& Q : directions) {
-          const cd a = top_eigenvalue(M_lo, Q), b = top_eigenvalue(M_hi, Q);
-          if (a.imag() == 0 || b.imag() == 0 || (a.imag() > 0) == (b.imag() > 0)) continue;
-          const double f = real_crossing(ev, sq, Q, grid[k], grid[k + 1]);
-          Evaluated e = ev.evaluate(f, &evaluated[k], false);
-          const LowerBound at = certify_direction(ev.matrix(f), structure, Q, 1e-6);
-          if (at.value > e.lower.value) e.lower = at, e.point.lower = at.value, e.point.upper = std::max(e.point.upper, at.value);
-          e.point.refined = true;
-          const bool known = std::any_of(added.begin(), added.end(), [f](const Evaluated& x) {
-            return std::abs(x.point.frequency_hz - f) <= 1e-9 * f;
-          });
-          if (!known && e.lower.value > std::max(evaluated[k].lower.value, evaluated[k + 1].lower.value))
-            added.push_back(std::move(e));
-        }
-      }
-    }
-    // The upper bound's grid peak: the full lower bound there and at its neighbours, then a golden-section
-    // search on log f between the neighbours.
-    std::size_t k = 0;
-    for (std::size_t i = 1; i < evaluated.size(); ++i)
-      if (evaluated[i].point.upper > evaluated[k].point.upper) k = i;
-    for (std::size_t i = k > 0 ? k - 1 : 0; i <= std::min(k + 1, evaluated.size() - 1); ++i) {
-      Evaluated again = ev.evaluate(grid[i], i > 0 ? &evaluated[i - 1] : nullptr, true);
-      if (again.point.lower > evaluated[i].point.lower) evaluated[i] = std::move(again);
-    }
-    if (k > 0 && k + 1 < evaluated.size() && grid[k - 1] > 0) {
-      double a = std::log(grid[k - 1]), b = std::log(grid[k + 1]);
-      const double r = 0.5 * (std::sqrt(5.0) - 1);
-      Evaluated best = evaluated[k];
-      for (int it = 0; it < 25; ++it) {
-        const double x1 = b - r * (b - a), x2 = a + r * (b - a);
-        Evaluated e1 = ev.evaluate(std::exp(x1), &evaluated[k], false), e2 = ev.evaluate(std::exp(x2), &evaluated[k], false);
-        if (e1.point.upper >= e2.point.upper) b = x2;
-        else a = x1;
-        for (auto* e : {&e1, &e2})
-          if (e->point.upper > best.point.upper) best = *e;
-      }
-      if (best.point.frequency_hz != grid[k]) {
-        best.point.refined = true;
-        added.push_back(std::move(best));
-      }
-    }
+    if (structure.has_real_blocks()) added = real_crossings(ev, structure, matrices, evaluated, o);
+    o.cancel.throw_if_cancelled();
+    Evaluated peak;
+    if (refine_peak(ev, evaluated, peak)) added.push_back(std::move(peak));
   }
 
   MuSweep out;

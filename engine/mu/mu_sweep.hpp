@@ -29,9 +29,14 @@ struct MuSweepOptions {
   UpperBoundOptions upper;
   LowerBoundOptions lower;
   /// The full multi-start lower bound at every this many grid points, at the upper bound's grid peak and
-  /// its neighbours; the points between continue the neighbour's worst perturbation (one local search).
+  /// its neighbours; every point also continues the last worst perturbation found (one local search).
   /// Every point's lower bound is certified either way. 1: multi-start everywhere.
   int full_lower_bound_every = 10;
+  /// Starts of those multi-starts where the point's upper bound is at most the best lower bound certified
+  /// so far (the grid peak's first): μ there cannot exceed it, so the point cannot hold the peak. The
+  /// default 2 (+I and −I) keeps the lower curve as tight as all of lower.starts did on the benchmark at a
+  /// third of the cost; 0 leaves such points the continued local search; lower.starts searches them alike.
+  int below_peak_starts = 2;
   /// The relative gap (upper − lower)/upper at the peak above which the result carries a warning.
   double gap_warning = 0.1;
   jobs::CancellationToken cancel;
