@@ -277,9 +277,12 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
   DynamicUncertaintyStudy s;
   s.subsystem = o.subsystem;
   std::vector<ExperimentSpectra>& spectra = s.experiments;
+  std::string excitation;
   for (int axis = 0; axis < 2; ++axis) {
     report(0.05 + 0.3 * axis, std::string("simulator and LTI loop, reference on ") + (axis ? "y" : "x"));
-    spectra.push_back(axis_spectra(system, probed, axis_experiment(o, axis, rate, lines), eo, names, o, lines));
+    const AmbExperiment e = axis_experiment(o, axis, rate, lines);
+    excitation += (axis ? "; " : "") + e.description;
+    spectra.push_back(axis_spectra(system, probed, e, eo, names, o, lines));
   }
   report(0.65, "ETFEs and weights per channel");
   for (const auto& out : nominal.outputs())
@@ -294,9 +297,11 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
   s.scale_factor = peak > 0 ? 1 / peak : INFINITY;
   s.band_f0_hz = lines.front(), s.band_f1_hz = lines.back();
   in_band_peak(s);
-  s.description = "additive dynamic uncertainty in the " + std::string(to_string(o.subsystem)) + " (sections 4.4.2, 5.3): " +
-                  spectra[0].axis + "/" + spectra[1].axis + " experiments of " + axis_experiment(o, 0, rate, lines).description +
-                  "; " + std::to_string(s.channels.size()) + " channels, weights by " + uncertainty::to_string(o.fit.method);
+  const char* label = o.subsystem == UncertainSubsystem::Plant       ? "AMB plant"
+                      : o.subsystem == UncertainSubsystem::Amplifier ? "power amplifier"
+                                                                     : "DCM self-sensing module";
+  s.description = std::string("additive dynamic uncertainty in the ") + label + " (sections 4.4.2, 5.3): " + excitation + "; " +
+                  std::to_string(s.channels.size()) + " channels, weights by " + uncertainty::to_string(o.fit.method);
   s.mu["source"] = s.description;
   report(1, "done");
   return s;
