@@ -54,6 +54,15 @@ struct Problem {
     return largest;
   }
 
+  /// A perturbation of Δ's shape (delta_outputs × delta_inputs) on the square structure (unpad's inverse).
+  MatrixXcd square_of(const MatrixXcd& Delta) const {
+    MatrixXcd S = MatrixXcd::Zero(s.n, s.n);
+    for (int r = 0; r < s.n; ++r)
+      for (int c = 0; c < s.n; ++c)
+        if (s.w_of[r] >= 0 && s.z_of[c] >= 0) S(r, c) = Delta(s.w_of[r], s.z_of[c]);
+    return S;
+  }
+
   const MatrixXcd& M;
   const BlockStructure& structure;
   detail::SquareStructure s;
@@ -356,6 +365,89 @@ MatrixXcd power_iteration(const detail::SquareStructure& s, const MatrixXcd& M, 
 
 }  // namespace
 
+DitheredProblem dithered_problem(const MatrixXcd& M, const BlockStructure& structure, double epsilon) {
+  require(std::isfinite(epsilon) && epsilon > 0 && epsilon <= 1, "dither",
+          "expected a relative weight 0 < ε ≤ 1 of the complex part added to each real block (section 5.2.1: 0.05)");
+  require(structure.has_real_blocks(), "dither", "the structure " + structure.text() + " has no real block to dither");
+  structure.require_fits(int(M.rows()), int(M.cols()), "dithered_problem: M");
+  std::vector<UncertaintyBlock> blocks = structure.blocks();
+  int extra = 0;
+  for (const auto& b : structure.blocks())
+    if (b.is_real()) blocks.push_back({BlockKind::RepeatedComplex, b.outputs, b.inputs}), extra += b.outputs;
+  const int z = structure.delta_inputs(), w = structure.delta_outputs();
+  DitheredProblem d;
+  d.structure = BlockStructure(blocks);
+  d.U = Eigen::MatrixXd::Zero(z + extra, z);
+  d.U.topRows(z).setIdentity();
+  d.V = Eigen::MatrixXd::Zero(w, w + extra);
+  d.V.leftCols(w).setIdentity();
+  // The k-th added block γ_k I sees ε times the inputs of real block k and adds to its outputs: w_k =
+  // (δ_k + ε γ_k) z_k.
+  int added = 0;
+  for (int k = 0; k < structure.size(); ++k) {
+    const auto& b = structure.blocks()[k];
+    if (!b.is_real()) continue;
+    for (int i = 0; i < b.outputs; ++i) {
+      d.U(z + added + i, structure.input_offset(k) + i) = epsilon;
+      d.V(structure.output_offset(k) + i, w + added + i) = 1;
+    }
+    added += b.outputs;
+  }
+  d.M = d.U * M * d.V;
+  return d;
+}
+
+namespace {
+
+// Section 5.2.1: the search on the dithered structure, whose complex blocks beside the real ones give the
+// power iteration and the phase search something to converge on; a multi-start, or one local search from
+// `from` (a dithered direction) when given. Its bound is kept apart, in best.dithered_*: it bounds the
+// dithered μ. Its perturbation, every real block's δ + εγ replaced by its real part, seeds the real search,
+// whose result is certified for the real structure like any other candidate.
+void dithered_search(const Problem& p, const LowerBoundOptions& options, const MatrixXcd& from, int shrink_steps,
+                     LowerBound& best) {
+  const DitheredProblem d = dithered_problem(p.M, p.structure, options.dither);
+  LowerBoundOptions plain = options;
+  plain.dither = 0;
+  if (options.dither_starts > 0) plain.starts = options.dither_starts;
+  const int n = detail::SquareStructure(d.structure).n;
+  const bool continued = from.rows() == n && from.cols() == n;
+  const LowerBound found = continued ? mu_lower_bound_from(d.M, d.structure, from, plain) : mu_lower_bound(d.M, d.structure, plain);
+  if (!(found.value > 0)) return;
+  if (found.value > best.dithered_value) {
+    best.dithered_value = found.value;
+    best.dithered_perturbation = d.fold(found.perturbation);
+    best.dithered_direction = found.direction;
+  }
+  if (shrink_steps == 0) return;
+  MatrixXcd seed = p.square_of(d.fold(found.perturbation));
+  for (const auto& b : p.s.blocks)
+    if (b.kind == BlockKind::RepeatedReal) {
+      auto block = seed.block(b.offset, b.offset, b.size, b.size);
+      block = block.real().cast<cd>().eval();
+    }
+  singular_set_search(p, seed, shrink_steps, best);
+}
+
+// A real Δ is a dithered one with γ = 0: the dithered bound is at least the real one.
+void dithered_at_least_real(const Problem& p, LowerBound& best) {
+  if (!(best.value > best.dithered_value)) return;
+  const int n = p.s.n, n_aug = detail::SquareStructure(dithered_problem(p.M, p.structure, 1).structure).n;
+  best.dithered_value = best.value;
+  best.dithered_perturbation = best.perturbation;
+  best.dithered_direction = MatrixXcd::Zero(n_aug, n_aug);
+  best.dithered_direction.topLeftCorner(n, n) = best.direction;
+}
+
+void require_dither(double dither, const BlockStructure& structure, const std::string& where) {
+  require(std::isfinite(dither) && dither >= 0 && dither <= 1, where + ": dither",
+          "expected a relative weight 0 ≤ ε ≤ 1 of the complex part added to each real block (0: off; section 5.2.1: 0.05)");
+  require(dither == 0 || structure.has_real_blocks(), where + ": dither",
+          "the structure " + structure.text() + " has no real block to dither");
+}
+
+}  // namespace
+
 LowerBound certify_direction(const MatrixXcd& M, const BlockStructure& structure, const MatrixXcd& Q,
                              double real_tolerance) {
   const Problem p(M, structure, real_tolerance);
@@ -409,25 +501,36 @@ void one_start(const Problem& p, MatrixXcd Q, int start, const LowerBoundOptions
 LowerBound mu_lower_bound(const MatrixXcd& M, const BlockStructure& structure, const LowerBoundOptions& options) {
   structure.require_fits(int(M.rows()), int(M.cols()), "mu_lower_bound: M");
   if (!M.allFinite()) throw InvalidInput("mu_lower_bound: M has a non-finite entry; expected finite numbers");
+  require_dither(options.dither, structure, "mu_lower_bound");
   const Problem p(M, structure, options.real_tolerance);
   std::mt19937_64 rng(options.seed);
   LowerBound best;
   best.direction = starting_direction(p.s, 0, rng);
   for (int start = 0; start < options.starts; ++start) one_start(p, starting_direction(p.s, start, rng), start, options, rng, best);
+  if (options.dither > 0) {
+    dithered_search(p, options, MatrixXcd(), 300, best);
+    dithered_at_least_real(p, best);
+  }
   return finished(p, best);
 }
 
 LowerBound mu_lower_bound_from(const MatrixXcd& M, const BlockStructure& structure, const MatrixXcd& Q,
-                               const LowerBoundOptions& options) {
+                               const LowerBoundOptions& options, const MatrixXcd& dithered_from) {
   structure.require_fits(int(M.rows()), int(M.cols()), "mu_lower_bound_from: M");
+  require_dither(options.dither, structure, "mu_lower_bound_from");
   const Problem p(M, structure, options.real_tolerance);
+  require(Q.size() == 0 || (Q.rows() == p.s.n && Q.cols() == p.s.n), "mu_lower_bound_from: Q",
+          "expected a " + std::to_string(p.s.n) + "×" + std::to_string(p.s.n) + " direction on the square structure (or none)");
   LowerBound best;
   best.direction = Q;
-  offer(p, Q, best);
-  if (p.has_real) {
+  if (Q.size() == 0) {
+    // Nothing to continue (a neighbour with only a dithered bound): no real search.
+  } else if (p.has_real) {
     // The neighbour's point was shrunk already: a few steps follow it.
+    offer(p, Q, best);
     singular_set_search(p, Q, 8, best);
   } else {
+    offer(p, Q, best);
     // The power iteration from the right vector of Q's top eigenvalue.
     Eigen::ComplexEigenSolver<MatrixXcd> eig(p.Ms * Q);
     Eigen::Index top = 0;
@@ -435,6 +538,10 @@ LowerBound mu_lower_bound_from(const MatrixXcd& M, const BlockStructure& structu
       if (std::abs(eig.eigenvalues()(i)) > std::abs(eig.eigenvalues()(top))) top = i;
     const VectorXcd b = Q * eig.eigenvectors().col(top);
     if (b.norm() > 0) offer(p, power_iteration(p.s, p.Ms, b.normalized(), 5 * options.iterations), best);
+  }
+  if (options.dither > 0) {
+    if (dithered_from.size() > 0) dithered_search(p, options, dithered_from, 0, best);  // no real seed: the chain stays the plain one
+    dithered_at_least_real(p, best);
   }
   return finished(p, best);
 }

@@ -57,6 +57,14 @@ nlohmann::json sweep_json(const MuSweep& s, const BlockStructure& blocks, const 
                        {"distance", finite_or_null(s.verification.distance)},
                        {"verified", s.verification.verified}};
   j["warnings"] = s.warnings;
+  if (s.dither > 0) {  // section 5.2.1: bounds of the dithered μ, apart from the real μ's
+    std::vector<double> dithered;
+    for (const auto& p : s.points) dithered.push_back(p.dithered_lower);
+    j["dither"] = s.dither;
+    j["dithered_lower"] = dithered;
+    j["mu_dithered_lower_peak"] = s.peak_dithered_lower;
+    j["dithered_lower_peak_frequency_hz"] = s.peak_dithered_lower_frequency_hz;
+  }
   if (exact && exact->found) {
     j["exact_margin"] = exact->value;
     j["exact_margin_delta"] = exact->delta;

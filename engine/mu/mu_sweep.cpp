@@ -38,23 +38,44 @@ class PointEvaluator {
     e.point.upper = ub.value;
   }
   void multi_start(const MatrixXcd& Mf, Evaluated& e) const { multi_start(Mf, e, o_.lower.starts); }
+  // starts = 0 leaves only the dithered search (with dithering on).
   void multi_start(const MatrixXcd& Mf, Evaluated& e, int starts) const {
-    if (starts <= 0) return;
+    if (starts <= 0 && o_.lower.dither == 0) return;
     LowerBoundOptions lower = o_.lower;
     lower.starts = starts;
+    if (lower.dither_starts == 0) lower.dither_starts = std::max(starts, 2);
     keep_better(e, mu_lower_bound(Mf, s_, lower));
   }
-  void continued(const MatrixXcd& Mf, const MatrixXcd& direction, Evaluated& e) const {
-    keep_better(e, mu_lower_bound_from(Mf, s_, direction, o_.lower));
+  // One local search from a neighbour's worst perturbation (and its dithered one, with dithering on).
+  void continued(const MatrixXcd& Mf, const LowerBound& from, Evaluated& e) const {
+    continued(Mf, from.value > 0 ? from.direction : MatrixXcd(), from.dithered_direction, e);
+  }
+  void continued(const MatrixXcd& Mf, const MatrixXcd& direction, const MatrixXcd& dithered_direction, Evaluated& e) const {
+    if (direction.size() == 0 && dithered_direction.size() == 0) return;
+    keep_better(e, mu_lower_bound_from(Mf, s_, direction, o_.lower, dithered_direction));
   }
 
+  // The real and the dithered bound are kept apart: each candidate may improve either.
   static void keep_better(Evaluated& e, LowerBound candidate) {
-    if (candidate.value > e.lower.value) e.lower = std::move(candidate);
+    if (candidate.value > e.lower.value) {
+      take_dithered(candidate, e.lower);
+      e.lower = std::move(candidate);
+    } else {
+      take_dithered(e.lower, candidate);
+    }
+  }
+  static void take_dithered(LowerBound& to, const LowerBound& from) {
+    if (!(from.dithered_value > to.dithered_value)) return;
+    to.dithered_value = from.dithered_value;
+    to.dithered_perturbation = from.dithered_perturbation;
+    to.dithered_direction = from.dithered_direction;
   }
   // Rounding can leave a certified lower bound a hair above the optimised upper one; the lower is exact.
+  // The dithered bound is not clamped: it bounds another μ, which may exceed this upper bound.
   static void reconcile(Evaluated& e) {
     e.point.lower = std::min(e.lower.value, e.point.upper * (1 + 1e-9));
     e.point.upper = std::max(e.point.upper, e.point.lower);
+    e.point.dithered_lower = e.lower.dithered_value;
   }
 
  private:
@@ -144,7 +165,7 @@ std::vector<Evaluated> upper_bounds(const PointEvaluator& ev, const std::vector<
 // found (one local search), and every full_lower_bound_every-th point (and one with nothing to continue)
 // also runs the multi-start, with all its starts only where its upper bound exceeds β_L so far: elsewhere μ
 // is at most β_L, the point cannot hold the peak, and below_peak_starts starts keep its curve. Where the
-// upper bound is 0, μ = 0 exactly and nothing is searched.
+// upper bound is 0, μ = 0 exactly and nothing is searched (but for the dithered bound, with dithering on).
 void lower_bounds(const PointEvaluator& ev, const std::vector<MatrixXcd>& matrices, std::vector<Evaluated>& evaluated,
                   const MuSweepOptions& o) {
   const std::size_t peak = upper_peak(evaluated), last = evaluated.size() - 1;
@@ -155,16 +176,21 @@ void lower_bounds(const PointEvaluator& ev, const std::vector<MatrixXcd>& matric
     searched[i] = true;
     best = std::max(best, evaluated[i].lower.value);
   }
+  // The last real and the last dithered perturbation found, continued apart.
   const LowerBound* from = evaluated[peak].lower.value > 0 ? &evaluated[peak].lower : nullptr;
+  const LowerBound* dithered_from = evaluated[peak].lower.dithered_value > 0 ? &evaluated[peak].lower : nullptr;
   for (std::size_t k = 0; k <= last; ++k) {
     o.cancel.throw_if_cancelled();
     Evaluated& e = evaluated[k];
-    if (e.point.upper > 0) {
-      if (from) ev.continued(matrices[k], from->direction, e);
+    if (e.point.upper > 0 || o.lower.dither > 0) {  // the dithered μ is not 0 where the real one is
+      const bool real = e.point.upper > 0;  // else only the dithered search
+      ev.continued(matrices[k], from && real ? from->direction : MatrixXcd(),
+                   dithered_from ? dithered_from->dithered_direction : MatrixXcd(), e);
       const bool stride = o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
-      const bool may_hold_peak = e.point.upper > best;
-      if (!searched[k] && (stride || !from)) ev.multi_start(matrices[k], e, may_hold_peak ? o.lower.starts : o.below_peak_starts);
+      const int starts = !real ? 0 : e.point.upper > best ? o.lower.starts : o.below_peak_starts;
+      if (!searched[k] && (stride || !from || (!dithered_from && o.lower.dither > 0))) ev.multi_start(matrices[k], e, starts);
       if (e.lower.value > 0) from = &e.lower;
+      if (e.lower.dithered_value > 0) dithered_from = &e.lower;
       best = std::max(best, e.lower.value);
     }
     PointEvaluator::reconcile(e);
@@ -203,7 +229,7 @@ std::vector<Evaluated> real_crossings(const PointEvaluator& ev, const BlockStruc
         return std::abs(x.point.frequency_hz - f) <= 1e-9 * f;
       });
       if (known || !(e.lower.value > neighbours)) continue;
-      if (evaluated[k].lower.value > 0) ev.continued(Mf, evaluated[k].lower.direction, e);
+      if (evaluated[k].lower.value > 0) ev.continued(Mf, evaluated[k].lower, e);
       ev.upper(Mf, &evaluated[k], e);
       PointEvaluator::reconcile(e);
       added.push_back(std::move(e));
@@ -245,7 +271,7 @@ bool refine_peak(const PointEvaluator& ev, const std::vector<Evaluated>& evaluat
   if (best.point.frequency_hz == centre.point.frequency_hz) return false;
   const MatrixXcd Mf = ev.matrix(best.point.frequency_hz);
   best.lower = LowerBound();
-  if (centre.lower.value > 0) ev.continued(Mf, centre.lower.direction, best);
+  if (centre.lower.value > 0) ev.continued(Mf, centre.lower, best);
   ev.multi_start(Mf, best);
   PointEvaluator::reconcile(best);
   best.point.refined = true;
@@ -287,6 +313,10 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
   structure.require_fits(M.num_outputs(), M.num_inputs(), "mu: the system M");
   require(o.points >= 2, "mu: --grid", "expected at least 2 frequencies");
   require(o.below_peak_starts >= 0, "mu: below_peak_starts", "expected 0 or more starts");
+  require(std::isfinite(o.lower.dither) && o.lower.dither >= 0 && o.lower.dither <= 1, "mu: --dither",
+          "expected a relative weight 0 ≤ ε ≤ 1 of the complex part added to each real block (0: off; section 5.2.1: 0.05)");
+  require(o.lower.dither == 0 || structure.has_real_blocks(), "mu: --dither",
+          "the structure " + structure.text() + " has no real block to dither");
   require(std::isfinite(o.fmin_hz) && std::isfinite(o.fmax_hz) && o.fmin_hz > 0 && o.fmax_hz > o.fmin_hz, "mu: the grid",
           "expected 0 < fmin < fmax (hertz)");
   double fmax = o.fmax_hz;
@@ -326,7 +356,10 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
     out.points.push_back(e.point);
     if (e.point.upper > out.peak_upper) out.peak_upper = e.point.upper, out.peak_upper_frequency_hz = e.point.frequency_hz;
     if (e.point.lower > out.peak_lower) out.peak_lower = e.point.lower, worst = &e;
+    if (e.point.dithered_lower > out.peak_dithered_lower)
+      out.peak_dithered_lower = e.point.dithered_lower, out.peak_dithered_lower_frequency_hz = e.point.frequency_hz;
   }
+  out.dither = o.lower.dither;
   out.margin = out.peak_upper > 0 ? 1 / out.peak_upper : std::numeric_limits<double>::infinity();
   out.destabilising_size = std::numeric_limits<double>::infinity();
   if (worst) {

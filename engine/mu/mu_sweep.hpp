@@ -47,6 +47,10 @@ struct MuPoint {
   double frequency_hz = 0;
   double upper = 0, lower = 0;
   bool refined = false;  ///< added by the refinement, not on the grid
+  /// With lower.dither = ε > 0: a certified lower bound of the dithered μ (every real δ → δ + εγ, γ complex;
+  /// LowerBound::dithered_value), which is at least the real μ: a bound of the dithered μ, not of the real
+  /// one (upper and lower are). 0 when off.
+  double dithered_lower = 0;
 };
 
 /// The lower bound's destabilising perturbation closed around M.
@@ -69,6 +73,8 @@ struct MuSweep {
   double gap_at_peak = 0;  ///< (peak_upper − peak_lower)/peak_upper
   std::vector<std::string> warnings;
   int refined_points = 0;
+  double dither = 0;  ///< lower.dither of the run (0: off)
+  double peak_dithered_lower = 0, peak_dithered_lower_frequency_hz = 0;  ///< the largest MuPoint::dithered_lower
 };
 
 /// Throws InvalidInput when the structure does not fit M's channels or the grid is bad, and

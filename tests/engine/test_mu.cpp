@@ -8,6 +8,7 @@
 
 #include "invalid_input.hpp"
 #include "lti/analysis.hpp"
+#include "lti/frequency_response.hpp"
 #include "lti/interconnect.hpp"
 #include "mu/appendix_c.hpp"
 #include "mu/exact_margin.hpp"
@@ -200,6 +201,108 @@ TEST(MuSweep, ContinuousExactMarginClosedForm) {
   const MuSweep s = mu_sweep(M, BlockStructure::parse("r1"), o);
   EXPECT_NEAR(s.peak_upper, k / (b + k), 1e-9);  // at DC, |M(0)| = k/(b + k)
   EXPECT_NEAR(1 / s.peak_upper, e.value, 1e-8);
+}
+
+// Section 5.2.1's dithering on a SISO loop: with δ real and εγ complex (|δ|, |γ| ≤ t) to reach 1/m, the
+// dithered μ of m is 1/t for the smallest t with dist(1/m, [−t, t]) ≤ εt (a closed-form distance, and
+// feasibility grows with t), found here by bisection on t: an independent reference for every grid point.
+double siso_dithered_mu(cd m, double eps) {
+  const cd z = 1.0 / m;
+  auto gap = [&](double t) { return std::hypot(std::max(std::abs(z.real()) - t, 0.0), z.imag()) - eps * t; };
+  double lo = 0, hi = 1;
+  while (gap(hi) > 0) hi *= 2;
+  for (int i = 0; i < 200; ++i) (gap(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  return 1 / hi;
+}
+
+// Appendix C on the grid alone: its real-μ spike K₀/(K_max − K₀) (K_max by bisection on the closed-loop
+// poles, as in AppendixCBenchmark) has zero width, so the real lower bound on the grid misses it; dithered
+// by ε = 1 %, the bound of the dithered μ is a hill the grid lands on. It is a bound of the dithered μ (each
+// point below siso_dithered_mu and below the dithered problem's own upper bound), not of the real μ: off
+// the spike the real μ is 0 and the dithered bound is not. The real bounds and margin do not change.
+TEST(MuDither, AppendixCGridFindsTheSpikeTheRealBoundMisses) {
+  double lo = 1, hi = 10;
+  for (int i = 0; i < 200; ++i) (lti::is_stable(appendix_c_closed_loop(0.5 * (lo + hi))) ? lo : hi) = 0.5 * (lo + hi);
+  const double spike = 1.195 / (lo - 1.195), eps = 0.01;
+  const ParametricStudy study = appendix_c_study();
+  MuSweepOptions o;
+  o.fmin_hz = 1e-4, o.fmax_hz = 0.5, o.refine = false;
+  const MuSweep plain = mu_sweep(study.M, study.blocks, o);
+  o.lower.dither = eps;
+  const MuSweep s = mu_sweep(study.M, study.blocks, o);
+  EXPECT_EQ(s.peak_upper, plain.peak_upper);
+  EXPECT_EQ(s.margin, plain.margin);
+  const lti::TransferMatrixEvaluator tf(study.M);
+  double dithered_near = 0, real_near = 0;
+  int above_real_upper = 0;
+  for (const auto& p : s.points) {
+    const Eigen::MatrixXcd m = tf.at_frequency(p.frequency_hz);
+    const double exact = siso_dithered_mu(m(0, 0), eps);
+    EXPECT_LE(p.dithered_lower, exact * (1 + 1e-9)) << p.frequency_hz;
+    EXPECT_GE(p.dithered_lower, 0.99 * exact) << p.frequency_hz;  // the search converges on the dithered problem
+    EXPECT_GE(p.dithered_lower, p.lower) << p.frequency_hz;
+    const DitheredProblem d = dithered_problem(m, study.blocks, eps);
+    EXPECT_LE(p.dithered_lower, mu_upper_bound(d.M, d.structure).value * (1 + 1e-9)) << p.frequency_hz;
+    if (p.dithered_lower > p.upper * (1 + 1e-6)) ++above_real_upper;
+    if (p.frequency_hz > 0.1) dithered_near = std::max(dithered_near, p.dithered_lower), real_near = std::max(real_near, p.lower);
+  }
+  EXPECT_LT(real_near, 0.5 * spike);                   // the plain bound misses the spike
+  EXPECT_NEAR(dithered_near, spike, 2 * eps * spike);  // 0.98820 against 0.99671
+  EXPECT_LT(std::abs(dithered_near - spike), std::abs(real_near - spike));
+  EXPECT_GT(above_real_upper, 900);  // not a bound of the real μ
+  EXPECT_NEAR(s.peak_dithered_lower, 1 + eps, 1e-9);  // at DC, M = −1: (1 + ε) |m| for a real m
+}
+
+// Rank one, M = a b*, structure r1,r1,r1: dithering appends c1 blocks fed by ε times the same inputs, which
+// keeps M_aug rank one, so the closed form of RankOneMixedMatchesClosedForm gives the dithered μ:
+// min over θ of Σ (|Re(e^{−jθ} c_i)| + ε |c_i|) / cos θ. The dithered bound must lie below it and near it,
+// its Δ must singularise I − MΔ with real-block entries δ + εγ (|Im| ≤ ε‖Δ‖), and the real bound must not drop.
+TEST(MuDither, RankOneRealMatchesTheDitheredClosedForm) {
+  std::mt19937_64 rng(5);
+  const auto s = BlockStructure::parse("r1,r1,r1");
+  const double eps = 0.05;
+  for (int t = 0; t < 6; ++t) {
+    const Eigen::VectorXcd a = random_matrix(3, 1, rng), b = random_matrix(3, 1, rng);
+    const MatrixXcd M = a * b.adjoint();
+    double exact = std::numeric_limits<double>::infinity();
+    for (int k = -100000; k <= 100000; ++k) {
+      const double theta = 0.5 * M_PI * k / 100001.0;
+      double sum = 0;
+      for (int i = 0; i < 3; ++i) {
+        const cd c = std::conj(b(i)) * a(i);
+        sum += std::abs((std::polar(1.0, -theta) * c).real()) + eps * std::abs(c);
+      }
+      exact = std::min(exact, sum / std::cos(theta));
+    }
+    LowerBoundOptions o;
+    const LowerBound plain = mu_lower_bound(M, s, o);
+    o.dither = eps;
+    const LowerBound lb = mu_lower_bound(M, s, o);
+    EXPECT_LE(lb.dithered_value, exact * (1 + 1e-6)) << "trial " << t;  // the θ grid's minimum is a hair high
+    EXPECT_GE(lb.dithered_value, 0.95 * exact) << "trial " << t;
+    EXPECT_GE(lb.value, plain.value) << "trial " << t;
+    const DitheredProblem d = dithered_problem(M, s, eps);
+    const double ub = mu_upper_bound(d.M, d.structure).value;  // exact for rank one; the optimiser's stop
+    EXPECT_GE(ub, exact * (1 - 1e-6)) << "trial " << t;          // leaves it up to 2e-4 high here
+    EXPECT_LE(ub, exact * (1 + 1e-3)) << "trial " << t;
+    const MatrixXcd I = MatrixXcd::Identity(3, 3);
+    EXPECT_LE(Eigen::JacobiSVD<MatrixXcd>(I - M * lb.dithered_perturbation).singularValues()(2), 1e-8) << "trial " << t;
+    for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(lb.dithered_perturbation(i, i).imag()), eps / lb.dithered_value * (1 + 1e-9));
+  }
+}
+
+TEST(MuDither, BadDitherIsNamed) {
+  using testing::invalid_input_message;
+  const MatrixXcd M = MatrixXcd::Identity(1, 1);
+  LowerBoundOptions o;
+  o.dither = -0.1;
+  EXPECT_NE(invalid_input_message([&] { mu_lower_bound(M, BlockStructure::parse("r1"), o); }).find("dither"), std::string::npos);
+  o.dither = 0.05;
+  EXPECT_NE(invalid_input_message([&] { mu_lower_bound(M, BlockStructure::parse("c1"), o); }).find("no real block"), std::string::npos);
+  MuSweepOptions so;
+  so.lower.dither = 2;
+  const ParametricStudy study = appendix_c_study();
+  EXPECT_NE(invalid_input_message([&] { mu_sweep(study.M, study.blocks, so); }).find("--dither"), std::string::npos);
 }
 
 }  // namespace
