@@ -33,6 +33,7 @@ struct MuArgs {
   std::vector<double> iso_limits{8.0, 12.0, 14.0};
   int grid = 1000;
   double fmin = 0, fmax = 0, frequency = 0;
+  double dither = 0;  ///< section 5.2.1's complex dithering of the real blocks (0: off)
   bool no_refine = false;
 };
 
@@ -123,7 +124,10 @@ CommandResult one_frequency(const Problem& p, const MuArgs& a) {
   if (p.M.is_discrete()) require(a.frequency <= 0.5 / p.M.Ts(), "--frequency", "expected at most the Nyquist frequency of the discrete model");
   const Eigen::MatrixXcd Mf = lti::TransferMatrixEvaluator(p.M).at_frequency(a.frequency);
   const mu::UpperBound ub = mu::mu_upper_bound(Mf, p.blocks);
-  const mu::LowerBound lb = mu::mu_lower_bound(Mf, p.blocks);
+  mu::LowerBoundOptions lo;
+  lo.dither = a.dither;
+  require(a.dither == 0 || p.blocks.has_real_blocks(), "--dither", "the structure " + p.blocks.text() + " has no real block to dither");
+  const mu::LowerBound lb = mu::mu_lower_bound(Mf, p.blocks, lo);
   CommandResult r;
   r.summary = {{"blocks", p.blocks.text()},
                {"frequency_hz", a.frequency},
@@ -133,6 +137,12 @@ CommandResult one_frequency(const Problem& p, const MuArgs& a) {
                {"singularity_residual", lb.singularity_residual}};
   std::ostringstream t;
   t << "μ at " << a.frequency << " Hz (blocks " << p.blocks.text() << "): " << lb.value << " ≤ μ ≤ " << ub.value;
+  if (a.dither > 0) {  // a bound of the dithered μ, which may exceed the real μ's upper bound
+    r.summary["dither"] = a.dither;
+    r.summary["mu_dithered_lower"] = lb.dithered_value;
+    r.summary["dithered_perturbation"] = mu::complex_matrix_json(lb.dithered_perturbation);
+    t << "\n  dithered by " << a.dither << " (real δ → δ + εγ): μ_dithered ≥ " << lb.dithered_value;
+  }
   r.text = t.str();
   return r;
 }
@@ -141,6 +151,7 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   mu::MuSweepOptions o;
   o.points = a.grid;
   o.refine = !a.no_refine;
+  o.lower.dither = a.dither;
   if (p.study) o.fmin_hz = p.study->fmin_hz, o.fmax_hz = p.study->fmax_hz;
   if (a.fmin > 0) o.fmin_hz = a.fmin;
   if (a.fmax > 0) o.fmax_hz = a.fmax;
@@ -161,6 +172,11 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
                {"exact_margin", file["exact_margin"]},
                {"verification", file["verification"]},
                {"warnings", s.warnings}};
+  if (a.dither > 0) {
+    r.summary["dither"] = a.dither;
+    r.summary["mu_dithered_lower_peak"] = s.peak_dithered_lower;
+    r.summary["dithered_lower_peak_frequency_hz"] = s.peak_dithered_lower_frequency_hz;
+  }
   std::ostringstream t;
   t << "μ over " << s.points.size() << " frequencies (" << s.refined_points << " refined), blocks " << p.blocks.text()
     << ": peak " << s.peak_lower << " ≤ μ ≤ " << s.peak_upper << " at " << s.peak_upper_frequency_hz << " Hz; margin 1/μ = "
@@ -168,6 +184,9 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   if (file["exact_margin"].is_number())
     t << "  exact real-parameter margin " << file["exact_margin"].get<double>() << " (pole on the boundary at "
       << file["exact_crossing_frequency_hz"].get<double>() << " Hz)\n";
+  if (a.dither > 0)
+    t << "  dithered by " << a.dither << " (real δ → δ + εγ, γ complex; a bound of that μ, not of the real one): μ_dithered ≥ "
+      << s.peak_dithered_lower << " at " << s.peak_dithered_lower_frequency_hz << " Hz\n";
   t << "  worst perturbation at " << s.verification.frequency_hz << " Hz puts a pole "
     << (s.verification.verified ? "on the stability boundary" : "off the boundary (not verified)") << "\n";
   for (const auto& w : s.warnings) t << "  warning: " << w << "\n";
@@ -239,6 +258,10 @@ void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResul
   auto* freq = cmd->add_option("--frequency", a->frequency, "Evaluate at this one frequency (Hz) instead of a sweep")
                    ->check(finite_in(0, 1e300));
   cmd->add_flag("--no-refine", a->no_refine, "Grid only: no search for real-μ spikes or the peak between grid points");
+  cmd->add_option("--dither", a->dither,
+                  "Complex dithering of the real blocks (section 5.2.1): also bound the μ in which each real δ is δ + εγ, "
+                  "γ complex, with this ε (0.05 is the reference's 5 %; default 0: off)")
+      ->check(finite_in(0, 1));
   cmd->add_option("--out", a->out, "Write the μ result (JSON, format ambstudio.mu/1) here")->check(non_empty())->excludes(freq);
   auto* loop = cmd->add_option("--loop", a->loop,
                                "Open loop L (model file): its sensitivity peak, per axis and σ̄, and the ISO 14839-3 zone")
