@@ -432,7 +432,10 @@ void dithered_search(const Problem& p, const LowerBoundOptions& options, const M
 // A real Δ is a dithered one with γ = 0: the dithered bound is at least the real one.
 void dithered_at_least_real(const Problem& p, LowerBound& best) {
   if (!(best.value > best.dithered_value)) return;
-  const int n = p.s.n, n_aug = detail::SquareStructure(dithered_problem(p.M, p.structure, 1).structure).n;
+  int n_aug = p.s.n;  // the dithered square: the blocks as they are, then one per real block
+  for (const auto& b : p.s.blocks)
+    if (b.kind == BlockKind::RepeatedReal) n_aug += b.size;
+  const int n = p.s.n;
   best.dithered_value = best.value;
   best.dithered_perturbation = best.perturbation;
   best.dithered_direction = MatrixXcd::Zero(n_aug, n_aug);
