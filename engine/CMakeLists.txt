@@ -7,6 +7,8 @@ find_package(TBB REQUIRED)
 find_package(Matio REQUIRED)
 find_package(FFTW3 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS arkode nvecserial)
+# LAPACK's blocked Householder QR for the identification's data compression (ident/compressed_data.cpp).
+find_package(OpenBLAS REQUIRED CONFIG)
 
 add_subdirectory(core)
 add_subdirectory(stats)

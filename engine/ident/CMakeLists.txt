@@ -13,5 +13,5 @@ ambstudio_module(NAME ident
     data_diagnosis.cpp
     diagnostics.cpp
   DEPENDS core io lti spectral stats jobs
-  LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  LIBRARIES PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${OpenBLAS_LIBRARIES}
   NEVER amb)

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <optional>
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "ident/compressed_data.hpp"
 #include "ident/identification_data.hpp"
 #include "ident/signal_scaling.hpp"
@@ -49,7 +51,7 @@ void report(const SubspaceOptions& o, double fraction, const char* what) {
 }
 
 // R of the QR factorisation of the Hankel matrix's transpose (its LQ factor L = Rᵀ), row chunk by row chunk.
-MatrixXd hankel_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
+MatrixXd hankel_qr_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
   const Index columns = data.u.rows() - 2 * h.s + 1;
   CompressedData acc(h.width());
   MatrixXd block(std::min(o.chunk_rows, columns), h.width());
@@ -63,6 +65,76 @@ MatrixXd hankel_factor(const TimeMajor& data, const HankelLayout& h, const Subsp
     report(o, 0.8 * double(t0 + rows) / double(columns), "subspace: factorising the Hankel matrix");
   }
   return acc.R();
+}
+
+// The Hankel matrix's column of signal i (inputs first, then outputs) at lag ℓ (sample t0 + ℓ in row t0).
+Index hankel_column(const HankelLayout& h, Index i, Index lag) {
+  if (i < h.m) return lag >= h.s ? h.uf() + (lag - h.s) * h.m + i : h.wp() + lag * h.m + i;
+  const Index j = i - h.m;
+  return lag < h.s ? h.wp() + h.s * h.m + lag * h.p + j : h.yf() + (lag - h.s) * h.p + j;
+}
+
+// HᵀH of the Hankel matrix H (rows t < T = N − 2s + 1, columns z_i(t + ℓ), z = [u y]) from the block-Hankel
+// shift structure (SLICOT IB01MD's correlations): the lag blocks S(r, q) = Σ_t z(t + r) z(t + q)ᵀ need a
+// product over the data only for r = 0; then S(r + 1, q + 1) = S(r, q) − z(r) z(q)ᵀ + z(r + T) z(q + T)ᵀ, and
+// S(q, r) = S(r, q)ᵀ. O(N · 2s · (m + p)²) operations, against O(N · (2s (m + p))²) for the QR.
+MatrixXd hankel_gram(const TimeMajor& data, const HankelLayout& h) {
+  const Index N = data.u.rows(), T = N - 2 * h.s + 1, lags = 2 * h.s, q = h.m + h.p;
+  MatrixXd z(N, q);
+  z << data.u, data.y;
+  std::vector<MatrixXd> diagonal(static_cast<std::size_t>(lags));  // S(r, r + d) along the diagonal d, as r grows
+  for (Index d = 0; d < lags; ++d) diagonal[std::size_t(d)].noalias() = z.topRows(T).transpose() * z.middleRows(d, T);
+  MatrixXd G(h.width(), h.width());
+  for (Index r = 0; r < lags; ++r) {
+    for (Index d = 0; r + d < lags; ++d) {
+      MatrixXd& S = diagonal[std::size_t(d)];
+      if (r > 0)
+        S += z.row(r - 1 + T).transpose() * z.row(r - 1 + d + T) - z.row(r - 1).transpose() * z.row(r - 1 + d);
+      for (Index i = 0; i < q; ++i)
+        for (Index j = 0; j < q; ++j) {
+          const Index a = hankel_column(h, i, r), b = hankel_column(h, j, r + d);
+          G(a, b) = G(b, a) = S(i, j);
+        }
+    }
+  }
+  return G;
+}
+
+// The Hankel factor, with how it was obtained: the Cholesky factor of HᵀH when H is well conditioned
+// (κ(H) ≤ cholesky_max_condition), else the QR of H. Cholesky squares the condition number (its factor
+// carries a relative error of about u·κ² in H's weakest directions, against u·κ for the QR): the fast route is
+// taken only where that loss is negligible, as SLICOT IB01MD falls back to QR where Cholesky fails.
+struct HankelFactor {
+  MatrixXd R;
+  HankelFactorisation method = HankelFactorisation::Qr;
+  double condition = 0;  // κ(H) from HᵀH's eigenvalues; 0 when not computed (QR requested)
+};
+
+std::string hankel_condition_note(const HankelFactor& f) {
+  if (f.condition == 0) return "";
+  if (!std::isfinite(f.condition)) return " (its correlations are singular)";
+  return " (κ " + format_number(f.condition, 3) + ")";
+}
+
+HankelFactor hankel_factor(const TimeMajor& data, const HankelLayout& h, const SubspaceOptions& o) {
+  HankelFactor f;
+  if (o.cholesky_max_condition > 0) {
+    const MatrixXd G = hankel_gram(data, h);
+    report(o, 0.4, "subspace: correlations of the Hankel matrix");
+    const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<MatrixXd>(G, Eigen::EigenvaluesOnly).eigenvalues();
+    f.condition = lambda(0) > 0 ? std::sqrt(lambda(lambda.size() - 1) / lambda(0)) : std::numeric_limits<double>::infinity();
+    if (f.condition <= o.cholesky_max_condition) {
+      const Eigen::LLT<MatrixXd> llt(G);
+      if (llt.info() == Eigen::Success) {
+        f.R = llt.matrixU();
+        f.method = HankelFactorisation::Cholesky;
+        report(o, 0.8, "subspace: factorising the Hankel matrix");
+        return f;
+      }
+    }
+  }
+  f.R = hankel_qr_factor(data, h, o);
+  return f;
 }
 
 void require_persistent_excitation(const MatrixXd& R, const HankelLayout& h) {
@@ -294,6 +366,10 @@ SubspaceWeighting resolved(const SubspaceOptions& o) {
 
 const char* to_string(SubspaceMethod m) { return m == SubspaceMethod::N4sid ? "n4sid" : "moesp"; }
 
+const char* to_string(HankelFactorisation f) {
+  return f == HankelFactorisation::Cholesky ? "Cholesky of its correlations" : "QR";
+}
+
 const char* to_string(SubspaceWeighting w) {
   switch (w) {
     case SubspaceWeighting::Unit: return "unit";
@@ -331,7 +407,8 @@ SubspaceResult identify_scaled(const Eigen::MatrixXd& u, const Eigen::MatrixXd& 
   check_identification_data(d, h.width() + 2 * s - 1, "subspace identification");
   const TimeMajor data{u, y, u.transpose(), y.transpose()};
 
-  const MatrixXd R = hankel_factor(data, h, o);
+  const HankelFactor factor = hankel_factor(data, h, o);
+  const MatrixXd& R = factor.R;
 
   require_persistent_excitation(R, h);
   const SubspaceWeighting weighting = resolved(o);
@@ -373,10 +450,11 @@ SubspaceResult identify_scaled(const Eigen::MatrixXd& u, const Eigen::MatrixXd& 
   const std::string description =
       std::string(o.method == SubspaceMethod::N4sid ? "N4SID" : "MOESP") + ", " + to_string(weighting) + " weighting, " +
       std::to_string(s) + " block rows, order " + std::to_string(n) + (proposed ? " (largest singular-value gap)" : "") +
-      (o.feedthrough ? ", D estimated" : ", no feedthrough") + ", " + gain_note;
+      (o.feedthrough ? ", D estimated" : ", no feedthrough") + ", Hankel factor by " + to_string(factor.method) +
+      hankel_condition_note(factor) + ", " + gain_note;
   report(o, 1.0, "subspace: done");
   return {InnovationsModel{lti::StateSpace(sys.A, sys.B, sys.C, sys.D, Ts), K, cov.bottomRightCorner(h.p, h.p)},
-          sv, n, proposed, s, o.method, weighting, description};
+          sv, n, proposed, s, o.method, weighting, factor.method, factor.condition, description};
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 // regularly provide the initial estimate from which PEM algorithms proceed").
 //
 // Both start from the LQ factorisation of the block Hankel matrix [U_f; U_p; Y_p; Y_f] (s block rows of
-// past and of future), accumulated in chunks of samples (CompressedData), so that memory grows with the
-// number of block rows, not with the samples. The extended observability matrix Γ_s comes from a weighted
+// past and of future): for well-conditioned data, the Cholesky factor of its Gram matrix, which the
+// block-Hankel shift structure gives from the signals' lagged products (SLICOT IB01MD's Cholesky
+// algorithm); otherwise the Householder QR of its rows, accumulated in chunks of samples (CompressedData).
+// Either way memory grows with the number of block rows, not with the samples. The extended observability matrix Γ_s comes from a weighted
 // SVD of the oblique projection O = Y_f /_{U_f} W_p:
 //   Unit (N4SID):  O itself;   Moesp: O Π⊥_{U_f} (= L32 of the LQ factor, PO-MOESP);
 //   Cva: (Y_f Π⊥ Y_fᵀ)^{-1/2} O Π⊥ (canonical variates).
@@ -35,6 +37,12 @@ enum class SubspaceWeighting {
   Cva,      ///< W1 = (Y_f Π⊥ Y_fᵀ)^{-1/2}, W2 = Π⊥ (MATLAB's 'CVA')
 };
 
+/// How the LQ factor of the Hankel matrix was computed.
+enum class HankelFactorisation {
+  Cholesky,  ///< of HᵀH built from the lagged products, O(N s (m + p)²); squares the condition number
+  Qr,        ///< Householder QR of H's rows, O(N s² (m + p)²)
+};
+
 struct SubspaceOptions {
   SubspaceMethod method = SubspaceMethod::N4sid;
   SubspaceWeighting weighting = SubspaceWeighting::Default;
@@ -47,7 +55,11 @@ struct SubspaceOptions {
   /// Estimate D; off by default (MATLAB's n4sid), and it must be off for closed-loop data whose controller
   /// has no delay, since u[k] then depends on y[k].
   bool feedthrough = false;
-  /// Samples per chunk of the Hankel factorisation (bounds the working memory: chunk × 2s(m + p) doubles).
+  /// Largest condition number κ(H) of the Hankel matrix for which its factor is taken from the Cholesky
+  /// factorisation of HᵀH (relative error about u·κ² ≈ 1e-8 at the default, against u·κ for the QR); above it,
+  /// or when HᵀH is singular (exact data), the QR is used. 0: always the QR.
+  double cholesky_max_condition = 1e4;
+  /// Samples per chunk of the QR factorisation (bounds the working memory: chunk × 2s(m + p) doubles).
   Eigen::Index chunk_rows = 4096;
   jobs::ProgressCallback progress;
   jobs::CancellationToken cancel;
@@ -62,6 +74,8 @@ struct SubspaceResult {
   int block_rows = 0;
   SubspaceMethod method = SubspaceMethod::N4sid;
   SubspaceWeighting weighting = SubspaceWeighting::Unit;  ///< the one used (Default resolved)
+  HankelFactorisation hankel_factorisation = HankelFactorisation::Qr;  ///< the one used
+  double hankel_condition = 0;      ///< κ(H) of the scaled signals' Hankel matrix; 0 when the QR was requested
   std::string description;          ///< how it was obtained, for the model's provenance
 };
 
@@ -77,5 +91,6 @@ int order_from_singular_values(const Eigen::VectorXd& singular_values, int max_o
 
 const char* to_string(SubspaceMethod m);
 const char* to_string(SubspaceWeighting w);
+const char* to_string(HankelFactorisation f);
 
 }  // namespace ambstudio::ident

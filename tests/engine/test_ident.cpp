@@ -139,6 +139,70 @@ TEST(Subspace, ProposesTheTrueOrderFromExactDataAndReproducesIt) {
   }
 }
 
+// Reference: the Householder QR of the Hankel rows (cholesky_max_condition = 0), a second method. For white
+// inputs the Hankel matrix is well conditioned, the factor comes from the Cholesky factorisation of its Gram
+// matrix built from the lagged products (subspace.cpp: hankel_gram), and the model must be the QR's to
+// rounding: the Gram's lag-shift recursion or a column misplaced in its layout would change the poles at the
+// first digit. On the CD player arm (DaISy 96-007, κ(H) = 4.7·10⁴, beyond the default limit) the Cholesky
+// route, forced, must still agree to u·κ², its error bound.
+TEST(Subspace, CholeskyOfTheCorrelationsGivesTheQrModel) {
+  const lti::StateSpace truth = random_system(kFourStatePoles, 2, 2, 11);
+  const Record r = simulate_open_loop(truth, 20000, 2.0, 5);
+  for (SubspaceMethod method : {SubspaceMethod::N4sid, SubspaceMethod::Moesp}) {
+    SubspaceOptions fast, qr;
+    fast.method = qr.method = method;
+    fast.order = qr.order = 4;
+    qr.cholesky_max_condition = 0;
+    const SubspaceResult a = subspace_identify(r.u, r.y, 1.0, fast), b = subspace_identify(r.u, r.y, 1.0, qr);
+    SCOPED_TRACE(to_string(method));
+    EXPECT_EQ(a.hankel_factorisation, HankelFactorisation::Cholesky);
+    EXPECT_GT(a.hankel_condition, 1.0);
+    EXPECT_LT(a.hankel_condition, 1e4);
+    EXPECT_EQ(b.hankel_factorisation, HankelFactorisation::Qr);
+    EXPECT_LT((a.singular_values - b.singular_values).norm() / b.singular_values.norm(), 1e-10);
+    EXPECT_LT(pole_error(b.model.plant, a.model.plant), 1e-10);
+    EXPECT_LT(response_error(b.model.plant, a.model.plant), 1e-10);
+  }
+  const MatrixXd cd = read_daisy("CD_player_arm.dat");
+  if (cd.rows() == 0) GTEST_SKIP() << "DaISy data not found under " << AMBSTUDIO_SHARED_DATA;
+  const MatrixXd cd_u = cd.leftCols(2), cd_y = cd.rightCols(2);
+  SubspaceOptions forced, qr;
+  forced.order = qr.order = 4;
+  forced.block_rows = qr.block_rows = 8;
+  forced.feedthrough = qr.feedthrough = true;
+  forced.cholesky_max_condition = 1e8;
+  qr.cholesky_max_condition = 0;
+  const SubspaceResult a = subspace_identify(cd_u, cd_y, 1.0, forced), b = subspace_identify(cd_u, cd_y, 1.0, qr);
+  EXPECT_EQ(a.hankel_factorisation, HankelFactorisation::Cholesky);
+  const double bound = 1e-16 * a.hankel_condition * a.hankel_condition;
+  std::printf("CD player arm: κ(H) %.3g; Cholesky against QR: poles %.1e, response %.1e (u·κ² = %.1e)\n",
+              a.hankel_condition, pole_error(b.model.plant, a.model.plant), response_error(b.model.plant, a.model.plant),
+              bound);
+  EXPECT_LT(response_error(b.model.plant, a.model.plant), bound);
+}
+
+// Reference: rank and conditioning. Exact data make HᵀH singular and a low-pass input makes H ill
+// conditioned (κ > 10⁴): both must take the QR, and say so.
+TEST(Subspace, SingularOrIllConditionedHankelMatricesTakeTheQr) {
+  const lti::StateSpace truth = random_system(kFourStatePoles, 2, 2, 11);
+  SubspaceOptions o;
+  o.order = 4;
+  const Record exact = simulate_open_loop(truth, 3000, 0.0, 5);
+  const SubspaceResult a = subspace_identify(exact.u, exact.y, 1.0, o);
+  EXPECT_EQ(a.hankel_factorisation, HankelFactorisation::Qr);
+  EXPECT_NE(a.description.find("Hankel factor by QR"), std::string::npos) << a.description;
+  EXPECT_LT(pole_error(truth, a.model.plant), 1e-6);
+
+  Record slow = simulate_open_loop(truth, 20000, 0.01, 5);
+  for (Eigen::Index k = 1; k < slow.u.rows(); ++k) slow.u.row(k) = 0.99 * slow.u.row(k - 1) + 0.01 * slow.u.row(k);
+  slow.y = lti::lsim(truth, slow.u).y;
+  std::mt19937_64 rng(3);
+  slow.y += gaussian(slow.y.rows(), 2, rng, 1e-3 * std::sqrt(slow.y.squaredNorm() / double(slow.y.size())));
+  const SubspaceResult b = subspace_identify(slow.u, slow.y, 1.0, o);
+  EXPECT_EQ(b.hankel_factorisation, HankelFactorisation::Qr);
+  EXPECT_GT(b.hankel_condition, 1e4);
+}
+
 // Reference: the true system, whose A is a Jordan block (a double pole at 0.9 with one eigenvector). Its
 // eigenvectors give no usable modal basis, so B and D come from the dense recursion of the simulation-error
 // regression (subspace.cpp: output_error_input_matrices), which must reproduce the system as the modal one does.
