@@ -7,8 +7,10 @@ find_package(TBB REQUIRED)
 find_package(Matio REQUIRED)
 find_package(FFTW3 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS arkode nvecserial)
-# LAPACK's blocked Householder QR for the identification's data compression (ident/compressed_data.cpp).
-find_package(OpenBLAS REQUIRED CONFIG)
+# OpenBLAS for the identification's dense kernels (ident/blas_kernels.hpp), by its generic name: the variant
+# (serial, pthread, openmp) is the one update-alternatives selects, the one any LAPACK user in the same
+# process (the SLICOT oracle) gets too; blas_kernels.cpp runs it single-threaded either way.
+find_library(OPENBLAS_LIBRARY NAMES openblas REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(stats)

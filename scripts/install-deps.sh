@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs AMB Studio's build and test dependencies from Debian 12 packages.
 # dpkg-dev: dpkg-shlibdeps, which finds the Debian package's runtime dependencies (packaging/).
-# libopenblas-serial-dev: LAPACK's QR (dgeqrf) for the identification's data compression (engine/ident).
+# libopenblas-pthread-dev: OpenBLAS for the identification's dense kernels (engine/ident/blas_kernels.hpp); the pthread
+# variant, the one update-alternatives prefers at run time, so that the link-time and run-time BLAS agree.
 # libslicot-dev (+ LAPACK, the Fortran runtime): AB13MD, the oracle of the μ tests (tests/engine/test_mu_slicot.cpp).
 # Idempotent: packages already present are skipped; apt-get update runs only when something is missing.
 set -euo pipefail
@@ -12,7 +13,7 @@ packages=(
   libeigen3-dev libsundials-dev libosmesa6-dev
   libgtest-dev googletest libbenchmark-dev
   nlohmann-json3-dev libmatio-dev libfftw3-dev libcli11-dev libtbb-dev libboost-dev
-  libopenblas-serial-dev
+  libopenblas-pthread-dev
   libslicot-dev liblapack-dev libgfortran-12-dev
 )
 

@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 
 #include "core/errors.hpp"
+#include "ident/blas_kernels.hpp"
 #include "ident/compressed_data.hpp"
+#include "ident/modal_form.hpp"
 #include "ident/signal_scaling.hpp"
 #include "ident/validation.hpp"
 
@@ -86,6 +89,40 @@ MatrixXd stabilised(const MatrixXd& A) {
   return (V * lam.asDiagonal() * V.inverse()).real();
 }
 
+// Sᵀ ← Sᵀ Āᵀ + Fᵀ for the sensitivities S (n × nθ) held transposed, in Ā's modal coordinates S' = V⁻¹S
+// (modal_form.hpp), or in the original ones when V is ill-conditioned.
+class SensitivityTransition {
+ public:
+  explicit SensitivityTransition(const MatrixXd& Abar) : modal_(modal_form(Abar)), Abar_t_(Abar.transpose()) {
+    if (modal_) V_inverse_ = modal_->V.partialPivLu().inverse();
+  }
+  MatrixXd to_modal(const MatrixXd& M) const { return modal_ ? MatrixXd(V_inverse_ * M) : M; }
+  MatrixXd from_modal_on_the_right(const MatrixXd& C) const { return modal_ ? MatrixXd(C * modal_->V) : C; }
+
+  void step(const MatrixXd& St, const Eigen::Map<const MatrixXd>& Ft, MatrixXd& next) const {
+    if (!modal_) {
+      next.noalias() = St.lazyProduct(Abar_t_) + Ft;
+      return;
+    }
+    const ModalForm& f = *modal_;
+    for (std::size_t k = 0; k < f.start.size(); ++k) {
+      const Index o = f.start[k];
+      const double a = f.a[k];
+      if (f.size[k] == 1) {
+        next.col(o) = a * St.col(o) + Ft.col(o);
+      } else {  // rows o, o + 1 of Λ S' with the block [a b; −b a]
+        const double b = f.b[k];
+        next.col(o) = a * St.col(o) + b * St.col(o + 1) + Ft.col(o);
+        next.col(o + 1) = a * St.col(o + 1) - b * St.col(o) + Ft.col(o + 1);
+      }
+    }
+  }
+
+ private:
+  std::optional<ModalForm> modal_;
+  MatrixXd Abar_t_, V_inverse_;
+};
+
 struct Evaluation {
   bool finite = false;
   MatrixXd R;  // compressed [J ε], (nθ + 1) columns
@@ -134,32 +171,50 @@ class PemProblem {
   }
 
   // One pass: the predictor x[k+1] = A x + B u + K e, e = y − C x − D u, and its sensitivities
-  // S = ∂x/∂θ: S[k+1] = (A − KC) S + ΔA x + ΔB u + ΔK e − K(ΔC x + ΔD u), ∂e/∂θ = −C S − (ΔC x + ΔD u).
+  // S = ∂x/∂θ: S[k+1] = Ā S + ΔA x + ΔB u + ΔK e − K(ΔC x + ΔD u), Ā = A − KC, ∂e/∂θ = −C S − (ΔC x + ΔD u).
+  // The forcing of every direction, [ΔA ΔB ΔK] z − K [ΔC ΔD 0] z with z = [x; u; e], is one matrix applied to
+  // a chunk of z's (one product per chunk, by OpenBLAS), so that a sample costs only the recursion itself.
+  // That runs on Sᵀ (a parameter per row, so that each step works on contiguous columns) in Ā's modal
+  // coordinates S' = V⁻¹S: Ā S costs O(n nθ) a sample there instead of O(n² nθ), and ∂e/∂θ = −(C V) S' − ….
   Evaluation compute(const Matrices& s) const {
     Evaluation ev;
     const Index n = L_.n, m = L_.m, p = L_.p, q = Q_.cols(), N = y_.rows();
     const MatrixXd Abar = s.A - s.K * s.C;
     if (!(spectral_radius(Abar) < 1.0)) return ev;  // unstable predictor (or output error of an unstable plant)
+    const SensitivityTransition transition(Abar);
+    MatrixXd forcing(n * q, n + m + p);  // row a·q + i: state a of direction i's forcing, in modal coordinates
+    for (Index i = 0; i < q; ++i) {
+      MatrixXd fi = G_.middleRows(i * n, n);
+      fi.leftCols(n + m) -= s.K * H_.block(i * p, 0, p, n + m);
+      fi = transition.to_modal(fi);
+      for (Index a = 0; a < n; ++a) forcing.row(a * q + i) = fi.row(a);
+    }
+    const MatrixXd CVt = transition.from_modal_on_the_right(s.C).transpose();
     CompressedData acc(q + 1);
     const Index chunk = std::min<Index>(o_.chunk_rows, N);
-    MatrixXd Z(n + m + p, chunk), rows(chunk * p, q + 1);
-    VectorXd x = s.x0.size() == n ? s.x0 : VectorXd::Zero(n);
-    MatrixXd S = dx0_;
+    MatrixXd Z(n + m + p, chunk), F(n * q, chunk), Hz(p * q, chunk), rows(chunk * p, q + 1);
+    VectorXd x = s.x0.size() == n ? s.x0 : VectorXd::Zero(n), e(p), x_next(n);
+    MatrixXd St = transition.to_modal(dx0_).transpose(), St_next(q, n), CSt(q, p);
     double sum = 0;
     for (Index k0 = 0; k0 < N; k0 += chunk) {
       const Index c = std::min(chunk, N - k0);
       for (Index r = 0; r < c; ++r) {
         const auto uk = u_.row(k0 + r).transpose();
-        const VectorXd e = y_.row(k0 + r).transpose() - s.C * x - s.D * uk;
+        e.noalias() = y_.row(k0 + r).transpose() - s.C * x - s.D * uk;
         Z.col(r) << x, uk, e;
         rows.block(r * p, q, p, 1) = scale_.asDiagonal() * e;
-        x = s.A * x + s.B * uk + s.K * e;
+        x_next.noalias() = s.A * x + s.B * uk + s.K * e;
+        x.swap(x_next);
       }
-      const MatrixXd F = G_ * Z.leftCols(c), Hx = H_ * Z.topLeftCorner(n + m, c);
+      multiply(forcing, Z.leftCols(c), F.leftCols(c));
+      multiply(H_, Z.topLeftCorner(n + m, c), Hz.leftCols(c));
       for (Index r = 0; r < c; ++r) {
-        const Eigen::Map<const MatrixXd> h(Hx.col(r).data(), p, q), f(F.col(r).data(), n, q);
-        rows.block(r * p, 0, p, q) = -(scale_.asDiagonal() * (s.C * S + h));
-        S = Abar * S + f - s.K * h;
+        const Eigen::Map<const MatrixXd> h(Hz.col(r).data(), p, q), ft(F.col(r).data(), q, n);
+        // lazyProduct: for these small operands the general (packing, blocked) product cost twice the arithmetic.
+        CSt.noalias() = St.lazyProduct(CVt);
+        rows.block(r * p, 0, p, q) = -(scale_.asDiagonal() * (CSt.transpose() + h));
+        transition.step(St, ft, St_next);
+        St.swap(St_next);
       }
       sum += rows.col(q).head(c * p).squaredNorm();
       acc.add_rows(rows.topRows(c * p));

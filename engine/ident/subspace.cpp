@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -11,6 +10,7 @@
 #include "core/message_text.hpp"
 #include "ident/compressed_data.hpp"
 #include "ident/identification_data.hpp"
+#include "ident/modal_form.hpp"
 #include "ident/signal_scaling.hpp"
 
 namespace ambstudio::ident {
@@ -231,38 +231,6 @@ CompressedData state_regression_data(const TimeMajor& data, const HankelLayout& 
 struct Matrices {
   MatrixXd A, B, C, D;
 };
-
-// A's real modal form A = V Λ V⁻¹: Λ block diagonal with a 1×1 block λ per real eigenvalue and a 2×2 block
-// [a b; −b a] per complex pair a ± ib (V's columns Re v, Im v). Empty when V is ill-conditioned (repeated or
-// nearly defective eigenvalues): the regression would lose accuracy in that basis.
-struct ModalForm {
-  MatrixXd V;
-  std::vector<Index> start, size;  // the diagonal blocks
-  std::vector<double> a, b;        // block k: λ = a (1×1) or a ± ib (2×2)
-};
-
-std::optional<ModalForm> modal_form(const MatrixXd& A) {
-  const Index n = A.rows();
-  const Eigen::EigenSolver<MatrixXd> es(A);
-  if (es.info() != Eigen::Success) return std::nullopt;
-  ModalForm f;
-  f.V.resize(n, n);
-  Index col = 0;
-  for (Index k = 0; k < n && col < n; ++k) {
-    const std::complex<double> lambda = es.eigenvalues()(k);
-    if (lambda.imag() < 0) continue;  // the conjugate of a pair already taken
-    const Eigen::VectorXcd v = es.eigenvectors().col(k);
-    const bool pair = lambda.imag() > 0;
-    if (col + (pair ? 2 : 1) > n) return std::nullopt;
-    f.start.push_back(col), f.size.push_back(pair ? 2 : 1), f.a.push_back(lambda.real()), f.b.push_back(lambda.imag());
-    f.V.col(col++) = v.real();
-    if (pair) f.V.col(col++) = v.imag();
-  }
-  if (col != n) return std::nullopt;
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<MatrixXd>(f.V).singularValues();
-  if (!(sv(n - 1) > 1e-6 * sv(0))) return std::nullopt;
-  return f;
-}
 
 // B and D (and x0) minimising the simulation error with A and C fixed: y[k] = C Aᵏ x0 + C Σ A^{k−1−τ} B u[τ] + D u[k]
 // is linear in (vec B, x0, vec D); W[k] = ∂x[k]/∂(vec B, x0) follows W[k+1] = A W[k] + [u[k]ᵀ ⊗ I, 0].

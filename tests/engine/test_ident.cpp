@@ -314,6 +314,28 @@ TEST(Pem, KeepsAnExactModel) {
   EXPECT_LT(p.loss_after, 1e-12);
 }
 
+// Reference: the true system, a Jordan block (double pole 0.9) and a pole at −0.5, on exact data. PEM's
+// sensitivity recursion runs in the modal coordinates of A − KC where its eigenvectors are well conditioned
+// and in the original ones where they are not (pem.cpp: SensitivityTransition); the start here has the
+// defective A itself, so the search begins in the dense path and continues in the modal one, and from
+// B and C 5 % off it must return the system.
+TEST(Pem, RecoversASystemWithADefectiveDoublePoleFromAPerturbedStart) {
+  Eigen::MatrixXd A(3, 3), B(3, 2), C(2, 3);
+  A << 0.9, 1.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.0, -0.5;
+  B << 0.0, 1.0, 1.0, 0.5, 1.0, -1.0;
+  C << 1.0, 0.0, 1.0, 0.0, 1.0, -0.5;
+  const lti::StateSpace truth(A, B, C, Eigen::MatrixXd::Zero(2, 2), 1.0);
+  const Record r = simulate_open_loop(truth, 3000, 0.0, 5);
+  const InnovationsModel start{lti::StateSpace(A, 1.05 * B, 0.95 * C, Eigen::MatrixXd::Zero(2, 2), 1.0),
+                               Eigen::MatrixXd::Zero(3, 2), Eigen::MatrixXd::Identity(2, 2)};
+  PemOptions o;
+  o.focus = PemFocus::Simulation;
+  const PemResult p = pem_refine(start, r.u, r.y, false, o);
+  EXPECT_TRUE(p.improved);
+  EXPECT_LT(p.loss_after, 1e-14 * p.loss_before);
+  EXPECT_LT(response_error(truth, p.model.plant), 1e-6);
+}
+
 // Reference: an exact MIMO ARX system (parameters chosen by hand, delays 1 and 2) simulated without noise;
 // least squares must return its coefficients to rounding, and its state-space form the same outputs.
 TEST(Arx, RecoversAnExactMimoArxSystem) {
