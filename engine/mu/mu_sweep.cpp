@@ -117,6 +117,22 @@ double real_crossing(const PointEvaluator& ev, const MatrixXcd& Q, double f_lo, 
   return to_f(0.5 * (a + b));
 }
 
+// The damped frequencies |Im s| (hertz, sorted) of M's poles whose damping ratio −Re s/|s| is below
+// zeta_max, within [fmin, fmax]: such a mode's complex-μ peak can fall between grid points. A discrete pole
+// z counts as s = log(z)/Ts, its continuous equivalent (principal branch: on the negative real axis, Nyquist).
+std::vector<double> resonance_frequencies(const lti::StateSpace& M, double zeta_max, double fmin, double fmax) {
+  std::vector<double> f;
+  for (const cd p : lti::poles(M)) {
+    const cd s = M.is_discrete() ? std::log(p) / M.Ts() : p;
+    const double fs = std::abs(s.imag()) / (2 * M_PI);
+    if (fs > 0 && -s.real() < zeta_max * std::abs(s) && fs >= fmin && fs <= fmax) f.push_back(fs);
+  }
+  std::sort(f.begin(), f.end());
+  // A conjugate pair, or a mode repeated over channels, needs one point.
+  f.erase(std::unique(f.begin(), f.end(), [](double a, double b) { return b - a <= 1e-12 * b; }), f.end());
+  return f;
+}
+
 std::vector<MatrixXcd> unit_directions(const detail::SquareStructure& sq) {
   const MatrixXcd I = MatrixXcd::Identity(sq.n, sq.n);
   return {I, -I};
@@ -162,10 +178,11 @@ std::vector<Evaluated> upper_bounds(const PointEvaluator& ev, const std::vector<
 
 // Pass 2: the lower bounds. First the multi-start at the upper bound's grid peak and its neighbours, which
 // gives a certified lower bound β_L early; then in grid order each point continues the last perturbation
-// found (one local search), and every full_lower_bound_every-th point (and one with nothing to continue)
-// also runs the multi-start, with all its starts only where its upper bound exceeds β_L so far: elsewhere μ
-// is at most β_L, the point cannot hold the peak, and below_peak_starts starts keep its curve. Where the
-// upper bound is 0, μ = 0 exactly and nothing is searched (but for the dithered bound, with dithering on).
+// found (one local search), and every full_lower_bound_every-th point, a resonance point (it may hold a
+// narrow peak) and one with nothing to continue also run the multi-start, with all its starts only where
+// its upper bound exceeds β_L so far: elsewhere μ is at most β_L, the point cannot hold the peak, and
+// below_peak_starts starts keep its curve. Where the upper bound is 0, μ = 0 exactly and nothing is
+// searched (but for the dithered bound, with dithering on).
 void lower_bounds(const PointEvaluator& ev, const std::vector<MatrixXcd>& matrices, std::vector<Evaluated>& evaluated,
                   const MuSweepOptions& o) {
   const std::size_t peak = upper_peak(evaluated), last = evaluated.size() - 1;
@@ -186,9 +203,10 @@ void lower_bounds(const PointEvaluator& ev, const std::vector<MatrixXcd>& matric
       const bool real = e.point.upper > 0;  // else only the dithered search
       ev.continued(matrices[k], from && real ? from->direction : MatrixXcd(),
                    dithered_from ? dithered_from->dithered_direction : MatrixXcd(), e);
-      const bool stride = o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
+      const bool full =
+          e.point.refined || o.full_lower_bound_every <= 1 || k % std::size_t(o.full_lower_bound_every) == 0;
       const int starts = !real ? 0 : e.point.upper > best ? o.lower.starts : o.below_peak_starts;
-      if (!searched[k] && (stride || !from || (!dithered_from && o.lower.dither > 0))) ev.multi_start(matrices[k], e, starts);
+      if (!searched[k] && (full || !from || (!dithered_from && o.lower.dither > 0))) ev.multi_start(matrices[k], e, starts);
       if (e.lower.value > 0) from = &e.lower;
       if (e.lower.dithered_value > 0) dithered_from = &e.lower;
       best = std::max(best, e.lower.value);
@@ -317,6 +335,8 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
           "expected a relative weight 0 ≤ ε ≤ 1 of the complex part added to each real block (0: off; section 5.2.1: 0.05)");
   require(o.lower.dither == 0 || structure.has_real_blocks(), "mu: --dither",
           "the structure " + structure.text() + " has no real block to dither");
+  require(std::isfinite(o.resonance_damping) && o.resonance_damping >= 0, "mu: resonance_damping",
+          "expected a damping ratio ζ ≥ 0 below which a pole of M gets a frequency point (0: none)");
   require(std::isfinite(o.fmin_hz) && std::isfinite(o.fmax_hz) && o.fmin_hz > 0 && o.fmax_hz > o.fmin_hz, "mu: the grid",
           "expected 0 < fmin < fmax (hertz)");
   double fmax = o.fmax_hz;
@@ -332,10 +352,17 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
   const PointEvaluator ev(M, structure, o);
   std::vector<double> grid = lti::logspace_hz(o.fmin_hz, fmax, o.points);
   if (o.include_dc) grid.insert(grid.begin(), 0.0);
+  std::vector<double> resonances;
+  if (o.refine && o.resonance_damping > 0) resonances = resonance_frequencies(M, o.resonance_damping, o.fmin_hz, fmax);
+  grid.insert(grid.end(), resonances.begin(), resonances.end());
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
   std::vector<MatrixXcd> matrices;
   matrices.reserve(grid.size());
   for (const double f : grid) matrices.push_back(ev.matrix(f));
   std::vector<Evaluated> evaluated = upper_bounds(ev, grid, matrices, o);
+  for (auto& e : evaluated)
+    e.point.refined = std::binary_search(resonances.begin(), resonances.end(), e.point.frequency_hz);
   lower_bounds(ev, matrices, evaluated, o);
 
   std::vector<Evaluated> added;
@@ -348,12 +375,12 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
 
   MuSweep out;
   for (auto& e : added) evaluated.push_back(std::move(e));
-  out.refined_points = int(added.size());
   std::sort(evaluated.begin(), evaluated.end(),
             [](const Evaluated& a, const Evaluated& b) { return a.point.frequency_hz < b.point.frequency_hz; });
   const Evaluated* worst = nullptr;
   for (const auto& e : evaluated) {
     out.points.push_back(e.point);
+    out.refined_points += e.point.refined;
     if (e.point.upper > out.peak_upper) out.peak_upper = e.point.upper, out.peak_upper_frequency_hz = e.point.frequency_hz;
     if (e.point.lower > out.peak_lower) out.peak_lower = e.point.lower, worst = &e;
     if (e.point.dithered_lower > out.peak_dithered_lower)

@@ -26,6 +26,12 @@ struct MuSweepOptions {
   /// real axis (a real-μ spike has zero width, so a grid almost never lands on it); and golden-section
   /// refinement of the upper bound around its grid peak.
   bool refine = true;
+  /// With refine: a point at the damped frequency |Im s| of each pole s of M whose damping ratio
+  /// ζ = −Re s/|s| is below this, within the grid's band (a discrete M's pole z as s = log(z)/Ts), marked
+  /// refined. A mode's complex-μ peak is about 2ζ wide (relative, at half power) and the grid loses up to
+  /// 1 − 1/√(1 + (Δ/2ζ)²) of it between points Δ apart in ln f: with the default 0.05 at most 1 % on the
+  /// default grid (Δ = 1.4 %) for the modes it leaves out; a coarser grid may want more. 0: none.
+  double resonance_damping = 0.05;
   UpperBoundOptions upper;
   LowerBoundOptions lower;
   /// The full multi-start lower bound at every this many grid points, at the upper bound's grid peak and
@@ -46,7 +52,7 @@ struct MuSweepOptions {
 struct MuPoint {
   double frequency_hz = 0;
   double upper = 0, lower = 0;
-  bool refined = false;  ///< added by the refinement, not on the grid
+  bool refined = false;  ///< added by the refinement (a real-μ crossing, the peak, a resonance), not on the grid
   /// With lower.dither = ε > 0: a certified lower bound of the dithered μ (every real δ → δ + εγ, γ complex;
   /// LowerBound::dithered_value), which is at least the real μ: a bound of the dithered μ, not of the real
   /// one (upper and lower are). 0 when off.
@@ -72,7 +78,7 @@ struct MuSweep {
   PeakVerification verification;
   double gap_at_peak = 0;  ///< (peak_upper − peak_lower)/peak_upper
   std::vector<std::string> warnings;
-  int refined_points = 0;
+  int refined_points = 0;  ///< points with refined set
   double dither = 0;  ///< lower.dither of the run (0: off)
   double peak_dithered_lower = 0, peak_dithered_lower_frequency_hz = 0;  ///< the largest MuPoint::dithered_lower
 };

@@ -171,6 +171,9 @@ TEST(MuSweep, BadInputIsNamed) {
   MuSweepOptions beyond;
   beyond.fmin_hz = 0.6, beyond.fmax_hz = 2;  // above the 0.5 Hz Nyquist frequency of T = 1 s
   EXPECT_NE(invalid_input_message([&] { mu_sweep(study.M, study.blocks, beyond); }).find("Nyquist"), std::string::npos);
+  MuSweepOptions negative;
+  negative.resonance_damping = -0.1;
+  EXPECT_NE(invalid_input_message([&] { mu_sweep(study.M, study.blocks, negative); }).find("resonance_damping"), std::string::npos);
   const lti::StateSpace unstable(Eigen::MatrixXd::Constant(1, 1, 0.5), Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1),
                                  Eigen::MatrixXd::Zero(1, 1));
   EXPECT_THROW(mu_sweep(unstable, BlockStructure::parse("r1"), {}), NumericalFailure);
@@ -201,6 +204,60 @@ TEST(MuSweep, ContinuousExactMarginClosedForm) {
   const MuSweep s = mu_sweep(M, BlockStructure::parse("r1"), o);
   EXPECT_NEAR(s.peak_upper, k / (b + k), 1e-9);  // at DC, |M(0)| = k/(b + k)
   EXPECT_NEAR(1 / s.peak_upper, e.value, 1e-8);
+}
+
+// A lightly damped mode m of M whose resonance falls between two grid points, beside a low-pass channel
+// h/(1 + s/a) (its discrete twin) that holds the grid's peak at DC, so the golden section about the grid
+// peak never looks at the mode. M = diag(m, h) with c1,c1: det(I − MΔ) = (1 − m δ₁)(1 − h δ₂), so
+// μ = max(|m|, |h|) exactly. h is a twentieth of m's peak: above the ≈ 1/70 of it the grid sees.
+lti::StateSpace beside_low_pass(const Eigen::Matrix2d& A, const Eigen::Vector2d& b, const Eigen::RowVector2d& c,
+                                double h, double Ts) {
+  const double a = Ts > 0 ? 0.5 : 1.0;  // pole at z = 0.5 or s = −1: real, no resonance
+  Eigen::MatrixXd ah(1, 1), bh(1, 1), ch(1, 1), dh = Eigen::MatrixXd::Zero(1, 1);
+  ah << (Ts > 0 ? a : -a), bh << 1, ch << h * (Ts > 0 ? 1 - a : a);
+  return lti::append(lti::StateSpace(A, b, c, Eigen::MatrixXd::Zero(1, 1), Ts), lti::StateSpace(ah, bh, ch, dh, Ts));
+}
+
+// The geometric midpoint of the two grid frequencies about f: the farthest a frequency can be from both.
+double between_grid_points(const MuSweepOptions& o, double f) {
+  const std::vector<double> grid = lti::logspace_hz(o.fmin_hz, o.fmax_hz, o.points);
+  const auto k = std::size_t(std::lower_bound(grid.begin(), grid.end(), f) - grid.begin());
+  return std::sqrt(grid[k - 1] * grid[k]);
+}
+
+// m = ω²/(s² + 2ζωs + ω²), ζ = 1e-4: closed form peak 1/(2ζ√(1 − ζ²)) at ω√(1 − 2ζ²).
+TEST(MuSweep, LightlyDampedModeBetweenGridPoints) {
+  const double zeta = 1e-4, peak = 1 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+  MuSweepOptions o;
+  const double w = 2 * M_PI * between_grid_points(o, 3.0);
+  Eigen::Matrix2d A;
+  A << 0, 1, -w * w, -2 * zeta * w;
+  const lti::StateSpace M = beside_low_pass(A, Eigen::Vector2d(0, 1), Eigen::RowVector2d(w * w, 0), peak / 20, 0);
+  const MuSweep s = mu_sweep(M, BlockStructure::parse("c1,c1"), o);
+  EXPECT_NEAR(s.peak_upper / peak, 1, 1e-6);
+  EXPECT_NEAR(s.peak_lower / peak, 1, 1e-6);
+  EXPECT_NEAR(2 * M_PI * s.peak_upper_frequency_hz / (w * std::sqrt(1 - 2 * zeta * zeta)), 1, 1e-5);
+  EXPECT_TRUE(s.verification.verified) << s.verification.distance;
+  o.resonance_damping = 0;  // the grid alone: its peak is h's DC gain
+  EXPECT_NEAR(mu_sweep(M, BlockStructure::parse("c1,c1"), o).peak_upper / peak, 1.0 / 20, 1e-9);
+}
+
+// The same on the unit circle: m = 1/((z − p)(z − p̄)), p = r e^{jθ}. |m(e^{jΩ})|⁻² = (1 + r² − 2r cos(Ω − θ))
+// (1 + r² − 2r cos(Ω + θ)) is a quadratic in cos Ω whose minimum sin²θ (1 − r²)² gives the closed form peak
+// 1/(sin θ (1 − r²)) at cos Ω = (1 + r²) cos θ/(2r). r = 1 − 5e-5 at θ ≈ 0.5 is ζ ≈ 1e-4 (−ln r/θ).
+TEST(MuSweep, LightlyDampedDiscreteModeBetweenGridPoints) {
+  const double Ts = 1e-3, r = 1 - 5e-5;
+  MuSweepOptions o;
+  o.fmin_hz = 0.1, o.fmax_hz = 0.5 / Ts;
+  const double theta = 2 * M_PI * between_grid_points(o, 80) * Ts, peak = 1 / (std::sin(theta) * (1 - r * r));
+  Eigen::Matrix2d A;  // companion form of z² − 2r cos θ z + r²
+  A << 0, 1, -r * r, 2 * r * std::cos(theta);
+  const lti::StateSpace M = beside_low_pass(A, Eigen::Vector2d(0, 1), Eigen::RowVector2d(1, 0), peak / 20, Ts);
+  const MuSweep s = mu_sweep(M, BlockStructure::parse("c1,c1"), o);
+  EXPECT_NEAR(s.peak_upper / peak, 1, 1e-6);
+  EXPECT_NEAR(s.peak_lower / peak, 1, 1e-6);
+  EXPECT_NEAR(2 * M_PI * s.peak_upper_frequency_hz * Ts / std::acos((1 + r * r) * std::cos(theta) / (2 * r)), 1, 1e-5);
+  EXPECT_TRUE(s.verification.verified) << s.verification.distance;
 }
 
 // Section 5.2.1's dithering on a SISO loop: with δ real and εγ complex (|δ|, |γ| ≤ t) to reach 1/m, the
