@@ -117,15 +117,24 @@ double real_crossing(const PointEvaluator& ev, const MatrixXcd& Q, double f_lo, 
   return to_f(0.5 * (a + b));
 }
 
+// Whether f lies within 1e-9 (relative) of a point of the sorted grid.
+bool on_grid(const std::vector<double>& grid, double f) {
+  const auto next = std::lower_bound(grid.begin(), grid.end(), f);
+  return (next != grid.end() && *next - f <= 1e-9 * f) || (next != grid.begin() && f - next[-1] <= 1e-9 * f);
+}
+
 // The damped frequencies |Im s| (hertz, sorted) of M's poles whose damping ratio −Re s/|s| is below
-// zeta_max, within [fmin, fmax]: such a mode's complex-μ peak can fall between grid points. A discrete pole
-// z counts as s = log(z)/Ts, its continuous equivalent (principal branch: on the negative real axis, Nyquist).
-std::vector<double> resonance_frequencies(const lti::StateSpace& M, double zeta_max, double fmin, double fmax) {
+// zeta_max, within [fmin, fmax] and not on the grid already: such a mode's complex-μ peak can fall between
+// grid points. A discrete pole z counts as s = log(z)/Ts, its continuous equivalent (principal branch: one
+// on the negative real axis resonates at Nyquist).
+std::vector<double> resonance_frequencies(const lti::StateSpace& M, double zeta_max, const std::vector<double>& grid,
+                                          double fmin, double fmax) {
   std::vector<double> f;
   for (const cd p : lti::poles(M)) {
     const cd s = M.is_discrete() ? std::log(p) / M.Ts() : p;
     const double fs = std::abs(s.imag()) / (2 * M_PI);
-    if (fs > 0 && -s.real() < zeta_max * std::abs(s) && fs >= fmin && fs <= fmax) f.push_back(fs);
+    const bool light = fs > 0 && -s.real() < zeta_max * std::abs(s);
+    if (light && fs >= fmin && fs <= fmax && !on_grid(grid, fs)) f.push_back(fs);
   }
   std::sort(f.begin(), f.end());
   // A conjugate pair, or a mode repeated over channels, needs one point.
@@ -353,10 +362,10 @@ MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, cons
   std::vector<double> grid = lti::logspace_hz(o.fmin_hz, fmax, o.points);
   if (o.include_dc) grid.insert(grid.begin(), 0.0);
   std::vector<double> resonances;
-  if (o.refine && o.resonance_damping > 0) resonances = resonance_frequencies(M, o.resonance_damping, o.fmin_hz, fmax);
+  if (o.refine && o.resonance_damping > 0)
+    resonances = resonance_frequencies(M, o.resonance_damping, grid, o.fmin_hz, fmax);
   grid.insert(grid.end(), resonances.begin(), resonances.end());
   std::sort(grid.begin(), grid.end());
-  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
   std::vector<MatrixXcd> matrices;
   matrices.reserve(grid.size());
   for (const double f : grid) matrices.push_back(ev.matrix(f));
