@@ -77,6 +77,7 @@ json run_mu(const MuTask& task, const jobs::ProgressCallback& progress, const jo
   mu::MuSweepOptions o;
   o.points = task.grid;
   o.refine = task.refine;
+  o.lower.dither = task.dither;
   if (p.study) o.fmin_hz = p.study->fmin_hz, o.fmax_hz = p.study->fmax_hz;
   if (task.fmin_hz > 0) o.fmin_hz = task.fmin_hz;
   if (task.fmax_hz > 0) o.fmax_hz = task.fmax_hz;

@@ -34,6 +34,7 @@ struct MuTask {
   int grid = 1000;
   double fmin_hz = 0, fmax_hz = 0;  ///< 0: the engine's defaults (appendix C: 1e-4 … 0.5 Hz)
   bool refine = true;
+  double dither = 0;  ///< mu::LowerBoundOptions::dither, `mu --dither` (0: off)
 };
 
 /// The N11 system and block structure of a task, as the CLI forms them; InvalidInput naming the blocks or the

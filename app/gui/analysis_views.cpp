@@ -39,6 +39,11 @@ QString mu_text(const json& r) {
   t += c.exact_margin ? QString("; exact real-parameter margin %1 (pole on the boundary at %2 Hz)")
                             .arg(number(*c.exact_margin), number(r.value("exact_crossing_frequency_hz", 0.0)))
                       : QString("; exact margin not computed (more than two or non-real blocks)");
+  if (r.contains("dither"))  // a bound of the dithered μ, which may exceed the real μ's upper bound
+    t += QString("\nDithered by %1 (real δ → δ + εγ, γ complex; a bound of that μ, not of the real one): "
+                 "μ_dithered ≥ %2 at %3 Hz")
+             .arg(number(r["dither"].get<double>()), number(r.value("mu_dithered_lower_peak", 0.0)),
+                  number(r.value("dithered_lower_peak_frequency_hz", 0.0)));
   const json& v = r.value("verification", json::object());
   t += QString("\nWorst perturbation at %1 Hz puts a pole %2.")
            .arg(number(v.value("frequency_hz", 0.0)))

@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -36,8 +37,8 @@ double frequency_of(const QLineEdit* edit, const char* field) {
 MuPanel::MuPanel(ProjectModel* project, QWidget* parent)
     : QWidget(parent), project_(project), source_(new QComboBox), controller_(new QComboBox), file_(new QLineEdit),
       blocks_(new QLineEdit("r1")), fmin_(new QLineEdit), fmax_(new QLineEdit), browse_(new QPushButton("\u2026")),
-      grid_(new QSpinBox), refine_(new QCheckBox("Search between grid points")), problems_(new_problem_label()),
-      run_(new QPushButton("Run")) {
+      grid_(new QSpinBox), refine_(new QCheckBox("Search between grid points")), dither_(new QDoubleSpinBox),
+      problems_(new_problem_label()), run_(new QPushButton("Run")) {
   source_->setToolTip("The uncertain loop: the reference's appendix C study, a model file or a model of the project "
                       "(its first inputs and outputs are the uncertainty channels)");
   file_->setPlaceholderText("state-space model file (.json)");
@@ -51,6 +52,11 @@ MuPanel::MuPanel(ProjectModel* project, QWidget* parent)
   fmax_->setToolTip("Highest grid frequency [Hz] (default 1 kHz; clipped to Nyquist for a discrete model)");
   refine_->setChecked(true);
   refine_->setToolTip("Find real-μ spikes and the peak between grid points");
+  dither_->setRange(0, 1), dither_->setDecimals(3), dither_->setSingleStep(0.01);
+  dither_->setSpecialValueText("off");
+  dither_->setToolTip("Complex dithering ε of the real blocks (section 5.2.1; the reference's 5 % complex part is "
+                      "0.05): each real δ also gets a complex part εγ. The dithered lower bound is reported apart "
+                      "(it bounds the dithered μ, not the real one) and only seeds the real search; 0: off");
   run_->setToolTip("Run the μ sweep as a job: the bounds, the margin and the exact margin open in a view");
   auto* file = new QHBoxLayout;
   file->addWidget(file_, 1);
@@ -64,6 +70,7 @@ MuPanel::MuPanel(ProjectModel* project, QWidget* parent)
   form->addRow("Lowest frequency [Hz]", fmin_);
   form->addRow("Highest frequency [Hz]", fmax_);
   form->addRow(refine_);
+  form->addRow("Dither", dither_);
   form->addRow(problems_);
   form->addRow(run_);
   connect(browse_, &QPushButton::clicked, this, [this] {
@@ -73,6 +80,7 @@ MuPanel::MuPanel(ProjectModel* project, QWidget* parent)
   for (QLineEdit* e : {file_, blocks_, fmin_, fmax_}) connect(e, &QLineEdit::textChanged, this, &MuPanel::check);
   for (QComboBox* c : {source_, controller_})
     connect(c, qOverload<int>(&QComboBox::currentIndexChanged), this, &MuPanel::check);
+  connect(dither_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &MuPanel::check);
   connect(run_, &QPushButton::clicked, this, [this] { Q_EMIT run_requested(task()); });
   connect(project_, &QStandardItemModel::rowsInserted, this, &MuPanel::list_models);
   connect(project_, &QStandardItemModel::rowsRemoved, this, &MuPanel::list_models);
@@ -106,6 +114,7 @@ MuTask MuPanel::task() const {
   t.blocks = blocks_->text().toStdString();
   t.grid = grid_->value();
   t.refine = refine_->isChecked();
+  t.dither = dither_->value();
   t.fmin_hz = frequency_of(fmin_, "Lowest frequency");
   t.fmax_hz = frequency_of(fmax_, "Highest frequency");
   require(t.fmin_hz == 0 || t.fmax_hz == 0 || t.fmin_hz < t.fmax_hz, "Highest frequency", "must lie above the lowest");
@@ -140,10 +149,12 @@ void MuPanel::check() {
     const MuTask t = task();
     if (!t.appendix_c) {
       try {
-        mu_problem(t);
+        const MuProblem p = mu_problem(t);
+        require(t.dither == 0 || p.blocks.has_real_blocks(), "Dither",
+                "the structure " + p.blocks.text() + " has no real block to dither");
       } catch (const InvalidInput& e) {
         problem = QString::fromUtf8(e.what());
-        if (!problem.startsWith("Model")) problem = "Blocks: " + problem;
+        if (!problem.startsWith("Model") && !problem.startsWith("Dither")) problem = "Blocks: " + problem;
       } catch (const std::exception& e) {  // the plant and controller do not close (lti::lft_lower)
         problem = QString("Controller: %1").arg(QString::fromUtf8(e.what()));
       }
@@ -156,6 +167,7 @@ void MuPanel::check() {
   mark_field(blocks_, problem.startsWith("Blocks"));
   mark_field(fmin_, problem.startsWith("Lowest"));
   mark_field(fmax_, problem.startsWith("Highest"));
+  mark_field(dither_, problem.startsWith("Dither"));
   run_->setEnabled(problem.isEmpty());
 }
 

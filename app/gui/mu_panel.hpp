@@ -2,7 +2,8 @@
 // MuPanel (Analysis → μ analysis…): what `ambstudio-cli mu` is given — the bundled study of appendix C, or an
 // N11 system (a project model, or a model file) with its block structure, optionally a generalized plant
 // closed with a controller (a project model) on its last channels; the grid (log-spaced points, the lowest and
-// highest frequency) and whether to refine between grid points. The blocks are checked against the model as
+// highest frequency), whether to refine between grid points and the complex dithering of the real blocks
+// (`mu --dither`, section 5.2.1). The blocks are checked against the model as
 // the user types (mu::BlockStructure::parse and require_fits); Run hands the task to the window, which runs
 // the sweep as a job (engine/mu, reference appendix C and chapter 5).
 #include <QWidget>
@@ -11,6 +12,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -38,6 +40,7 @@ class MuPanel : public QWidget {
   QLineEdit* fmin_edit() const { return fmin_; }
   QLineEdit* fmax_edit() const { return fmax_; }
   QCheckBox* refine_box() const { return refine_; }
+  QDoubleSpinBox* dither_box() const { return dither_; }
   QPushButton* run_button() const { return run_; }
   QString problems_text() const;
 
@@ -52,6 +55,7 @@ class MuPanel : public QWidget {
   QPushButton* browse_;
   QSpinBox* grid_;
   QCheckBox* refine_;
+  QDoubleSpinBox* dither_;
   QLabel* problems_;
   QPushButton* run_;
 };

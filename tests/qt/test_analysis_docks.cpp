@@ -162,6 +162,25 @@ TEST(MuPanel, RunsTheAppendixCStudyAsAJobWithTheEnginesNumbers) {
   EXPECT_TRUE(view->text().contains("exact real-parameter margin")) << view->text().toStdString();
   EXPECT_TRUE(view->text().contains("K may vary")) << view->text().toStdString();
   EXPECT_EQ(view->figure_plots().size(), 1u);
+
+  // Dithered by the reference's 5 %: the dock's dithered and real bounds are mu_sweep's with the same ε.
+  panel->dither_box()->setValue(0.05);
+  panel->run_button()->click();
+  const auto both = analyses_after_jobs(w);
+  ASSERT_EQ(both.size(), 2u) << w.log_text().toStdString();
+  const nlohmann::json& d = w.project()->entry(both[1])->summary;
+  o.lower.dither = 0.05;
+  const mu::MuSweep dithered = mu::mu_sweep(study.M, study.blocks, o);
+  EXPECT_EQ(d.value("dither", 0.0), 0.05);
+  EXPECT_EQ(d.value("mu_dithered_lower_peak", 0.0), dithered.peak_dithered_lower);
+  EXPECT_EQ(d.value("dithered_lower_peak_frequency_hz", 0.0), dithered.peak_dithered_lower_frequency_hz);
+  EXPECT_EQ(d.value("mu_upper_peak", 0.0), dithered.peak_upper);
+  EXPECT_EQ(d.value("mu_lower_peak", 0.0), dithered.peak_lower);
+  // At DC M is real (−1): the dithered μ there is 1 + ε exactly (engine/mu/README.md), a floor for the peak.
+  EXPECT_GE(dithered.peak_dithered_lower, 1.05 * (1 - 1e-9));
+  auto* dithered_view = qobject_cast<gui::MuView*>(w.workspace()->current_view());
+  ASSERT_NE(dithered_view, nullptr);
+  EXPECT_TRUE(dithered_view->text().contains("Dithered by 0.05")) << dithered_view->text().toStdString();
 }
 
 // The model must read and the blocks must parse and fit it; each problem is named and Run is off.
@@ -183,6 +202,10 @@ TEST(MuPanel, BadInputDisablesRunWithANamedProblem) {
   EXPECT_TRUE(panel->problems_text().startsWith("Blocks")) << panel->problems_text().toStdString();
   panel->blocks_edit()->setText("r1,q2");
   EXPECT_TRUE(panel->problems_text().startsWith("Blocks")) << panel->problems_text().toStdString();
+  panel->blocks_edit()->setText("c2");
+  panel->dither_box()->setValue(0.05);  // dithering needs a real block
+  EXPECT_FALSE(panel->run_button()->isEnabled());
+  EXPECT_TRUE(panel->problems_text().startsWith("Dither")) << panel->problems_text().toStdString();
   panel->blocks_edit()->setText("r2");
   EXPECT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   panel->fmin_edit()->setText("abc");
