@@ -11,6 +11,7 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "widgets/plot_style.hpp"
 
@@ -28,6 +29,13 @@ QwtPlotMarker* level(QwtPlot* plot, double y, const QString& label, const QPen& 
   m->setLabelAlignment(Qt::AlignRight | Qt::AlignTop);
   m->attach(plot);
   return m;
+}
+
+// The sweep's frequency range widened by 1.5 % of its width on the log axis at each end (about 14 px of a
+// 1,000 px figure), so a peak at the first or last point (DC, Nyquist) shows its whole marker.
+std::pair<double, double> padded_range(double lo, double hi) {
+  const double pad = std::pow(hi / lo, 0.015);
+  return {lo / pad, hi * pad};
 }
 
 }  // namespace
@@ -90,7 +98,8 @@ void MuPlot::set_curves(const mu::MuCurves& c) {
   double top = 1.0;
   for (double u : c.upper) top = std::max(top, u);
   plot_->setAxisScale(QwtPlot::yLeft, 0.0, 1.15 * top);
-  interaction_->set_home(QwtPlot::xBottom, f.front(), f.back());
+  const auto [f_lo, f_hi] = padded_range(f.front(), f.back());
+  interaction_->set_home(QwtPlot::xBottom, f_lo, f_hi);
   interaction_->set_home(QwtPlot::yLeft, 0.0, 1.15 * top);
   plot_->setTitle(QString("Structured singular value \u03bc (blocks %1)").arg(QString::fromStdString(c.blocks)));
   plot_->replot();

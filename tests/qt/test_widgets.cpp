@@ -7,11 +7,13 @@
 #include <qwt_plot.h>
 #include <qwt_plot_canvas.h>
 #include <qwt_plot_curve.h>
+#include <qwt_plot_marker.h>
 #include <qwt_plot_picker.h>
 #include <qwt_plot_zoomer.h>
 #include <qwt_scale_draw.h>
 #include <qwt_scale_map.h>
 #include <qwt_scale_widget.h>
+#include <qwt_symbol.h>
 #include <qwt_text.h>
 
 #include <GL/gl.h>
@@ -34,6 +36,7 @@
 #include "widgets/bode_plot.hpp"
 #include "widgets/figure_export.hpp"
 #include "widgets/monte_carlo_plot.hpp"
+#include "widgets/mu_plot.hpp"
 #include "widgets/offscreen_gl.hpp"
 #include "widgets/plot_interaction.hpp"
 #include "widgets/time_series_plot.hpp"
@@ -516,5 +519,30 @@ TEST(MonteCarloPlot, DrawsEveryTrialByOutcomeAndTheEstimateEndsAtTheStudysValue)
     const auto* c = static_cast<const QwtPlotCurve*>(item);
     const bool unstable = c->title().text().startsWith("unstable");
     for (size_t k = 0; k < c->dataSize(); ++k) EXPECT_EQ(-1 + 2 * c->sample(int(k)).x() + c->sample(int(k)).y() >= 0, unstable);
+  }
+}
+
+// A μ peak at either end of the sweep (at DC, drawn at the lowest positive frequency, or at Nyquist, the last
+// point): the peak's marker, a 10 px diamond with a 1 px pen, stays whole inside the canvas, its centre at
+// least half its width plus the pen from the edge.
+TEST(MuPlot, PeakMarkerAtEitherEndOfTheSweepStaysInsideTheCanvas) {
+  for (const bool at_dc : {true, false}) {
+    mu::MuCurves c;
+    c.frequency_hz = {0, 1, 10, 100, 500};
+    c.upper = at_dc ? std::vector<double>{0.8, 0.5, 0.2, 0.1, 0.1} : std::vector<double>{0.1, 0.1, 0.2, 0.5, 0.8};
+    c.lower = c.upper;
+    c.peak_upper = 0.8, c.peak_frequency_hz = at_dc ? 0 : 500, c.margin = 1.25;
+    widgets::MuPlot plot;
+    show_at(plot, 1000, 700);
+    plot.set_curves(c);
+    const QwtPlotMarker* peak = nullptr;
+    for (const QwtPlotItem* item : plot.plot()->itemList(QwtPlotItem::Rtti_PlotMarker))
+      if (static_cast<const QwtPlotMarker*>(item)->symbol()) peak = static_cast<const QwtPlotMarker*>(item);
+    ASSERT_NE(peak, nullptr);
+    EXPECT_EQ(peak->xValue(), at_dc ? 1.0 : 500.0);
+    const QwtScaleMap map = plot.plot()->canvasMap(QwtPlot::xBottom);
+    const double x = map.transform(peak->xValue()), half = 0.5 * peak->symbol()->size().width() + 1;
+    EXPECT_GE(x - std::min(map.p1(), map.p2()), half) << (at_dc ? "DC" : "Nyquist");
+    EXPECT_GE(std::max(map.p1(), map.p2()) - x, half) << (at_dc ? "DC" : "Nyquist");
   }
 }
