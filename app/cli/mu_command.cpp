@@ -187,8 +187,12 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   if (a.dither > 0)
     t << "  dithered by " << a.dither << " (real δ → δ + εγ, γ complex; a bound of that μ, not of the real one): μ_dithered ≥ "
       << s.peak_dithered_lower << " at " << s.peak_dithered_lower_frequency_hz << " Hz\n";
-  t << "  worst perturbation at " << s.verification.frequency_hz << " Hz puts a pole "
-    << (s.verification.verified ? "on the stability boundary" : "off the boundary (not verified)") << "\n";
+  if (s.verification.well_posed)
+    t << "  worst perturbation at " << s.verification.frequency_hz << " Hz puts a pole "
+      << (s.verification.verified ? "on the stability boundary" : "off the boundary (not verified)") << "\n";
+  else
+    t << "  worst perturbation at " << s.verification.frequency_hz
+      << " Hz makes the loop ill-posed (I − DΔ singular): it destabilises at every frequency\n";
   for (const auto& w : s.warnings) t << "  warning: " << w << "\n";
   if (p.study) {
     r.summary["benchmark"] = p.study->name;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "discrepancy/discrepancy_analysis.hpp"
 
 namespace ambstudio::reports {
@@ -152,12 +153,6 @@ std::string list(const std::vector<std::string>& items) {
   std::string s = "<ul>";
   for (const std::string& i : items) s += std::string("<li>") + html_escape(i) + "</li>";
   return s + "</ul>";
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
 }
 
 std::string unit_suffix(const std::string& unit) { return unit.empty() ? std::string() : " " + unit; }

@@ -6,6 +6,7 @@
 
 #include "amb/simulator.hpp"
 #include "core/errors.hpp"
+#include "core/message_text.hpp"
 #include "ident/identification_data.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_text.hpp"
@@ -38,12 +39,6 @@ double linear_term(const discrepancy::Polynomial& p, bool& dropped) {
   if (p.size() == 0) return 1.0;
   for (Index k = 1; k < p.size(); ++k) dropped = dropped || p(k) != 0;
   return p(0);
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string t;
-  for (const std::string& s : v) t += (t.empty() ? "" : ", ") + s;
-  return t;
 }
 
 DiscrepancyRun run_simulator_variant(const DiscrepancyTask& task, const jobs::ProgressCallback& progress,

@@ -224,10 +224,11 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
     std::vector<std::shared_ptr<ProjectEntry>> entries;
     for (const auto& s : r.subsystems)
       entries.push_back(model_entry(name + " " + QString::fromStdString(s.name), what, s.result.model.plant, ident::summary_to_json(s.result)));
+    const pipeline::AmbLoopModels loop = pipeline::loop_models(r, system);
     if (!task.vary.empty() && r.stable) {
       const pipeline::PidGains gains = pipeline::PidGains::of(system);
       const pipeline::ControllerUncertaintyStudy u = pipeline::controller_uncertainty_study(
-          pipeline::loop_models(r, system), gains, validate::parse_variations(task.vary), name.toStdString() + " " + task.vary, cancel);
+          loop, gains, validate::parse_variations(task.vary), name.toStdString() + " " + task.vary, cancel);
       summary["controller_uncertainty"] = pipeline::study_summary(u);
       summary["controller_uncertainty"]["vary"] = task.vary;
       entries.push_back(model_entry(name + " uncertain loop", what, u.loop.M, summary["controller_uncertainty"]));
@@ -238,7 +239,7 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       pipeline::DynamicUncertaintyOptions d;
       d.subsystem = pipeline::uncertain_subsystem_from_string(task.dynamic);
       d.cancel = cancel, d.progress = progress;
-      const pipeline::DynamicUncertaintyStudy u = pipeline::dynamic_uncertainty_study(system, pipeline::loop_models(r, system), d);
+      const pipeline::DynamicUncertaintyStudy u = pipeline::dynamic_uncertainty_study(system, loop, d);
       summary["dynamic_uncertainty"] = pipeline::summary_to_json(u);
       const QString label = name + " dynamic " + QString::fromStdString(task.dynamic);
       for (const auto& c : u.channels) {  // the ETFE against both fitters' weights, as the weights dock shows them
@@ -254,7 +255,7 @@ int MainWindow::run_amb_chain(const AmbChainTask& task) {
       entries.push_back(model_entry(label + " loop", what, u.M, summary["dynamic_uncertainty"]));
       entries.push_back(model_entry(label + " loop N11", what, u.n11(), summary["dynamic_uncertainty"]));
       entries.push_back(analysis_entry("\u03bc " + label, what, u.mu));
-      const pipeline::AugmentedSweep sweep = pipeline::augmented_sweep(system, pipeline::loop_models(r, system), u, {}, cancel);
+      const pipeline::AugmentedSweep sweep = pipeline::augmented_sweep(system, loop, u, {}, cancel);
       summary["augmented_sweep"] = pipeline::summary_to_json(sweep);  // figure 4.9: the weights with Δ = 1 on a sine sweep
       entries.push_back(data_entry(label + " augmented sweep", QString::fromStdString(sweep.description), sweep.record, {"ref_x", "ref_y"},
                                    {"x", "y", "x_nominal", "y_nominal", "x_augmented", "y_augmented"}));

@@ -30,6 +30,15 @@ std::string format_number(double v, int digits) {
   return text;
 }
 
+std::string joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const std::string& item : items) {
+    if (!s.empty()) s.append(", ");
+    s.append(item);
+  }
+  return s;
+}
+
 bool is_valid_utf8(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = sequence_length(text, i);

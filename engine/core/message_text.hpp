@@ -4,11 +4,15 @@
 // nothing else.
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ambstudio {
 
 /// `v` with `digits` significant digits (printf's %g): "0.2", "1e+308", "-3", "inf", "nan".
 std::string format_number(double v, int digits = 6);
+
+/// The items separated by ", " (a list of names in a message): "a, b, c"; "" for none.
+std::string joined(const std::vector<std::string>& items);
 
 /// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
 bool is_valid_utf8(std::string_view text);

@@ -55,7 +55,8 @@ nlohmann::json sweep_json(const MuSweep& s, const BlockStructure& blocks, const 
   j["verification"] = {{"frequency_hz", s.verification.frequency_hz},
                        {"nearest_pole", {s.verification.nearest_pole.real(), s.verification.nearest_pole.imag()}},
                        {"distance", finite_or_null(s.verification.distance)},
-                       {"verified", s.verification.verified}};
+                       {"verified", s.verification.verified},
+                       {"well_posed", s.verification.well_posed}};
   j["warnings"] = s.warnings;
   if (s.dither > 0) {  // section 5.2.1: bounds of the dithered μ, apart from the real μ's
     std::vector<double> dithered;

@@ -311,6 +311,10 @@ PeakVerification verify(const lti::StateSpace& M, const MatrixXcd& Delta, double
   v.frequency_hz = f_hz;
   const double w = 2 * M_PI * f_hz;
   v.boundary_point = M.is_discrete() ? std::polar(1.0, w * M.Ts()) : cd(0, w);
+  if (!well_posed(M, Delta)) {  // det(I − M(s)Δ) has no finite solution set: Δ destabilises at every s
+    v.well_posed = false, v.verified = true, v.distance = 0, v.nearest_pole = v.boundary_point;
+    return v;
+  }
   const auto poles = closed_loop_poles(M, Delta);
   v.distance = std::numeric_limits<double>::infinity();
   for (const cd p : poles) {
@@ -323,12 +327,17 @@ PeakVerification verify(const lti::StateSpace& M, const MatrixXcd& Delta, double
 
 }  // namespace
 
-std::vector<std::complex<double>> closed_loop_poles(const lti::StateSpace& M, const MatrixXcd& Delta) {
+bool well_posed(const lti::StateSpace& M, const MatrixXcd& Delta) {
   require(Delta.rows() == M.num_inputs() && Delta.cols() == M.num_outputs(), "closed_loop_poles",
           "Δ must have as many rows as M has inputs and as many columns as M has outputs");
   const MatrixXcd I = MatrixXcd::Identity(M.num_outputs(), M.num_outputs());
+  return std::abs(Eigen::PartialPivLU<MatrixXcd>(I - M.D().cast<cd>() * Delta).determinant()) > 1e-14;
+}
+
+std::vector<std::complex<double>> closed_loop_poles(const lti::StateSpace& M, const MatrixXcd& Delta) {
+  if (!well_posed(M, Delta)) throw NumericalFailure("closed_loop_poles: I − D Δ is singular (the loop is not well posed)");
+  const MatrixXcd I = MatrixXcd::Identity(M.num_outputs(), M.num_outputs());
   const Eigen::PartialPivLU<MatrixXcd> lu(I - M.D().cast<cd>() * Delta);
-  if (!(std::abs(lu.determinant()) > 1e-14)) throw NumericalFailure("closed_loop_poles: I − D Δ is singular (the loop is not well posed)");
   if (M.num_states() == 0) return {};
   const MatrixXcd A = M.A().cast<cd>() + M.B().cast<cd>() * Delta * lu.solve(M.C().cast<cd>());
   Eigen::ComplexEigenSolver<MatrixXcd> eig(A, false);

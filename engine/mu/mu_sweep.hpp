@@ -65,7 +65,10 @@ struct PeakVerification {
   std::complex<double> boundary_point;  ///< j2πf (continuous) or e^{j2πfTs} (discrete)
   std::complex<double> nearest_pole;    ///< of the loop closed with Δ
   double distance = 0;                  ///< |pole − boundary point| / (1 + |boundary point|)
-  bool verified = false;                ///< distance ≤ 1e-6
+  bool verified = false;                ///< distance ≤ 1e-6, or the loop is not well posed
+  /// false: I − DΔ is singular, so the loop closed with Δ has no solution at any frequency (M's feedthrough
+  /// carries the peak, e.g. a static channel); Δ then destabilises, and verified is set.
+  bool well_posed = true;
 };
 
 struct MuSweep {
@@ -86,6 +89,9 @@ struct MuSweep {
 /// Throws InvalidInput when the structure does not fit M's channels or the grid is bad, and
 /// NumericalFailure when M itself is unstable (the nominal loop must be stable for μ to mean anything).
 MuSweep mu_sweep(const lti::StateSpace& M, const BlockStructure& structure, const MuSweepOptions& options = {});
+
+/// Whether the loop of M closed with a constant Δ is well posed: |det(I − D Δ)| > 1e-14.
+bool well_posed(const lti::StateSpace& M, const Eigen::MatrixXcd& Delta);
 
 /// The poles of M closed with a constant (complex) Δ: eig(A + B Δ (I − D Δ)⁻¹ C). Throws NumericalFailure
 /// if I − D Δ is singular (the loop is not well posed).

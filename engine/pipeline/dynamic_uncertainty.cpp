@@ -167,6 +167,15 @@ const char* to_string(UncertainSubsystem s) {
   return "?";
 }
 
+const char* label(UncertainSubsystem s) {
+  switch (s) {
+    case UncertainSubsystem::Amplifier: return "power amplifier";
+    case UncertainSubsystem::Plant: return "AMB plant";
+    case UncertainSubsystem::SelfSensing: return "DCM self-sensing module";
+  }
+  return "?";
+}
+
 const char* to_string(MismatchModel m) {
   switch (m) {
     case MismatchModel::Additive: return "additive";
@@ -297,10 +306,7 @@ DynamicUncertaintyStudy dynamic_uncertainty_study(const amb::SystemParameters& s
   s.scale_factor = peak > 0 ? 1 / peak : INFINITY;
   s.band_f0_hz = lines.front(), s.band_f1_hz = lines.back();
   in_band_peak(s);
-  const char* label = o.subsystem == UncertainSubsystem::Plant       ? "AMB plant"
-                      : o.subsystem == UncertainSubsystem::Amplifier ? "power amplifier"
-                                                                     : "DCM self-sensing module";
-  s.description = std::string("additive dynamic uncertainty in the ") + label + " (sections 4.4.2, 5.3): " + excitation + "; " +
+  s.description = std::string("additive dynamic uncertainty in the ") + label(o.subsystem) + " (sections 4.4.2, 5.3): " + excitation + "; " +
                   std::to_string(s.channels.size()) + " channels, weights by " + uncertainty::to_string(o.fit.method);
   s.mu["source"] = s.description;
   report(1, "done");

@@ -30,6 +30,8 @@ enum class UncertainSubsystem { Amplifier, Plant, SelfSensing };
 /// "amplifier", "plant", "self_sensing"; InvalidInput naming the text and the choices otherwise.
 UncertainSubsystem uncertain_subsystem_from_string(const std::string& text);
 const char* to_string(UncertainSubsystem subsystem);
+/// Its name in prose: "power amplifier", "AMB plant", "DCM self-sensing module".
+const char* label(UncertainSubsystem subsystem);
 
 /// The six models of table 4.1, in its order.
 enum class MismatchModel {

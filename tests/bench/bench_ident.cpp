@@ -61,6 +61,15 @@ void N4sid100kSamples4x2Order9(benchmark::State& state) {
 }
 BENCHMARK(N4sid100kSamples4x2Order9)->Unit(benchmark::kMillisecond);
 
+// The same with the Hankel factor by QR (the route for ill-conditioned data; SubspaceOptions).
+void N4sidQr100kSamples4x2Order9(benchmark::State& state) {
+  const Data& d = data();
+  ident::SubspaceOptions o = order9();
+  o.cholesky_max_condition = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ident::subspace_identify(d.u, d.y, 1.0, o));
+}
+BENCHMARK(N4sidQr100kSamples4x2Order9)->Unit(benchmark::kMillisecond);
+
 void PemAfterN4sid100kSamples4x2Order9(benchmark::State& state) {
   const Data& d = data();
   const ident::SubspaceResult start = ident::subspace_identify(d.u, d.y, 1.0, order9());

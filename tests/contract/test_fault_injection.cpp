@@ -8,6 +8,7 @@
 
 #include <random>
 #include <regex>
+#include <set>
 
 #include "harness.hpp"
 #include "io/time_series.hpp"
@@ -74,11 +75,14 @@ bool complete(Kind kind, const std::string& candidate, const std::string& refere
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-// The reference output of a writer, made once without any fault.
+// The reference output of a writer, made once per test run without any fault (not taken from an earlier run's
+// scratch directory: that one may come from an older CLI, whose last digits may differ).
 std::string reference_of(const Writer& w, const std::string& group) {
+  static std::set<std::string> made;
   const std::string dir = dir_of(group, w.name + "/reference");
   const std::string path = dir + "/" + w.out;
-  if (!read_file(path).empty()) return path;
+  if (made.count(path) && !read_file(path).empty()) return path;
+  made.insert(path);
   fresh_dir(dir);
   put_inputs(dir);
   const RunResult r = run_cli(spec_for(w, dir));

@@ -242,6 +242,22 @@ TEST(MuSweep, LightlyDampedModeBetweenGridPoints) {
   EXPECT_NEAR(mu_sweep(M, BlockStructure::parse("c1,c1"), o).peak_upper / peak, 1.0 / 20, 1e-9);
 }
 
+// Reference: closed form. M = diag(m(s), 2) with m = 1/(s + 1) and two complex scalar blocks: μ(M(jω)) =
+// max(|m(jω)|, 2) = 2 at every frequency, carried by the static channel, whose worst δ = 1/2 makes I − DΔ
+// singular: the loop closed with it is not well posed, which destabilises it at every frequency. The sweep
+// threw "I − D Δ is singular" from its verification before; it must report the peak and say so.
+TEST(MuSweep, APeakInTheFeedthroughIsReportedAsAnIllPosedLoop) {
+  const lti::StateSpace M((Eigen::MatrixXd(1, 1) << -1).finished(), (Eigen::MatrixXd(1, 2) << 1, 0).finished(),
+                          (Eigen::MatrixXd(2, 1) << 1, 0).finished(), (Eigen::MatrixXd(2, 2) << 0, 0, 0, 2).finished(), 0);
+  const MuSweep s = mu_sweep(M, BlockStructure::parse("c1,c1"), {});
+  EXPECT_NEAR(s.peak_upper, 2, 1e-9);
+  EXPECT_NEAR(s.peak_lower, 2, 1e-9);
+  EXPECT_FALSE(s.verification.well_posed);
+  EXPECT_TRUE(s.verification.verified);
+  EXPECT_FALSE(well_posed(M, s.worst_perturbation));
+  EXPECT_THROW(closed_loop_poles(M, s.worst_perturbation), NumericalFailure);
+}
+
 // The same on the unit circle: m = 1/((z − p)(z − p̄)), p = r e^{jθ}. |m(e^{jΩ})|⁻² = (1 + r² − 2r cos(Ω − θ))
 // (1 + r² − 2r cos(Ω + θ)) is a quadratic in cos Ω whose minimum sin²θ (1 − r²)² gives the closed form peak
 // 1/(sin θ (1 − r²)) at cos Ω = (1 + r²) cos θ/(2r). r = 1 − 5e-5 at θ ≈ 0.5 is ζ ≈ 1e-4 (−ln r/θ).
