@@ -73,6 +73,13 @@ void MuPlot::set_curves(const mu::MuCurves& c) {
   lower->setSamples(f.data(), c.lower.data(), int(f.size()));
   lower->setRenderHint(QwtPlotItem::RenderAntialiased);
   lower->attach(plot_);
+  if (!c.dithered_lower.empty()) {  // a bound of the dithered μ, not of the real one: drawn apart, dotted
+    auto* dithered = new QwtPlotCurve(QString("dithered lower bound (ε = %1)").arg(c.dither, 0, 'g', 3));
+    dithered->setPen(QPen(curve_colour(3), 1.4, Qt::DotLine));
+    dithered->setSamples(f.data(), c.dithered_lower.data(), int(f.size()));
+    dithered->setRenderHint(QwtPlotItem::RenderAntialiased);
+    dithered->attach(plot_);
+  }
 
   // The exact margin's level hides μ = 1's label where the two (nearly) coincide, as they should.
   const bool exact_at_one = c.exact_margin && *c.exact_margin > 0 && std::abs(1.0 / *c.exact_margin - 1.0) < 0.03;
@@ -97,6 +104,7 @@ void MuPlot::set_curves(const mu::MuCurves& c) {
 
   double top = 1.0;
   for (double u : c.upper) top = std::max(top, u);
+  for (double d : c.dithered_lower) top = std::max(top, d);
   plot_->setAxisScale(QwtPlot::yLeft, 0.0, 1.15 * top);
   const auto [f_lo, f_hi] = padded_range(f.front(), f.back());
   interaction_->set_home(QwtPlot::xBottom, f_lo, f_hi);

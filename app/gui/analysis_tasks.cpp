@@ -227,7 +227,7 @@ json analysis_properties(const json& result) {
     return validate::summary_to_json(validate::result_from_json(result, "result"));
   if (result.value("format", "") == discrepancy::kReportFormat) return reports::discrepancy_summary(result);
   json j = result;
-  for (const char* key : {"frequency_hz", "upper", "lower", "refined", "magnitude", "worst_perturbation"}) j.erase(key);
+  for (const char* key : {"frequency_hz", "upper", "lower", "dithered_lower", "refined", "magnitude", "worst_perturbation"}) j.erase(key);
   return j;
 }
 

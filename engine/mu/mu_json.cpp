@@ -94,6 +94,11 @@ MuCurves read_mu_curves(const nlohmann::json& j, const std::string& where) {
   c.lower = numbers(j, "lower", where);
   require(c.upper.size() == c.frequency_hz.size() && c.lower.size() == c.frequency_hz.size() && !c.upper.empty(), where,
           "expected 'frequency_hz', 'upper' and 'lower' of one nonzero length");
+  if (j.contains("dithered_lower")) {
+    c.dithered_lower = numbers(j, "dithered_lower", where);
+    require(c.dithered_lower.size() == c.frequency_hz.size(), where, "expected 'dithered_lower' as long as 'frequency_hz'");
+    c.dither = j.value("dither", 0.0);
+  }
   c.peak_upper = j.value("mu_upper_peak", 0.0);
   c.peak_frequency_hz = j.value("peak_frequency_hz", 0.0);
   c.margin = j["margin"].is_number() ? j["margin"].get<double>() : 0.0;

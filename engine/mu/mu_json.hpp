@@ -23,6 +23,9 @@ nlohmann::json mu_study_json(const lti::StateSpace& M, const BlockStructure& blo
 /// The parts a figure needs, read back with checks (InvalidInput naming the field).
 struct MuCurves {
   std::vector<double> frequency_hz, upper, lower;
+  /// With dithering (section 5.2.1; empty otherwise): the dithered μ's lower bound per frequency, and ε.
+  std::vector<double> dithered_lower;
+  double dither = 0;
   double peak_upper = 0, peak_frequency_hz = 0, margin = 0;
   std::optional<double> exact_margin;
   std::string blocks;

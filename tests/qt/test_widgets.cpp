@@ -525,6 +525,29 @@ TEST(MonteCarloPlot, DrawsEveryTrialByOutcomeAndTheEstimateEndsAtTheStudysValue)
 // A μ peak at either end of the sweep (at DC, drawn at the lowest positive frequency, or at Nyquist, the last
 // point): the peak's marker, a 10 px diamond with a 1 px pen, stays whole inside the canvas, its centre at
 // least half its width plus the pen from the edge.
+// Reference: the μ file's own numbers. A dithered study's curve (mu --dither) is drawn beside the real bounds,
+// named with its ε, sample for sample, and the axis makes room for it (the dithered μ exceeds the real one).
+TEST(MuPlot, DrawsTheDitheredLowerBoundApart) {
+  mu::MuCurves c;
+  c.frequency_hz = {0, 1, 10, 100};
+  c.upper = {1.0, 0.6, 0.3, 0.1};
+  c.lower = {1.0, 0.5, 0.3, 0.1};
+  c.dithered_lower = {1.06, 0.7, 0.35, 0.12};
+  c.dither = 0.05;
+  c.peak_upper = 1.0, c.margin = 1.0;
+  widgets::MuPlot plot;
+  show_at(plot, 900, 600);
+  plot.set_curves(c);
+  const QwtPlotCurve* dithered = nullptr;
+  for (const QwtPlotItem* item : plot.plot()->itemList(QwtPlotItem::Rtti_PlotCurve))
+    if (item->title().text().startsWith("dithered")) dithered = static_cast<const QwtPlotCurve*>(item);
+  ASSERT_NE(dithered, nullptr);
+  EXPECT_EQ(dithered->title().text(), QString("dithered lower bound (\u03b5 = 0.05)"));
+  ASSERT_EQ(dithered->dataSize(), 4u);
+  for (size_t k = 0; k < 4; ++k) EXPECT_EQ(dithered->sample(k).y(), c.dithered_lower[k]);
+  EXPECT_GE(plot.plot()->axisScaleDiv(QwtPlot::yLeft).upperBound(), 1.06);
+}
+
 TEST(MuPlot, PeakMarkerAtEitherEndOfTheSweepStaysInsideTheCanvas) {
   for (const bool at_dc : {true, false}) {
     mu::MuCurves c;
