@@ -34,6 +34,7 @@ struct MuArgs {
   int grid = 1000;
   double fmin = 0, fmax = 0, frequency = 0;
   double dither = 0;  ///< section 5.2.1's complex dithering of the real blocks (0: off)
+  double resonance_damping = mu::MuSweepOptions().resonance_damping;
   bool no_refine = false;
 };
 
@@ -151,6 +152,7 @@ CommandResult sweep(const Problem& p, const MuArgs& a) {
   mu::MuSweepOptions o;
   o.points = a.grid;
   o.refine = !a.no_refine;
+  o.resonance_damping = a.resonance_damping;
   o.lower.dither = a.dither;
   if (p.study) o.fmin_hz = p.study->fmin_hz, o.fmax_hz = p.study->fmax_hz;
   if (a.fmin > 0) o.fmin_hz = a.fmin;
@@ -262,6 +264,10 @@ void add_mu_command(CLI::App& app, std::function<void(std::function<CommandResul
   auto* freq = cmd->add_option("--frequency", a->frequency, "Evaluate at this one frequency (Hz) instead of a sweep")
                    ->check(finite_in(0, 1e300));
   cmd->add_flag("--no-refine", a->no_refine, "Grid only: no search for real-μ spikes or the peak between grid points");
+  cmd->add_option("--resonance-damping", a->resonance_damping,
+                  "A frequency point at each pole of M damped below this ratio ζ, where a narrow peak can fall between "
+                  "grid points (default 0.05; 0: none)")
+      ->check(finite_in(0, 1e300));
   cmd->add_option("--dither", a->dither,
                   "Complex dithering of the real blocks (section 5.2.1): also bound the μ in which each real δ is δ + εγ, "
                   "γ complex, with this ε (0.05 is the reference's 5 %; default 0: off)")
