@@ -266,6 +266,10 @@ void add_identify_amb_command(CLI::App& app, std::function<void(std::function<Co
       ->check(finite_positive())->capture_default_str();
   cmd->add_option("--position-order", a->position_options.order, "--position-check: the amplifier model's order")
       ->check(CLI::Range(1, 40))->capture_default_str();
+  cmd->add_option("--selection-tolerance", o.selection_tolerance_percent,
+                  "Combinations within this many R² percentage points of the best count as tied; the fewest states win "
+                  "(0: the highest R²)")
+      ->check(finite_in(0, 100))->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the multisines' phases")->check(unsigned_integer())->capture_default_str();
   cmd->callback([a, set_action] { set_action([a] { return run_identify_amb(*a); }); });
 }

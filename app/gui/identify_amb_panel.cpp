@@ -36,6 +36,9 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   multisine_ = spin(0, 100, d.multisine_amplitude_a, " A", 3, "Random-phase multisine, 5–46 Hz, added on x and y (0 = none)");
   duration_ = spin(0.05, 100, d.estimation_duration_s, " s", 2, "The estimation experiment");
   validation_duration_ = spin(0.05, 100, d.validation_duration_s, " s", 2, "Each of the three validation experiments");
+  selection_tolerance_ = spin(0, 100, d.selection_tolerance_percent, " %", 4,
+                              "Candidate combinations whose estimation R² lies within this many points of the best count as "
+                              "tied; the one with the fewest states is kept (0: the highest R²)");
   amplifier_inputs_->addItems({"u_x, u_y, x, y", "u_x, u_y"});
   amplifier_inputs_->setToolTip("Self-sensing: the amplifier model's implicit position inputs (section 3.4)");
   dcm_inputs_->addItems({"i1, y", "i1"});
@@ -57,6 +60,7 @@ AmbChainPanel::AmbChainPanel(QWidget* parent)
   form->addRow("Multisine", multisine_);
   form->addRow("Estimation", duration_);
   form->addRow("Validation", validation_duration_);
+  form->addRow("R² tie within", selection_tolerance_);
   form->addRow("Amplifier inputs", amplifier_inputs_);
   form->addRow("DCM inputs", dcm_inputs_);
   form->addRow("Vary", vary_);
@@ -82,6 +86,7 @@ AmbChainTask AmbChainPanel::task() const {
   o.multisine_amplitude_a = multisine_->value();
   o.estimation_duration_s = duration_->value();
   o.validation_duration_s = validation_duration_->value();
+  o.selection_tolerance_percent = selection_tolerance_->value();
   o.amplifier_position_inputs = amplifier_inputs_->currentIndex() == 0;
   o.self_sensing_position_input = dcm_inputs_->currentIndex() == 0;
   if (!o.self_sensing_position_input) o.self_sensing.focus = ident::PemFocus::Prediction;  // section 5.1.2

@@ -42,6 +42,7 @@ class AmbChainPanel : public QWidget {
   QCheckBox* position_check_box() const { return position_check_; }
   QDoubleSpinBox* duration_box() const { return duration_; }
   QDoubleSpinBox* validation_duration_box() const { return validation_duration_; }
+  QDoubleSpinBox* selection_tolerance_box() const { return selection_tolerance_; }
   QPushButton* run_button() const { return run_; }
   QString problems_text() const;
 
@@ -50,7 +51,7 @@ class AmbChainPanel : public QWidget {
 
  private:
   QComboBox *system_, *amplifier_inputs_, *dcm_inputs_, *dynamic_;
-  QDoubleSpinBox *square_, *multisine_, *duration_, *validation_duration_;
+  QDoubleSpinBox *square_, *multisine_, *duration_, *validation_duration_, *selection_tolerance_;
   QLineEdit* vary_;
   QCheckBox* position_check_;
   QLabel* problems_;

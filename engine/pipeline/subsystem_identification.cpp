@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "amb/position_controller.hpp"
 #include "core/errors.hpp"
@@ -39,6 +40,8 @@ void check_options(const AmbIdentificationOptions& o) {
   require(std::isfinite(o.multisine_f1_hz) && o.multisine_f1_hz > o.multisine_f0_hz, "multisine_f1_hz",
           "expected a band top above multisine_f0_hz");
   require(o.estimation_fraction > 0 && o.estimation_fraction < 1, "estimation_fraction", "expected a share in (0, 1)");
+  require(std::isfinite(o.selection_tolerance_percent) && o.selection_tolerance_percent >= 0, "selection_tolerance_percent",
+          "expected a number of percentage points ≥ 0, got " + format_number(o.selection_tolerance_percent));
 }
 
 SubsystemFit fit_subsystem(const std::string& name, const Strings& inputs, const Strings& outputs, const SubsystemSettings& s,
@@ -157,15 +160,22 @@ AmbLoopModels models_of(const lti::StateSpace& pid, const std::vector<const Subs
   return {pid, fits[0]->result.model.plant, fits[1]->result.model.plant, fits[2]->result.model.plant};
 }
 
-/// Closes the loop for every combination of candidates and keeps the stable one with the highest R² (3.7) of
-/// x and y on the estimation experiment (section 5.1.2: the combination is chosen by the closed loop's
-/// simulation performance; the validation signals a, b, c stay unseen).
+/// Closes the loop for every combination of candidates and keeps a stable one by the R² (3.7) of x and y on the
+/// estimation experiment (section 5.1.2: the combination is chosen by the closed loop's simulation
+/// performance; the validation signals a, b, c stay unseen): the fewest states among those within
+/// `tolerance` percentage points of the best R², then the higher R².
 void select_loop(const lti::StateSpace& pid, const std::vector<std::vector<SubsystemFit>>& fits, const io::TimeSeries& record,
-                 AmbIdentificationResult& r) {
+                 double tolerance, AmbIdentificationResult& r) {
   const Eigen::MatrixXd u = loop_inputs_of_estimation(pid, record, r.self_sensing);
   const Eigen::MatrixXd measured = record.columns({"x", "y"});
-  std::vector<std::size_t> pick(fits.size(), 0), best;
-  double best_r2 = -std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> pick(fits.size(), 0);
+  struct Stable {
+    std::vector<std::size_t> pick;
+    int states;
+    double r2;
+    lti::StateSpace loop;
+  };
+  std::vector<Stable> stable;
   for (;;) {
     CandidateLoop c;
     std::vector<const SubsystemFit*> picked;
@@ -175,7 +185,7 @@ void select_loop(const lti::StateSpace& pid, const std::vector<std::vector<Subsy
       c.stable = lti::is_stable(loop);
       if (c.stable) {
         c.r2 = 100 * stats::r_squared(measured, lti::lsim(loop, u).y);
-        if (*c.r2 > best_r2) best_r2 = *c.r2, best = pick, r.closed_loop = loop;
+        stable.push_back({pick, std::accumulate(c.orders.begin(), c.orders.end(), 0), *c.r2, loop});
       }
     } catch (const NumericalFailure& e) {
       c.note = e.what();
@@ -185,8 +195,18 @@ void select_loop(const lti::StateSpace& pid, const std::vector<std::vector<Subsy
     while (k < pick.size() && ++pick[k] == fits[k].size()) pick[k++] = 0;
     if (k == pick.size()) break;
   }
-  r.stable = !best.empty();
-  if (!r.stable) best.assign(fits.size(), 0);  // no stable loop: report the first candidates' (unstable) loop
+  r.stable = !stable.empty();
+  std::vector<std::size_t> best(fits.size(), 0);  // no stable loop: report the first candidates' (unstable) loop
+  if (r.stable) {
+    double best_r2 = -std::numeric_limits<double>::infinity();
+    for (const Stable& c : stable) best_r2 = std::max(best_r2, c.r2);
+    const Stable* kept = nullptr;
+    for (const Stable& c : stable)
+      if (c.r2 >= best_r2 - tolerance && (!kept || c.states < kept->states || (c.states == kept->states && c.r2 > kept->r2)))
+        kept = &c;
+    best = kept->pick;
+    r.closed_loop = kept->loop;
+  }
   for (std::size_t k = 0; k < fits.size(); ++k) r.subsystems.push_back(fits[k][best[k]]);
   if (!r.stable) r.closed_loop = close_amb_loop(models_of(pid, selected_fits(r)));
 }
@@ -242,7 +262,7 @@ AmbIdentificationResult identify_amb(const amb::SystemParameters& system, const 
     fits.push_back(fit_candidates(parts[k], run.deviations, o, r.rejected_fits));
   }
   report(0.6, "selecting the models by their closed loop");
-  select_loop(pid, fits, run.deviations, r);
+  select_loop(pid, fits, run.deviations, o.selection_tolerance_percent, r);
   const signals::Timing val_t = timing(o.validation_duration_s, rate);
   signals::RectangularOptions stroke;
   stroke.amplitude = o.b_amplitude_m, stroke.frequency_hz = o.b_frequency_hz, stroke.timing = val_t;
@@ -277,10 +297,12 @@ nlohmann::json summary_to_json(const AmbIdentificationResult& r) {
   nlohmann::json selected = nlohmann::json::object(), candidates = nlohmann::json::array();
   for (const auto& s : r.subsystems) selected[s.name] = s.result.order;
   j["selected_orders"] = selected;
-  std::optional<double> estimation_r2;
+  std::vector<int> selected_orders;
+  for (const auto& s : r.subsystems) selected_orders.push_back(s.result.order);
+  std::optional<double> estimation_r2;  // the selected combination's
   for (const auto& c : r.candidates) {
     candidates.push_back({{"orders", c.orders}, {"stable", c.stable}, {"r2", optional_json(c.r2)}});
-    if (c.r2 && (!estimation_r2 || *c.r2 > *estimation_r2)) estimation_r2 = c.r2;
+    if (c.orders == selected_orders && c.r2) estimation_r2 = c.r2;
   }
   j["estimation_r2"] = optional_json(estimation_r2);
   j["candidates"] = candidates;

@@ -64,6 +64,12 @@ struct AmbIdentificationOptions {
   /// With the position input the module is a stable sensor: simulation focus; the reference's i1-only module is
   /// unstable and needs prediction focus (section 5.1.2).
   SubsystemSettings self_sensing{ident::Method::Pem, ident::PemFocus::Simulation, {1, 2, 3}};
+  /// Among the stable combinations whose estimation R² lies within this many percentage points of the best,
+  /// the one with the fewest states is kept (then the higher R²). Closer than this, the estimation experiment
+  /// cannot tell the combinations apart, and the choice would follow the rounding of the linear algebra: on the
+  /// sensed bearing, orders 6 and 8 are 10⁻⁵ points apart, and rounding changes of the order of 10⁻¹⁶ flipped
+  /// the choice between them (engine/pipeline/README.md). 0: the highest R² alone.
+  double selection_tolerance_percent = 0.01;
   ExperimentOptions experiment;  ///< lead-in, rate (default 10 kHz, the control rate)
   std::uint64_t seed = 1;        ///< the multisines' phases
   jobs::ProgressCallback progress;
@@ -99,7 +105,7 @@ struct CandidateLoop {
 struct AmbIdentificationResult {
   bool self_sensing = false;
   std::vector<SubsystemFit> subsystems;  ///< the selected models
-  std::vector<CandidateLoop> candidates; ///< every combination tried; the selected one has the highest r2
+  std::vector<CandidateLoop> candidates; ///< every combination tried (selection_tolerance_percent says which is kept)
   std::vector<std::string> rejected_fits;  ///< candidate orders an estimator refused, with the reason
   lti::StateSpace closed_loop = lti::StateSpace::gain(Eigen::MatrixXd::Zero(2, 4));  ///< inputs r1_x, r1_y, r2_x, r2_y; outputs x, y (close_amb_loop)
   bool stable = false;          ///< of the closed loop

@@ -192,6 +192,27 @@ TEST(AmbSubsystemChain, SensedLoopReplicatesTheSimulator) {
   }
 }
 
+// Reference: the candidates' own R² (3.7) and the selection rule (AmbIdentificationOptions::
+// selection_tolerance_percent). On the sensed bearing orders 4 and 8 simulate the estimation experiment within
+// 10⁻³ R² points of each other: the default tolerance keeps the fewer states, 0 the higher R², and the summary's
+// estimation_r2 is the kept combination's.
+TEST(AmbSubsystemChain, CombinationsWithinTheToleranceAreTiedAndTheFewestStatesWin) {
+  const amb::SystemParameters sensed = amb::load_system("sensed");
+  AmbIdentificationOptions o;
+  o.plant.orders = {4, 8};
+  const AmbIdentificationResult tied = identify_amb(sensed, o);
+  ASSERT_EQ(tied.candidates.size(), 2u);
+  ASSERT_TRUE(tied.candidates[0].r2 && tied.candidates[1].r2);
+  const double r4 = *tied.candidates[0].r2, r8 = *tied.candidates[1].r2;
+  ASSERT_LT(std::abs(r4 - r8), o.selection_tolerance_percent);
+  EXPECT_EQ(tied.subsystems[0].result.order, 4);
+  EXPECT_EQ(summary_to_json(tied)["estimation_r2"].get<double>(), r4);
+  o.selection_tolerance_percent = 0;
+  const AmbIdentificationResult best = identify_amb(sensed, o);
+  EXPECT_EQ(best.subsystems[0].result.order, r8 > r4 ? 8 : 4);
+  EXPECT_EQ(summary_to_json(best)["estimation_r2"].get<double>(), std::max(r4, r8));
+}
+
 TEST(AmbSubsystemChain, BadOptionsAreRefusedWithTheField) {
   const amb::SystemParameters p = amb::load_system("sensed");
   const auto refused = [&](const std::function<void(AmbIdentificationOptions&)>& change) {
@@ -202,6 +223,7 @@ TEST(AmbSubsystemChain, BadOptionsAreRefusedWithTheField) {
   EXPECT_NE(refused([](auto& o) { o.square_amplitude_a = std::nan(""); }).find("square_amplitude_a"), std::string::npos);
   EXPECT_NE(refused([](auto& o) { o.multisine_f1_hz = 2; }).find("multisine_f1_hz"), std::string::npos);
   EXPECT_NE(refused([](auto& o) { o.estimation_fraction = 1; }).find("estimation_fraction"), std::string::npos);
+  EXPECT_NE(refused([](auto& o) { o.selection_tolerance_percent = -1; }).find("selection_tolerance_percent"), std::string::npos);
   EXPECT_NE(refused([](auto& o) { o.plant.orders = {}; }).find("at least one candidate order"), std::string::npos);
   EXPECT_NE(refused([](auto& o) { o.plant.orders = {0}; }).find("orders ≥ 1"), std::string::npos);
   EXPECT_NE(refused([](auto& o) { o.experiment.rate_hz = 20000; }).find("control frequency"), std::string::npos);

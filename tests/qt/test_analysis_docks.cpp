@@ -473,11 +473,13 @@ TEST(AmbChainPanel, RunsTheChainAsAJobWithTheEnginesNumbers) {
   panel->system_box()->setCurrentText("sensed");
   panel->duration_box()->setValue(0.5);
   panel->validation_duration_box()->setValue(0.3);
+  panel->selection_tolerance_box()->setValue(0.002);
   panel->vary_edit()->setText("K_D=\u00b180%");
   panel->dynamic_box()->setCurrentText("plant");
   panel->position_check_box()->setChecked(true);
   ASSERT_TRUE(panel->run_button()->isEnabled()) << panel->problems_text().toStdString();
   const gui::AmbChainTask task = panel->task();
+  EXPECT_EQ(task.options.selection_tolerance_percent, 0.002);  // the same rule as identify-amb --selection-tolerance
   panel->run_button()->click();
   process_events_until([&] { return w.jobs()->running() == 0; }, 120000);
   QCoreApplication::processEvents();
