@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "invalid_input.hpp"
 #include "lti/analysis.hpp"
@@ -28,6 +29,25 @@ MatrixXcd random_matrix(int rows, int cols, std::mt19937_64& rng) {
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) M(r, c) = cd(n(rng), n(rng));
   return M;
+}
+
+// Rank one, M = a b*, scalar blocks: I − MΔ is singular iff Σ c_i δ_i = 1 with c_i = conj(b_i) a_i, so
+// μ = min over |θ| < π/2 of Σ_i w_i(θ) / cos θ, with w_i = |c_i| for a complex block and |Re(e^{−jθ} c_i)| + ε |c_i|
+// for a real one dithered by ε (ε = 0: undithered). A support-function argument; Young 1993 gives the same form
+// with x = tan θ. The minimum is taken on 2·half + 1 points of θ.
+double rank_one_mu(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const std::vector<bool>& complex_block,
+                   double eps, int half) {
+  double exact = std::numeric_limits<double>::infinity();
+  for (int k = -half; k <= half; ++k) {
+    const double theta = 0.5 * M_PI * k / (half + 1.0);
+    double sum = 0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      const cd c = std::conj(b(i)) * a(i);
+      sum += complex_block[std::size_t(i)] ? std::abs(c) : std::abs((std::polar(1.0, -theta) * c).real()) + eps * std::abs(c);
+    }
+    exact = std::min(exact, sum / std::cos(theta));
+  }
+  return exact;
 }
 
 TEST(MuBlockStructure, ParsesAndNamesBadItems) {
@@ -74,25 +94,14 @@ TEST(MuBounds, ThreeFullBlocksBoundsMeet) {
   }
 }
 
-// Rank one, M = a b*, scalar blocks: I − MΔ is singular iff Σ c_i δ_i = 1 with c_i = conj(b_i) a_i, so
-// μ = min over |θ| < π/2 of (Σ_real |Re(e^{−jθ} c_i)| + Σ_complex |c_i|) / cos θ (a support-function
-// argument; Young 1993 gives the same form with x = tan θ). The minimum is taken on a fine θ grid.
+// Reference: the rank-one closed form (rank_one_mu) on a fine θ grid.
 TEST(MuBounds, RankOneMixedMatchesClosedForm) {
   std::mt19937_64 rng(5);
   const auto s = BlockStructure::parse("r1,r1,c1,r1");
   for (int t = 0; t < 8; ++t) {
     const Eigen::VectorXcd a = random_matrix(4, 1, rng), b = random_matrix(4, 1, rng);
     const MatrixXcd M = a * b.adjoint();
-    double exact = std::numeric_limits<double>::infinity();
-    for (int k = -200000; k <= 200000; ++k) {
-      const double theta = 0.5 * M_PI * k / 200001.0;
-      double sum = 0;
-      for (int i = 0; i < 4; ++i) {
-        const cd c = std::conj(b(i)) * a(i);
-        sum += i == 2 ? std::abs(c) : std::abs((std::polar(1.0, -theta) * c).real());
-      }
-      exact = std::min(exact, sum / std::cos(theta));
-    }
+    const double exact = rank_one_mu(a, b, {false, false, true, false}, 0, 200000);
     const double ub = mu_upper_bound(M, s).value, lb = mu_lower_bound(M, s).value;
     EXPECT_NEAR(ub, exact, 1e-4 * exact) << "trial " << t;
     EXPECT_LE(lb, exact * (1 + 1e-9)) << "trial " << t;
@@ -327,7 +336,7 @@ TEST(MuDither, AppendixCGridFindsTheSpikeTheRealBoundMisses) {
 }
 
 // Rank one, M = a b*, structure r1,r1,r1: dithering appends c1 blocks fed by ε times the same inputs, which
-// keeps M_aug rank one, so the closed form of RankOneMixedMatchesClosedForm gives the dithered μ:
+// keeps M_aug rank one, so the closed form (rank_one_mu) gives the dithered μ:
 // min over θ of Σ (|Re(e^{−jθ} c_i)| + ε |c_i|) / cos θ. The dithered bound must lie below it and near it,
 // its Δ must singularise I − MΔ with real-block entries δ + εγ (|Im| ≤ ε‖Δ‖), and the real bound must not drop.
 TEST(MuDither, RankOneRealMatchesTheDitheredClosedForm) {
@@ -337,16 +346,7 @@ TEST(MuDither, RankOneRealMatchesTheDitheredClosedForm) {
   for (int t = 0; t < 6; ++t) {
     const Eigen::VectorXcd a = random_matrix(3, 1, rng), b = random_matrix(3, 1, rng);
     const MatrixXcd M = a * b.adjoint();
-    double exact = std::numeric_limits<double>::infinity();
-    for (int k = -100000; k <= 100000; ++k) {
-      const double theta = 0.5 * M_PI * k / 100001.0;
-      double sum = 0;
-      for (int i = 0; i < 3; ++i) {
-        const cd c = std::conj(b(i)) * a(i);
-        sum += std::abs((std::polar(1.0, -theta) * c).real()) + eps * std::abs(c);
-      }
-      exact = std::min(exact, sum / std::cos(theta));
-    }
+    const double exact = rank_one_mu(a, b, {false, false, false}, eps, 100000);
     LowerBoundOptions o;
     const LowerBound plain = mu_lower_bound(M, s, o);
     o.dither = eps;

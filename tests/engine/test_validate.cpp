@@ -81,6 +81,15 @@ LtiStudy lti_study(lti::StateSpace m, const std::string& blocks, double scale = 
   return s;
 }
 
+// A nonlinear study of the sensed bearing: trials of `duration_s` with the gains varied as `vary`.
+NonlinearStudy sensed_study(double duration_s, const std::string& vary) {
+  NonlinearStudy s;
+  s.trial.system = "sensed";
+  s.trial.duration_s = duration_s;
+  s.vary = parse_variations(vary);
+  return s;
+}
+
 MonteCarloOptions options(std::int64_t trials, std::uint64_t seed, Shard shard = {}) {
   MonteCarloOptions o;
   o.trials = trials;
@@ -266,10 +275,7 @@ TEST(MonteCarloRunning, ACancelledRunsLastUpdateIsTheShorterStudysEstimate) {
 
 // The nonlinear form learns its outcomes a batch of 64 simulations at a time: 70 trials report at 64 and 70.
 TEST(MonteCarloRunning, NonlinearReportsAfterEachBatchOfSimulations) {
-  NonlinearStudy s;
-  s.trial.system = "sensed";
-  s.trial.duration_s = 0.05;
-  s.vary = parse_variations("K_P=±90%");
+  const NonlinearStudy s = sensed_study(0.05, "K_P=±90%");
   jobs::ThreadPool pool(2);
   MonteCarloOptions o = options(70, 4);
   std::vector<ProbabilityEstimate> updates;
@@ -348,10 +354,7 @@ TEST(MonteCarloNonlinear, StaticSagCriterionSeparatesDelevitatingFromLevitatingG
   const amb::SystemParameters p = amb::load_system("sensed");
   const amb::ForceSurface f = amb::force_surface(p, {});
   const double limit = (f.position_stiffness + p.mass * p.gravitational_acceleration / p.retainer_clearance) / f.current_stiffness;
-  NonlinearStudy s;
-  s.trial.system = "sensed";
-  s.trial.duration_s = 0.1;
-  s.vary = parse_variations("K_P=±90%");
+  const NonlinearStudy s = sensed_study(0.1, "K_P=±90%");
   jobs::ThreadPool pool(2);
   const MonteCarloResult r = run_nonlinear_monte_carlo(s, options(24, 4), pool);
   int below = 0, above = 0;
@@ -376,11 +379,8 @@ TEST(MonteCarloNonlinear, StaticSagCriterionSeparatesDelevitatingFromLevitatingG
 }
 
 TEST(MonteCarloNonlinear, ShardsMergeIntoTheWholeStudy) {
-  NonlinearStudy s;
-  s.trial.system = "sensed";
-  s.trial.duration_s = 0.03;
+  NonlinearStudy s = sensed_study(0.03, "kd=±50%,kp=±85%");
   s.trial.excitation = "multisine:amplitude=20e-6,f0=5,f1=46";
-  s.vary = parse_variations("kd=±50%,kp=±85%");
   jobs::ThreadPool pool(2);
   const std::string whole = result_text(run_nonlinear_monte_carlo(s, options(5, 8), pool));
   const MonteCarloResult a = reread(run_nonlinear_monte_carlo(s, options(5, 8, {1, 2}), pool)),
@@ -393,10 +393,7 @@ TEST(MonteCarloNonlinear, ShardsMergeIntoTheWholeStudy) {
 }
 
 TEST(MonteCarloNonlinear, CancelledBetweenTrialsAndReportsProgress) {
-  NonlinearStudy s;
-  s.trial.system = "sensed";
-  s.trial.duration_s = 0.02;
-  s.vary = parse_variations("kd=±10%");
+  const NonlinearStudy s = sensed_study(0.02, "kd=±10%");
   jobs::ThreadPool pool(1);
   MonteCarloOptions o = options(4, 1);
   std::vector<double> fractions;
