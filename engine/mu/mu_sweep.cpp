@@ -325,19 +325,23 @@ PeakVerification verify(const lti::StateSpace& M, const MatrixXcd& Delta, double
   return v;
 }
 
-}  // namespace
-
-bool well_posed(const lti::StateSpace& M, const MatrixXcd& Delta) {
+// The LU factors of I − DΔ, the loop's algebraic part (Δ's shape checked); regular: the loop is well posed.
+Eigen::PartialPivLU<MatrixXcd> algebraic_loop(const lti::StateSpace& M, const MatrixXcd& Delta) {
   require(Delta.rows() == M.num_inputs() && Delta.cols() == M.num_outputs(), "closed_loop_poles",
           "Δ must have as many rows as M has inputs and as many columns as M has outputs");
   const MatrixXcd I = MatrixXcd::Identity(M.num_outputs(), M.num_outputs());
-  return std::abs(Eigen::PartialPivLU<MatrixXcd>(I - M.D().cast<cd>() * Delta).determinant()) > 1e-14;
+  return Eigen::PartialPivLU<MatrixXcd>(I - M.D().cast<cd>() * Delta);
 }
 
+bool regular(const Eigen::PartialPivLU<MatrixXcd>& lu) { return std::abs(lu.determinant()) > 1e-14; }
+
+}  // namespace
+
+bool well_posed(const lti::StateSpace& M, const MatrixXcd& Delta) { return regular(algebraic_loop(M, Delta)); }
+
 std::vector<std::complex<double>> closed_loop_poles(const lti::StateSpace& M, const MatrixXcd& Delta) {
-  if (!well_posed(M, Delta)) throw NumericalFailure("closed_loop_poles: I − D Δ is singular (the loop is not well posed)");
-  const MatrixXcd I = MatrixXcd::Identity(M.num_outputs(), M.num_outputs());
-  const Eigen::PartialPivLU<MatrixXcd> lu(I - M.D().cast<cd>() * Delta);
+  const Eigen::PartialPivLU<MatrixXcd> lu = algebraic_loop(M, Delta);
+  if (!regular(lu)) throw NumericalFailure("closed_loop_poles: I − D Δ is singular (the loop is not well posed)");
   if (M.num_states() == 0) return {};
   const MatrixXcd A = M.A().cast<cd>() + M.B().cast<cd>() * Delta * lu.solve(M.C().cast<cd>());
   Eigen::ComplexEigenSolver<MatrixXcd> eig(A, false);
