@@ -2,7 +2,6 @@
 
 #include <qwt_legend.h>
 #include <qwt_plot.h>
-#include <qwt_plot_curve.h>
 #include <qwt_plot_marker.h>
 #include <qwt_scale_engine.h>
 #include <qwt_symbol.h>
@@ -63,23 +62,11 @@ void MuPlot::set_curves(const mu::MuCurves& c) {
   if (!(fpos > 0)) fpos = 1e-3;
   std::vector<double> f;
   for (double x : c.frequency_hz) f.push_back(x > 0 ? x : fpos);
-  auto* upper = new QwtPlotCurve("upper bound");
-  upper->setPen(QPen(curve_colour(0), 2.0));
-  upper->setSamples(f.data(), c.upper.data(), int(f.size()));
-  upper->setRenderHint(QwtPlotItem::RenderAntialiased);
-  upper->attach(plot_);
-  auto* lower = new QwtPlotCurve("lower bound");
-  lower->setPen(QPen(curve_colour(1), 1.6, Qt::DashLine));
-  lower->setSamples(f.data(), c.lower.data(), int(f.size()));
-  lower->setRenderHint(QwtPlotItem::RenderAntialiased);
-  lower->attach(plot_);
-  if (!c.dithered_lower.empty()) {  // a bound of the dithered μ, not of the real one: drawn apart, dotted
-    auto* dithered = new QwtPlotCurve(QString("dithered lower bound (ε = %1)").arg(c.dither, 0, 'g', 3));
-    dithered->setPen(QPen(curve_colour(3), 1.4, Qt::DotLine));
-    dithered->setSamples(f.data(), c.dithered_lower.data(), int(f.size()));
-    dithered->setRenderHint(QwtPlotItem::RenderAntialiased);
-    dithered->attach(plot_);
-  }
+  curve(plot_, "upper bound", f, c.upper, QPen(curve_colour(0), 2.0));
+  curve(plot_, "lower bound", f, c.lower, QPen(curve_colour(1), 1.6, Qt::DashLine));
+  if (!c.dithered_lower.empty())  // a bound of the dithered μ, not of the real one: drawn apart, dotted
+    curve(plot_, QString("dithered lower bound (\u03b5 = %1)").arg(c.dither, 0, 'g', 3), f, c.dithered_lower,
+          QPen(curve_colour(3), 1.4, Qt::DotLine));
 
   // The exact margin's level hides μ = 1's label where the two (nearly) coincide, as they should.
   const bool exact_at_one = c.exact_margin && *c.exact_margin > 0 && std::abs(1.0 / *c.exact_margin - 1.0) < 0.03;
