@@ -295,10 +295,9 @@ nlohmann::json summary_to_json(const AmbIdentificationResult& r) {
   j["self_sensing"] = r.self_sensing;
   j["stable"] = r.stable;
   nlohmann::json selected = nlohmann::json::object(), candidates = nlohmann::json::array();
-  for (const auto& s : r.subsystems) selected[s.name] = s.result.order;
-  j["selected_orders"] = selected;
   std::vector<int> selected_orders;
-  for (const auto& s : r.subsystems) selected_orders.push_back(s.result.order);
+  for (const auto& s : r.subsystems) selected[s.name] = s.result.order, selected_orders.push_back(s.result.order);
+  j["selected_orders"] = selected;
   std::optional<double> estimation_r2;  // the selected combination's
   for (const auto& c : r.candidates) {
     candidates.push_back({{"orders", c.orders}, {"stable", c.stable}, {"r2", optional_json(c.r2)}});
