@@ -24,7 +24,13 @@ struct HankelLayout {
   Index s, m, p;
   Index uf() const { return 0; }
   Index wp() const { return s * m; }
+  Index yp() const { return 2 * s * m; }
   Index yf() const { return 2 * s * m + s * p; }
+  // The column of signal i (inputs first, then outputs) at lag ℓ: sample t0 + ℓ in row t0.
+  Index column(Index i, Index lag) const {
+    if (i < m) return lag >= s ? uf() + (lag - s) * m + i : wp() + lag * m + i;
+    return lag < s ? yp() + lag * p + (i - m) : yf() + (lag - s) * p + (i - m);
+  }
   Index past() const { return s * (m + p); }
   Index width() const { return 2 * s * (m + p); }
 };
@@ -59,19 +65,12 @@ MatrixXd hankel_qr_factor(const TimeMajor& data, const HankelLayout& h, const Su
     const Index rows = std::min<Index>(block.rows(), columns - t0);
     fill_windows(block, h.uf(), data.u, t0 + h.s, h.s, rows);
     fill_windows(block, h.wp(), data.u, t0, h.s, rows);
-    fill_windows(block, h.wp() + h.s * h.m, data.y, t0, h.s, rows);
+    fill_windows(block, h.yp(), data.y, t0, h.s, rows);
     fill_windows(block, h.yf(), data.y, t0 + h.s, h.s, rows);
     acc.add_rows(block.topRows(rows));
     report(o, 0.8 * double(t0 + rows) / double(columns), "subspace: factorising the Hankel matrix");
   }
   return acc.R();
-}
-
-// The Hankel matrix's column of signal i (inputs first, then outputs) at lag ℓ (sample t0 + ℓ in row t0).
-Index hankel_column(const HankelLayout& h, Index i, Index lag) {
-  if (i < h.m) return lag >= h.s ? h.uf() + (lag - h.s) * h.m + i : h.wp() + lag * h.m + i;
-  const Index j = i - h.m;
-  return lag < h.s ? h.wp() + h.s * h.m + lag * h.p + j : h.yf() + (lag - h.s) * h.p + j;
 }
 
 // HᵀH of the Hankel matrix H (rows t < T = N − 2s + 1, columns z_i(t + ℓ), z = [u y]) from the block-Hankel
@@ -92,7 +91,7 @@ MatrixXd hankel_gram(const TimeMajor& data, const HankelLayout& h) {
         S += z.row(r - 1 + T).transpose() * z.row(r - 1 + d + T) - z.row(r - 1).transpose() * z.row(r - 1 + d);
       for (Index i = 0; i < q; ++i)
         for (Index j = 0; j < q; ++j) {
-          const Index a = hankel_column(h, i, r), b = hankel_column(h, j, r + d);
+          const Index a = h.column(i, r), b = h.column(j, r + d);
           G(a, b) = G(b, a) = S(i, j);
         }
     }
@@ -180,7 +179,7 @@ struct Projection {
 Projection weighted_projection(const MatrixXd& R, const HankelLayout& h, SubspaceWeighting w) {
   const MatrixXd L = R.transpose();
   const Index sm = h.s * h.m, sp = h.s * h.p, m = h.m, p = h.p;
-  const Index up = h.wp(), yp = h.wp() + sm, yf = h.yf();
+  const Index up = h.wp(), yp = h.yp(), yf = h.yf();
   // O_i = Y_f /_{U_f} W_p, and O_{i+1} = Y_f⁻ /_{U_f⁻} W_p⁺ with one block row moved from the future to the past
   // (W_p⁺ = [U_p; u_s; Y_p; y_s], ordered as the window [u(k−s … k), y(k−s … k)]).
   const auto wp = row_set({{up, sm}, {yp, sp}}), uf = row_set({{0, sm}}), yfr = row_set({{yf, sp}});
