@@ -366,6 +366,9 @@ SubspaceResult identify_scaled(const Eigen::MatrixXd& u, const Eigen::MatrixXd& 
                                const SubspaceOptions& o) {
   require(o.order >= 0 && o.max_order >= 1 && o.block_rows >= 0 && o.chunk_rows >= 1, "subspace identification",
           "order, max_order, block_rows and chunk_rows must be positive (order 0 = proposed)");
+  require(o.cholesky_max_condition >= 0, "subspace identification",
+          "cholesky_max_condition must be a condition number ≥ 0 (0 = always the QR), got " +
+              format_number(o.cholesky_max_condition));
   const int s = o.block_rows > 0 ? o.block_rows : std::max((o.order > 0 ? o.order : o.max_order) + 1, 10);
   require(o.order < s, "subspace identification",
           "order " + std::to_string(o.order) + " must be less than the " + std::to_string(s) + " block rows");

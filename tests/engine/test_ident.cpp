@@ -464,6 +464,13 @@ TEST(BadInput, EachIsInvalidInputWithTheReason) {
   o.block_rows = 10;
   EXPECT_NE(ambstudio::testing::invalid_input_message([&] { subspace_identify(u, y, 1.0, o); }).find("less than the 10 block rows"),
             std::string::npos);
+  SubspaceOptions negative;
+  negative.cholesky_max_condition = -1;
+  EXPECT_NE(ambstudio::testing::invalid_input_message([&] { subspace_identify(u, y, 1.0, negative); }).find("cholesky_max_condition"),
+            std::string::npos);
+  negative.cholesky_max_condition = std::nan("");
+  EXPECT_NE(ambstudio::testing::invalid_input_message([&] { subspace_identify(u, y, 1.0, negative); }).find("got nan"),
+            std::string::npos);
   MatrixXd nan_y = y;
   nan_y(5, 0) = std::nan("");
   EXPECT_NE(ambstudio::testing::invalid_input_message([&] { subspace_identify(u, nan_y, 1.0); }).find("NaN"), std::string::npos);
