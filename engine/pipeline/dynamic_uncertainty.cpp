@@ -152,29 +152,35 @@ void in_band_peak(DynamicUncertaintyStudy& s) {
 
 }  // namespace
 
+namespace {
+
+struct SubsystemNames {
+  UncertainSubsystem subsystem;
+  const char* name;   // to_string, and what uncertain_subsystem_from_string reads
+  const char* label;  // in prose
+};
+constexpr SubsystemNames kSubsystemNames[] = {{UncertainSubsystem::Amplifier, "amplifier", "power amplifier"},
+                                              {UncertainSubsystem::Plant, "plant", "AMB plant"},
+                                              {UncertainSubsystem::SelfSensing, "self_sensing", "DCM self-sensing module"}};
+
+const SubsystemNames& names_of(UncertainSubsystem s) {
+  for (const SubsystemNames& n : kSubsystemNames)
+    if (n.subsystem == s) return n;
+  static constexpr SubsystemNames unknown{UncertainSubsystem::Plant, "?", "?"};  // not an enumerator
+  return unknown;
+}
+
+}  // namespace
+
 UncertainSubsystem uncertain_subsystem_from_string(const std::string& text) {
-  for (auto s : {UncertainSubsystem::Amplifier, UncertainSubsystem::Plant, UncertainSubsystem::SelfSensing})
-    if (text == to_string(s)) return s;
+  for (const SubsystemNames& n : kSubsystemNames)
+    if (text == n.name) return n.subsystem;
   throw InvalidInput("subsystem '" + text + "': expected amplifier, plant or self_sensing");
 }
 
-const char* to_string(UncertainSubsystem s) {
-  switch (s) {
-    case UncertainSubsystem::Amplifier: return "amplifier";
-    case UncertainSubsystem::Plant: return "plant";
-    case UncertainSubsystem::SelfSensing: return "self_sensing";
-  }
-  return "?";
-}
+const char* to_string(UncertainSubsystem s) { return names_of(s).name; }
 
-const char* label(UncertainSubsystem s) {
-  switch (s) {
-    case UncertainSubsystem::Amplifier: return "power amplifier";
-    case UncertainSubsystem::Plant: return "AMB plant";
-    case UncertainSubsystem::SelfSensing: return "DCM self-sensing module";
-  }
-  return "?";
-}
+const char* label(UncertainSubsystem s) { return names_of(s).label; }
 
 const char* to_string(MismatchModel m) {
   switch (m) {
